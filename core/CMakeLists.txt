@@ -1,0 +1,13 @@
+# The SPH engine: Eigen and OpenMP only.
+add_library(debrisflow_core
+  src/density_diffusion.cpp
+  src/kernel.cpp
+  src/neighbour_search.cpp
+  src/parallel.cpp
+  src/particle_builder.cpp
+  src/particles.cpp
+  src/rheology.cpp
+  src/solver.cpp
+)
+target_include_directories(debrisflow_core PUBLIC include)
+target_link_libraries(debrisflow_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

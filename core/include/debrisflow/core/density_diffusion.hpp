@@ -1,0 +1,37 @@
+#pragma once
+// Density-diffusion ("delta-SPH") terms added to the continuity equation as  delta h c0 D_i,
+//   D_i = sum_j psi_ij . grad_i W_ij V_j,   psi_ij = 2 (rho_j - rho_i - rho^H_ji) (x_j - x_i)/(r^2 + eta^2)
+// - Molteni & Colagrossi (2009), Comput. Phys. Commun. 180:861, eq. (9): rho^H = 0, all neighbours.
+// - Fourtakas, Dominguez, Vacondio & Rogers (2019), Comput. Fluids 190:346, eq. (12)-(14):
+//   the hydrostatic part rho^H_ji = rho0 ((1 + dp_H/B)^(1/gamma) - 1), dp_H = rho0 g.(x_j - x_i),
+//   is removed so a fluid at rest is left alone; applied between fluid particles only.
+// With grad_i W_ij = F(r) (x_i - x_j) the pair term is  2 (rho_i - rho_j + rho^H_ji) F r^2/(r^2+eta^2) V_j.
+#include <cmath>
+#include <string>
+
+namespace debrisflow {
+
+enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
+
+/// "none", "molteni", "fourtakas"; throws std::invalid_argument.
+DensityDiffusion density_diffusion_from_name(const std::string& name);
+std::string density_diffusion_name(DensityDiffusion d);
+
+namespace density_diffusion {
+
+/// Pair contribution to D_i (multiply by delta h c0 for drho_i/dt).
+/// drho_ij = rho_i - rho_j; hydro = rho^H_ji (0 for Molteni-Colagrossi); f = F(r); r2 = r^2.
+inline double pair_term(double drho_ij, double hydro, double f, double r2, double eta2, double vol_j) {
+    return 2.0 * (drho_ij + hydro) * f * r2 / (r2 + eta2) * vol_j;
+}
+
+/// rho^H_ji of Fourtakas et al. (2019): g_dot_xji = g . (x_j - x_i), b = Tait B, gamma = 7.
+/// Within one kernel support s = rho0 g.x/B = 7 g dz/Cs^2 is below 1e-2 for any sane Cs, so
+/// (1+s)^(1/7) - 1 is evaluated by its series s/7 - 3 s^2/49 (relative error < s^2).
+inline double hydrostatic_density_difference(double rho0, double b, double g_dot_xji) {
+    const double s = rho0 * g_dot_xji / b;
+    return rho0 * s * (1.0 / 7.0 - 3.0 / 49.0 * s);
+}
+
+}  // namespace density_diffusion
+}  // namespace debrisflow

@@ -1,0 +1,31 @@
+#pragma once
+// Kernel selection by name and a value type the solver passes around.
+#include <string>
+
+#include "debrisflow/core/kernel_cubic_spline.hpp"
+#include "debrisflow/core/kernel_wendland_c2.hpp"
+
+namespace debrisflow {
+
+enum class KernelType { WendlandC2, CubicSpline };
+
+/// "wendland" (Wendland C2) or "cubic_spline"; throws std::invalid_argument otherwise.
+KernelType kernel_from_name(const std::string& name);
+std::string kernel_name(KernelType type);
+
+struct Kernel {
+    KernelType type = KernelType::WendlandC2;
+    double h = 0.0;  // smoothing length
+
+    double support() const { return 2.0 * h; }
+    double w(double r) const {
+        return type == KernelType::WendlandC2 ? wendland_c2::w(r, h) : cubic_spline::w(r, h);
+    }
+    /// (dW/dr)/r: grad_i W_ij = grad_factor(r) * (x_i - x_j).
+    double grad_factor(double r) const {
+        return type == KernelType::WendlandC2 ? wendland_c2::grad_factor(r, h)
+                                              : cubic_spline::grad_factor(r, h);
+    }
+};
+
+}  // namespace debrisflow

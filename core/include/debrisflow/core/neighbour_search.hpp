@@ -1,0 +1,160 @@
+#pragma once
+// Cell-linked-list neighbour search over caller-owned coordinate arrays
+// (interface in the spirit of CompactNSearch: the caller keeps the data, the search keeps cells).
+//
+// Cells have the size of the kernel support (at least), so the neighbours of a particle lie in
+// the 27 cells around its own. Usage per step:
+//   1. order = search.sort_order(x, y, z, n);  the caller permutes all its arrays by `order`
+//      (cell-ordered storage: particles of one cell, and of consecutive cells along x, are
+//      contiguous, so each of the 9 (y,z) rows of the stencil is one contiguous index range);
+//   2. search.build(x, y, z, n) on the sorted arrays;
+//   3. search.for_each_neighbour(i, x, y, z, f) calls f(j, dx, dy, dz, r2) for every j != i with
+//      r2 = |x_i - x_j|^2 < support^2, where (dx, dy, dz) = x_i - x_j with the periodic image.
+// Periodic axes need at least 3 cells (length >= 3 support) so no image is visited twice.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "debrisflow/core/domain.hpp"
+#include "debrisflow/core/real.hpp"
+
+namespace debrisflow {
+
+class NeighbourSearch {
+public:
+    /// Throws std::invalid_argument if a periodic axis is shorter than 3 supports.
+    NeighbourSearch(const Domain& domain, double support);
+
+    /// Permutation that sorts points by cell (stable: equal cells keep their order).
+    std::vector<std::uint32_t> sort_order(const Real* x, const Real* y, const Real* z, std::size_t n);
+
+    /// Builds the cell index of points already sorted by sort_order().
+    void build(const Real* x, const Real* y, const Real* z, std::size_t n);
+
+    double support() const { return support_; }
+    std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
+    std::uint32_t cell_of_point(std::size_t i) const { return cell_of_[i]; }
+    std::array<int, 3> cells_per_axis() const { return nc_; }
+    /// Index range [begin, end) of the points in cell c (after build()).
+    std::uint32_t cell_begin(std::uint32_t c) const { return cell_start_[c]; }
+    std::uint32_t cell_end(std::uint32_t c) const { return cell_start_[c + 1]; }
+    /// The (up to 27) cells around cell c, periodic images resolved; calls f(cell).
+    template <class F> void for_each_adjacent_cell(std::uint32_t c, const F& f) const;
+
+    template <class F>
+    void for_each_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const;
+
+    /// Neighbours of an arbitrary point (probes, tests): f(j, dx, dy, dz, r2), no self-exclusion.
+    template <class F>
+    void for_each_point_neighbour(double px, double py, double pz, const Real* x, const Real* y,
+                                  const Real* z, const F& f) const;
+
+    /// Cell coordinate of a position along axis a (clamped into the grid).
+    int cell_coord(double v, int a) const;
+
+private:
+    struct Row {  // one contiguous index range with the periodic shift of its images
+        std::uint32_t begin, end;
+        Real sx, sy, sz;
+    };
+    template <class F> void for_each_row(int cx, int cy, int cz, const F& f) const;
+    template <class F>
+    void scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, const Real* x,
+                   const Real* y, const Real* z, const F& f) const;
+
+    Domain domain_;
+    double support_;
+    std::array<int, 3> nc_{};
+    std::array<double, 3> inv_cell_{};
+    std::vector<std::uint32_t> cell_of_;
+    std::vector<std::uint32_t> cell_start_;
+};
+
+// ---- inline implementation ------------------------------------------------------------------
+
+template <class F>
+void NeighbourSearch::for_each_row(int cx, int cy, int cz, const F& f) const {
+    const int nx = nc_[0], ny = nc_[1], nz = nc_[2];
+    for (int dz = -1; dz <= 1; ++dz) {
+        int kz = cz + dz;
+        Real sz = 0;
+        if (kz < 0 || kz >= nz) {
+            if (!domain_.periodic[2]) continue;
+            sz = static_cast<Real>(kz < 0 ? -domain_.length(2) : domain_.length(2));
+            kz = (kz + nz) % nz;
+        }
+        for (int dy = -1; dy <= 1; ++dy) {
+            int ky = cy + dy;
+            Real sy = 0;
+            if (ky < 0 || ky >= ny) {
+                if (!domain_.periodic[1]) continue;
+                sy = static_cast<Real>(ky < 0 ? -domain_.length(1) : domain_.length(1));
+                ky = (ky + ny) % ny;
+            }
+            const std::uint32_t base = static_cast<std::uint32_t>((kz * ny + ky) * nx);
+            const int x0 = cx - 1, x1 = cx + 1;
+            const int lo = x0 < 0 ? 0 : x0, hi = x1 >= nx ? nx - 1 : x1;
+            f(Row{cell_start_[base + lo], cell_start_[base + hi + 1], 0, sy, sz});
+            if (domain_.periodic[0]) {
+                const Real lx = static_cast<Real>(domain_.length(0));
+                if (x0 < 0) f(Row{cell_start_[base + nx - 1], cell_start_[base + nx], -lx, sy, sz});
+                if (x1 >= nx) f(Row{cell_start_[base], cell_start_[base + 1], lx, sy, sz});
+            }
+        }
+    }
+}
+
+template <class F>
+void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self,
+                                const Real* x, const Real* y, const Real* z, const F& f) const {
+    const Real s2 = static_cast<Real>(support_ * support_);
+    for_each_row(cx, cy, cz, [&](const Row& row) {
+        // Shifting the point by -shift equals shifting the candidates by +shift.
+        const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;
+        for (std::uint32_t j = row.begin; j < row.end; ++j) {
+            const Real dx = qx - x[j], dy = qy - y[j], dz = qz - z[j];
+            const Real r2 = dx * dx + dy * dy + dz * dz;
+            if (r2 < s2 && j != self) f(static_cast<std::size_t>(j), dx, dy, dz, r2);
+        }
+    });
+}
+
+template <class F>
+void NeighbourSearch::for_each_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z,
+                                         const F& f) const {
+    const std::uint32_t c = cell_of_[i];
+    const int cx = static_cast<int>(c % nc_[0]);
+    const int cy = static_cast<int>((c / nc_[0]) % nc_[1]);
+    const int cz = static_cast<int>(c / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
+    scan_rows(cx, cy, cz, x[i], y[i], z[i], i, x, y, z, f);
+}
+
+template <class F>
+void NeighbourSearch::for_each_point_neighbour(double px, double py, double pz, const Real* x,
+                                               const Real* y, const Real* z, const F& f) const {
+    scan_rows(cell_coord(px, 0), cell_coord(py, 1), cell_coord(pz, 2), static_cast<Real>(px),
+              static_cast<Real>(py), static_cast<Real>(pz), static_cast<std::size_t>(-1), x, y, z, f);
+}
+
+template <class F>
+void NeighbourSearch::for_each_adjacent_cell(std::uint32_t c, const F& f) const {
+    const int nx = nc_[0], ny = nc_[1], nz = nc_[2];
+    const int cx = static_cast<int>(c % nx), cy = static_cast<int>((c / nx) % ny),
+              cz = static_cast<int>(c / (static_cast<std::uint32_t>(nx) * ny));
+    for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                int k[3] = {cx + dx, cy + dy, cz + dz};
+                bool ok = true;
+                for (int a = 0; a < 3; ++a) {
+                    if (k[a] >= 0 && k[a] < nc_[a]) continue;
+                    if (!domain_.periodic[a]) { ok = false; break; }
+                    k[a] = (k[a] + nc_[a]) % nc_[a];
+                }
+                if (ok) f(static_cast<std::uint32_t>((k[2] * ny + k[1]) * nx + k[0]));
+            }
+    (void)nz;
+}
+
+}  // namespace debrisflow

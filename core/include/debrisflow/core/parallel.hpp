@@ -1,0 +1,48 @@
+#pragma once
+// The one place OpenMP appears in debrisflow (cf. SPHinXsys' particle_for).
+// Loops use a static schedule with fixed chunks, so for a fixed thread count every run
+// does the same arithmetic in the same order and gives bit-identical results.
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace debrisflow {
+
+/// Threads used by parallel_for (0 = OpenMP default).
+void set_thread_count(int threads);
+int thread_count();
+
+/// Calls body(i) for i in [0, n) in parallel.
+template <class Body>
+void parallel_for(std::size_t n, const Body& body) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) body(static_cast<std::size_t>(i));
+}
+
+/// Calls body(begin, end) over fixed-size blocks of [0, n) in parallel (dynamic schedule:
+/// blocks are independent, each writes only its own outputs, so the result does not depend on
+/// which thread ran which block).
+template <class Body>
+void parallel_blocks(std::size_t n, std::size_t block, const Body& body) {
+    const std::ptrdiff_t nb = static_cast<std::ptrdiff_t>((n + block - 1) / block);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::ptrdiff_t b = 0; b < nb; ++b) {
+        const std::size_t begin = static_cast<std::size_t>(b) * block;
+        const std::size_t end = begin + block < n ? begin + block : n;
+        body(begin, end);
+    }
+}
+
+/// Maximum of f(i) over [0, n) (returns init when n = 0). Max is order-independent.
+template <class F>
+double parallel_max(std::size_t n, double init, const F& f) {
+    double result = init;
+#pragma omp parallel for schedule(static) reduction(max : result)
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+        const double v = f(static_cast<std::size_t>(i));
+        if (v > result) result = v;
+    }
+    return result;
+}
+
+}  // namespace debrisflow

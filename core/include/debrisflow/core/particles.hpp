@@ -1,0 +1,35 @@
+#pragma once
+// Particles as structure-of-arrays. Order changes when the solver sorts by cell; `id` keeps
+// the identity of each particle (its index at creation).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "debrisflow/core/real.hpp"
+
+namespace debrisflow {
+
+enum class Kind : std::uint8_t { Fluid = 0, Boundary = 1 };
+
+struct ParticleSet {
+    std::vector<Real> x, y, z;     // position [m]
+    std::vector<Real> vx, vy, vz;  // velocity [m/s]
+    std::vector<Real> rho;         // density [kg/m3]
+    std::vector<Real> p;           // pressure [Pa] (from the equation of state)
+    std::vector<Real> mass;        // [kg]
+    std::vector<Kind> kind;
+    std::vector<std::uint16_t> body;  // boundary body index (0 for fluid)
+    std::vector<std::uint32_t> id;
+
+    std::size_t size() const { return x.size(); }
+    std::size_t count(Kind k) const;
+    void reserve(std::size_t n);
+    /// Appends one particle at rest; id = current size.
+    void add(double px, double py, double pz, double mass_, double rho_, Kind k, std::uint16_t body_);
+    /// Reorders every array: new[i] = old[order[i]].
+    void permute(const std::vector<std::uint32_t>& order);
+    double total_mass() const;
+};
+
+}  // namespace debrisflow

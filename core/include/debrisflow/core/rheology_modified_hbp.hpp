@@ -1,0 +1,26 @@
+#pragma once
+// Modified HBP law with a Mohr-Coulomb yield stress: the 2023 Landslides paper on SPH debris
+// flows against protective structures, eq. (13) (model.md, "Modified HBP"):
+//   tau = { mu |gd|^(n-1) + (p+ sin(phi) + c cos(phi)) / (2|gd|) (1 - exp(-m |gd|)) } gd,
+//   p+ = max(0, p).
+// Written in our convention (gd = sqrt(2 D:D), tau = 2 mu_eff D; see rheology_params.hpp):
+//   mu_eff = mu gd^(n-1) + tau_y(p) (1 - exp(-m gd)) / gd,  tau_y(p) = max(0,p) sin(phi) + c cos(phi)
+// c = phi = m = 0, n = 1: Newtonian; phi = 0, c > 0: Bingham-like (purely cohesive) HBP.
+#include <algorithm>
+#include <cmath>
+
+#include "debrisflow/core/rheology_hbp.hpp"
+#include "debrisflow/core/rheology_params.hpp"
+
+namespace debrisflow::modified_hbp {
+
+/// Mohr-Coulomb yield stress of the modified law; tension (p < 0) carries no friction.
+inline double yield_stress(double p, const RheologyParams& prm) {
+    return std::max(0.0, p) * std::sin(prm.phi) + prm.c * std::cos(prm.phi);
+}
+
+inline double mu_eff(double gd, double p, const RheologyParams& prm) {
+    return hbp::mu_eff_with_yield(gd, yield_stress(p, prm), prm);
+}
+
+}  // namespace debrisflow::modified_hbp

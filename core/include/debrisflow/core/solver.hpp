@@ -1,0 +1,125 @@
+#pragma once
+// Weakly compressible SPH solver (model.md eqs. 1-4):
+//   continuity with density diffusion, momentum with the symmetric pressure term and the
+//   shear-stress divergence (tau_i + tau_j)/(rho_i rho_j), gravity, Tait EoS, dynamic boundary
+//   particles (Crespo, Gomez-Gesteira & Dalrymple 2007, CMC 5:173), symplectic position-Verlet
+//   predictor-corrector (Leimkuhler & Matthews 2015; as in DualSPHysics, Dominguez et al. 2022,
+//   Comp. Part. Mech. 9:867, eqs. 21-23) with a variable time step.
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "debrisflow/core/density_diffusion.hpp"
+#include "debrisflow/core/domain.hpp"
+#include "debrisflow/core/kernel.hpp"
+#include "debrisflow/core/neighbour_search.hpp"
+#include "debrisflow/core/particles.hpp"
+#include "debrisflow/core/rheology.hpp"
+
+namespace debrisflow {
+
+struct NumericalOptions {
+    KernelType kernel = KernelType::WendlandC2;
+    double coef_h = 1.73;  // h = coef_h * dp
+    DensityDiffusion diffusion = DensityDiffusion::Fourtakas;
+    double delta = 0.1;                  // density-diffusion coefficient
+    double artificial_viscosity = 0.0;   // Monaghan alpha (0: physical viscosity only)
+    double cfl = 0.2;                    // force and acoustic limits
+    double viscous_number = 0.125;       // dt_v = viscous_number h^2 rho / mu_eff (Morris et al. 1997)
+    double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
+    double dt_max = 1.0e-2;              // [s]
+    double mu_max = std::numeric_limits<double>::infinity();  // cap on mu_eff [Pa s]
+};
+
+struct SolverConfig {
+    Domain domain;
+    std::array<double, 3> gravity{0.0, 0.0, -9.81};
+    double dp = 0.01;            // particle spacing [m]
+    double rho0 = 1000.0;        // reference density [kg/m3]
+    double sound_speed = 10.0;   // Cs [m/s]
+    RheologyParams rheology;
+    NumericalOptions numerics;
+    double h() const { return numerics.coef_h * dp; }
+};
+
+/// A run that went unstable. The solver has restored the last good state before throwing.
+class SimulationError : public std::runtime_error {
+public:
+    SimulationError(const std::string& what, std::size_t step, double time, std::uint32_t particle)
+        : std::runtime_error(what), step(step), time(time), particle(particle) {}
+    std::size_t step;
+    double time;
+    std::uint32_t particle;  // particle id, or UINT32_MAX if none
+};
+
+struct Diagnostics {
+    double fluid_mass = 0.0;
+    double kinetic_energy = 0.0;
+    std::array<double, 3> momentum{0.0, 0.0, 0.0};
+    double max_speed = 0.0;
+};
+
+class Solver {
+public:
+    /// body_count: number of boundary bodies (body ids must be < body_count).
+    Solver(const SolverConfig& config, ParticleSet particles, int body_count);
+
+    /// Advances one full time step.
+    void step();
+
+    double time() const { return time_; }
+    double dt() const { return dt_; }
+    std::size_t step_count() const { return steps_; }
+    const SolverConfig& config() const { return cfg_; }
+    const ParticleSet& particles() const { return ps_; }
+    /// Per particle (current order): apparent viscosity and strain-rate magnitude of the last evaluation.
+    const std::vector<Real>& mu_eff() const { return mu_; }
+    const std::vector<Real>& strain_rate() const { return gd_; }
+    /// Force of the fluid on each body (pressure + shear), from the last step's corrector [N].
+    const std::vector<std::array<double, 3>>& body_forces() const { return body_force_; }
+    Diagnostics diagnostics() const;
+    std::size_t fluid_count() const { return n_fluid_; }
+    std::size_t active_count() const { return active_.size(); }
+    /// Pair interactions evaluated since construction (both passes), for the benchmark.
+    std::uint64_t interactions() const { return interactions_; }
+    /// Bytes held per particle by the particle set, the solver's work arrays and the cell index.
+    double bytes_per_particle() const;
+
+    /// Restores time and step count (resume from a snapshot).
+    void set_clock(double time, std::size_t steps) { time_ = time; steps_ = steps; }
+
+private:
+    void sort_and_bin();
+    void update_pressure();
+    void evaluate();
+    template <class Grad> void pass_strain_and_continuity(const Grad& grad);
+    template <class Grad> void pass_momentum(const Grad& grad);
+    double next_dt() const;
+    void check_state();
+    void restore_start_of_step();
+
+    SolverConfig cfg_;
+    ParticleSet ps_;
+    NeighbourSearch search_;
+    Kernel kernel_;
+    std::size_t n_fluid_ = 0;
+    int body_count_ = 0;
+
+    std::vector<std::uint32_t> active_;  // fluid + boundary particles near fluid (sorted order)
+    // work arrays (sorted order)
+    std::vector<Real> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
+    std::vector<Real> ax_, ay_, az_, drho_;
+    std::vector<Real> txx_, tyy_, tzz_, txy_, txz_, tyz_;
+    std::vector<Real> mu_, gd_;
+    std::vector<std::array<double, 3>> body_force_;
+
+    double time_ = 0.0;
+    double dt_ = 0.0;
+    std::size_t steps_ = 0;
+    std::uint64_t interactions_ = 0;
+};
+
+}  // namespace debrisflow

@@ -1,0 +1,66 @@
+#include "debrisflow/core/neighbour_search.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace debrisflow {
+
+NeighbourSearch::NeighbourSearch(const Domain& domain, double support) : domain_(domain), support_(support) {
+    if (!(support > 0.0)) throw std::invalid_argument("neighbour search: support must be positive");
+    static const char* axis_name[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {
+        const double len = domain.length(a);
+        if (!(len > 0.0)) throw std::invalid_argument(std::string("domain: empty extent along ") + axis_name[a]);
+        nc_[a] = std::max(1, static_cast<int>(std::floor(len / support)));
+        if (domain.periodic[a] && nc_[a] < 3)
+            throw std::invalid_argument(std::string("domain: periodic axis ") + axis_name[a] + " is " +
+                                        std::to_string(len) + " m long; it must be at least 3 kernel supports (" +
+                                        std::to_string(3 * support) + " m)");
+        inv_cell_[a] = nc_[a] / len;
+    }
+    const double cells = static_cast<double>(nc_[0]) * nc_[1] * nc_[2];
+    if (cells > 4.0e9) throw std::invalid_argument("domain: too many cells for the neighbour grid");
+}
+
+int NeighbourSearch::cell_coord(double v, int a) const {
+    int k = static_cast<int>(std::floor((v - domain_.lo[a]) * inv_cell_[a]));
+    if (k < 0) k = 0;
+    if (k >= nc_[a]) k = nc_[a] - 1;
+    return k;
+}
+
+std::vector<std::uint32_t> NeighbourSearch::sort_order(const Real* x, const Real* y, const Real* z, std::size_t n) {
+    const std::size_t ncell = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
+    cell_of_.resize(n);
+    std::vector<std::uint32_t> count(ncell + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t c = static_cast<std::uint32_t>(
+            (static_cast<std::size_t>(cell_coord(z[i], 2)) * nc_[1] + cell_coord(y[i], 1)) * nc_[0] +
+            cell_coord(x[i], 0));
+        cell_of_[i] = c;
+        ++count[c + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[count[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    return order;
+}
+
+void NeighbourSearch::build(const Real* x, const Real* y, const Real* z, std::size_t n) {
+    const std::size_t ncell = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
+    cell_of_.resize(n);
+    cell_start_.assign(ncell + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t c = static_cast<std::uint32_t>(
+            (static_cast<std::size_t>(cell_coord(z[i], 2)) * nc_[1] + cell_coord(y[i], 1)) * nc_[0] +
+            cell_coord(x[i], 0));
+        if (i > 0 && c < cell_of_[i - 1])
+            throw std::logic_error("neighbour search: build() needs points sorted by sort_order()");
+        cell_of_[i] = c;
+        ++cell_start_[c + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,414 @@
+#include "debrisflow/core/solver.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+
+#include "debrisflow/core/equation_of_state_tait.hpp"
+#include "debrisflow/core/parallel.hpp"
+#include "debrisflow/core/strain_rate.hpp"
+
+namespace debrisflow {
+
+namespace {
+
+constexpr std::size_t kBlock = 256;  // particles per parallel work item
+
+// Gradient factors F(r) = (dW/dr)/r in single precision for the pair loops.
+struct WendlandGrad {
+    Real inv_h, k;  // k = -105/(16 pi h^5)
+    explicit WendlandGrad(double h)
+        : inv_h(static_cast<Real>(1.0 / h)), k(static_cast<Real>(-105.0 / (16.0 * M_PI * std::pow(h, 5)))) {}
+    Real operator()(Real r) const {
+        const Real a = Real(1) - Real(0.5) * r * inv_h;
+        return k * a * a * a;
+    }
+};
+struct CubicGrad {
+    double h;
+    explicit CubicGrad(double h_) : h(h_) {}
+    Real operator()(Real r) const { return static_cast<Real>(cubic_spline::grad_factor(r, h)); }
+};
+
+std::string describe_particle(const ParticleSet& ps, std::size_t i) {
+    std::ostringstream s;
+    s << "particle " << ps.id[i] << " at (" << ps.x[i] << ", " << ps.y[i] << ", " << ps.z[i] << ") with velocity ("
+      << ps.vx[i] << ", " << ps.vy[i] << ", " << ps.vz[i] << ") and density " << ps.rho[i];
+    return s.str();
+}
+
+}  // namespace
+
+Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count)
+    : cfg_(config), ps_(std::move(particles)), search_(config.domain, 2.0 * config.h()), body_count_(body_count) {
+    kernel_.type = cfg_.numerics.kernel;
+    kernel_.h = cfg_.h();
+    if (!(cfg_.dp > 0.0)) throw std::invalid_argument("solver: dp must be positive");
+    if (!(cfg_.sound_speed > 0.0)) throw std::invalid_argument("solver: sound speed must be positive");
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+        if (ps_.kind[i] == Kind::Fluid) ++n_fluid_;
+        else if (ps_.body[i] >= body_count)
+            throw std::invalid_argument("solver: boundary particle with body id beyond body_count");
+    }
+    const std::size_t n = ps_.size();
+    for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
+                    &txy_, &txz_, &tyz_, &mu_, &gd_})
+        v->assign(n, 0);
+    body_force_.assign(static_cast<std::size_t>(body_count), {0.0, 0.0, 0.0});
+    update_pressure();
+}
+
+void Solver::sort_and_bin() {
+    const auto order = search_.sort_order(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
+    ps_.permute(order);
+    search_.build(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
+
+    // Active set: every fluid particle and the boundary particles in cells next to fluid.
+    const std::size_t ncell = search_.cell_count();
+    std::vector<std::uint8_t> has_fluid(ncell, 0), near_fluid(ncell, 0);
+    for (std::size_t i = 0; i < ps_.size(); ++i)
+        if (ps_.kind[i] == Kind::Fluid) has_fluid[search_.cell_of_point(i)] = 1;
+    for (std::uint32_t c = 0; c < ncell; ++c)
+        if (has_fluid[c]) search_.for_each_adjacent_cell(c, [&](std::uint32_t a) { near_fluid[a] = 1; });
+    active_.clear();
+    for (std::size_t i = 0; i < ps_.size(); ++i)
+        if (ps_.kind[i] == Kind::Fluid || near_fluid[search_.cell_of_point(i)])
+            active_.push_back(static_cast<std::uint32_t>(i));
+    // The solver's per-particle work arrays are recomputed each step, except mu_/gd_ (output only),
+    // which are carried along so output order matches the particles.
+    std::vector<Real> tmp(ps_.size());
+    for (auto* v : {&mu_, &gd_}) {
+        for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = (*v)[order[i]];
+        v->swap(tmp);
+    }
+}
+
+void Solver::update_pressure() {
+    const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
+    parallel_for(ps_.size(), [&](std::size_t i) { ps_.p[i] = static_cast<Real>(tait::pressure(ps_.rho[i], eos)); });
+}
+
+// Pass 1: continuity (with density diffusion) and the velocity gradient -> tau, for every
+// active particle.
+template <class Grad>
+void Solver::pass_strain_and_continuity(const Grad& grad) {
+    const Real* x = ps_.x.data();
+    const Real* y = ps_.y.data();
+    const Real* z = ps_.z.data();
+    const Real* vx = ps_.vx.data();
+    const Real* vy = ps_.vy.data();
+    const Real* vz = ps_.vz.data();
+    const Real* rho = ps_.rho.data();
+    const Real* mass = ps_.mass.data();
+    const Kind* kind = ps_.kind.data();
+    const double h = kernel_.h;
+    const Real eta2 = static_cast<Real>(0.01 * h * h);
+    const DensityDiffusion diffusion = cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None;
+    const Real diff_coef = static_cast<Real>(cfg_.numerics.delta * h * cfg_.sound_speed);
+    const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
+    // Fourtakas hydrostatic correction: rho^H_ji ~ k1 s (1 - k2 s), s = g.(x_j - x_i) (series of
+    // density_diffusion::hydrostatic_density_difference).
+    const double gb = cfg_.rho0 / eos.b();
+    const Real gx = static_cast<Real>(cfg_.gravity[0] * gb), gy = static_cast<Real>(cfg_.gravity[1] * gb),
+               gz = static_cast<Real>(cfg_.gravity[2] * gb);
+    const Real rho_ref = static_cast<Real>(cfg_.rho0);
+    const RheologyParams& rheo = cfg_.rheology;
+    const double mu_max = cfg_.numerics.mu_max;
+    std::atomic<std::uint64_t> pairs{0};
+
+    parallel_blocks(active_.size(), kBlock, [&](std::size_t b0, std::size_t b1) {
+        std::uint64_t local_pairs = 0;
+        for (std::size_t k = b0; k < b1; ++k) {
+            const std::size_t i = active_[k];
+            const bool fluid_i = kind[i] == Kind::Fluid;
+            const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
+            Real cont = 0, diff = 0;
+            Real l00 = 0, l01 = 0, l02 = 0, l10 = 0, l11 = 0, l12 = 0, l20 = 0, l21 = 0, l22 = 0;
+            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) {
+                ++local_pairs;
+                const Real f = grad(std::sqrt(r2));
+                const Real vol = mass[j] / rho[j];
+                const Real dux = vxi - vx[j], duy = vyi - vy[j], duz = vzi - vz[j];
+                cont += vol * f * (dux * dx + duy * dy + duz * dz);
+                if (fluid_i && diffusion != DensityDiffusion::None) {
+                    Real hydro = 0;
+                    bool use = true;
+                    if (diffusion == DensityDiffusion::Fourtakas) {
+                        use = kind[j] == Kind::Fluid;
+                        const Real s = -(gx * dx + gy * dy + gz * dz);  // rho0 g.(x_j - x_i) / B
+                        hydro = rho_ref * s * (Real(1.0 / 7.0) - Real(3.0 / 49.0) * s);
+                    }
+                    if (use) diff += Real(2) * (rhoi - rho[j] + hydro) * f * r2 / (r2 + eta2) * vol;
+                }
+                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b
+                const Real wx = -vol * f * dx, wy = -vol * f * dy, wz = -vol * f * dz;
+                l00 += dux * wx; l01 += dux * wy; l02 += dux * wz;
+                l10 += duy * wx; l11 += duy * wy; l12 += duy * wz;
+                l20 += duz * wx; l21 += duz * wy; l22 += duz * wz;
+            });
+            drho_[i] = rhoi * cont + diff_coef * diff;
+            const double L[9] = {l00, l01, l02, l10, l11, l12, l20, l21, l22};
+            const SymTensor d = deviatoric_strain_rate(L);
+            const double gd = strain_rate_magnitude(d);
+            const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
+            const Real two_mu = static_cast<Real>(2.0 * mu);
+            mu_[i] = static_cast<Real>(mu);
+            gd_[i] = static_cast<Real>(gd);
+            txx_[i] = two_mu * d.xx; tyy_[i] = two_mu * d.yy; tzz_[i] = two_mu * d.zz;
+            txy_[i] = two_mu * d.xy; txz_[i] = two_mu * d.xz; tyz_[i] = two_mu * d.yz;
+        }
+        pairs += local_pairs;
+    });
+    interactions_ += pairs.load();
+}
+
+// Pass 2: momentum. Fluid particles get their acceleration (with gravity); active boundary
+// particles get the force of the fluid on them divided by their mass (the pair forces are
+// equal and opposite, so summing m a over a body gives the fluid's force on it).
+template <class Grad>
+void Solver::pass_momentum(const Grad& grad) {
+    const Real* x = ps_.x.data();
+    const Real* y = ps_.y.data();
+    const Real* z = ps_.z.data();
+    const Real* vx = ps_.vx.data();
+    const Real* vy = ps_.vy.data();
+    const Real* vz = ps_.vz.data();
+    const Real* rho = ps_.rho.data();
+    const Real* p = ps_.p.data();
+    const Real* mass = ps_.mass.data();
+    const Kind* kind = ps_.kind.data();
+    const double h = kernel_.h;
+    const Real eta2 = static_cast<Real>(0.01 * h * h);
+    const Real alpha_ch = static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h);
+    const Real gx = static_cast<Real>(cfg_.gravity[0]), gy = static_cast<Real>(cfg_.gravity[1]),
+               gz = static_cast<Real>(cfg_.gravity[2]);
+    std::atomic<std::uint64_t> pairs{0};
+
+    parallel_blocks(active_.size(), kBlock, [&](std::size_t b0, std::size_t b1) {
+        std::uint64_t local_pairs = 0;
+        for (std::size_t k = b0; k < b1; ++k) {
+            const std::size_t i = active_[k];
+            const bool fluid_i = kind[i] == Kind::Fluid;
+            const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i], pi = p[i];
+            const Real sxx = txx_[i], syy = tyy_[i], szz = tzz_[i], sxy = txy_[i], sxz = txz_[i], syz = tyz_[i];
+            Real fx = 0, fy = 0, fz = 0;
+            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) {
+                if (!fluid_i && kind[j] != Kind::Fluid) return;  // boundary-boundary pairs do nothing
+                ++local_pairs;
+                const Real f = grad(std::sqrt(r2));
+                const Real mr = mass[j] / (rhoi * rho[j]);
+                // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
+                Real scal = -(pi + p[j]);
+                if (alpha_ch > 0) {
+                    const Real dot = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy + (vzi - vz[j]) * dz;
+                    if (dot < 0) scal += alpha_ch * dot / (r2 + eta2) * Real(2) * rhoi * rho[j] / (rhoi + rho[j]);
+                }
+                // + (tau_i + tau_j) . grad W
+                const Real txx = sxx + txx_[j], tyy = syy + tyy_[j], tzz = szz + tzz_[j];
+                const Real txy = sxy + txy_[j], txz = sxz + txz_[j], tyz = syz + tyz_[j];
+                const Real c = mr * f;
+                fx += c * (scal * dx + txx * dx + txy * dy + txz * dz);
+                fy += c * (scal * dy + txy * dx + tyy * dy + tyz * dz);
+                fz += c * (scal * dz + txz * dx + tyz * dy + tzz * dz);
+            });
+            if (fluid_i) {
+                fx += gx;
+                fy += gy;
+                fz += gz;
+            }
+            ax_[i] = fx;
+            ay_[i] = fy;
+            az_[i] = fz;
+        }
+        pairs += local_pairs;
+    });
+    interactions_ += pairs.load();
+}
+
+void Solver::evaluate() {
+    if (kernel_.type == KernelType::WendlandC2) {
+        const WendlandGrad g(kernel_.h);
+        pass_strain_and_continuity(g);
+        pass_momentum(g);
+    } else {
+        const CubicGrad g(kernel_.h);
+        pass_strain_and_continuity(g);
+        pass_momentum(g);
+    }
+}
+
+double Solver::next_dt() const {
+    const auto& kind = ps_.kind;
+    const double max_a = parallel_max(ps_.size(), 0.0, [&](std::size_t i) {
+        return kind[i] == Kind::Fluid ? double(ax_[i]) * ax_[i] + double(ay_[i]) * ay_[i] + double(az_[i]) * az_[i]
+                                      : 0.0;
+    });
+    const double max_u = parallel_max(ps_.size(), 0.0, [&](std::size_t i) {
+        return kind[i] == Kind::Fluid ? double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
+                                            double(ps_.vz[i]) * ps_.vz[i]
+                                      : 0.0;
+    });
+    const double max_nu = parallel_max(ps_.size(), 0.0, [&](std::size_t i) {
+        return kind[i] == Kind::Fluid ? double(mu_[i]) / ps_.rho[i] : 0.0;
+    });
+    const double h = kernel_.h;
+    const auto& num = cfg_.numerics;
+    double dt = num.dt_max;
+    if (max_a > 0.0) dt = std::min(dt, num.cfl * std::sqrt(h / std::sqrt(max_a)));
+    dt = std::min(dt, num.cfl * h / (cfg_.sound_speed + std::sqrt(max_u)));
+    if (max_nu > 0.0) dt = std::min(dt, num.viscous_number * h * h / max_nu);
+    return dt;
+}
+
+void Solver::restore_start_of_step() {
+    ps_.x = x0_; ps_.y = y0_; ps_.z = z0_;
+    ps_.vx = vx0_; ps_.vy = vy0_; ps_.vz = vz0_;
+    ps_.rho = rho0_;
+    update_pressure();
+}
+
+void Solver::check_state() {
+    const Domain& dom = cfg_.domain;
+    // First offending particle in storage order: deterministic and cheap to find serially
+    // because the scan stops early only on failure.
+    const double bad = parallel_max(ps_.size(), -1.0, [&](std::size_t i) {
+        if (ps_.kind[i] != Kind::Fluid) return -1.0;
+        const Real v[7] = {ps_.x[i], ps_.y[i], ps_.z[i], ps_.vx[i], ps_.vy[i], ps_.vz[i], ps_.rho[i]};
+        for (Real c : v)
+            if (!std::isfinite(c)) return 1.0;
+        const Real pos[3] = {ps_.x[i], ps_.y[i], ps_.z[i]};
+        for (int a = 0; a < 3; ++a)
+            if (!dom.periodic[a] && (pos[a] < dom.lo[a] || pos[a] > dom.hi[a])) return 1.0;
+        return -1.0;
+    });
+    if (bad < 0.0) return;
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+        if (ps_.kind[i] != Kind::Fluid) continue;
+        std::string reason;
+        const Real v[7] = {ps_.x[i], ps_.y[i], ps_.z[i], ps_.vx[i], ps_.vy[i], ps_.vz[i], ps_.rho[i]};
+        for (Real c : v)
+            if (!std::isfinite(c)) reason = "non-finite value (NaN or Inf)";
+        const Real pos[3] = {ps_.x[i], ps_.y[i], ps_.z[i]};
+        for (int a = 0; a < 3 && reason.empty(); ++a)
+            if (!dom.periodic[a] && (pos[a] < dom.lo[a] || pos[a] > dom.hi[a]))
+                reason = std::string("left the domain along ") + "xyz"[a];
+        if (reason.empty()) continue;
+        std::ostringstream msg;
+        msg << "unstable run at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: " << reason << ": "
+            << describe_particle(ps_, i);
+        const std::uint32_t id = ps_.id[i];
+        restore_start_of_step();
+        throw SimulationError(msg.str(), steps_ + 1, time_ + dt_, id);
+    }
+}
+
+void Solver::step() {
+    sort_and_bin();
+    const std::size_t n = ps_.size();
+    x0_ = ps_.x; y0_ = ps_.y; z0_ = ps_.z;
+    vx0_ = ps_.vx; vy0_ = ps_.vy; vz0_ = ps_.vz;
+    rho0_ = ps_.rho;
+
+    // Forces at t^n give the step size and the predictor.
+    evaluate();
+    dt_ = next_dt();
+    if (!(dt_ >= cfg_.numerics.dt_min)) {
+        std::ostringstream msg;
+        msg << "unstable run at step " << steps_ + 1 << ", t = " << time_ << " s: time step " << dt_
+            << " s fell below dt_min = " << cfg_.numerics.dt_min << " s";
+        throw SimulationError(msg.str(), steps_ + 1, time_, UINT32_MAX);
+    }
+    const Real hdt = static_cast<Real>(0.5 * dt_);
+    const Real rho_floor = static_cast<Real>(cfg_.rho0);
+    const Kind* kind = ps_.kind.data();
+    parallel_for(active_.size(), [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        ps_.rho[i] = rho0_[i] + hdt * drho_[i];
+        if (kind[i] == Kind::Fluid) {
+            ps_.vx[i] = vx0_[i] + hdt * ax_[i];
+            ps_.vy[i] = vy0_[i] + hdt * ay_[i];
+            ps_.vz[i] = vz0_[i] + hdt * az_[i];
+            ps_.x[i] = x0_[i] + hdt * vx0_[i];
+            ps_.y[i] = y0_[i] + hdt * vy0_[i];
+            ps_.z[i] = z0_[i] + hdt * vz0_[i];
+        } else if (ps_.rho[i] < rho_floor) {
+            ps_.rho[i] = rho_floor;  // dynamic boundary: no suction (Crespo et al. 2007)
+        }
+    });
+    update_pressure();
+
+    // Forces at t^{n+1/2} for the corrector.
+    evaluate();
+    const Real fdt = static_cast<Real>(dt_);
+    parallel_for(active_.size(), [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        const Real eps = -drho_[i] / ps_.rho[i] * fdt;
+        ps_.rho[i] = rho0_[i] * (Real(2) - eps) / (Real(2) + eps);
+        if (kind[i] == Kind::Fluid) {
+            ps_.vx[i] = vx0_[i] + fdt * ax_[i];
+            ps_.vy[i] = vy0_[i] + fdt * ay_[i];
+            ps_.vz[i] = vz0_[i] + fdt * az_[i];
+            ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
+            ps_.y[i] = y0_[i] + hdt * (ps_.vy[i] + vy0_[i]);
+            ps_.z[i] = z0_[i] + hdt * (ps_.vz[i] + vz0_[i]);
+        } else if (ps_.rho[i] < rho_floor) {
+            ps_.rho[i] = rho_floor;
+        }
+    });
+    // Periodic wrap.
+    const Domain& dom = cfg_.domain;
+    Real* pos[3] = {ps_.x.data(), ps_.y.data(), ps_.z.data()};
+    for (int a = 0; a < 3; ++a) {
+        if (!dom.periodic[a]) continue;
+        const Real lo = static_cast<Real>(dom.lo[a]), len = static_cast<Real>(dom.length(a));
+        parallel_for(n, [&](std::size_t i) {
+            Real v = pos[a][i];
+            if (v < lo) v += len;
+            else if (v >= lo + len) v -= len;
+            pos[a][i] = v;
+        });
+    }
+    check_state();
+    update_pressure();
+
+    for (auto& f : body_force_) f = {0.0, 0.0, 0.0};
+    for (std::uint32_t i : active_) {
+        if (kind[i] != Kind::Boundary) continue;
+        auto& f = body_force_[ps_.body[i]];
+        f[0] += double(ps_.mass[i]) * ax_[i];
+        f[1] += double(ps_.mass[i]) * ay_[i];
+        f[2] += double(ps_.mass[i]) * az_[i];
+    }
+    time_ += dt_;
+    ++steps_;
+}
+
+Diagnostics Solver::diagnostics() const {
+    Diagnostics d;
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+        if (ps_.kind[i] != Kind::Fluid) continue;
+        const double m = ps_.mass[i];
+        const double u2 = double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] + double(ps_.vz[i]) * ps_.vz[i];
+        d.fluid_mass += m;
+        d.kinetic_energy += 0.5 * m * u2;
+        d.momentum[0] += m * ps_.vx[i];
+        d.momentum[1] += m * ps_.vy[i];
+        d.momentum[2] += m * ps_.vz[i];
+        d.max_speed = std::max(d.max_speed, std::sqrt(u2));
+    }
+    return d;
+}
+
+double Solver::bytes_per_particle() const {
+    // particle set: 9 Real arrays + kind + body + id; solver: 19 Real arrays; search: cell_of + sort order;
+    // active list (at most one index per particle).
+    const double ps = 9 * sizeof(Real) + sizeof(Kind) + sizeof(std::uint16_t) + sizeof(std::uint32_t);
+    const double work = 19 * sizeof(Real);
+    const double search = 2 * sizeof(std::uint32_t);
+    const double active = sizeof(std::uint32_t) * double(active_.size()) / std::max<std::size_t>(1, ps_.size());
+    const double cells = sizeof(std::uint32_t) * double(search_.cell_count()) / std::max<std::size_t>(1, ps_.size());
+    return ps + work + search + active + cells;
+}
+
+}  // namespace debrisflow
