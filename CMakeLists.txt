@@ -17,8 +17,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 
 add_subdirectory(core)
-#add_subdirectory(scenarios)
-#add_subdirectory(app)
+add_subdirectory(scenarios)
+add_subdirectory(app)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -3,15 +3,31 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 namespace debrisflow {
+
+namespace {
+// Fluids at rest carry velocities and accelerations near zero; denormal floats would make
+// every operation on them ~100x slower. Flush them to zero on every thread.
+void flush_denormals_to_zero() {
+#if defined(__SSE__)
+    _mm_setcsr(_mm_getcsr() | 0x8040);  // FTZ | DAZ
+#endif
+}
+}  // namespace
 
 void set_thread_count(int threads) {
 #ifdef _OPENMP
     if (threads > 0) omp_set_num_threads(threads);
+#pragma omp parallel
+    flush_denormals_to_zero();
 #else
     (void)threads;
 #endif
+    flush_denormals_to_zero();
 }
 
 int thread_count() {

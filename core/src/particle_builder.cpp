@@ -46,8 +46,9 @@ std::size_t ParticleBuilder::add_tank(const Box& inner, int layers, const std::a
             Box slab;
             for (int b = 0; b < 3; ++b) {
                 // walls cover the corners: extend across the other axes by the wall thickness
-                slab.lo[b] = inner.lo[b] - (b == a ? 0.0 : t);
-                slab.hi[b] = inner.hi[b] + (b == a ? 0.0 : t);
+                // where that axis has a wall too
+                slab.lo[b] = inner.lo[b] - (b != a && sides[2 * b] ? t : 0.0);
+                slab.hi[b] = inner.hi[b] + (b != a && sides[2 * b + 1] ? t : 0.0);
             }
             if (s == 0) { slab.hi[a] = inner.lo[a]; slab.lo[a] = inner.lo[a] - t; }
             else { slab.lo[a] = inner.hi[a]; slab.hi[a] = inner.hi[a] + t; }

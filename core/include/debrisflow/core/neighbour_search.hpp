@@ -109,13 +109,28 @@ template <class F>
 void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self,
                                 const Real* x, const Real* y, const Real* z, const F& f) const {
     const Real s2 = static_cast<Real>(support_ * support_);
+    // Candidates are screened branch-free into a small buffer (the hit pattern is irregular, so
+    // a branch per candidate mispredicts often), then the hits are handed to f.
+    constexpr std::uint32_t kChunk = 64;
+    std::uint32_t hit[kChunk];
+    Real hx[kChunk], hy[kChunk], hz[kChunk], hr2[kChunk];
     for_each_row(cx, cy, cz, [&](const Row& row) {
         // Shifting the point by -shift equals shifting the candidates by +shift.
         const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;
-        for (std::uint32_t j = row.begin; j < row.end; ++j) {
-            const Real dx = qx - x[j], dy = qy - y[j], dz = qz - z[j];
-            const Real r2 = dx * dx + dy * dy + dz * dz;
-            if (r2 < s2 && j != self) f(static_cast<std::size_t>(j), dx, dy, dz, r2);
+        for (std::uint32_t j0 = row.begin; j0 < row.end; j0 += kChunk) {
+            const std::uint32_t j1 = j0 + kChunk < row.end ? j0 + kChunk : row.end;
+            std::uint32_t n = 0;
+            for (std::uint32_t j = j0; j < j1; ++j) {
+                const Real dx = qx - x[j], dy = qy - y[j], dz = qz - z[j];
+                const Real r2 = dx * dx + dy * dy + dz * dz;
+                hit[n] = j;
+                hx[n] = dx;
+                hy[n] = dy;
+                hz[n] = dz;
+                hr2[n] = r2;
+                n += static_cast<std::uint32_t>((r2 < s2) & (j != self));
+            }
+            for (std::uint32_t k = 0; k < n; ++k) f(static_cast<std::size_t>(hit[k]), hx[k], hy[k], hz[k], hr2[k]);
         }
     });
 }

@@ -1,0 +1,64 @@
+// debrisflow command line: run a case, benchmark the engine.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "bench.hpp"
+#include "debrisflow/scenarios/output.hpp"
+#include "debrisflow/scenarios/run_case.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"debrisflow: SPH debris-flow simulation for protective-structure design"};
+    app.require_subcommand(1);
+
+    auto* run = app.add_subcommand("run", "Run a case file and write snapshots, time series and summary.json");
+    std::string case_path, out_dir;
+    int threads = 0;
+    bool quiet = false;
+    run->add_option("case", case_path, "Case file (TOML)")->required();
+    run->add_option("--out", out_dir, "Output folder")->required();
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    run->add_flag("--quiet", quiet, "No progress output");
+
+    auto* bench = app.add_subcommand("bench", "Benchmark: 3D dam break with obstacle, particle-steps per second");
+    int bench_threads = 0, steps = 10, warmup = 2;
+    std::vector<double> dps{0.017, 0.0085, 0.005};
+    std::vector<std::string> rheologies{"newtonian", "modified_hbp"};
+    std::string json_path;
+    bench->add_option("--threads", bench_threads, "OpenMP threads")->check(CLI::NonNegativeNumber);
+    bench->add_option("--dp", dps, "Particle spacings [m]");
+    bench->add_option("--rheology", rheologies, "newtonian and/or modified_hbp")
+        ->check(CLI::IsMember({"newtonian", "modified_hbp"}));
+    bench->add_option("--steps", steps, "Timed steps per case")->check(CLI::PositiveNumber);
+    bench->add_option("--warmup", warmup, "Untimed steps first")->check(CLI::NonNegativeNumber);
+    bench->add_option("--json", json_path, "Write the records as JSON");
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*run) {
+            const auto c = debrisflow::load_case(case_path);
+            const auto r = debrisflow::run_case(c, {out_dir, threads, !quiet});
+            if (!r.ok) {
+                std::cerr << "error: " << r.error << "\n(last good state written to " << out_dir << ")\n";
+                return 3;
+            }
+        } else if (*bench) {
+            const auto recs = debrisflow::run_bench(dps, rheologies, bench_threads, steps, warmup);
+            if (!json_path.empty()) {
+                nlohmann::json j = nlohmann::json::array();
+                for (const auto& r : recs)
+                    j.push_back({{"case", r.case_name}, {"dp", r.dp}, {"rheology", r.rheology}, {"threads", r.threads},
+                                 {"fluid_particles", r.fluid_particles}, {"particles", r.particles}, {"steps", r.steps},
+                                 {"fluid_particle_steps_per_s", r.fluid_particle_steps_per_s},
+                                 {"particle_steps_per_s", r.particle_steps_per_s},
+                                 {"interactions_per_s", r.interactions_per_s},
+                                 {"bytes_per_particle", r.bytes_per_particle}});
+                debrisflow::write_file_atomic(json_path, j.dump(2) + "\n");
+            }
+        }
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    }
+    return 0;
+}

@@ -1,0 +1,60 @@
+#pragma once
+// Case files (TOML) for box-built cases: domain, gravity, material, sound speed, numerics,
+// fluid boxes, walls and output. Every key is checked; errors name the file, the key and what
+// is expected. See data-samples/verification/*.toml and docs/case-file.md.
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "debrisflow/core/particle_builder.hpp"
+#include "debrisflow/core/solver.hpp"
+
+namespace debrisflow {
+
+/// A bad case file: the message names the file, the key and what was expected.
+class CaseError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct FluidBlock {
+    Box box;
+    std::array<double, 3> velocity{0, 0, 0};
+    bool hydrostatic = false;
+};
+
+struct WallBlock {
+    std::string name;
+    enum class Type { Box, Tank } type = Type::Box;
+    Box box;  // solid box, or the tank's inner (fluid) volume
+    int layers = 0;
+    std::array<bool, 6> sides{true, true, true, true, true, false};
+};
+
+struct OutputOptions {
+    double end_time = 1.0;        // [s]
+    double interval = 0.1;        // snapshot interval [s]
+    int series_every_steps = 1;   // time-series row every N steps
+    bool snapshots = true;
+};
+
+struct CaseDefinition {
+    std::string source;  // file path (for messages)
+    std::string name;
+    SolverConfig solver;
+    std::vector<FluidBlock> fluids;
+    std::vector<WallBlock> walls;
+    OutputOptions output;
+    std::vector<std::string> body_names() const;
+};
+
+/// Parses and validates a case file; throws CaseError.
+CaseDefinition load_case(const std::string& path);
+/// Same, from TOML text (`source` names it in messages).
+CaseDefinition parse_case(const std::string& text, const std::string& source);
+
+/// Builds the particles (walls first, fluid on free lattice points).
+ParticleSet build_particles(const CaseDefinition& c);
+
+}  // namespace debrisflow

@@ -1,0 +1,31 @@
+#pragma once
+// Runs a case: builds particles, steps the solver to end_time, writes snapshots (.vtp + .pvd),
+// the time series (timeseries.csv) and summary.json into the output folder, with progress
+// (simulated time, steps/s, ETA) on stderr.
+#include <string>
+
+#include "debrisflow/scenarios/case_file.hpp"
+
+namespace debrisflow {
+
+struct RunOptions {
+    std::string out_dir;
+    int threads = 0;        // 0: OpenMP default
+    bool progress = true;   // progress lines on stderr
+};
+
+struct RunResult {
+    bool ok = true;
+    std::string error;  // for a failed (unstable) run
+    std::size_t steps = 0;
+    double time = 0.0;
+    double wall_seconds = 0.0;
+    std::size_t fluid_particles = 0, boundary_particles = 0;
+    double mass_start = 0.0, mass_end = 0.0;
+};
+
+/// Throws CaseError / std::runtime_error on bad input or I/O failure; an unstable run returns
+/// ok = false after writing the last good state and a summary with status "unstable".
+RunResult run_case(const CaseDefinition& c, const RunOptions& options);
+
+}  // namespace debrisflow

@@ -1,0 +1,417 @@
+#include "debrisflow/scenarios/case_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+namespace debrisflow {
+
+namespace {
+
+// A TOML table that records which keys were read, so unknown keys can be reported.
+class Section {
+public:
+    Section(const toml::table* t, std::string prefix, const std::string& file)
+        : t_(t), prefix_(std::move(prefix)), file_(file) {}
+
+    bool present() const { return t_ != nullptr; }
+    bool has(const std::string& key) const { return t_ && t_->contains(key); }
+
+    [[noreturn]] void fail(const std::string& key, const std::string& expected) const {
+        throw CaseError(file_ + ": key '" + path(key) + "': expected " + expected);
+    }
+    std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+    const toml::node* node(const std::string& key) {
+        seen_.insert(key);
+        return t_ ? t_->get(key) : nullptr;
+    }
+
+    double number(const std::string& key, double lo, double hi, const std::string& unit, const double* def = nullptr,
+                  bool lo_open = false) {
+        const toml::node* n = node(key);
+        if (!n) {
+            if (def) return *def;
+            fail(key, "a number" + range_text(lo, hi, unit, lo_open) + " (required)");
+        }
+        double v;
+        if (auto d = n->value_exact<double>()) v = *d;
+        else if (auto i = n->value_exact<int64_t>()) v = static_cast<double>(*i);
+        else fail(key, "a number" + range_text(lo, hi, unit, lo_open) + ", got " + type_name(*n));
+        if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo))
+            fail(key, "a number" + range_text(lo, hi, unit, lo_open) + ", got " + fmt(v));
+        return v;
+    }
+    double number_or(const std::string& key, double def, double lo, double hi, const std::string& unit,
+                     bool lo_open = false) {
+        return number(key, lo, hi, unit, &def, lo_open);
+    }
+    int integer_or(const std::string& key, int def, int lo, int hi) {
+        const toml::node* n = node(key);
+        if (!n) return def;
+        auto i = n->value_exact<int64_t>();
+        if (!i || *i < lo || *i > hi)
+            fail(key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + describe(*n));
+        return static_cast<int>(*i);
+    }
+    bool boolean_or(const std::string& key, bool def) {
+        const toml::node* n = node(key);
+        if (!n) return def;
+        auto b = n->value_exact<bool>();
+        if (!b) fail(key, "true or false, got " + describe(*n));
+        return *b;
+    }
+    std::string string_or(const std::string& key, const std::string& def, const std::vector<std::string>& allowed) {
+        const toml::node* n = node(key);
+        if (!n) {
+            if (!def.empty()) return def;
+            fail(key, "a string (required)");
+        }
+        auto s = n->value_exact<std::string>();
+        if (!s) fail(key, "a string, got " + describe(*n));
+        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
+            fail(key, "one of " + join(allowed) + ", got \"" + *s + "\"");
+        return *s;
+    }
+    std::array<double, 3> vec3(const std::string& key, const std::array<double, 3>* def, const std::string& unit) {
+        const toml::node* n = node(key);
+        if (!n) {
+            if (def) return *def;
+            fail(key, "an array of 3 numbers [" + unit + "] (required)");
+        }
+        const toml::array* a = n->as_array();
+        if (!a || a->size() != 3) fail(key, "an array of 3 numbers [" + unit + "], got " + describe(*n));
+        std::array<double, 3> v{};
+        for (std::size_t k = 0; k < 3; ++k) {
+            const toml::node& e = *a->get(k);
+            if (auto d = e.value_exact<double>()) v[k] = *d;
+            else if (auto i = e.value_exact<int64_t>()) v[k] = static_cast<double>(*i);
+            else fail(key, "an array of 3 numbers [" + unit + "], got " + describe(*n));
+            if (!std::isfinite(v[k])) fail(key, "finite numbers");
+        }
+        return v;
+    }
+    std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& allowed,
+                                     const std::vector<std::string>& def) {
+        const toml::node* n = node(key);
+        if (!n) return def;
+        const toml::array* a = n->as_array();
+        if (!a) fail(key, "an array of strings from " + join(allowed));
+        std::vector<std::string> out;
+        for (const auto& e : *a) {
+            auto s = e.value_exact<std::string>();
+            if (!s || std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
+                fail(key, "an array of strings from " + join(allowed) + ", got " + describe(*n));
+            out.push_back(*s);
+        }
+        return out;
+    }
+    /// Throws on any key that was not read.
+    void reject_unknown() const {
+        if (!t_) return;
+        for (const auto& [k, v] : *t_) {
+            const std::string key(k.str());
+            if (!seen_.count(key)) {
+                std::string known;
+                for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
+                throw CaseError(file_ + ": unknown key '" + path(key) + "' (known keys here: " + known + ")");
+            }
+        }
+    }
+
+    static std::string fmt(double v) {
+        std::ostringstream s;
+        s << v;
+        return s.str();
+    }
+    static std::string join(const std::vector<std::string>& v) {
+        std::string s;
+        for (const auto& e : v) s += (s.empty() ? "\"" : ", \"") + e + "\"";
+        return s;
+    }
+
+private:
+    static std::string type_name(const toml::node& n) {
+        switch (n.type()) {
+            case toml::node_type::string: return "a string";
+            case toml::node_type::boolean: return "a boolean";
+            case toml::node_type::array: return "an array";
+            case toml::node_type::table: return "a table";
+            default: return "a value of another type";
+        }
+    }
+    static std::string describe(const toml::node& n) {
+        std::ostringstream s;
+        if (n.is_string()) s << '"' << *n.value<std::string>() << '"';
+        else if (n.is_table() || n.is_array()) s << type_name(n);
+        else n.visit([&](auto&& v) { s << v; });
+        return s.str();
+    }
+    static std::string range_text(double lo, double hi, const std::string& unit, bool lo_open) {
+        std::string r;
+        if (lo > -1e300 && hi < 1e300) r = std::string(" in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
+        else if (lo > -1e300) r = std::string(lo_open ? " > " : " >= ") + fmt(lo);
+        else if (hi < 1e300) r = " <= " + fmt(hi);
+        if (!unit.empty()) r += " [" + unit + "]";
+        return r;
+    }
+
+    const toml::table* t_;
+    std::string prefix_;
+    const std::string& file_;
+    std::set<std::string> seen_;
+};
+
+constexpr double kInf = 1e308;
+
+Section section(const toml::table& root, const std::string& name, const std::string& file, bool required) {
+    const toml::node* n = root.get(name);
+    if (!n) {
+        if (required) throw CaseError(file + ": missing table [" + name + "]");
+        return Section(nullptr, name, file);
+    }
+    if (!n->is_table()) throw CaseError(file + ": key '" + name + "': expected a table [" + name + "]");
+    return Section(n->as_table(), name, file);
+}
+
+Box read_box(Section& s, const std::string& file) {
+    Box b;
+    b.lo = s.vec3("min", nullptr, "m");
+    b.hi = s.vec3("max", nullptr, "m");
+    for (int a = 0; a < 3; ++a)
+        if (!(b.hi[a] > b.lo[a]))
+            throw CaseError(file + ": key '" + s.path("max") + "': expected max > min on every axis (axis " +
+                            std::string(1, "xyz"[a]) + ")");
+    return b;
+}
+
+std::vector<const toml::table*> array_of_tables(const toml::table& root, const std::string& name,
+                                                const std::string& file) {
+    std::vector<const toml::table*> out;
+    const toml::node* n = root.get(name);
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) throw CaseError(file + ": key '" + name + "': expected an array of tables [[" + name + "]]");
+    for (const auto& e : *a) {
+        if (!e.is_table()) throw CaseError(file + ": key '" + name + "': expected an array of tables [[" + name + "]]");
+        out.push_back(e.as_table());
+    }
+    return out;
+}
+
+bool inside_domain(const Box& b, const Domain& d) {
+    for (int a = 0; a < 3; ++a)
+        if (b.lo[a] < d.lo[a] - 1e-12 || b.hi[a] > d.hi[a] + 1e-12) return false;
+    return true;
+}
+
+}  // namespace
+
+std::vector<std::string> CaseDefinition::body_names() const {
+    std::vector<std::string> names;
+    for (const auto& w : walls)
+        if (std::find(names.begin(), names.end(), w.name) == names.end()) names.push_back(w.name);
+    return names;
+}
+
+CaseDefinition parse_case(const std::string& text, const std::string& file) {
+    toml::table root;
+    try {
+        root = toml::parse(text, file);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream s;
+        s << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": malformed TOML: " << e.description();
+        throw CaseError(s.str());
+    }
+    static const std::set<std::string> tables = {"case", "domain", "physics", "material", "sound", "numerics", "fluid",
+                                                 "wall", "output"};
+    for (const auto& [k, v] : root)
+        if (!tables.count(std::string(k.str())))
+            throw CaseError(file + ": unknown key '" + std::string(k.str()) +
+                            "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output)");
+
+    CaseDefinition c;
+    c.source = file;
+    SolverConfig& cfg = c.solver;
+
+    Section cs = section(root, "case", file, false);
+    c.name = cs.string_or("name", "case", {});
+    cs.reject_unknown();
+
+    Section dom = section(root, "domain", file, true);
+    cfg.domain.lo = dom.vec3("min", nullptr, "m");
+    cfg.domain.hi = dom.vec3("max", nullptr, "m");
+    for (int a = 0; a < 3; ++a)
+        if (!(cfg.domain.hi[a] > cfg.domain.lo[a]))
+            throw CaseError(file + ": key 'domain.max': expected max > min on every axis");
+    for (const auto& ax : dom.strings("periodic", {"x", "y", "z"}, {})) cfg.domain.periodic[ax[0] - 'x'] = true;
+    dom.reject_unknown();
+
+    Section phys = section(root, "physics", file, false);
+    const std::array<double, 3> g_default{0.0, 0.0, -9.81};
+    cfg.gravity = phys.vec3("gravity", &g_default, "m/s2");
+    phys.reject_unknown();
+    const double g = std::sqrt(cfg.gravity[0] * cfg.gravity[0] + cfg.gravity[1] * cfg.gravity[1] +
+                               cfg.gravity[2] * cfg.gravity[2]);
+    if (g > 100.0) throw CaseError(file + ": key 'physics.gravity': expected |g| <= 100 m/s2 (units are m/s2)");
+
+    Section num = section(root, "numerics", file, true);
+    cfg.dp = num.number("dp", 0.0, kInf, "m", nullptr, true);
+    cfg.numerics.kernel = kernel_from_name(num.string_or("kernel", "wendland", {"wendland", "cubic_spline"}));
+    cfg.numerics.coef_h = num.number_or("coef_h", 1.73, 0.5, 4.0, "");
+    cfg.numerics.diffusion =
+        density_diffusion_from_name(num.string_or("density_diffusion", "fourtakas", {"none", "molteni", "fourtakas"}));
+    cfg.numerics.delta = num.number_or("delta", 0.1, 0.0, 1.0, "");
+    cfg.numerics.artificial_viscosity = num.number_or("artificial_viscosity", 0.0, 0.0, 10.0, "");
+    cfg.numerics.cfl = num.number_or("cfl", 0.2, 0.0, 1.0, "", true);
+    cfg.numerics.viscous_number = num.number_or("viscous_number", 0.125, 0.0, 1.0, "", true);
+    cfg.numerics.dt_min = num.number_or("dt_min", 1e-8, 0.0, kInf, "s", true);
+    cfg.numerics.dt_max = num.number_or("dt_max", 1e-2, 0.0, kInf, "s", true);
+    num.reject_unknown();
+    if (cfg.numerics.dt_min >= cfg.numerics.dt_max)
+        throw CaseError(file + ": key 'numerics.dt_min': expected dt_min < dt_max");
+    for (int a = 0; a < 3; ++a)
+        if (cfg.dp > cfg.domain.length(a))
+            throw CaseError(file + ": key 'numerics.dp': expected dp smaller than the domain extent (" +
+                            Section::fmt(cfg.domain.length(a)) + " m along " + std::string(1, "xyz"[a]) + ")");
+
+    for (int a = 0; a < 3; ++a)
+        if (cfg.domain.periodic[a] && cfg.domain.length(a) < 3.0 * 2.0 * cfg.h())
+            throw CaseError(file + ": key 'domain.periodic': the periodic axis " + std::string(1, "xyz"[a]) + " is " +
+                            Section::fmt(cfg.domain.length(a)) +
+                            " m long; expected at least 3 kernel supports (6 coef_h dp = " +
+                            Section::fmt(6.0 * cfg.h()) + " m)");
+
+    Section mat = section(root, "material", file, true);
+    cfg.rho0 = mat.number("rho0", 1.0, 30000.0, "kg/m3");
+    RheologyParams& r = cfg.rheology;
+    r.law = rheology_from_name(
+        mat.string_or("rheology", "", {"newtonian", "bingham", "herschel_bulkley", "hbp", "modified_hbp"}));
+    const bool yield = r.law != Rheology::Newtonian;
+    r.mu = mat.number("mu", 0.0, 1e9, "Pa s^n");
+    r.n = (r.law == Rheology::HerschelBulkley || r.law == Rheology::HBP || r.law == Rheology::ModifiedHBP)
+              ? mat.number_or("n", 1.0, 0.05, 5.0, "")
+              : 1.0;
+    if (r.law == Rheology::Bingham || r.law == Rheology::HerschelBulkley || r.law == Rheology::HBP)
+        r.tau_y = mat.number("tau_y", 0.0, 1e9, "Pa");
+    if (r.law == Rheology::HBP || r.law == Rheology::ModifiedHBP) r.m = mat.number("m", 0.0, 1e9, "s");
+    if (r.law == Rheology::ModifiedHBP) {
+        const double phi_deg = mat.number("phi_deg", 0.0, 89.999, "deg");
+        r.phi = phi_deg * M_PI / 180.0;
+        r.c = mat.number_or("c", 0.0, 0.0, 1e9, "Pa");
+    }
+    // Bingham and HB diverge at rest: they need a cap. HBP laws are finite (mu + tau_y m) for n >= 1.
+    const bool needs_cap = r.law == Rheology::Bingham || r.law == Rheology::HerschelBulkley ||
+                           ((r.law == Rheology::HBP || r.law == Rheology::ModifiedHBP) && r.n < 1.0);
+    if (mat.has("mu_max") || needs_cap) {
+        if (!mat.has("mu_max"))
+            mat.fail("mu_max", "a number > 0 [Pa s]: the " + rheology_name(r.law) +
+                                   " law diverges at rest and needs a cap on mu_eff (required)");
+        cfg.numerics.mu_max = mat.number("mu_max", 0.0, kInf, "Pa s", nullptr, true);
+    }
+    (void)yield;
+    mat.reject_unknown();
+
+    // Fluid blocks.
+    for (const toml::table* t : array_of_tables(root, "fluid", file)) {
+        Section s(t, "fluid", file);
+        FluidBlock f;
+        f.box = read_box(s, file);
+        const std::array<double, 3> zero{0, 0, 0};
+        f.velocity = s.vec3("velocity", &zero, "m/s");
+        f.hydrostatic = s.boolean_or("hydrostatic", false);
+        s.reject_unknown();
+        if (!inside_domain(f.box, cfg.domain)) throw CaseError(file + ": a [[fluid]] box lies outside [domain]");
+        c.fluids.push_back(f);
+    }
+    if (c.fluids.empty()) throw CaseError(file + ": key 'fluid': expected at least one [[fluid]] box");
+
+    // Walls.
+    const int min_layers = static_cast<int>(std::ceil(2.0 * cfg.h() / cfg.dp));
+    for (const toml::table* t : array_of_tables(root, "wall", file)) {
+        Section s(t, "wall", file);
+        WallBlock w;
+        w.name = s.string_or("name", "", {});
+        const std::string type = s.string_or("type", "box", {"box", "tank"});
+        w.type = type == "tank" ? WallBlock::Type::Tank : WallBlock::Type::Box;
+        w.box = read_box(s, file);
+        if (w.type == WallBlock::Type::Tank) {
+            w.layers = s.integer_or("layers", min_layers, 1, 100);
+            const std::vector<std::string> all{"-x", "+x", "-y", "+y", "-z", "+z"};
+            const auto sides = s.strings("sides", all, {"-x", "+x", "-y", "+y", "-z"});
+            w.sides.fill(false);
+            for (const auto& sd : sides) w.sides[std::find(all.begin(), all.end(), sd) - all.begin()] = true;
+        }
+        s.reject_unknown();
+        c.walls.push_back(w);
+    }
+    if (c.body_names().size() > 60000) throw CaseError(file + ": too many wall bodies");
+
+    Section snd = section(root, "sound", file, false);
+    if (snd.has("speed")) {
+        cfg.sound_speed = snd.number("speed", 0.0, 1e5, "m/s", nullptr, true);
+    } else {
+        const double beta = snd.number_or("beta", 10.0, 0.0, 1000.0, "", true);
+        double hmax = 0.0;  // tallest fluid block along -g
+        for (const auto& f : c.fluids) {
+            double top = -1e300, bot = 1e300;
+            for (int k = 0; k < 8; ++k) {
+                double hh = 0.0;
+                for (int a = 0; a < 3; ++a) hh -= cfg.gravity[a] / (g > 0 ? g : 1) * ((k >> a) & 1 ? f.box.hi[a] : f.box.lo[a]);
+                top = std::max(top, hh);
+                bot = std::min(bot, hh);
+            }
+            hmax = std::max(hmax, top - bot);
+        }
+        hmax = snd.number_or("h_max", hmax, 0.0, 1e5, "m", true);
+        if (g <= 0.0) throw CaseError(file + ": key 'sound.speed': expected a sound speed when gravity is zero");
+        cfg.sound_speed = beta * std::sqrt(g * hmax);
+    }
+    snd.reject_unknown();
+
+    Section out = section(root, "output", file, true);
+    c.output.end_time = out.number("end_time", 0.0, 1e7, "s", nullptr, true);
+    c.output.interval = out.number_or("interval", c.output.end_time / 10.0, 0.0, 1e7, "s", true);
+    c.output.series_every_steps = out.integer_or("series_every_steps", 1, 1, 1000000);
+    c.output.snapshots = out.boolean_or("snapshots", true);
+    out.reject_unknown();
+    return c;
+}
+
+CaseDefinition load_case(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw CaseError(path + ": cannot open the case file (missing or unreadable)");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parse_case(ss.str(), path);
+}
+
+ParticleSet build_particles(const CaseDefinition& c) {
+    const SolverConfig& cfg = c.solver;
+    ParticleBuilder b(cfg.dp, cfg.rho0);
+    const auto names = c.body_names();
+    for (const auto& w : c.walls) {
+        const auto body = static_cast<std::uint16_t>(std::find(names.begin(), names.end(), w.name) - names.begin());
+        if (w.type == WallBlock::Type::Tank) b.add_tank(w.box, w.layers, w.sides, body);
+        else b.add_boundary(w.box, body);
+    }
+    for (const auto& f : c.fluids) b.add_fluid(f.box, f.velocity, f.hydrostatic, cfg.gravity, cfg.sound_speed);
+    ParticleSet ps = b.take();
+    const Domain& d = cfg.domain;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        const double p[3] = {ps.x[i], ps.y[i], ps.z[i]};
+        for (int a = 0; a < 3; ++a)
+            if (p[a] < d.lo[a] || p[a] > d.hi[a])
+                throw CaseError(c.source + ": a " + std::string(ps.kind[i] == Kind::Fluid ? "[[fluid]]" : "[[wall]]") +
+                                " particle at " + Section::fmt(p[a]) + " m on axis " + std::string(1, "xyz"[a]) +
+                                " lies outside [domain]");
+    }
+    return ps;
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,127 @@
+#include "debrisflow/scenarios/run_case.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "debrisflow/core/parallel.hpp"
+#include "debrisflow/scenarios/output.hpp"
+
+namespace debrisflow {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string snapshot_name(int k) {
+    std::ostringstream s;
+    s << "snapshots/particles_" << std::setw(5) << std::setfill('0') << k << ".vtp";
+    return s.str();
+}
+
+}  // namespace
+
+RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
+    set_thread_count(opt.threads);
+    fs::create_directories(fs::path(opt.out_dir) / "snapshots");
+    const auto names = c.body_names();
+    ParticleSet ps = build_particles(c);
+    RunResult res;
+    res.fluid_particles = ps.count(Kind::Fluid);
+    res.boundary_particles = ps.size() - res.fluid_particles;
+    if (opt.progress)
+        std::cerr << c.name << ": " << res.fluid_particles << " fluid + " << res.boundary_particles
+                  << " boundary particles, dp = " << c.solver.dp << " m, Cs = " << c.solver.sound_speed << " m/s\n";
+    Solver solver(c.solver, std::move(ps), static_cast<int>(names.size()));
+    res.mass_start = solver.diagnostics().fluid_mass;
+
+    AtomicTextFile series(fs::path(opt.out_dir) / "timeseries.csv");
+    auto& csv = series.stream();
+    csv << std::setprecision(9) << "time_s,dt_s,kinetic_energy_J,fluid_mass_kg";
+    for (const auto& n : names) csv << ",F_" << n << "_x_N,F_" << n << "_y_N,F_" << n << "_z_N";
+    csv << "\n";
+    auto write_row = [&]() {
+        const Diagnostics d = solver.diagnostics();
+        csv << solver.time() << "," << solver.dt() << "," << d.kinetic_energy << "," << d.fluid_mass;
+        for (const auto& f : solver.body_forces()) csv << "," << f[0] << "," << f[1] << "," << f[2];
+        csv << "\n";
+    };
+
+    std::vector<std::pair<double, std::string>> pvd;
+    int snap = 0;
+    auto write_snapshot = [&]() {
+        if (!c.output.snapshots) return;
+        const std::string rel = snapshot_name(snap++);
+        write_particles_vtp((fs::path(opt.out_dir) / rel).string(), solver.particles(), solver.mu_eff(),
+                            solver.strain_rate());
+        pvd.emplace_back(solver.time(), rel);
+        write_pvd((fs::path(opt.out_dir) / "particles.pvd").string(), pvd);
+    };
+
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    write_snapshot();
+    write_row();
+    double next_out = c.output.interval;
+    double last_report = 0.0;
+    const double end = c.output.end_time;
+    try {
+        while (solver.time() < end - 1e-12) {
+            solver.step();
+            if (solver.step_count() % static_cast<std::size_t>(c.output.series_every_steps) == 0) write_row();
+            if (solver.time() >= next_out - 1e-12) {
+                write_snapshot();
+                while (next_out <= solver.time() + 1e-12) next_out += c.output.interval;
+            }
+            const double w = elapsed();
+            if (opt.progress && w - last_report > 2.0) {
+                last_report = w;
+                const double rate = solver.step_count() / w;
+                const double eta = w / solver.time() * (end - solver.time());
+                std::cerr << std::fixed << std::setprecision(4) << "  t = " << solver.time() << " / " << end << " s, "
+                          << std::setprecision(1) << rate << " steps/s, dt = " << std::scientific
+                          << std::setprecision(2) << solver.dt() << " s, ETA " << std::fixed << std::setprecision(0)
+                          << eta << " s\n";
+            }
+        }
+    } catch (const SimulationError& e) {
+        res.ok = false;
+        res.error = e.what();
+        write_snapshot();  // the solver restored the last good state
+    }
+    res.steps = solver.step_count();
+    res.time = solver.time();
+    res.wall_seconds = elapsed();
+    res.mass_end = solver.diagnostics().fluid_mass;
+    series.commit();
+
+    nlohmann::json j;
+    j["case"] = c.name;
+    j["case_file"] = c.source;
+    j["status"] = res.ok ? "completed" : "unstable";
+    if (!res.ok) j["error"] = res.error;
+    j["particles"] = {{"fluid", res.fluid_particles}, {"boundary", res.boundary_particles}};
+    j["dp_m"] = c.solver.dp;
+    j["smoothing_length_m"] = c.solver.h();
+    j["sound_speed_ms"] = c.solver.sound_speed;
+    j["steps"] = res.steps;
+    j["simulated_time_s"] = res.time;
+    j["wall_time_s"] = res.wall_seconds;
+    j["threads"] = thread_count();
+    j["mass_start_kg"] = res.mass_start;
+    j["mass_end_kg"] = res.mass_end;
+    j["bodies"] = names;
+    write_file_atomic((fs::path(opt.out_dir) / "summary.json").string(), j.dump(2) + "\n");
+    if (opt.progress)
+        std::cerr << c.name << ": " << (res.ok ? "completed" : "UNSTABLE") << " at t = " << res.time << " s after "
+                  << res.steps << " steps in " << res.wall_seconds << " s\n";
+    return res;
+}
+
+}  // namespace debrisflow

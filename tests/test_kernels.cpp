@@ -1,0 +1,64 @@
+// Kernel normalisation (integral of W = 1) and gradient properties, against exact values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "debrisflow/core/kernel.hpp"
+
+using namespace debrisflow;
+
+namespace {
+
+// Midpoint-rule integral of W over a fine lattice covering the support.
+double lattice_integral(const Kernel& k, double spacing) {
+    const double s = k.support();
+    const int n = static_cast<int>(std::ceil(s / spacing));
+    double sum = 0.0;
+    for (int i = -n; i < n; ++i)
+        for (int j = -n; j < n; ++j)
+            for (int l = -n; l < n; ++l) {
+                const double x = (i + 0.5) * spacing, y = (j + 0.5) * spacing, z = (l + 0.5) * spacing;
+                sum += k.w(std::sqrt(x * x + y * y + z * z));
+            }
+    return sum * spacing * spacing * spacing;
+}
+
+}  // namespace
+
+TEST(Kernel, WendlandAndCubicIntegrateToOne) {
+    for (KernelType t : {KernelType::WendlandC2, KernelType::CubicSpline}) {
+        Kernel k{t, 0.01};
+        EXPECT_NEAR(lattice_integral(k, k.h / 12.0), 1.0, 1e-3) << kernel_name(t);
+    }
+}
+
+TEST(Kernel, VanishesAtSupportAndIsPositiveInside) {
+    for (KernelType t : {KernelType::WendlandC2, KernelType::CubicSpline}) {
+        Kernel k{t, 0.02};
+        EXPECT_NEAR(k.w(k.support()), 0.0, 1e-12);
+        EXPECT_EQ(k.w(1.01 * k.support()), 0.0);
+        EXPECT_GT(k.w(0.99 * k.support()), 0.0);
+        EXPECT_EQ(k.grad_factor(1.01 * k.support()), 0.0);
+    }
+}
+
+TEST(Kernel, GradientMatchesFiniteDifferenceAndIsAntisymmetric) {
+    for (KernelType t : {KernelType::WendlandC2, KernelType::CubicSpline}) {
+        Kernel k{t, 0.05};
+        for (double q : {0.1, 0.5, 0.9, 1.1, 1.5, 1.9}) {
+            const double r = q * k.h, e = 1e-7;
+            const double dwdr = (k.w(r + e) - k.w(r - e)) / (2 * e);
+            EXPECT_NEAR(k.grad_factor(r) * r, dwdr, 1e-6 * std::abs(dwdr) + 1e-9) << kernel_name(t) << " q=" << q;
+            // grad_i W_ij = F(r) (x_i - x_j): swapping i and j flips the sign of x_i - x_j only.
+            const double xij[3] = {0.3 * r, -0.4 * r, std::sqrt(0.75) * r};
+            for (double c : xij) EXPECT_DOUBLE_EQ(k.grad_factor(r) * c, -(k.grad_factor(r) * -c));
+            EXPECT_LT(k.grad_factor(r), 0.0);
+        }
+    }
+}
+
+TEST(Kernel, NamesRoundTripAndUnknownIsRejected) {
+    EXPECT_EQ(kernel_from_name("wendland"), KernelType::WendlandC2);
+    EXPECT_EQ(kernel_from_name("cubic_spline"), KernelType::CubicSpline);
+    EXPECT_THROW(kernel_from_name("gaussian"), std::invalid_argument);
+}

@@ -1,0 +1,103 @@
+// Cell-list neighbour search equals brute force (the oracle) on random clouds, with and
+// without periodic axes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "debrisflow/core/neighbour_search.hpp"
+
+using namespace debrisflow;
+
+namespace {
+
+struct Cloud {
+    std::vector<Real> x, y, z;
+};
+
+Cloud random_cloud(std::size_t n, const Domain& d, unsigned seed) {
+    std::mt19937 rng(seed);
+    Cloud c;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uniform_real_distribution<double> ux(d.lo[0], d.hi[0]), uy(d.lo[1], d.hi[1]), uz(d.lo[2], d.hi[2]);
+        c.x.push_back(static_cast<Real>(ux(rng)));
+        c.y.push_back(static_cast<Real>(uy(rng)));
+        c.z.push_back(static_cast<Real>(uz(rng)));
+    }
+    return c;
+}
+
+double image(double d, const Domain& dom, int a) {
+    if (!dom.periodic[a]) return d;
+    const double L = dom.length(a);
+    return d - L * std::round(d / L);
+}
+
+void check_against_brute_force(const Domain& dom, double support, std::size_t n, unsigned seed) {
+    Cloud c = random_cloud(n, dom, seed);
+    NeighbourSearch ns(dom, support);
+    const auto order = ns.sort_order(c.x.data(), c.y.data(), c.z.data(), n);
+    Cloud s;
+    for (auto k : order) {
+        s.x.push_back(c.x[k]);
+        s.y.push_back(c.y[k]);
+        s.z.push_back(c.z[k]);
+    }
+    ns.build(s.x.data(), s.y.data(), s.z.data(), n);
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::set<std::size_t> fast, brute;
+        ns.for_each_neighbour(i, s.x.data(), s.y.data(), s.z.data(), [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) {
+            EXPECT_TRUE(fast.insert(j).second) << "neighbour visited twice";
+            EXPECT_NEAR(dx * dx + dy * dy + dz * dz, r2, 1e-6);
+            // the reported offset is the minimum image
+            EXPECT_NEAR(dx, image(double(s.x[i]) - s.x[j], dom, 0), 1e-5);
+            EXPECT_NEAR(dy, image(double(s.y[i]) - s.y[j], dom, 1), 1e-5);
+            EXPECT_NEAR(dz, image(double(s.z[i]) - s.z[j], dom, 2), 1e-5);
+        });
+        for (std::size_t j = 0; j < n; ++j) {
+            if (j == i) continue;
+            const double dx = image(double(s.x[i]) - s.x[j], dom, 0), dy = image(double(s.y[i]) - s.y[j], dom, 1),
+                         dz = image(double(s.z[i]) - s.z[j], dom, 2);
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            // skip pairs within float rounding of the support radius
+            if (std::abs(r2 - support * support) < 1e-5 * support * support) {
+                fast.erase(j);
+                continue;
+            }
+            if (r2 < support * support) brute.insert(j);
+        }
+        EXPECT_EQ(fast, brute) << "particle " << i;
+        pairs += brute.size();
+    }
+    EXPECT_GT(pairs, n * 5) << "cloud too sparse to test anything";
+}
+
+}  // namespace
+
+TEST(NeighbourSearch, EqualsBruteForceWithoutPeriodicity) {
+    Domain d;
+    d.lo = {-0.3, 0.1, 0.0};
+    d.hi = {0.5, 0.6, 0.35};
+    check_against_brute_force(d, 0.07, 3000, 1);
+}
+
+TEST(NeighbourSearch, EqualsBruteForceWithPeriodicAxes) {
+    for (int mask = 1; mask < 8; ++mask) {
+        Domain d;
+        d.lo = {0.0, 0.0, 0.0};
+        d.hi = {0.4, 0.3, 0.25};
+        for (int a = 0; a < 3; ++a) d.periodic[a] = (mask >> a) & 1;
+        check_against_brute_force(d, 0.08, 1500, 10 + mask);
+    }
+}
+
+TEST(NeighbourSearch, ShortPeriodicAxisIsRejected) {
+    Domain d;
+    d.hi = {0.2, 1.0, 1.0};
+    d.periodic[0] = true;
+    EXPECT_THROW(NeighbourSearch(d, 0.1), std::invalid_argument);
+}
