@@ -55,6 +55,7 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
                     &txy_, &txz_, &tyz_, &mu_, &gd_})
         v->assign(n, 0);
+    for (auto& l : l_) l.assign(n, 0);
     body_force_.assign(static_cast<std::size_t>(body_count), {0.0, 0.0, 0.0});
     update_pressure();
 }
@@ -149,6 +150,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
             });
             drho_[i] = rhoi * cont + diff_coef * diff;
             const double L[9] = {l00, l01, l02, l10, l11, l12, l20, l21, l22};
+            for (int a = 0; a < 9; ++a) l_[a][i] = static_cast<Real>(L[a]);
             const SymTensor d = deviatoric_strain_rate(L);
             const double gd = strain_rate_magnitude(d);
             const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
@@ -183,6 +185,10 @@ void Solver::pass_momentum(const Grad& grad) {
     const Real alpha_ch = static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h);
     const Real gx = static_cast<Real>(cfg_.gravity[0]), gy = static_cast<Real>(cfg_.gravity[1]),
                gz = static_cast<Real>(cfg_.gravity[2]);
+    const bool stabilise = cfg_.numerics.viscous_stabilisation;
+    const Real* L[9];
+    for (int a = 0; a < 9; ++a) L[a] = l_[a].data();
+    const Real* mu = mu_.data();
     std::atomic<std::uint64_t> pairs{0};
 
     parallel_blocks(active_.size(), kBlock, [&](std::size_t b0, std::size_t b1) {
@@ -190,7 +196,9 @@ void Solver::pass_momentum(const Grad& grad) {
         for (std::size_t k = b0; k < b1; ++k) {
             const std::size_t i = active_[k];
             const bool fluid_i = kind[i] == Kind::Fluid;
-            const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i], pi = p[i];
+            const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i], pi = p[i], mui = mu[i];
+            Real li[9];
+            for (int a = 0; a < 9; ++a) li[a] = L[a][i];
             const Real sxx = txx_[i], syy = tyy_[i], szz = tzz_[i], sxy = txy_[i], sxz = txz_[i], syz = tyz_[i];
             Real fx = 0, fy = 0, fz = 0;
             search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) {
@@ -211,6 +219,20 @@ void Solver::pass_momentum(const Grad& grad) {
                 fx += c * (scal * dx + txx * dx + txy * dy + txz * dz);
                 fy += c * (scal * dy + txy * dx + tyy * dy + tyz * dz);
                 fz += c * (scal * dz + txz * dx + tyz * dy + tzz * dz);
+                if (stabilise) {
+                    // Odd-even (checkerboard) correction of the two-step tensor viscous term
+                    // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
+                    // Laplacian of the part of u_ij that the averaged gradient does not explain,
+                    //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij].
+                    // It vanishes for any linear velocity field, so consistency is unchanged.
+                    const Real hx = Real(0.5) * ((li[0] + L[0][j]) * dx + (li[1] + L[1][j]) * dy + (li[2] + L[2][j]) * dz);
+                    const Real hy = Real(0.5) * ((li[3] + L[3][j]) * dx + (li[4] + L[4][j]) * dy + (li[5] + L[5][j]) * dz);
+                    const Real hz = Real(0.5) * ((li[6] + L[6][j]) * dx + (li[7] + L[7][j]) * dy + (li[8] + L[8][j]) * dz);
+                    const Real v = (mui + mu[j]) * c * r2 / (r2 + eta2);
+                    fx += v * ((vxi - vx[j]) - hx);
+                    fy += v * ((vyi - vy[j]) - hy);
+                    fz += v * ((vzi - vz[j]) - hz);
+                }
             });
             if (fluid_i) {
                 fx += gx;
@@ -401,10 +423,10 @@ Diagnostics Solver::diagnostics() const {
 }
 
 double Solver::bytes_per_particle() const {
-    // particle set: 9 Real arrays + kind + body + id; solver: 19 Real arrays; search: cell_of + sort order;
+    // particle set: 9 Real arrays + kind + body + id; solver: 28 Real arrays; search: cell_of + sort order;
     // active list (at most one index per particle).
     const double ps = 9 * sizeof(Real) + sizeof(Kind) + sizeof(std::uint16_t) + sizeof(std::uint32_t);
-    const double work = 19 * sizeof(Real);
+    const double work = 28 * sizeof(Real);
     const double search = 2 * sizeof(std::uint32_t);
     const double active = sizeof(std::uint32_t) * double(active_.size()) / std::max<std::size_t>(1, ps_.size());
     const double cells = sizeof(std::uint32_t) * double(search_.cell_count()) / std::max<std::size_t>(1, ps_.size());

@@ -29,6 +29,7 @@ struct NumericalOptions {
     double artificial_viscosity = 0.0;   // Monaghan alpha (0: physical viscosity only)
     double cfl = 0.2;                    // force and acoustic limits
     double viscous_number = 0.125;       // dt_v = viscous_number h^2 rho / mu_eff (Morris et al. 1997)
+    bool viscous_stabilisation = true;   // pairwise odd-even correction of the tensor viscous term
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
     double dt_max = 1.0e-2;              // [s]
     double mu_max = std::numeric_limits<double>::infinity();  // cap on mu_eff [Pa s]
@@ -113,6 +114,7 @@ private:
     std::vector<Real> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
     std::vector<Real> ax_, ay_, az_, drho_;
     std::vector<Real> txx_, tyy_, tzz_, txy_, txz_, tyz_;
+    std::vector<Real> l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major
     std::vector<Real> mu_, gd_;
     std::vector<std::array<double, 3>> body_force_;
 
