@@ -1,5 +1,7 @@
 #include "debrisflow/scenarios/case_file.hpp"
 
+#include "debrisflow/core/equation_of_state_tait.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -391,6 +393,43 @@ CaseDefinition load_case(const std::string& path) {
     return parse_case(ss.str(), path);
 }
 
+namespace {
+
+// Dynamic boundary particles under and beside a fluid at rest must already carry its pressure,
+// or the fluid first falls onto them and rings: each wall particle within one kernel support of
+// a hydrostatic fluid block (across gravity) gets rho0 g (block top - its height) through the EoS.
+void initialise_wall_pressure(ParticleSet& ps, const CaseDefinition& c) {
+    const SolverConfig& cfg = c.solver;
+    const double g = std::sqrt(cfg.gravity[0] * cfg.gravity[0] + cfg.gravity[1] * cfg.gravity[1] +
+                               cfg.gravity[2] * cfg.gravity[2]);
+    if (g <= 0.0) return;
+    const double up[3] = {-cfg.gravity[0] / g, -cfg.gravity[1] / g, -cfg.gravity[2] / g};
+    const double reach = 2.0 * cfg.h();
+    const tait::Params eos{cfg.rho0, cfg.sound_speed};
+    for (const auto& f : c.fluids) {
+        if (!f.hydrostatic) continue;
+        double top = -1e300;
+        for (int k = 0; k < 8; ++k) {
+            double hh = 0.0;
+            for (int a = 0; a < 3; ++a) hh += up[a] * ((k >> a) & 1 ? f.box.hi[a] : f.box.lo[a]);
+            top = std::max(top, hh);
+        }
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Boundary) continue;
+            const double x[3] = {ps.x[i], ps.y[i], ps.z[i]};
+            bool near = true;
+            for (int a = 0; a < 3 && near; ++a) near = x[a] > f.box.lo[a] - reach && x[a] < f.box.hi[a] + reach;
+            if (!near) continue;
+            const double height = up[0] * x[0] + up[1] * x[1] + up[2] * x[2];
+            const double depth = top - height;
+            if (depth <= 0.0) continue;
+            ps.rho[i] = std::max(ps.rho[i], static_cast<Real>(tait::density(cfg.rho0 * g * depth, eos)));
+        }
+    }
+}
+
+}  // namespace
+
 ParticleSet build_particles(const CaseDefinition& c) {
     const SolverConfig& cfg = c.solver;
     ParticleBuilder b(cfg.dp, cfg.rho0);
@@ -402,6 +441,7 @@ ParticleSet build_particles(const CaseDefinition& c) {
     }
     for (const auto& f : c.fluids) b.add_fluid(f.box, f.velocity, f.hydrostatic, cfg.gravity, cfg.sound_speed);
     ParticleSet ps = b.take();
+    initialise_wall_pressure(ps, c);
     const Domain& d = cfg.domain;
     for (std::size_t i = 0; i < ps.size(); ++i) {
         const double p[3] = {ps.x[i], ps.y[i], ps.z[i]};
