@@ -290,7 +290,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file) {
                             Section::fmt(6.0 * cfg.h()) + " m)");
 
     Section mat = section(root, "material", file, true);
-    cfg.rho0 = mat.number("rho0", 1.0, 30000.0, "kg/m3");
+    cfg.rho0 = mat.number("rho0", 100.0, 30000.0, "kg/m3");  // below 100: a unit mistake (g/cm3?)
     RheologyParams& r = cfg.rheology;
     r.law = rheology_from_name(
         mat.string_or("rheology", "", {"newtonian", "bingham", "herschel_bulkley", "hbp", "modified_hbp"}));

@@ -1,0 +1,111 @@
+// Case-file validation: every bad input names the file, the key and what is expected.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "debrisflow/scenarios/case_file.hpp"
+#include "test_support.hpp"
+
+using namespace debrisflow;
+
+namespace {
+
+const std::string kGood = R"(
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.2, 0.5]
+periodic = ["y"]
+[material]
+rho0 = 2650.0
+rheology = "modified_hbp"
+mu = 0.0
+m = 100.0
+phi_deg = 19.8
+[numerics]
+dp = 0.01
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.2, 0.1]
+[[wall]]
+name = "floor"
+min = [0.0, 0.0, -0.04]
+max = [1.0, 0.2, 0.0]
+[output]
+end_time = 1.0
+)";
+
+std::string error_of(const std::string& text) {
+    try {
+        parse_case(text, "bad.toml");
+    } catch (const CaseError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::string edit(std::string text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST(CaseFile, GoodCaseParsesWithUnitsConverted) {
+    const CaseDefinition c = parse_case(kGood, "good.toml");
+    EXPECT_NEAR(c.solver.rheology.phi, 19.8 * M_PI / 180.0, 1e-12);
+    EXPECT_EQ(c.solver.rheology.law, Rheology::ModifiedHBP);
+    EXPECT_NEAR(c.solver.sound_speed, 10.0 * std::sqrt(9.81 * 0.1), 1e-9);  // beta sqrt(g h_max)
+    EXPECT_TRUE(c.solver.domain.periodic[1]);
+    EXPECT_EQ(c.body_names().size(), 1u);
+}
+
+TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
+    struct Case {
+        std::string from, to, expect;
+    };
+    const std::vector<Case> cases = {
+        {"dp = 0.01", "dp = 0.01\ndtmin = 1e-6", "unknown key 'numerics.dtmin'"},
+        {"phi_deg = 19.8", "phi_deg = 95.0", "key 'material.phi_deg': expected a number in [0, 89.999] [deg], got 95"},
+        {"phi_deg = 19.8", "", "key 'material.phi_deg': expected a number"},
+        {"rheology = \"modified_hbp\"", "rheology = \"hbp2\"", "key 'material.rheology': expected one of"},
+        {"dp = 0.01", "dp = -0.01", "key 'numerics.dp': expected a number > 0 [m]"},
+        {"dp = 0.01", "dp = 2.0", "key 'numerics.dp': expected dp smaller than the domain extent"},
+        {"dp = 0.01", "dp = \"fine\"", "key 'numerics.dp': expected a number > 0 [m], got a string"},
+        {"rho0 = 2650.0", "rho0 = 2.65", "key 'material.rho0'"},  // g/cm3 instead of kg/m3: out of range
+        {"periodic = [\"y\"]", "periodic = [\"w\"]", "key 'domain.periodic'"},
+        {"max = [1.0, 0.2, 0.5]", "max = [1.0, 0.05, 0.5]", "periodic axis y"},
+        {"end_time = 1.0", "end_time = 0.0", "key 'output.end_time'"},
+        {"[output]", "[outputs]", "unknown key 'outputs'"},
+        {"min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.1]", "min = [0.0, 0.0, 0.0]\nmax = [2.2, 0.2, 0.1]", "outside [domain]"},
+        {"min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.1]", "min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2]",
+         "key 'fluid.max': expected an array of 3 numbers [m]"},
+        {"mu = 0.0", "mu = 0.0\nmu = 1.0", "malformed TOML"},
+    };
+    for (const auto& c : cases) {
+        const std::string msg = error_of(edit(kGood, c.from, c.to));
+        EXPECT_NE(msg.find("bad.toml"), std::string::npos) << msg;
+        EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << msg;
+    }
+}
+
+TEST(CaseFile, BinghamNeedsACap) {
+    const std::string text = edit(kGood, "rheology = \"modified_hbp\"\nmu = 0.0\nm = 100.0\nphi_deg = 19.8",
+                                  "rheology = \"bingham\"\nmu = 1.0\ntau_y = 20.0");
+    EXPECT_NE(error_of(text).find("key 'material.mu_max'"), std::string::npos) << error_of(text);
+}
+
+TEST(CaseFile, MissingFileIsNamed) {
+    try {
+        load_case("/nonexistent/case.toml");
+        FAIL();
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml: cannot open"), std::string::npos);
+    }
+}
+
+TEST(CaseFile, BundledVerificationCasesParse) {
+    for (const char* f : {"verification/dam_break.toml", "verification/hydrostatic_tank.toml",
+                          "verification/poiseuille_newtonian.toml", "verification/poiseuille_bingham.toml"})
+        EXPECT_NO_THROW(test::load_sample(f)) << f;
+}

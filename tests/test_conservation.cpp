@@ -1,0 +1,130 @@
+// Conservation laws: mass exactly, momentum in a closed periodic box (pair forces are equal and
+// opposite), and the behaviour of a run that goes unstable.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "debrisflow/scenarios/run_case.hpp"
+#include "test_support.hpp"
+
+using namespace debrisflow;
+
+namespace {
+
+const char* kPeriodicBox = R"(
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.1]
+periodic = ["x", "y", "z"]
+[physics]
+gravity = [0.0, 0.0, 0.0]
+[material]
+rho0 = 1000.0
+rheology = "modified_hbp"
+mu = 0.5
+n = 1.05
+m = 10.0
+phi_deg = 30.0
+c = 50.0
+[sound]
+speed = 20.0
+[numerics]
+dp = 0.01
+coef_h = 1.5
+artificial_viscosity = 0.05
+density_diffusion = "molteni"
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.1]
+velocity = [0.3, -0.2, 0.1]
+[output]
+end_time = 0.1
+)";
+
+}  // namespace
+
+TEST(Conservation, MassExactAndMomentumInPeriodicBox) {
+    CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
+    ParticleSet ps = build_particles(c);
+    // a shear wave on top of the drift, so the box is not in uniform motion
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        ps.vx[i] += static_cast<Real>(0.5 * std::sin(2 * M_PI * ps.z[i] / 0.1));
+        ps.vz[i] += static_cast<Real>(0.4 * std::cos(2 * M_PI * ps.x[i] / 0.1));
+    }
+    Solver s(c.solver, ps, 0);
+    const Diagnostics d0 = s.diagnostics();
+    double scale = 0.0;  // sum m |u|: the size of the momentum roundoff can be measured against
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        scale += ps.mass[i] * std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]);
+    test::run_until(s, 0.03);
+    const Diagnostics d1 = s.diagnostics();
+    EXPECT_EQ(d1.fluid_mass, d0.fluid_mass);  // particle masses never change: exact
+    EXPECT_EQ(s.particles().size(), ps.size());
+    double err = 0.0;
+    for (int a = 0; a < 3; ++a) err = std::max(err, std::abs(d1.momentum[a] - d0.momentum[a]));
+    std::printf("periodic box after %zu steps: momentum drift %.3e kg m/s against sum m|u| = %.3e (%.1e); "
+                "kinetic energy %.4f -> %.4f J\n",
+                s.step_count(), err, scale, err / scale, d0.kinetic_energy, d1.kinetic_energy);
+    EXPECT_LT(err, 1e-5 * scale);
+    EXPECT_LT(d1.kinetic_energy, d0.kinetic_energy);  // viscous: energy only dissipates
+}
+
+TEST(Conservation, ResultsAreIdenticalForAFixedThreadCount) {
+    CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
+    auto run = [&]() {
+        auto s = test::make_solver(c);
+        test::run_until(*s, 0.02);
+        return s->particles();
+    };
+    const ParticleSet a = run(), b = run();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a.id[i], b.id[i]);
+        ASSERT_EQ(a.x[i], b.x[i]);
+        ASSERT_EQ(a.vz[i], b.vz[i]);
+    }
+}
+
+TEST(Instability, LeavingTheDomainStopsWithStepTimeAndParticleAndKeepsTheLastGoodState) {
+    std::string text = kPeriodicBox;
+    // non-periodic along x, fluid shot at 50 m/s towards the domain edge
+    auto replace = [&](const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+    };
+    replace("periodic = [\"x\", \"y\", \"z\"]", "periodic = [\"y\", \"z\"]");
+    replace("max = [0.1, 0.1, 0.1]\nvelocity = [0.3, -0.2, 0.1]", "max = [0.05, 0.1, 0.1]\nvelocity = [50.0, 0.0, 0.0]");
+    CaseDefinition c = parse_case(text, "runaway.toml");
+    const std::string out = (std::filesystem::temp_directory_path() / "debrisflow_runaway").string();
+    std::filesystem::remove_all(out);
+    const RunResult r = run_case(c, {out, 0, false});
+    ASSERT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("left the domain along x"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("step"), std::string::npos);
+    EXPECT_NE(r.error.find("particle"), std::string::npos);
+    std::ifstream in(out + "/summary.json");
+    ASSERT_TRUE(in.good());
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["status"], "unstable");
+    EXPECT_TRUE(std::filesystem::exists(out + "/particles.pvd"));
+    EXPECT_TRUE(std::filesystem::exists(out + "/timeseries.csv"));
+    EXPECT_FALSE(std::filesystem::exists(out + "/timeseries.csv.tmp"));
+}
+
+TEST(Instability, TimeStepBelowDtMinIsReported) {
+    std::string text = kPeriodicBox;
+    text.replace(text.find("dp = 0.01\n"), 10, "dp = 0.01\ndt_min = 0.005\n");
+    CaseDefinition c = parse_case(text, "tiny_dt.toml");
+    auto s = test::make_solver(c);
+    try {
+        s->step();
+        FAIL() << "expected a SimulationError";
+    } catch (const SimulationError& e) {
+        EXPECT_NE(std::string(e.what()).find("below dt_min"), std::string::npos) << e.what();
+        EXPECT_EQ(e.step, 1u);
+    }
+}
