@@ -53,7 +53,7 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     }
     const std::size_t n = ps_.size();
     for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
-                    &txy_, &txz_, &tyz_, &mu_, &gd_})
+                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_})
         v->assign(n, 0);
     for (auto& l : l_) l.assign(n, 0);
     body_force_.assign(static_cast<std::size_t>(body_count), {0.0, 0.0, 0.0});
@@ -116,6 +116,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     const Real rho_ref = static_cast<Real>(cfg_.rho0);
     const RheologyParams& rheo = cfg_.rheology;
     const double mu_max = cfg_.numerics.mu_max;
+    const bool rate_limited = cfg_.numerics.viscous_limit == ViscousLimit::RateDependent;
     std::atomic<std::uint64_t> pairs{0};
 
     parallel_blocks(active_.size(), kBlock, [&](std::size_t b0, std::size_t b1) {
@@ -156,6 +157,8 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
             const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
             const Real two_mu = static_cast<Real>(2.0 * mu);
             mu_[i] = static_cast<Real>(mu);
+            mu_dt_[i] = static_cast<Real>(
+                rate_limited ? std::min(mu, rate_dependent_viscosity(gd, rheo)) : mu);
             gd_[i] = static_cast<Real>(gd);
             txx_[i] = two_mu * d.xx; tyy_[i] = two_mu * d.yy; tzz_[i] = two_mu * d.zz;
             txy_[i] = two_mu * d.xy; txz_[i] = two_mu * d.xz; tyz_[i] = two_mu * d.yz;
@@ -272,7 +275,7 @@ double Solver::next_dt() const {
                                       : 0.0;
     });
     const double max_nu = parallel_max(ps_.size(), 0.0, [&](std::size_t i) {
-        return kind[i] == Kind::Fluid ? double(mu_[i]) / ps_.rho[i] : 0.0;
+        return kind[i] == Kind::Fluid ? double(mu_dt_[i]) / ps_.rho[i] : 0.0;
     });
     const double h = kernel_.h;
     const auto& num = cfg_.numerics;
@@ -423,10 +426,10 @@ Diagnostics Solver::diagnostics() const {
 }
 
 double Solver::bytes_per_particle() const {
-    // particle set: 9 Real arrays + kind + body + id; solver: 28 Real arrays; search: cell_of + sort order;
+    // particle set: 9 Real arrays + kind + body + id; solver: 29 Real arrays; search: cell_of + sort order;
     // active list (at most one index per particle).
     const double ps = 9 * sizeof(Real) + sizeof(Kind) + sizeof(std::uint16_t) + sizeof(std::uint32_t);
-    const double work = 28 * sizeof(Real);
+    const double work = 29 * sizeof(Real);
     const double search = 2 * sizeof(std::uint32_t);
     const double active = sizeof(std::uint32_t) * double(active_.size()) / std::max<std::size_t>(1, ps_.size());
     const double cells = sizeof(std::uint32_t) * double(search_.cell_count()) / std::max<std::size_t>(1, ps_.size());

@@ -272,6 +272,10 @@ CaseDefinition parse_case(const std::string& text, const std::string& file) {
     cfg.numerics.artificial_viscosity = num.number_or("artificial_viscosity", 0.0, 0.0, 10.0, "");
     cfg.numerics.cfl = num.number_or("cfl", 0.2, 0.0, 1.0, "", true);
     cfg.numerics.viscous_number = num.number_or("viscous_number", 0.125, 0.0, 1.0, "", true);
+    cfg.numerics.viscous_limit =
+        num.string_or("viscous_limit", "rate_dependent", {"rate_dependent", "apparent"}) == "apparent"
+            ? ViscousLimit::Apparent
+            : ViscousLimit::RateDependent;
     cfg.numerics.dt_min = num.number_or("dt_min", 1e-8, 0.0, kInf, "s", true);
     cfg.numerics.dt_max = num.number_or("dt_max", 1e-2, 0.0, kInf, "s", true);
     num.reject_unknown();

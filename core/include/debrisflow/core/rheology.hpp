@@ -29,6 +29,21 @@ inline double mu_eff(double gd, double p, const RheologyParams& prm) {
     return prm.mu;
 }
 
+/// The rate-dependent part of mu_eff (mu gd^(n-1); mu for Newtonian and Bingham), without the
+/// yield term. The shear stress of the yield term is bounded by tau_y whatever the strain rate, so
+/// an explicit step cannot amplify it without bound: the solver's viscous time-step limit uses
+/// this part (see docs/performance.md).
+inline double rate_dependent_viscosity(double gd, const RheologyParams& prm) {
+    switch (prm.law) {
+        case Rheology::Newtonian:
+        case Rheology::Bingham: return prm.mu;
+        case Rheology::HerschelBulkley:
+        case Rheology::HBP:
+        case Rheology::ModifiedHBP: return hbp::power_term(gd, prm);
+    }
+    return prm.mu;
+}
+
 /// mu_eff bounded by mu_max (bi-viscosity regularisation); what the solver uses.
 inline double mu_eff_capped(double gd, double p, const RheologyParams& prm, double mu_max) {
     return std::min(mu_eff(gd, p, prm), mu_max);

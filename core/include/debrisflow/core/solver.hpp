@@ -21,6 +21,8 @@
 
 namespace debrisflow {
 
+enum class ViscousLimit { RateDependent, Apparent };
+
 struct NumericalOptions {
     KernelType kernel = KernelType::WendlandC2;
     double coef_h = 1.73;  // h = coef_h * dp
@@ -28,7 +30,9 @@ struct NumericalOptions {
     double delta = 0.1;                  // density-diffusion coefficient
     double artificial_viscosity = 0.0;   // Monaghan alpha (0: physical viscosity only)
     double cfl = 0.2;                    // force and acoustic limits
-    double viscous_number = 0.125;       // dt_v = viscous_number h^2 rho / mu_eff (Morris et al. 1997)
+    double viscous_number = 0.125;       // dt_v = viscous_number h^2 rho / mu (Morris et al. 1997)
+    /// mu in dt_v: the rate-dependent part of mu_eff (default) or the whole apparent viscosity.
+    ViscousLimit viscous_limit = ViscousLimit::RateDependent;
     bool viscous_stabilisation = true;   // pairwise odd-even correction of the tensor viscous term
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
     double dt_max = 1.0e-2;              // [s]
@@ -115,7 +119,7 @@ private:
     std::vector<Real> ax_, ay_, az_, drho_;
     std::vector<Real> txx_, tyy_, tzz_, txy_, txz_, tyz_;
     std::vector<Real> l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major
-    std::vector<Real> mu_, gd_;
+    std::vector<Real> mu_, gd_, mu_dt_;
     std::vector<std::array<double, 3>> body_force_;
 
     double time_ = 0.0;
