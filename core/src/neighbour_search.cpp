@@ -1,5 +1,6 @@
 #include "debrisflow/core/neighbour_search.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,17 @@ std::vector<std::uint32_t> NeighbourSearch::sort_order(const Real* x, const Real
     for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
     std::vector<std::uint32_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[count[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    // within each cell by x (ties by index, so the order is deterministic)
+    std::size_t b = 0;
+    while (b < n) {
+        std::size_t e = b + 1;
+        while (e < n && cell_of_[order[e]] == cell_of_[order[b]]) ++e;
+        if (e - b > 1)
+            std::sort(order.begin() + b, order.begin() + e, [&](std::uint32_t l, std::uint32_t r) {
+                return x[l] < x[r] || (x[l] == x[r] && l < r);
+            });
+        b = e;
+    }
     return order;
 }
 
@@ -51,11 +63,13 @@ void NeighbourSearch::build(const Real* x, const Real* y, const Real* z, std::si
     const std::size_t ncell = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
     cell_of_.resize(n);
     cell_start_.assign(ncell + 1, 0);
+    xkey_.assign(x, x + n);
+    drift_ = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint32_t c = static_cast<std::uint32_t>(
             (static_cast<std::size_t>(cell_coord(z[i], 2)) * nc_[1] + cell_coord(y[i], 1)) * nc_[0] +
             cell_coord(x[i], 0));
-        if (i > 0 && c < cell_of_[i - 1])
+        if (i > 0 && (c < cell_of_[i - 1] || (c == cell_of_[i - 1] && x[i] < x[i - 1])))
             throw std::logic_error("neighbour search: build() needs points sorted by sort_order()");
         cell_of_[i] = c;
         ++cell_start_[c + 1];

@@ -53,7 +53,7 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     }
     const std::size_t n = ps_.size();
     for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
-                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_})
+                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_})
         v->assign(n, 0);
     for (auto& l : l_) l.assign(n, 0);
     body_force_.assign(static_cast<std::size_t>(body_count), {0.0, 0.0, 0.0});
@@ -101,7 +101,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     const Real* vy = ps_.vy.data();
     const Real* vz = ps_.vz.data();
     const Real* rho = ps_.rho.data();
-    const Real* mass = ps_.mass.data();
+    const Real* volume = vol_.data();
     const Kind* kind = ps_.kind.data();
     const double h = kernel_.h;
     const Real eta2 = static_cast<Real>(0.01 * h * h);
@@ -127,10 +127,12 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
             const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
             Real cont = 0, diff = 0;
             Real l00 = 0, l01 = 0, l02 = 0, l10 = 0, l11 = 0, l12 = 0, l20 = 0, l21 = 0, l22 = 0;
-            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) {
+            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
+                // a wall particle sees only fluid: walls do not move, so wall pairs add nothing
+                if (!fluid_i && kind[j] != Kind::Fluid) return;
                 ++local_pairs;
                 const Real f = grad(std::sqrt(r2));
-                const Real vol = mass[j] / rho[j];
+                const Real vol = volume[j];
                 const Real dux = vxi - vx[j], duy = vyi - vy[j], duz = vzi - vz[j];
                 cont += vol * f * (dux * dx + duy * dy + duz * dz);
                 if (fluid_i && diffusion != DensityDiffusion::None) {
@@ -181,7 +183,7 @@ void Solver::pass_momentum(const Grad& grad) {
     const Real* vz = ps_.vz.data();
     const Real* rho = ps_.rho.data();
     const Real* p = ps_.p.data();
-    const Real* mass = ps_.mass.data();
+    const Real* volume = vol_.data();
     const Kind* kind = ps_.kind.data();
     const double h = kernel_.h;
     const Real eta2 = static_cast<Real>(0.01 * h * h);
@@ -191,7 +193,9 @@ void Solver::pass_momentum(const Grad& grad) {
     const bool stabilise = cfg_.numerics.viscous_stabilisation;
     const Real* L[9];
     for (int a = 0; a < 9; ++a) L[a] = l_[a].data();
-    const Real* mu = mu_.data();
+    // The odd-even correction uses the rate-dependent viscosity only: the yield part of mu_eff
+    // stands for a bounded stress and must not become a viscous Laplacian.
+    const Real* mu = mu_dt_.data();
     std::atomic<std::uint64_t> pairs{0};
 
     parallel_blocks(active_.size(), kBlock, [&](std::size_t b0, std::size_t b1) {
@@ -200,15 +204,16 @@ void Solver::pass_momentum(const Grad& grad) {
             const std::size_t i = active_[k];
             const bool fluid_i = kind[i] == Kind::Fluid;
             const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i], pi = p[i], mui = mu[i];
+            const Real inv_rhoi = Real(1) / rhoi;
             Real li[9];
             for (int a = 0; a < 9; ++a) li[a] = L[a][i];
             const Real sxx = txx_[i], syy = tyy_[i], szz = tzz_[i], sxy = txy_[i], sxz = txz_[i], syz = tyz_[i];
             Real fx = 0, fy = 0, fz = 0;
-            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) {
+            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
                 if (!fluid_i && kind[j] != Kind::Fluid) return;  // boundary-boundary pairs do nothing
                 ++local_pairs;
                 const Real f = grad(std::sqrt(r2));
-                const Real mr = mass[j] / (rhoi * rho[j]);
+                const Real mr = volume[j] * inv_rhoi;  // m_j / (rho_i rho_j)
                 // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
                 Real scal = -(pi + p[j]);
                 if (alpha_ch > 0) {
@@ -226,7 +231,8 @@ void Solver::pass_momentum(const Grad& grad) {
                     // Odd-even (checkerboard) correction of the two-step tensor viscous term
                     // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
                     // Laplacian of the part of u_ij that the averaged gradient does not explain,
-                    //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij].
+                    //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij],
+                    // with mu the rate-dependent viscosity.
                     // It vanishes for any linear velocity field, so consistency is unchanged.
                     const Real hx = Real(0.5) * ((li[0] + L[0][j]) * dx + (li[1] + L[1][j]) * dy + (li[2] + L[2][j]) * dz);
                     const Real hy = Real(0.5) * ((li[3] + L[3][j]) * dx + (li[4] + L[4][j]) * dy + (li[5] + L[5][j]) * dz);
@@ -252,6 +258,7 @@ void Solver::pass_momentum(const Grad& grad) {
 }
 
 void Solver::evaluate() {
+    parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
     if (kernel_.type == KernelType::WendlandC2) {
         const WendlandGrad g(kernel_.h);
         pass_strain_and_continuity(g);
@@ -362,6 +369,11 @@ void Solver::step() {
         }
     });
     update_pressure();
+    // fluid moved by hdt * v0 since the cells were built
+    search_.set_drift(0.5 * dt_ * parallel_max(active_.size(), 0.0, [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        return std::sqrt(double(vx0_[i]) * vx0_[i] + double(vy0_[i]) * vy0_[i] + double(vz0_[i]) * vz0_[i]);
+    }));
 
     // Forces at t^{n+1/2} for the corrector.
     evaluate();
@@ -426,10 +438,10 @@ Diagnostics Solver::diagnostics() const {
 }
 
 double Solver::bytes_per_particle() const {
-    // particle set: 9 Real arrays + kind + body + id; solver: 29 Real arrays; search: cell_of + sort order;
+    // particle set: 9 Real arrays + kind + body + id; solver: 30 Real arrays; search: cell_of + sort order;
     // active list (at most one index per particle).
     const double ps = 9 * sizeof(Real) + sizeof(Kind) + sizeof(std::uint16_t) + sizeof(std::uint32_t);
-    const double work = 29 * sizeof(Real);
+    const double work = 30 * sizeof(Real);
     const double search = 2 * sizeof(std::uint32_t);
     const double active = sizeof(std::uint32_t) * double(active_.size()) / std::max<std::size_t>(1, ps_.size());
     const double cells = sizeof(std::uint32_t) * double(search_.cell_count()) / std::max<std::size_t>(1, ps_.size());

@@ -6,11 +6,14 @@
 // the 27 cells around its own. Usage per step:
 //   1. order = search.sort_order(x, y, z, n);  the caller permutes all its arrays by `order`
 //      (cell-ordered storage: particles of one cell, and of consecutive cells along x, are
-//      contiguous, so each of the 9 (y,z) rows of the stencil is one contiguous index range);
+//      contiguous, so each of the 9 (y,z) rows of the stencil is one contiguous index range;
+//      inside a cell they are sorted by x, so a row is sorted by x and only the part of it
+//      within the support along x is scanned);
 //   2. search.build(x, y, z, n) on the sorted arrays;
 //   3. search.for_each_neighbour(i, x, y, z, f) calls f(j, dx, dy, dz, r2) for every j != i with
 //      r2 = |x_i - x_j|^2 < support^2, where (dx, dy, dz) = x_i - x_j with the periodic image.
 // Periodic axes need at least 3 cells (length >= 3 support) so no image is visited twice.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -18,6 +21,13 @@
 
 #include "debrisflow/core/domain.hpp"
 #include "debrisflow/core/real.hpp"
+
+// Pair functors run once per neighbour pair: they must be inlined into the scan loop.
+#if defined(__GNUC__)
+#define DEBRISFLOW_INLINE __attribute__((always_inline))
+#else
+#define DEBRISFLOW_INLINE
+#endif
 
 namespace debrisflow {
 
@@ -33,6 +43,9 @@ public:
     void build(const Real* x, const Real* y, const Real* z, std::size_t n);
 
     double support() const { return support_; }
+    /// Points may have moved by up to `drift` since build() (e.g. the half step of a
+    /// predictor-corrector); the x-window of each row is widened by it.
+    void set_drift(double drift) { drift_ = static_cast<Real>(drift); }
     std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
     std::uint32_t cell_of_point(std::size_t i) const { return cell_of_[i]; }
     std::array<int, 3> cells_per_axis() const { return nc_; }
@@ -69,6 +82,8 @@ private:
     std::array<double, 3> inv_cell_{};
     std::vector<std::uint32_t> cell_of_;
     std::vector<std::uint32_t> cell_start_;
+    std::vector<Real> xkey_;  // x at build(): rows are sorted by it
+    Real drift_ = 0;
 };
 
 // ---- inline implementation ------------------------------------------------------------------
@@ -114,11 +129,18 @@ void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real p
     constexpr std::uint32_t kChunk = 64;
     std::uint32_t hit[kChunk];
     Real hx[kChunk], hy[kChunk], hz[kChunk], hr2[kChunk];
-    for_each_row(cx, cy, cz, [&](const Row& row) {
+    const Real* key = xkey_.data();
+    const Real reach = static_cast<Real>(support_) + drift_;
+    for_each_row(cx, cy, cz, [&](const Row& row) DEBRISFLOW_INLINE {
         // Shifting the point by -shift equals shifting the candidates by +shift.
         const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;
-        for (std::uint32_t j0 = row.begin; j0 < row.end; j0 += kChunk) {
-            const std::uint32_t j1 = j0 + kChunk < row.end ? j0 + kChunk : row.end;
+        // the row is sorted by its build-time x: keep [qx - reach, qx + reach]
+        const std::uint32_t first = static_cast<std::uint32_t>(
+            std::lower_bound(key + row.begin, key + row.end, qx - reach) - key);
+        const std::uint32_t last = static_cast<std::uint32_t>(
+            std::upper_bound(key + first, key + row.end, qx + reach) - key);
+        for (std::uint32_t j0 = first; j0 < last; j0 += kChunk) {
+            const std::uint32_t j1 = j0 + kChunk < last ? j0 + kChunk : last;
             std::uint32_t n = 0;
             for (std::uint32_t j = j0; j < j1; ++j) {
                 const Real dx = qx - x[j], dy = qy - y[j], dz = qz - z[j];

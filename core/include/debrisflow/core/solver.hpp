@@ -119,7 +119,7 @@ private:
     std::vector<Real> ax_, ay_, az_, drho_;
     std::vector<Real> txx_, tyy_, tzz_, txy_, txz_, tyz_;
     std::vector<Real> l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major
-    std::vector<Real> mu_, gd_, mu_dt_;
+    std::vector<Real> mu_, gd_, mu_dt_, vol_;
     std::vector<std::array<double, 3>> body_force_;
 
     double time_ = 0.0;
