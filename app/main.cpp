@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
     run->add_option("--out", out_dir, "Output folder")->required();
     run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
     run->add_flag("--quiet", quiet, "No progress output");
+    std::vector<std::string> overrides;
+    run->add_option("--set", overrides, "Override a case value: table.key=value (e.g. numerics.dp=0.01)");
 
     auto* bench = app.add_subcommand("bench", "Benchmark: 3D dam break with obstacle, particle-steps per second");
     int bench_threads = 0, steps = 10, warmup = 2;
@@ -36,7 +38,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) {
-            const auto c = debrisflow::load_case(case_path);
+            const auto c = debrisflow::load_case(case_path, overrides);
             const auto r = debrisflow::run_case(c, {out_dir, threads, !quiet});
             if (!r.ok) {
                 std::cerr << "error: " << r.error << "\n(last good state written to " << out_dir << ")\n";

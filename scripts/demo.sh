@@ -7,5 +7,5 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 out=out/demo_dam_break
-./build/app/debrisflow run data-samples/verification/dam_break.toml --out "$out" --threads "$(nproc)"
+./build/app/debrisflow run data-samples/verification/dam_break.toml --set numerics.dp=0.01 --out "$out" --threads "$(nproc)"
 echo "results: $out (open $out/particles.pvd in ParaView; summary in $out/summary.json)"

@@ -109,3 +109,21 @@ TEST(CaseFile, BundledVerificationCasesParse) {
                           "verification/poiseuille_newtonian.toml", "verification/poiseuille_bingham.toml"})
         EXPECT_NO_THROW(test::load_sample(f)) << f;
 }
+
+TEST(CaseFile, OverridesAreAppliedAndValidated) {
+    const CaseDefinition c = parse_case(kGood, "good.toml", {"numerics.dp=0.015", "material.phi_deg=30"});
+    EXPECT_DOUBLE_EQ(c.solver.dp, 0.015);
+    EXPECT_NEAR(c.solver.rheology.phi, M_PI / 6, 1e-12);
+    auto err = [&](const std::string& o) {
+        try {
+            parse_case(kGood, "good.toml", {o});
+        } catch (const CaseError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_NE(err("numerics.dp=-1").find("key 'numerics.dp'"), std::string::npos);
+    EXPECT_NE(err("numerics.dpp=0.01").find("unknown key 'numerics.dpp'"), std::string::npos);
+    EXPECT_NE(err("dp=0.01").find("expected table.key=value"), std::string::npos);
+    EXPECT_NE(err("nosuch.dp=0.01").find("no table [nosuch]"), std::string::npos);
+}

@@ -221,7 +221,7 @@ std::vector<std::string> CaseDefinition::body_names() const {
     return names;
 }
 
-CaseDefinition parse_case(const std::string& text, const std::string& file) {
+CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
     toml::table root;
     try {
         root = toml::parse(text, file);
@@ -229,6 +229,21 @@ CaseDefinition parse_case(const std::string& text, const std::string& file) {
         std::ostringstream s;
         s << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": malformed TOML: " << e.description();
         throw CaseError(s.str());
+    }
+    for (const std::string& o : overrides) {
+        const auto eq = o.find('='), dot = o.find('.');
+        if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+            throw CaseError("--set '" + o + "': expected table.key=value, e.g. numerics.dp=0.01");
+        const std::string table = o.substr(0, dot), key = o.substr(dot + 1, eq - dot - 1);
+        toml::table value;
+        try {
+            value = toml::parse("v = " + o.substr(eq + 1));
+        } catch (const toml::parse_error& e) {
+            throw CaseError("--set '" + o + "': the value is not a TOML value (strings need quotes)");
+        }
+        toml::table* t = root[table].as_table();
+        if (!t) throw CaseError("--set '" + o + "': " + file + " has no table [" + table + "]");
+        t->insert_or_assign(key, *value.get("v"));
     }
     static const std::set<std::string> tables = {"case", "domain", "physics", "material", "sound", "numerics", "fluid",
                                                  "wall", "output"};
@@ -389,12 +404,12 @@ CaseDefinition parse_case(const std::string& text, const std::string& file) {
     return c;
 }
 
-CaseDefinition load_case(const std::string& path) {
+CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides) {
     std::ifstream in(path);
     if (!in) throw CaseError(path + ": cannot open the case file (missing or unreadable)");
     std::stringstream ss;
     ss << in.rdbuf();
-    return parse_case(ss.str(), path);
+    return parse_case(ss.str(), path, overrides);
 }
 
 namespace {

@@ -49,10 +49,12 @@ struct CaseDefinition {
     std::vector<std::string> body_names() const;
 };
 
-/// Parses and validates a case file; throws CaseError.
-CaseDefinition load_case(const std::string& path);
+/// Parses and validates a case file; throws CaseError. `overrides` are "table.key=value" with a
+/// TOML value (e.g. "numerics.dp=0.01"), applied before validation, so they are checked too.
+CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides = {});
 /// Same, from TOML text (`source` names it in messages).
-CaseDefinition parse_case(const std::string& text, const std::string& source);
+CaseDefinition parse_case(const std::string& text, const std::string& source,
+                          const std::vector<std::string>& overrides = {});
 
 /// Builds the particles (walls first, fluid on free lattice points).
 ParticleSet build_particles(const CaseDefinition& c);
