@@ -90,19 +90,16 @@ void Solver::update_pressure() {
     parallel_for(ps_.size(), [&](std::size_t i) { ps_.p[i] = static_cast<Real>(tait::pressure(ps_.rho[i], eos)); });
 }
 
+Solver::Fields Solver::fields() const {
+    return {ps_.x.data(),  ps_.y.data(),   ps_.z.data(), ps_.vx.data(), ps_.vy.data(),
+            ps_.vz.data(), ps_.rho.data(), ps_.p.data(), vol_.data(),  ps_.kind.data()};
+}
+
 // Pass 1: continuity (with density diffusion) and the velocity gradient -> tau, for every
 // active particle.
 template <class Grad>
 void Solver::pass_strain_and_continuity(const Grad& grad) {
-    const Real* x = ps_.x.data();
-    const Real* y = ps_.y.data();
-    const Real* z = ps_.z.data();
-    const Real* vx = ps_.vx.data();
-    const Real* vy = ps_.vy.data();
-    const Real* vz = ps_.vz.data();
-    const Real* rho = ps_.rho.data();
-    const Real* volume = vol_.data();
-    const Kind* kind = ps_.kind.data();
+    const Fields fd = fields();
     const double h = kernel_.h;
     const Real eta2 = static_cast<Real>(0.01 * h * h);
     const DensityDiffusion diffusion = cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None;
@@ -123,27 +120,27 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         std::uint64_t local_pairs = 0;
         for (std::size_t k = b0; k < b1; ++k) {
             const std::size_t i = active_[k];
-            const bool fluid_i = kind[i] == Kind::Fluid;
-            const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
+            const bool fluid_i = fd.kind[i] == Kind::Fluid;
+            const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i];
             Real cont = 0, diff = 0;
             Real l00 = 0, l01 = 0, l02 = 0, l10 = 0, l11 = 0, l12 = 0, l20 = 0, l21 = 0, l22 = 0;
-            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
+            search_.for_each_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
                 // a wall particle sees only fluid: walls do not move, so wall pairs add nothing
-                if (!fluid_i && kind[j] != Kind::Fluid) return;
+                if (!fluid_i && fd.kind[j] != Kind::Fluid) return;
                 ++local_pairs;
                 const Real f = grad(std::sqrt(r2));
-                const Real vol = volume[j];
-                const Real dux = vxi - vx[j], duy = vyi - vy[j], duz = vzi - vz[j];
+                const Real vol = fd.volume[j];
+                const Real dux = vxi - fd.vx[j], duy = vyi - fd.vy[j], duz = vzi - fd.vz[j];
                 cont += vol * f * (dux * dx + duy * dy + duz * dz);
                 if (fluid_i && diffusion != DensityDiffusion::None) {
                     Real hydro = 0;
                     bool use = true;
                     if (diffusion == DensityDiffusion::Fourtakas) {
-                        use = kind[j] == Kind::Fluid;
+                        use = fd.kind[j] == Kind::Fluid;
                         const Real s = -(gx * dx + gy * dy + gz * dz);  // rho0 g.(x_j - x_i) / B
                         hydro = rho_ref * s * (Real(1.0 / 7.0) - Real(3.0 / 49.0) * s);
                     }
-                    if (use) diff += Real(2) * (rhoi - rho[j] + hydro) * f * r2 / (r2 + eta2) * vol;
+                    if (use) diff += Real(2) * (rhoi - fd.rho[j] + hydro) * f * r2 / (r2 + eta2) * vol;
                 }
                 // L_ab += V_j (u_j - u_i)_a (grad_i W)_b
                 const Real wx = -vol * f * dx, wy = -vol * f * dy, wz = -vol * f * dz;
@@ -175,16 +172,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
 // equal and opposite, so summing m a over a body gives the fluid's force on it).
 template <class Grad>
 void Solver::pass_momentum(const Grad& grad) {
-    const Real* x = ps_.x.data();
-    const Real* y = ps_.y.data();
-    const Real* z = ps_.z.data();
-    const Real* vx = ps_.vx.data();
-    const Real* vy = ps_.vy.data();
-    const Real* vz = ps_.vz.data();
-    const Real* rho = ps_.rho.data();
-    const Real* p = ps_.p.data();
-    const Real* volume = vol_.data();
-    const Kind* kind = ps_.kind.data();
+    const Fields fd = fields();
     const double h = kernel_.h;
     const Real eta2 = static_cast<Real>(0.01 * h * h);
     const Real alpha_ch = static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h);
@@ -202,23 +190,23 @@ void Solver::pass_momentum(const Grad& grad) {
         std::uint64_t local_pairs = 0;
         for (std::size_t k = b0; k < b1; ++k) {
             const std::size_t i = active_[k];
-            const bool fluid_i = kind[i] == Kind::Fluid;
-            const Real vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i], pi = p[i], mui = mu[i];
+            const bool fluid_i = fd.kind[i] == Kind::Fluid;
+            const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], pi = fd.p[i], mui = mu[i];
             const Real inv_rhoi = Real(1) / rhoi;
             Real li[9];
             for (int a = 0; a < 9; ++a) li[a] = L[a][i];
             const Real sxx = txx_[i], syy = tyy_[i], szz = tzz_[i], sxy = txy_[i], sxz = txz_[i], syz = tyz_[i];
             Real fx = 0, fy = 0, fz = 0;
-            search_.for_each_neighbour(i, x, y, z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
-                if (!fluid_i && kind[j] != Kind::Fluid) return;  // boundary-boundary pairs do nothing
+            search_.for_each_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
+                if (!fluid_i && fd.kind[j] != Kind::Fluid) return;  // boundary-boundary pairs do nothing
                 ++local_pairs;
                 const Real f = grad(std::sqrt(r2));
-                const Real mr = volume[j] * inv_rhoi;  // m_j / (rho_i rho_j)
+                const Real mr = fd.volume[j] * inv_rhoi;  // m_j / (rho_i rho_j)
                 // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
-                Real scal = -(pi + p[j]);
+                Real scal = -(pi + fd.p[j]);
                 if (alpha_ch > 0) {
-                    const Real dot = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy + (vzi - vz[j]) * dz;
-                    if (dot < 0) scal += alpha_ch * dot / (r2 + eta2) * Real(2) * rhoi * rho[j] / (rhoi + rho[j]);
+                    const Real dot = (vxi - fd.vx[j]) * dx + (vyi - fd.vy[j]) * dy + (vzi - fd.vz[j]) * dz;
+                    if (dot < 0) scal += alpha_ch * dot / (r2 + eta2) * Real(2) * rhoi * fd.rho[j] / (rhoi + fd.rho[j]);
                 }
                 // + (tau_i + tau_j) . grad W
                 const Real txx = sxx + txx_[j], tyy = syy + tyy_[j], tzz = szz + tzz_[j];
@@ -238,9 +226,9 @@ void Solver::pass_momentum(const Grad& grad) {
                     const Real hy = Real(0.5) * ((li[3] + L[3][j]) * dx + (li[4] + L[4][j]) * dy + (li[5] + L[5][j]) * dz);
                     const Real hz = Real(0.5) * ((li[6] + L[6][j]) * dx + (li[7] + L[7][j]) * dy + (li[8] + L[8][j]) * dz);
                     const Real v = (mui + mu[j]) * c * r2 / (r2 + eta2);
-                    fx += v * ((vxi - vx[j]) - hx);
-                    fy += v * ((vyi - vy[j]) - hy);
-                    fz += v * ((vzi - vz[j]) - hz);
+                    fx += v * ((vxi - fd.vx[j]) - hx);
+                    fy += v * ((vyi - fd.vy[j]) - hy);
+                    fz += v * ((vzi - fd.vz[j]) - hz);
                 }
             });
             if (fluid_i) {

@@ -97,6 +97,12 @@ public:
     void set_clock(double time, std::size_t steps) { time_ = time; steps_ = steps; }
 
 private:
+    // Read-only views of the fields the pair loops read.
+    struct Fields {
+        const Real *x, *y, *z, *vx, *vy, *vz, *rho, *p, *volume;
+        const Kind* kind;
+    };
+    Fields fields() const;
     void sort_and_bin();
     void update_pressure();
     void evaluate();
