@@ -1,0 +1,57 @@
+// A run writes what ParaView and scripts read: .vtp snapshots listed in particles.pvd,
+// timeseries.csv with one force column triple per body, summary.json; no temporary files left.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "debrisflow/core/particle_builder.hpp"
+#include "debrisflow/scenarios/run_case.hpp"
+#include "test_support.hpp"
+
+using namespace debrisflow;
+namespace fs = std::filesystem;
+
+TEST(Outputs, RunWritesSnapshotsSeriesAndSummary) {
+    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
+    c.output.end_time = 0.01;
+    c.output.interval = 0.005;
+    const std::string out = (fs::temp_directory_path() / "debrisflow_outputs").string();
+    fs::remove_all(out);
+    const RunResult r = run_case(c, {out, 0, false});
+    ASSERT_TRUE(r.ok) << r.error;
+    std::ifstream pvd(out + "/particles.pvd");
+    std::stringstream ss;
+    ss << pvd.rdbuf();
+    const std::string text = ss.str();
+    int listed = 0;
+    for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) ++listed;
+    EXPECT_EQ(listed, 3);  // t = 0, 0.005, 0.01
+    EXPECT_TRUE(fs::exists(out + "/snapshots/particles_00002.vtp"));
+    EXPECT_GT(fs::file_size(out + "/snapshots/particles_00000.vtp"), 1000u);
+    std::ifstream csv(out + "/timeseries.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "time_s,dt_s,kinetic_energy_J,fluid_mass_kg,F_tank_x_N,F_tank_y_N,F_tank_z_N,"
+                      "F_right_wall_x_N,F_right_wall_y_N,F_right_wall_z_N");
+    std::ifstream js(out + "/summary.json");
+    const auto j = nlohmann::json::parse(js);
+    EXPECT_EQ(j["status"], "completed");
+    EXPECT_EQ(j["particles"]["fluid"].get<std::size_t>(), r.fluid_particles);
+    EXPECT_EQ(j["mass_start_kg"].get<double>(), j["mass_end_kg"].get<double>());
+    EXPECT_NEAR(j["mass_start_kg"].get<double>(), 1000.0 * 0.3 * 0.2 * 0.3, 1e-3);  // rho0 x fluid volume
+    for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST(ParticleBuilder, LatticeFillsBoxesWithoutOverlapAndTankCoversCorners) {
+    ParticleBuilder b(0.1, 1000.0);
+    const std::size_t walls = b.add_tank(Box{{0, 0, 0}, {1, 1, 1}}, 2, {true, true, true, true, true, false}, 0);
+    const std::size_t fluid = b.add_fluid(Box{{-0.2, -0.2, -0.2}, {1.0, 1.0, 0.5}}, {0, 0, 0}, false, {0, 0, -9.81}, 10);
+    // tank: 2 layers around a 10 x 10 x 10 box, open top: (14 x 14 - 10 x 10) x 10 sides + 14 x 14 x 2 floor
+    EXPECT_EQ(walls, (14u * 14u - 100u) * 10u + 14u * 14u * 2u);
+    // fluid box overlaps the walls: only the free lattice points inside the tank are filled
+    EXPECT_EQ(fluid, 10u * 10u * 5u);
+    EXPECT_NEAR(b.particles().total_mass(), (walls + fluid) * 1000.0 * 1e-3, 1e-6);
+}
