@@ -1,11 +1,24 @@
 // debrisflow command line: run a case, benchmark the engine.
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "bench.hpp"
 #include "debrisflow/scenarios/output.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
+
+namespace {
+// Ctrl-C / kill: finish the current step, write a checkpoint, stop (a second signal kills).
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int sig) {
+    if (g_stop.exchange(true)) {
+        std::signal(sig, SIG_DFL);
+        std::raise(sig);
+    }
+}
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"debrisflow: SPH debris-flow simulation for protective-structure design"};
@@ -19,6 +32,8 @@ int main(int argc, char** argv) {
     run->add_option("--out", out_dir, "Output folder")->required();
     run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
     run->add_flag("--quiet", quiet, "No progress output");
+    bool resume = false;
+    run->add_flag("--resume", resume, "Continue from OUT/checkpoint.bin (written at every snapshot and on Ctrl-C)");
     std::vector<std::string> overrides;
     run->add_option("--set", overrides, "Override a case value: table.key=value (e.g. numerics.dp=0.01)");
 
@@ -39,7 +54,13 @@ int main(int argc, char** argv) {
     try {
         if (*run) {
             const auto c = debrisflow::load_case(case_path, overrides);
-            const auto r = debrisflow::run_case(c, {out_dir, threads, !quiet});
+            std::signal(SIGINT, on_signal);
+            std::signal(SIGTERM, on_signal);
+            const auto r = debrisflow::run_case(c, {out_dir, threads, !quiet, resume, &g_stop});
+            if (r.interrupted) {
+                std::cerr << r.error << "\n";
+                return 130;
+            }
             if (!r.ok) {
                 std::cerr << "error: " << r.error << "\n(last good state written to " << out_dir << ")\n";
                 return 3;

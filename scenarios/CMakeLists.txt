@@ -6,6 +6,7 @@ pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 
 add_library(debrisflow_scenarios
   src/case_file.cpp
+  src/checkpoint.cpp
   src/output.cpp
   src/run_case.cpp
 )

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "debrisflow/core/particle_builder.hpp"
+#include "debrisflow/scenarios/checkpoint.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
 #include "test_support.hpp"
 
@@ -54,4 +55,43 @@ TEST(ParticleBuilder, LatticeFillsBoxesWithoutOverlapAndTankCoversCorners) {
     // fluid box overlaps the walls: only the free lattice points inside the tank are filled
     EXPECT_EQ(fluid, 10u * 10u * 5u);
     EXPECT_NEAR(b.particles().total_mass(), (walls + fluid) * 1000.0 * 1e-3, 1e-6);
+}
+
+TEST(Outputs, InterruptedRunResumesToTheSameResult) {
+    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
+    c.output.end_time = 0.01;
+    c.output.interval = 0.004;
+    const fs::path tmp = fs::temp_directory_path();
+    const std::string whole = (tmp / "debrisflow_whole").string(), parts = (tmp / "debrisflow_parts").string();
+    fs::remove_all(whole);
+    fs::remove_all(parts);
+    ASSERT_TRUE(run_case(c, {whole, 0, false}).ok);
+    // a stop request: the run ends after its current step with a checkpoint
+    std::atomic<bool> stop{true};
+    const RunResult first = run_case(c, {parts, 0, false, false, &stop});
+    ASSERT_TRUE(first.interrupted);
+    ASSERT_EQ(first.steps, 1u);
+    std::ifstream js(parts + "/summary.json");
+    EXPECT_EQ(nlohmann::json::parse(js)["status"], "interrupted");
+    const RunResult second = run_case(c, {parts, 0, false, true});
+    ASSERT_TRUE(second.ok) << second.error;
+    const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.time, b.time);
+    ASSERT_EQ(a.particles.size(), b.particles.size());
+    for (std::size_t i = 0; i < a.particles.size(); ++i) {
+        ASSERT_EQ(a.particles.id[i], b.particles.id[i]);
+        ASSERT_EQ(a.particles.x[i], b.particles.x[i]);  // bit-identical continuation
+        ASSERT_EQ(a.particles.vz[i], b.particles.vz[i]);
+        ASSERT_EQ(a.particles.rho[i], b.particles.rho[i]);
+    }
+    auto lines = [](const std::string& f) {
+        std::ifstream in(f);
+        std::string l;
+        std::size_t n = 0;
+        while (std::getline(in, l)) ++n;
+        return n;
+    };
+    EXPECT_EQ(lines(whole + "/timeseries.csv"), lines(parts + "/timeseries.csv"));
+    EXPECT_EQ(a.snapshots.size(), b.snapshots.size());
 }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "debrisflow/core/parallel.hpp"
+#include "debrisflow/scenarios/checkpoint.hpp"
 #include "debrisflow/scenarios/output.hpp"
 
 namespace debrisflow {
@@ -31,21 +33,44 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     set_thread_count(opt.threads);
     fs::create_directories(fs::path(opt.out_dir) / "snapshots");
     const auto names = c.body_names();
-    ParticleSet ps = build_particles(c);
+    const std::string checkpoint_path = (fs::path(opt.out_dir) / "checkpoint.bin").string();
+    const std::string csv_path = (fs::path(opt.out_dir) / "timeseries.csv").string();
+    const bool resuming = opt.resume && fs::exists(checkpoint_path);
+    Checkpoint start;
+    if (resuming) start = read_checkpoint(checkpoint_path);
+    else start.particles = build_particles(c);
     RunResult res;
-    res.fluid_particles = ps.count(Kind::Fluid);
-    res.boundary_particles = ps.size() - res.fluid_particles;
-    if (opt.progress)
+    res.fluid_particles = start.particles.count(Kind::Fluid);
+    res.boundary_particles = start.particles.size() - res.fluid_particles;
+    res.mass_start = 0.0;
+    for (std::size_t i = 0; i < start.particles.size(); ++i)
+        if (start.particles.kind[i] == Kind::Fluid) res.mass_start += start.particles.mass[i];
+    if (opt.progress) {
         std::cerr << c.name << ": " << res.fluid_particles << " fluid + " << res.boundary_particles
                   << " boundary particles, dp = " << c.solver.dp << " m, Cs = " << c.solver.sound_speed << " m/s\n";
-    Solver solver(c.solver, std::move(ps), static_cast<int>(names.size()));
-    res.mass_start = solver.diagnostics().fluid_mass;
+        if (resuming) std::cerr << "  resuming from " << checkpoint_path << " at t = " << start.time << " s\n";
+    }
+    Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
+    solver.set_clock(start.time, start.steps);
 
-    AtomicTextFile series(fs::path(opt.out_dir) / "timeseries.csv");
+    AtomicTextFile series(csv_path);
     auto& csv = series.stream();
-    csv << std::setprecision(9) << "time_s,dt_s,kinetic_energy_J,fluid_mass_kg";
-    for (const auto& n : names) csv << ",F_" << n << "_x_N,F_" << n << "_y_N,F_" << n << "_z_N";
-    csv << "\n";
+    csv << std::setprecision(9);
+    if (resuming && fs::exists(csv_path)) {
+        // keep the rows up to the checkpoint
+        std::ifstream old(csv_path);
+        std::string line;
+        bool header = true;
+        while (std::getline(old, line)) {
+            if (!header && std::stod(line.substr(0, line.find(','))) > start.time + 1e-12) break;
+            csv << line << "\n";
+            header = false;
+        }
+    } else {
+        csv << "time_s,dt_s,kinetic_energy_J,fluid_mass_kg";
+        for (const auto& n : names) csv << ",F_" << n << "_x_N,F_" << n << "_y_N,F_" << n << "_z_N";
+        csv << "\n";
+    }
     auto write_row = [&]() {
         const Diagnostics d = solver.diagnostics();
         csv << solver.time() << "," << solver.dt() << "," << d.kinetic_energy << "," << d.fluid_mass;
@@ -53,8 +78,18 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         csv << "\n";
     };
 
-    std::vector<std::pair<double, std::string>> pvd;
-    int snap = 0;
+    std::vector<std::pair<double, std::string>> pvd = start.snapshots;
+    int snap = static_cast<int>(pvd.size());
+    double next_out = resuming ? start.next_output : c.output.interval;
+    auto checkpoint = [&]() {
+        Checkpoint k;
+        k.particles = solver.particles();
+        k.time = solver.time();
+        k.steps = solver.step_count();
+        k.next_output = next_out;
+        k.snapshots = pvd;
+        write_checkpoint(checkpoint_path, k);
+    };
     auto write_snapshot = [&]() {
         if (!c.output.snapshots) return;
         const std::string rel = snapshot_name(snap++);
@@ -66,9 +101,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
 
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    write_snapshot();
-    write_row();
-    double next_out = c.output.interval;
+    if (!resuming) {
+        write_snapshot();
+        write_row();
+    }
     double last_report = 0.0;
     const double end = c.output.end_time;
     try {
@@ -78,16 +114,26 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             if (solver.time() >= next_out - 1e-12) {
                 write_snapshot();
                 while (next_out <= solver.time() + 1e-12) next_out += c.output.interval;
+                checkpoint();
+            }
+            if (opt.stop && opt.stop->load()) {
+                checkpoint();
+                res.ok = false;
+                res.interrupted = true;
+                res.error = "interrupted at t = " + std::to_string(solver.time()) +
+                            " s; run again with --resume to continue";
+                break;
             }
             const double w = elapsed();
             if (opt.progress && w - last_report > 2.0) {
                 last_report = w;
-                const double rate = solver.step_count() / w;
-                const double eta = w / solver.time() * (end - solver.time());
-                std::cerr << std::fixed << std::setprecision(4) << "  t = " << solver.time() << " / " << end << " s, "
-                          << std::setprecision(1) << rate << " steps/s, dt = " << std::scientific
-                          << std::setprecision(2) << solver.dt() << " s, ETA " << std::fixed << std::setprecision(0)
-                          << eta << " s\n";
+                const double rate = (solver.step_count() - start.steps) / w;
+                const double eta = w / (solver.time() - start.time) * (end - solver.time());
+                std::ostringstream line;  // own stream: the format flags stay local
+                line << std::fixed << std::setprecision(4) << "  t = " << solver.time() << " / " << end << " s, "
+                     << std::setprecision(1) << rate << " steps/s, dt = " << std::scientific << std::setprecision(2)
+                     << solver.dt() << " s, ETA " << std::fixed << std::setprecision(0) << eta << " s\n";
+                std::cerr << line.str();
             }
         }
     } catch (const SimulationError& e) {
@@ -104,7 +150,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     nlohmann::json j;
     j["case"] = c.name;
     j["case_file"] = c.source;
-    j["status"] = res.ok ? "completed" : "unstable";
+    j["status"] = res.ok ? "completed" : (res.interrupted ? "interrupted" : "unstable");
     if (!res.ok) j["error"] = res.error;
     j["particles"] = {{"fluid", res.fluid_particles}, {"boundary", res.boundary_particles}};
     j["dp_m"] = c.solver.dp;
@@ -119,7 +165,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     j["bodies"] = names;
     write_file_atomic((fs::path(opt.out_dir) / "summary.json").string(), j.dump(2) + "\n");
     if (opt.progress)
-        std::cerr << c.name << ": " << (res.ok ? "completed" : "UNSTABLE") << " at t = " << res.time << " s after "
+        std::cerr << c.name << ": " << (res.ok ? "completed" : (res.interrupted ? "interrupted" : "UNSTABLE")) << " at t = " << res.time << " s after "
                   << res.steps << " steps in " << res.wall_seconds << " s\n";
     return res;
 }

@@ -2,6 +2,7 @@
 // Runs a case: builds particles, steps the solver to end_time, writes snapshots (.vtp + .pvd),
 // the time series (timeseries.csv) and summary.json into the output folder, with progress
 // (simulated time, steps/s, ETA) on stderr.
+#include <atomic>
 #include <string>
 
 #include "debrisflow/scenarios/case_file.hpp"
@@ -12,10 +13,14 @@ struct RunOptions {
     std::string out_dir;
     int threads = 0;        // 0: OpenMP default
     bool progress = true;   // progress lines on stderr
+    bool resume = false;    // continue from out_dir/checkpoint.bin if it is there
+    /// Set (e.g. by a SIGINT handler) to stop after the current step with a checkpoint.
+    const std::atomic<bool>* stop = nullptr;
 };
 
 struct RunResult {
     bool ok = true;
+    bool interrupted = false;  // stopped on request; resumable
     std::string error;  // for a failed (unstable) run
     std::size_t steps = 0;
     double time = 0.0;
@@ -26,6 +31,7 @@ struct RunResult {
 
 /// Throws CaseError / std::runtime_error on bad input or I/O failure; an unstable run returns
 /// ok = false after writing the last good state and a summary with status "unstable".
+/// A checkpoint (checkpoint.bin) is written at every snapshot and on a stop request.
 RunResult run_case(const CaseDefinition& c, const RunOptions& options);
 
 }  // namespace debrisflow

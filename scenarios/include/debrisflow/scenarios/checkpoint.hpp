@@ -1,0 +1,25 @@
+#pragma once
+// Checkpoints: the whole particle state plus the clock, written atomically at every snapshot,
+// so an interrupted run (Ctrl-C, kill, a crash) resumes from the last one and continues
+// bit-identically (the solver's other arrays are recomputed from the particles every step).
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "debrisflow/core/particles.hpp"
+
+namespace debrisflow {
+
+struct Checkpoint {
+    ParticleSet particles;
+    double time = 0.0;
+    std::size_t steps = 0;
+    double next_output = 0.0;
+    std::vector<std::pair<double, std::string>> snapshots;  // the .pvd entries so far
+};
+
+void write_checkpoint(const std::string& path, const Checkpoint& c);
+/// Throws std::runtime_error naming the file if it is missing, truncated or of another version.
+Checkpoint read_checkpoint(const std::string& path);
+
+}  // namespace debrisflow

@@ -1,0 +1,97 @@
+#include "debrisflow/scenarios/checkpoint.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace debrisflow {
+
+namespace {
+
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '1'};
+
+template <class T>
+void put(std::ofstream& o, const T& v) {
+    o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::ofstream& o, const std::vector<T>& v) {
+    put<std::uint64_t>(o, v.size());
+    o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <class T>
+T get(std::ifstream& in, const std::string& path) {
+    T v;
+    if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) throw std::runtime_error(path + ": truncated checkpoint");
+    return v;
+}
+template <class T>
+void get_vec(std::ifstream& in, std::vector<T>& v, const std::string& path) {
+    const auto n = get<std::uint64_t>(in, path);
+    if (n > (1ull << 34)) throw std::runtime_error(path + ": corrupt checkpoint");
+    v.resize(n);
+    if (!in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T))))
+        throw std::runtime_error(path + ": truncated checkpoint");
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream o(tmp, std::ios::binary);
+        if (!o) throw std::runtime_error(tmp + ": cannot open for writing");
+        o.write(kMagic, sizeof kMagic);
+        put(o, c.time);
+        put<std::uint64_t>(o, c.steps);
+        put(o, c.next_output);
+        const ParticleSet& p = c.particles;
+        for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.rho, &p.p, &p.mass}) put_vec(o, *v);
+        put_vec(o, p.kind);
+        put_vec(o, p.body);
+        put_vec(o, p.id);
+        put<std::uint64_t>(o, c.snapshots.size());
+        for (const auto& [t, f] : c.snapshots) {
+            put(o, t);
+            put<std::uint64_t>(o, f.size());
+            o.write(f.data(), static_cast<std::streamsize>(f.size()));
+        }
+        if (!o) throw std::runtime_error(tmp + ": write failed");
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path + ": cannot open the checkpoint");
+    char magic[8];
+    if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
+        throw std::runtime_error(path + ": not a debrisflow checkpoint (or another version)");
+    Checkpoint c;
+    c.time = get<double>(in, path);
+    c.steps = get<std::uint64_t>(in, path);
+    c.next_output = get<double>(in, path);
+    ParticleSet& p = c.particles;
+    for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.rho, &p.p, &p.mass}) get_vec(in, *v, path);
+    get_vec(in, p.kind, path);
+    get_vec(in, p.body, path);
+    get_vec(in, p.id, path);
+    const std::size_t n = p.x.size();
+    for (const auto* v : {&p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.rho, &p.p, &p.mass})
+        if (v->size() != n) throw std::runtime_error(path + ": corrupt checkpoint");
+    if (p.kind.size() != n || p.body.size() != n || p.id.size() != n) throw std::runtime_error(path + ": corrupt checkpoint");
+    const auto ns = get<std::uint64_t>(in, path);
+    for (std::uint64_t k = 0; k < ns; ++k) {
+        const double t = get<double>(in, path);
+        const auto len = get<std::uint64_t>(in, path);
+        if (len > 4096) throw std::runtime_error(path + ": corrupt checkpoint");
+        std::string f(len, '\0');
+        if (!in.read(f.data(), static_cast<std::streamsize>(len))) throw std::runtime_error(path + ": truncated checkpoint");
+        c.snapshots.emplace_back(t, f);
+    }
+    return c;
+}
+
+}  // namespace debrisflow
