@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -48,6 +49,7 @@ void check_against_brute_force(const Domain& dom, double support, std::size_t n,
     }
     ns.build(s.x.data(), s.y.data(), s.z.data(), n);
     std::size_t pairs = 0;
+    std::vector<std::set<std::size_t>> all_pairs(n);
     for (std::size_t i = 0; i < n; ++i) {
         std::set<std::size_t> fast, brute;
         ns.for_each_neighbour(i, s.x.data(), s.y.data(), s.z.data(), [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) {
@@ -72,7 +74,25 @@ void check_against_brute_force(const Domain& dom, double support, std::size_t n,
         }
         EXPECT_EQ(fast, brute) << "particle " << i;
         pairs += brute.size();
+        all_pairs[i] = brute;
     }
+    // the half stencil visits every unordered pair exactly once
+    std::map<std::pair<std::size_t, std::size_t>, int> seen;
+    for (std::size_t i = 0; i < n; ++i)
+        ns.for_each_half_neighbour(i, s.x.data(), s.y.data(), s.z.data(), [&](std::size_t j, Real, Real, Real, Real) {
+            ++seen[{std::min(i, j), std::max(i, j)}];
+        });
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j : all_pairs[i])
+            if (j > i) {
+                ++expected;
+                EXPECT_EQ((seen[{i, j}]), 1) << i << "," << j;
+            }
+    std::size_t visited = 0;
+    for (const auto& [k, v] : seen) visited += v;
+    // pairs within float rounding of the support radius were dropped from the oracle above
+    EXPECT_LE(visited - expected, expected / 1000 + 2);
     EXPECT_GT(pairs, n * 5) << "cloud too sparse to test anything";
 }
 

@@ -58,6 +58,12 @@ public:
     template <class F>
     void for_each_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const;
 
+    /// Half stencil: over all i, every unordered pair {i, j} within the support is visited
+    /// exactly once (from the particle whose cell comes first, or the lower index in one row).
+    /// The neighbours j of i lie in the cell slabs (along z) of i and the next one.
+    template <class F>
+    void for_each_half_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const;
+
     /// Neighbours of an arbitrary point (probes, tests): f(j, dx, dy, dz, r2), no self-exclusion.
     template <class F>
     void for_each_point_neighbour(double px, double py, double pz, const Real* x, const Real* y,
@@ -70,10 +76,11 @@ private:
     struct Row {  // one contiguous index range with the periodic shift of its images
         std::uint32_t begin, end;
         Real sx, sy, sz;
+        bool centre;  // the row through the particle's own cell
     };
-    template <class F> void for_each_row(int cx, int cy, int cz, const F& f) const;
+    template <class F> void for_each_row(int cx, int cy, int cz, bool half, const F& f) const;
     template <class F>
-    void scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, const Real* x,
+    void scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half, const Real* x,
                    const Real* y, const Real* z, const F& f) const;
 
     Domain domain_;
@@ -89,9 +96,10 @@ private:
 // ---- inline implementation ------------------------------------------------------------------
 
 template <class F>
-void NeighbourSearch::for_each_row(int cx, int cy, int cz, const F& f) const {
+void NeighbourSearch::for_each_row(int cx, int cy, int cz, bool half, const F& f) const {
     const int nx = nc_[0], ny = nc_[1], nz = nc_[2];
-    for (int dz = -1; dz <= 1; ++dz) {
+    // half stencil: rows (dz, dy) = (0, 0), (0, +1), (+1, -1..+1)
+    for (int dz = half ? 0 : -1; dz <= 1; ++dz) {
         int kz = cz + dz;
         Real sz = 0;
         if (kz < 0 || kz >= nz) {
@@ -99,7 +107,8 @@ void NeighbourSearch::for_each_row(int cx, int cy, int cz, const F& f) const {
             sz = static_cast<Real>(kz < 0 ? -domain_.length(2) : domain_.length(2));
             kz = (kz + nz) % nz;
         }
-        for (int dy = -1; dy <= 1; ++dy) {
+        for (int dy = (half && dz == 0) ? 0 : -1; dy <= 1; ++dy) {
+            const bool centre = dz == 0 && dy == 0;
             int ky = cy + dy;
             Real sy = 0;
             if (ky < 0 || ky >= ny) {
@@ -110,18 +119,18 @@ void NeighbourSearch::for_each_row(int cx, int cy, int cz, const F& f) const {
             const std::uint32_t base = static_cast<std::uint32_t>((kz * ny + ky) * nx);
             const int x0 = cx - 1, x1 = cx + 1;
             const int lo = x0 < 0 ? 0 : x0, hi = x1 >= nx ? nx - 1 : x1;
-            f(Row{cell_start_[base + lo], cell_start_[base + hi + 1], 0, sy, sz});
+            f(Row{cell_start_[base + lo], cell_start_[base + hi + 1], 0, sy, sz, centre});
             if (domain_.periodic[0]) {
                 const Real lx = static_cast<Real>(domain_.length(0));
-                if (x0 < 0) f(Row{cell_start_[base + nx - 1], cell_start_[base + nx], -lx, sy, sz});
-                if (x1 >= nx) f(Row{cell_start_[base], cell_start_[base + 1], lx, sy, sz});
+                if (x0 < 0) f(Row{cell_start_[base + nx - 1], cell_start_[base + nx], -lx, sy, sz, centre});
+                if (x1 >= nx) f(Row{cell_start_[base], cell_start_[base + 1], lx, sy, sz, centre});
             }
         }
     }
 }
 
 template <class F>
-void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self,
+void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half,
                                 const Real* x, const Real* y, const Real* z, const F& f) const {
     const Real s2 = static_cast<Real>(support_ * support_);
     // Candidates are screened branch-free into a small buffer (the hit pattern is irregular, so
@@ -131,12 +140,14 @@ void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real p
     Real hx[kChunk], hy[kChunk], hz[kChunk], hr2[kChunk];
     const Real* key = xkey_.data();
     const Real reach = static_cast<Real>(support_) + drift_;
-    for_each_row(cx, cy, cz, [&](const Row& row) DEBRISFLOW_INLINE {
+    for_each_row(cx, cy, cz, half, [&](const Row& row) DEBRISFLOW_INLINE {
         // Shifting the point by -shift equals shifting the candidates by +shift.
         const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;
         // the row is sorted by its build-time x: keep [qx - reach, qx + reach]
-        const std::uint32_t first = static_cast<std::uint32_t>(
+        std::uint32_t first = static_cast<std::uint32_t>(
             std::lower_bound(key + row.begin, key + row.end, qx - reach) - key);
+        if (half && row.centre && first <= self) first = static_cast<std::uint32_t>(self + 1);  // pairs j > i
+        if (first >= row.end) return;
         const std::uint32_t last = static_cast<std::uint32_t>(
             std::upper_bound(key + first, key + row.end, qx + reach) - key);
         for (std::uint32_t j0 = first; j0 < last; j0 += kChunk) {
@@ -164,14 +175,24 @@ void NeighbourSearch::for_each_neighbour(std::size_t i, const Real* x, const Rea
     const int cx = static_cast<int>(c % nc_[0]);
     const int cy = static_cast<int>((c / nc_[0]) % nc_[1]);
     const int cz = static_cast<int>(c / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
-    scan_rows(cx, cy, cz, x[i], y[i], z[i], i, x, y, z, f);
+    scan_rows(cx, cy, cz, x[i], y[i], z[i], i, false, x, y, z, f);
+}
+
+template <class F>
+void NeighbourSearch::for_each_half_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z,
+                                              const F& f) const {
+    const std::uint32_t c = cell_of_[i];
+    const int cx = static_cast<int>(c % nc_[0]);
+    const int cy = static_cast<int>((c / nc_[0]) % nc_[1]);
+    const int cz = static_cast<int>(c / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
+    scan_rows(cx, cy, cz, x[i], y[i], z[i], i, true, x, y, z, f);
 }
 
 template <class F>
 void NeighbourSearch::for_each_point_neighbour(double px, double py, double pz, const Real* x,
                                                const Real* y, const Real* z, const F& f) const {
     scan_rows(cell_coord(px, 0), cell_coord(py, 1), cell_coord(pz, 2), static_cast<Real>(px),
-              static_cast<Real>(py), static_cast<Real>(pz), static_cast<std::size_t>(-1), x, y, z, f);
+              static_cast<Real>(py), static_cast<Real>(pz), static_cast<std::size_t>(-1), false, x, y, z, f);
 }
 
 template <class F>
