@@ -76,6 +76,21 @@ void Solver::sort_and_bin() {
     for (std::size_t i = 0; i < ps_.size(); ++i)
         if (ps_.kind[i] == Kind::Fluid || near_fluid[search_.cell_of_point(i)])
             active_.push_back(static_cast<std::uint32_t>(i));
+    // z-slabs of the active list (contiguous: particles are sorted by cell, z slowest) and their
+    // colours: slab s writes to s and s + 1 only. With a periodic z axis of odd length the last
+    // slab would share its colour with slab 0, which it writes to: it gets a colour of its own.
+    const auto nc = search_.cells_per_axis();
+    const std::uint32_t per_slab = static_cast<std::uint32_t>(nc[0]) * static_cast<std::uint32_t>(nc[1]);
+    const bool odd_ring = cfg_.domain.periodic[2] && nc[2] % 2 == 1;
+    for (auto& c : slab_colours_) c.clear();
+    for (std::size_t k = 0; k < active_.size();) {
+        const std::uint32_t slab = search_.cell_of_point(active_[k]) / per_slab;
+        std::size_t e = k + 1;
+        while (e < active_.size() && search_.cell_of_point(active_[e]) / per_slab == slab) ++e;
+        const int colour = odd_ring && static_cast<int>(slab) == nc[2] - 1 ? 2 : static_cast<int>(slab % 2);
+        slab_colours_[colour].emplace_back(k, e);
+        k = e;
+    }
     // The solver's per-particle work arrays are recomputed each step, except mu_/gd_ (output only),
     // which are carried along so output order matches the particles.
     std::vector<Real> tmp(ps_.size());
@@ -95,6 +110,20 @@ Solver::Fields Solver::fields() const {
             ps_.vz.data(), ps_.rho.data(), ps_.p.data(), vol_.data(),  ps_.kind.data()};
 }
 
+// Both passes visit every pair once (half stencil) and add its contribution to both particles.
+// Particle j lies in the z-slab of i or the next one, so slabs of one colour (every other slab)
+// never write to the same particle: the slabs of a colour run in parallel, the colours one
+// after the other, and every particle receives its contributions in the same order whatever the
+// thread count.
+template <class Body>
+void Solver::for_each_slab_parallel(const Body& body) const {
+    for (const auto& colour : slab_colours_)
+        parallel_blocks(colour.size(), 1, [&](std::size_t c0, std::size_t c1) {
+            for (std::size_t c = c0; c < c1; ++c)
+                for (std::size_t k = colour[c].first; k < colour[c].second; ++k) body(active_[k]);
+        });
+}
+
 // Pass 1: continuity (with density diffusion) and the velocity gradient -> tau, for every
 // active particle.
 template <class Grad>
@@ -103,10 +132,10 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     const double h = kernel_.h;
     const Real eta2 = static_cast<Real>(0.01 * h * h);
     const DensityDiffusion diffusion = cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None;
-    const Real diff_coef = static_cast<Real>(cfg_.numerics.delta * h * cfg_.sound_speed);
+    const Real diff_coef = static_cast<Real>(2.0 * cfg_.numerics.delta * h * cfg_.sound_speed);
     const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
-    // Fourtakas hydrostatic correction: rho^H_ji ~ k1 s (1 - k2 s), s = g.(x_j - x_i) (series of
-    // density_diffusion::hydrostatic_density_difference).
+    // Fourtakas hydrostatic correction: rho^H_ji ~ rho0 s (1/7 - 3/49 s), s = rho0 g.(x_j - x_i)/B
+    // (series of density_diffusion::hydrostatic_density_difference).
     const double gb = cfg_.rho0 / eos.b();
     const Real gx = static_cast<Real>(cfg_.gravity[0] * gb), gy = static_cast<Real>(cfg_.gravity[1] * gb),
                gz = static_cast<Real>(cfg_.gravity[2] * gb);
@@ -114,57 +143,80 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     const RheologyParams& rheo = cfg_.rheology;
     const double mu_max = cfg_.numerics.mu_max;
     const bool rate_limited = cfg_.numerics.viscous_limit == ViscousLimit::RateDependent;
+    Real* L[9];
+    for (int a = 0; a < 9; ++a) L[a] = l_[a].data();
+    parallel_for(active_.size(), [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        drho_[i] = 0;
+        for (int a = 0; a < 9; ++a) L[a][i] = 0;
+    });
     std::atomic<std::uint64_t> pairs{0};
 
-    parallel_blocks(active_.size(), kBlock, [&](std::size_t b0, std::size_t b1) {
+    for_each_slab_parallel([&](std::size_t i) DEBRISFLOW_INLINE {
         std::uint64_t local_pairs = 0;
-        for (std::size_t k = b0; k < b1; ++k) {
-            const std::size_t i = active_[k];
-            const bool fluid_i = fd.kind[i] == Kind::Fluid;
-            const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i];
-            Real cont = 0, diff = 0;
-            Real l00 = 0, l01 = 0, l02 = 0, l10 = 0, l11 = 0, l12 = 0, l20 = 0, l21 = 0, l22 = 0;
-            search_.for_each_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
-                // a wall particle sees only fluid: walls do not move, so wall pairs add nothing
-                if (!fluid_i && fd.kind[j] != Kind::Fluid) return;
-                ++local_pairs;
-                const Real f = grad(std::sqrt(r2));
-                const Real vol = fd.volume[j];
-                const Real dux = vxi - fd.vx[j], duy = vyi - fd.vy[j], duz = vzi - fd.vz[j];
-                cont += vol * f * (dux * dx + duy * dy + duz * dz);
-                if (fluid_i && diffusion != DensityDiffusion::None) {
-                    Real hydro = 0;
-                    bool use = true;
-                    if (diffusion == DensityDiffusion::Fourtakas) {
-                        use = fd.kind[j] == Kind::Fluid;
+        const bool fluid_i = fd.kind[i] == Kind::Fluid;
+        const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], voli = fd.volume[i];
+        Real dri = 0, l00 = 0, l01 = 0, l02 = 0, l10 = 0, l11 = 0, l12 = 0, l20 = 0, l21 = 0, l22 = 0;
+        search_.for_each_half_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
+            const bool fluid_j = fd.kind[j] == Kind::Fluid;
+            if (!fluid_i && !fluid_j) return;  // walls do not move: wall pairs add nothing
+            ++local_pairs;
+            const Real f = grad(std::sqrt(r2));
+            const Real volj = fd.volume[j], rhoj = fd.rho[j];
+            const Real dux = vxi - fd.vx[j], duy = vyi - fd.vy[j], duz = vzi - fd.vz[j];
+            const Real fdot = f * (dux * dx + duy * dy + duz * dz);  // (u_i - u_j) . grad_i W
+            Real add_i = rhoi * volj * fdot, add_j = rhoj * voli * fdot;
+            if (diffusion != DensityDiffusion::None) {
+                const Real w = diff_coef * f * r2 / (r2 + eta2);
+                if (diffusion == DensityDiffusion::Fourtakas) {
+                    if (fluid_i && fluid_j) {
                         const Real s = -(gx * dx + gy * dy + gz * dz);  // rho0 g.(x_j - x_i) / B
-                        hydro = rho_ref * s * (Real(1.0 / 7.0) - Real(3.0 / 49.0) * s);
+                        const Real hji = rho_ref * s * (Real(1.0 / 7.0) - Real(3.0 / 49.0) * s);
+                        const Real hij = -rho_ref * s * (Real(1.0 / 7.0) + Real(3.0 / 49.0) * s);
+                        add_i += w * (rhoi - rhoj + hji) * volj;
+                        add_j += w * (rhoj - rhoi + hij) * voli;
                     }
-                    if (use) diff += Real(2) * (rhoi - fd.rho[j] + hydro) * f * r2 / (r2 + eta2) * vol;
+                } else {
+                    if (fluid_i) add_i += w * (rhoi - rhoj) * volj;
+                    if (fluid_j) add_j += w * (rhoj - rhoi) * voli;
                 }
-                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b
-                const Real wx = -vol * f * dx, wy = -vol * f * dy, wz = -vol * f * dz;
-                l00 += dux * wx; l01 += dux * wy; l02 += dux * wz;
-                l10 += duy * wx; l11 += duy * wy; l12 += duy * wz;
-                l20 += duz * wx; l21 += duz * wy; l22 += duz * wz;
-            });
-            drho_[i] = rhoi * cont + diff_coef * diff;
-            const double L[9] = {l00, l01, l02, l10, l11, l12, l20, l21, l22};
-            for (int a = 0; a < 9; ++a) l_[a][i] = static_cast<Real>(L[a]);
-            const SymTensor d = deviatoric_strain_rate(L);
-            const double gd = strain_rate_magnitude(d);
-            const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
-            const Real two_mu = static_cast<Real>(2.0 * mu);
-            mu_[i] = static_cast<Real>(mu);
-            mu_dt_[i] = static_cast<Real>(
-                rate_limited ? std::min(mu, rate_dependent_viscosity(gd, rheo)) : mu);
-            gd_[i] = static_cast<Real>(gd);
-            txx_[i] = two_mu * d.xx; tyy_[i] = two_mu * d.yy; tzz_[i] = two_mu * d.zz;
-            txy_[i] = two_mu * d.xy; txz_[i] = two_mu * d.xz; tyz_[i] = two_mu * d.yz;
-        }
+            }
+            dri += add_i;
+            drho_[j] += add_j;
+            // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i
+            const Real wx = -f * dx, wy = -f * dy, wz = -f * dz;
+            const Real t00 = dux * wx, t01 = dux * wy, t02 = dux * wz;
+            const Real t10 = duy * wx, t11 = duy * wy, t12 = duy * wz;
+            const Real t20 = duz * wx, t21 = duz * wy, t22 = duz * wz;
+            l00 += volj * t00; l01 += volj * t01; l02 += volj * t02;
+            l10 += volj * t10; l11 += volj * t11; l12 += volj * t12;
+            l20 += volj * t20; l21 += volj * t21; l22 += volj * t22;
+            L[0][j] += voli * t00; L[1][j] += voli * t01; L[2][j] += voli * t02;
+            L[3][j] += voli * t10; L[4][j] += voli * t11; L[5][j] += voli * t12;
+            L[6][j] += voli * t20; L[7][j] += voli * t21; L[8][j] += voli * t22;
+        });
+        drho_[i] += dri;
+        L[0][i] += l00; L[1][i] += l01; L[2][i] += l02;
+        L[3][i] += l10; L[4][i] += l11; L[5][i] += l12;
+        L[6][i] += l20; L[7][i] += l21; L[8][i] += l22;
         pairs += local_pairs;
     });
     interactions_ += pairs.load();
+
+    parallel_for(active_.size(), [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        double Li[9];
+        for (int a = 0; a < 9; ++a) Li[a] = L[a][i];
+        const SymTensor d = deviatoric_strain_rate(Li);
+        const double gd = strain_rate_magnitude(d);
+        const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
+        const Real two_mu = static_cast<Real>(2.0 * mu);
+        mu_[i] = static_cast<Real>(mu);
+        mu_dt_[i] = static_cast<Real>(rate_limited ? std::min(mu, rate_dependent_viscosity(gd, rheo)) : mu);
+        gd_[i] = static_cast<Real>(gd);
+        txx_[i] = two_mu * d.xx; tyy_[i] = two_mu * d.yy; tzz_[i] = two_mu * d.zz;
+        txy_[i] = two_mu * d.xy; txz_[i] = two_mu * d.xz; tyz_[i] = two_mu * d.yz;
+    });
 }
 
 // Pass 2: momentum. Fluid particles get their acceleration (with gravity); active boundary
@@ -176,73 +228,86 @@ void Solver::pass_momentum(const Grad& grad) {
     const double h = kernel_.h;
     const Real eta2 = static_cast<Real>(0.01 * h * h);
     const Real alpha_ch = static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h);
-    const Real gx = static_cast<Real>(cfg_.gravity[0]), gy = static_cast<Real>(cfg_.gravity[1]),
-               gz = static_cast<Real>(cfg_.gravity[2]);
     const bool stabilise = cfg_.numerics.viscous_stabilisation;
     const Real* L[9];
     for (int a = 0; a < 9; ++a) L[a] = l_[a].data();
     // The odd-even correction uses the rate-dependent viscosity only: the yield part of mu_eff
     // stands for a bounded stress and must not become a viscous Laplacian.
     const Real* mu = mu_dt_.data();
+    const Real* mass = ps_.mass.data();
+    parallel_for(active_.size(), [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        ax_[i] = ay_[i] = az_[i] = 0;
+    });
     std::atomic<std::uint64_t> pairs{0};
 
-    parallel_blocks(active_.size(), kBlock, [&](std::size_t b0, std::size_t b1) {
+    for_each_slab_parallel([&](std::size_t i) DEBRISFLOW_INLINE {
         std::uint64_t local_pairs = 0;
-        for (std::size_t k = b0; k < b1; ++k) {
-            const std::size_t i = active_[k];
-            const bool fluid_i = fd.kind[i] == Kind::Fluid;
-            const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], pi = fd.p[i], mui = mu[i];
-            const Real inv_rhoi = Real(1) / rhoi;
-            Real li[9];
-            for (int a = 0; a < 9; ++a) li[a] = L[a][i];
-            const Real sxx = txx_[i], syy = tyy_[i], szz = tzz_[i], sxy = txy_[i], sxz = txz_[i], syz = tyz_[i];
-            Real fx = 0, fy = 0, fz = 0;
-            search_.for_each_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
-                if (!fluid_i && fd.kind[j] != Kind::Fluid) return;  // boundary-boundary pairs do nothing
-                ++local_pairs;
-                const Real f = grad(std::sqrt(r2));
-                const Real mr = fd.volume[j] * inv_rhoi;  // m_j / (rho_i rho_j)
-                // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
-                Real scal = -(pi + fd.p[j]);
-                if (alpha_ch > 0) {
-                    const Real dot = (vxi - fd.vx[j]) * dx + (vyi - fd.vy[j]) * dy + (vzi - fd.vz[j]) * dz;
-                    if (dot < 0) scal += alpha_ch * dot / (r2 + eta2) * Real(2) * rhoi * fd.rho[j] / (rhoi + fd.rho[j]);
-                }
-                // + (tau_i + tau_j) . grad W
-                const Real txx = sxx + txx_[j], tyy = syy + tyy_[j], tzz = szz + tzz_[j];
-                const Real txy = sxy + txy_[j], txz = sxz + txz_[j], tyz = syz + tyz_[j];
-                const Real c = mr * f;
-                fx += c * (scal * dx + txx * dx + txy * dy + txz * dz);
-                fy += c * (scal * dy + txy * dx + tyy * dy + tyz * dz);
-                fz += c * (scal * dz + txz * dx + tyz * dy + tzz * dz);
-                if (stabilise) {
-                    // Odd-even (checkerboard) correction of the two-step tensor viscous term
-                    // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
-                    // Laplacian of the part of u_ij that the averaged gradient does not explain,
-                    //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij],
-                    // with mu the rate-dependent viscosity.
-                    // It vanishes for any linear velocity field, so consistency is unchanged.
-                    const Real hx = Real(0.5) * ((li[0] + L[0][j]) * dx + (li[1] + L[1][j]) * dy + (li[2] + L[2][j]) * dz);
-                    const Real hy = Real(0.5) * ((li[3] + L[3][j]) * dx + (li[4] + L[4][j]) * dy + (li[5] + L[5][j]) * dz);
-                    const Real hz = Real(0.5) * ((li[6] + L[6][j]) * dx + (li[7] + L[7][j]) * dy + (li[8] + L[8][j]) * dz);
-                    const Real v = (mui + mu[j]) * c * r2 / (r2 + eta2);
-                    fx += v * ((vxi - fd.vx[j]) - hx);
-                    fy += v * ((vyi - fd.vy[j]) - hy);
-                    fz += v * ((vzi - fd.vz[j]) - hz);
-                }
-            });
-            if (fluid_i) {
-                fx += gx;
-                fy += gy;
-                fz += gz;
+        const bool fluid_i = fd.kind[i] == Kind::Fluid;
+        const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], pi = fd.p[i], mui = mu[i];
+        const Real inv_rhoi = Real(1) / rhoi, mi = mass[i];
+        const Real sxx = txx_[i], syy = tyy_[i], szz = tzz_[i], sxy = txy_[i], sxz = txz_[i], syz = tyz_[i];
+        Real li[9];
+        for (int a = 0; a < 9; ++a) li[a] = L[a][i];
+        Real fx = 0, fy = 0, fz = 0;
+        search_.for_each_half_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
+            if (!fluid_i && fd.kind[j] != Kind::Fluid) return;  // wall-wall pairs do nothing
+            ++local_pairs;
+            const Real f = grad(std::sqrt(r2));
+            const Real rhoj = fd.rho[j];
+            const Real dux = vxi - fd.vx[j], duy = vyi - fd.vy[j], duz = vzi - fd.vz[j];
+            // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
+            Real scal = -(pi + fd.p[j]);
+            if (alpha_ch > 0) {
+                const Real dot = dux * dx + duy * dy + duz * dz;
+                if (dot < 0) scal += alpha_ch * dot / (r2 + eta2) * Real(2) * rhoi * rhoj / (rhoi + rhoj);
             }
-            ax_[i] = fx;
-            ay_[i] = fy;
-            az_[i] = fz;
-        }
+            // + (tau_i + tau_j) . grad W
+            const Real txx = sxx + txx_[j], tyy = syy + tyy_[j], tzz = szz + tzz_[j];
+            const Real txy = sxy + txy_[j], txz = sxz + txz_[j], tyz = syz + tyz_[j];
+            Real px = scal * dx + txx * dx + txy * dy + txz * dz;
+            Real py = scal * dy + txy * dx + tyy * dy + tyz * dz;
+            Real pz = scal * dz + txz * dx + tyz * dy + tzz * dz;
+            if (stabilise) {
+                // Odd-even (checkerboard) correction of the two-step tensor viscous term
+                // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
+                // Laplacian of the part of u_ij that the averaged gradient does not explain,
+                //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij],
+                // with mu the rate-dependent viscosity. It vanishes for any linear velocity
+                // field, so consistency is unchanged, and is antisymmetric in i, j.
+                const Real hx = Real(0.5) * ((li[0] + L[0][j]) * dx + (li[1] + L[1][j]) * dy + (li[2] + L[2][j]) * dz);
+                const Real hy = Real(0.5) * ((li[3] + L[3][j]) * dx + (li[4] + L[4][j]) * dy + (li[5] + L[5][j]) * dz);
+                const Real hz = Real(0.5) * ((li[6] + L[6][j]) * dx + (li[7] + L[7][j]) * dy + (li[8] + L[8][j]) * dz);
+                const Real v = (mui + mu[j]) * r2 / (r2 + eta2);
+                px += v * (dux - hx);
+                py += v * (duy - hy);
+                pz += v * (duz - hz);
+            }
+            // pair force per unit m_i m_j: F/(rho_i rho_j) P; a_i += m_j (.), a_j -= m_i (.)
+            const Real c = f * inv_rhoi / rhoj;
+            const Real cj = c * mass[j], ci = c * mi;
+            fx += cj * px;
+            fy += cj * py;
+            fz += cj * pz;
+            ax_[j] -= ci * px;
+            ay_[j] -= ci * py;
+            az_[j] -= ci * pz;
+        });
+        ax_[i] += fx;
+        ay_[i] += fy;
+        az_[i] += fz;
         pairs += local_pairs;
     });
     interactions_ += pairs.load();
+    const Real gx = static_cast<Real>(cfg_.gravity[0]), gy = static_cast<Real>(cfg_.gravity[1]),
+               gz = static_cast<Real>(cfg_.gravity[2]);
+    parallel_for(active_.size(), [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        if (fd.kind[i] != Kind::Fluid) return;
+        ax_[i] += gx;
+        ay_[i] += gy;
+        az_[i] += gz;
+    });
 }
 
 void Solver::evaluate() {

@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "debrisflow/core/density_diffusion.hpp"
@@ -106,6 +107,7 @@ private:
     void sort_and_bin();
     void update_pressure();
     void evaluate();
+    template <class Body> void for_each_slab_parallel(const Body& body) const;
     template <class Grad> void pass_strain_and_continuity(const Grad& grad);
     template <class Grad> void pass_momentum(const Grad& grad);
     double next_dt() const;
@@ -120,6 +122,8 @@ private:
     int body_count_ = 0;
 
     std::vector<std::uint32_t> active_;  // fluid + boundary particles near fluid (sorted order)
+    // ranges [begin, end) of active_ per z-slab, grouped by colour (see solver.cpp)
+    std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> slab_colours_;
     // work arrays (sorted order)
     std::vector<Real> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
     std::vector<Real> ax_, ay_, az_, drho_;
