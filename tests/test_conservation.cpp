@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "debrisflow/core/parallel.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
 #include "test_support.hpp"
 
@@ -85,6 +86,26 @@ TEST(Conservation, ResultsAreIdenticalForAFixedThreadCount) {
         ASSERT_EQ(a.id[i], b.id[i]);
         ASSERT_EQ(a.x[i], b.x[i]);
         ASSERT_EQ(a.vz[i], b.vz[i]);
+    }
+}
+
+TEST(Conservation, ResultsDoNotDependOnTheThreadCount) {
+    // pair sums follow a fixed slab order (solver.cpp), so 1 and 2 threads agree bit for bit
+    CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
+    auto run = [&](int threads) {
+        set_thread_count(threads);
+        auto s = test::make_solver(c);
+        test::run_until(*s, 0.01);
+        return s->particles();
+    };
+    const ParticleSet a = run(1), b = run(2);
+    set_thread_count(0);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a.id[i], b.id[i]);
+        ASSERT_EQ(a.x[i], b.x[i]);
+        ASSERT_EQ(a.vx[i], b.vx[i]);
+        ASSERT_EQ(a.rho[i], b.rho[i]);
     }
 }
 
