@@ -71,6 +71,11 @@ public:
 
     /// Cell coordinate of a position along axis a (clamped into the grid).
     int cell_coord(double v, int a) const;
+    /// (ix, iy, iz) of cell index c = ix + nx (iy + ny iz).
+    std::array<int, 3> cell_coords(std::uint32_t c) const {
+        const std::uint32_t nx = static_cast<std::uint32_t>(nc_[0]), ny = static_cast<std::uint32_t>(nc_[1]);
+        return {static_cast<int>(c % nx), static_cast<int>((c / nx) % ny), static_cast<int>(c / (nx * ny))};
+    }
 
 private:
     struct Row {  // one contiguous index range with the periodic shift of its images
@@ -171,21 +176,15 @@ void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real p
 template <class F>
 void NeighbourSearch::for_each_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z,
                                          const F& f) const {
-    const std::uint32_t c = cell_of_[i];
-    const int cx = static_cast<int>(c % nc_[0]);
-    const int cy = static_cast<int>((c / nc_[0]) % nc_[1]);
-    const int cz = static_cast<int>(c / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
-    scan_rows(cx, cy, cz, x[i], y[i], z[i], i, false, x, y, z, f);
+    const auto k = cell_coords(cell_of_[i]);
+    scan_rows(k[0], k[1], k[2], x[i], y[i], z[i], i, false, x, y, z, f);
 }
 
 template <class F>
 void NeighbourSearch::for_each_half_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z,
                                               const F& f) const {
-    const std::uint32_t c = cell_of_[i];
-    const int cx = static_cast<int>(c % nc_[0]);
-    const int cy = static_cast<int>((c / nc_[0]) % nc_[1]);
-    const int cz = static_cast<int>(c / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
-    scan_rows(cx, cy, cz, x[i], y[i], z[i], i, true, x, y, z, f);
+    const auto k = cell_coords(cell_of_[i]);
+    scan_rows(k[0], k[1], k[2], x[i], y[i], z[i], i, true, x, y, z, f);
 }
 
 template <class F>
@@ -198,8 +197,7 @@ void NeighbourSearch::for_each_point_neighbour(double px, double py, double pz, 
 template <class F>
 void NeighbourSearch::for_each_adjacent_cell(std::uint32_t c, const F& f) const {
     const int nx = nc_[0], ny = nc_[1], nz = nc_[2];
-    const int cx = static_cast<int>(c % nx), cy = static_cast<int>((c / nx) % ny),
-              cz = static_cast<int>(c / (static_cast<std::uint32_t>(nx) * ny));
+    const auto [cx, cy, cz] = cell_coords(c);
     for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
