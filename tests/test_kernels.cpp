@@ -62,3 +62,18 @@ TEST(Kernel, NamesRoundTripAndUnknownIsRejected) {
     EXPECT_EQ(kernel_from_name("cubic_spline"), KernelType::CubicSpline);
     EXPECT_THROW(kernel_from_name("gaussian"), std::invalid_argument);
 }
+
+#include "debrisflow/core/density_diffusion.hpp"
+#include "debrisflow/core/equation_of_state_tait.hpp"
+
+TEST(DensityDiffusion, HydrostaticDensityDifferenceMatchesTheInvertedTaitLaw) {
+    // rho^H_ji = rho0 ((1 + dp/B)^(1/7) - 1) exactly, against the series the solver uses
+    const tait::Params eos{1000.0, 20.0};
+    for (double dz : {-0.03, -0.005, 0.005, 0.03}) {
+        const double dp = 1000.0 * -9.81 * dz;  // rho0 g.(x_j - x_i) with g = (0, 0, -9.81)
+        const double exact = tait::density(dp, eos) - 1000.0;
+        const double s = dp / eos.b();
+        EXPECT_NEAR(density_diffusion::hydrostatic_density_difference(1000.0, s), exact, 1000.0 * std::abs(s * s * s))
+            << "dz = " << dz;
+    }
+}

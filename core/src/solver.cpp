@@ -134,8 +134,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     const DensityDiffusion diffusion = cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None;
     const Real diff_coef = static_cast<Real>(2.0 * cfg_.numerics.delta * h * cfg_.sound_speed);
     const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
-    // Fourtakas hydrostatic correction: rho^H_ji ~ rho0 s (1/7 - 3/49 s), s = rho0 g.(x_j - x_i)/B
-    // (series of density_diffusion::hydrostatic_density_difference).
+    // Fourtakas hydrostatic correction: s = rho0 g.(x_j - x_i)/B = -(g rho0/B).(x_i - x_j).
     const double gb = cfg_.rho0 / eos.b();
     const Real gx = static_cast<Real>(cfg_.gravity[0] * gb), gy = static_cast<Real>(cfg_.gravity[1] * gb),
                gz = static_cast<Real>(cfg_.gravity[2] * gb);
@@ -171,8 +170,8 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
                 if (diffusion == DensityDiffusion::Fourtakas) {
                     if (fluid_i && fluid_j) {
                         const Real s = -(gx * dx + gy * dy + gz * dz);  // rho0 g.(x_j - x_i) / B
-                        const Real hji = rho_ref * s * (Real(1.0 / 7.0) - Real(3.0 / 49.0) * s);
-                        const Real hij = -rho_ref * s * (Real(1.0 / 7.0) + Real(3.0 / 49.0) * s);
+                        const Real hji = density_diffusion::hydrostatic_density_difference(rho_ref, s);
+                        const Real hij = density_diffusion::hydrostatic_density_difference(rho_ref, -s);
                         add_i += w * (rhoi - rhoj + hji) * volj;
                         add_j += w * (rhoj - rhoi + hij) * voli;
                     }

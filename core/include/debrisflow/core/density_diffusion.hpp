@@ -19,18 +19,13 @@ std::string density_diffusion_name(DensityDiffusion d);
 
 namespace density_diffusion {
 
-/// Pair contribution to D_i (multiply by delta h c0 for drho_i/dt).
-/// drho_ij = rho_i - rho_j; hydro = rho^H_ji (0 for Molteni-Colagrossi); f = F(r); r2 = r^2.
-inline double pair_term(double drho_ij, double hydro, double f, double r2, double eta2, double vol_j) {
-    return 2.0 * (drho_ij + hydro) * f * r2 / (r2 + eta2) * vol_j;
-}
-
-/// rho^H_ji of Fourtakas et al. (2019): g_dot_xji = g . (x_j - x_i), b = Tait B, gamma = 7.
-/// Within one kernel support s = rho0 g.x/B = 7 g dz/Cs^2 is below 1e-2 for any sane Cs, so
+/// rho^H_ji of Fourtakas et al. (2019) from s = rho0 g.(x_j - x_i) / B (B: Tait B, gamma = 7).
+/// Within one kernel support s = 7 g dz / Cs^2 is below 1e-2 for any sane Cs, so
 /// (1+s)^(1/7) - 1 is evaluated by its series s/7 - 3 s^2/49 (relative error < s^2).
-inline double hydrostatic_density_difference(double rho0, double b, double g_dot_xji) {
-    const double s = rho0 * g_dot_xji / b;
-    return rho0 * s * (1.0 / 7.0 - 3.0 / 49.0 * s);
+/// The solver calls it in single precision inside the pair loop.
+template <class T>
+inline T hydrostatic_density_difference(T rho0, T s) {
+    return rho0 * s * (T(1.0 / 7.0) - T(3.0 / 49.0) * s);
 }
 
 }  // namespace density_diffusion
