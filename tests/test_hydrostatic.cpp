@@ -12,7 +12,6 @@ using namespace debrisflow;
 TEST(Hydrostatic, PressureVelocityAndWallForceAfterSettling) {
     const double dp = 0.02;
     CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", dp);
-    for (auto& w : c.walls) w.layers = 4;
     auto s = test::make_solver(c);
     const auto names = c.body_names();
     const std::size_t right = std::find(names.begin(), names.end(), "right_wall") - names.begin();

@@ -42,17 +42,44 @@ TEST(Kernel, VanishesAtSupportAndIsPositiveInside) {
     }
 }
 
-TEST(Kernel, GradientMatchesFiniteDifferenceAndIsAntisymmetric) {
+TEST(Kernel, GradientMatchesFiniteDifference) {
     for (KernelType t : {KernelType::WendlandC2, KernelType::CubicSpline}) {
         Kernel k{t, 0.05};
         for (double q : {0.1, 0.5, 0.9, 1.1, 1.5, 1.9}) {
             const double r = q * k.h, e = 1e-7;
             const double dwdr = (k.w(r + e) - k.w(r - e)) / (2 * e);
             EXPECT_NEAR(k.grad_factor(r) * r, dwdr, 1e-6 * std::abs(dwdr) + 1e-9) << kernel_name(t) << " q=" << q;
-            // grad_i W_ij = F(r) (x_i - x_j): swapping i and j flips the sign of x_i - x_j only.
-            const double xij[3] = {0.3 * r, -0.4 * r, std::sqrt(0.75) * r};
-            for (double c : xij) EXPECT_DOUBLE_EQ(k.grad_factor(r) * c, -(k.grad_factor(r) * -c));
             EXPECT_LT(k.grad_factor(r), 0.0);
+        }
+    }
+}
+
+TEST(Kernel, LatticeGradientSumsGiveZeroAndIdentity) {
+    // On a full lattice of spacing dp around particle i (h = 1.5 dp):
+    //   sum_j V_j grad_i W_ij = 0           (the gradient of a constant; needs antisymmetric pairs)
+    //   sum_j V_j (x_j - x_i) (x) grad_i W_ij = I   (the identity the velocity-gradient estimate uses)
+    // to 2% (the lattice sum of a kernel of support 3 dp, not the exact integral).
+    for (KernelType t : {KernelType::WendlandC2, KernelType::CubicSpline}) {
+        const double dp = 0.01;
+        Kernel k{t, 1.5 * dp};
+        double g[3] = {0, 0, 0}, m[3][3] = {{0}};
+        const int n = 4;
+        for (int a = -n; a <= n; ++a)
+            for (int b = -n; b <= n; ++b)
+                for (int c = -n; c <= n; ++c) {
+                    // x_i - x_j: i sits off the lattice, so every lattice point is a neighbour and the
+                    // lattice is not symmetric about it
+                    const double d[3] = {0.0013 - a * dp, -0.0021 - b * dp, 0.0007 - c * dp};
+                    const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                    const double f = k.grad_factor(r) * dp * dp * dp;
+                    for (int u = 0; u < 3; ++u) {
+                        g[u] += f * d[u];
+                        for (int v = 0; v < 3; ++v) m[u][v] += -d[u] * f * d[v];
+                    }
+                }
+        for (int u = 0; u < 3; ++u) {
+            EXPECT_NEAR(g[u] * k.h, 0.0, 0.02) << kernel_name(t);
+            for (int v = 0; v < 3; ++v) EXPECT_NEAR(m[u][v], u == v ? 1.0 : 0.0, 0.02) << kernel_name(t);
         }
     }
 }

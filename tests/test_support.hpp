@@ -3,6 +3,7 @@
 // resolution, run it in-process.
 #include <functional>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "debrisflow/core/solver.hpp"
@@ -13,16 +14,17 @@ namespace debrisflow::test {
 /// Path of a file under data-samples/ (DEBRISFLOW_SAMPLES is set by CMake).
 inline std::string sample(const std::string& rel) { return std::string(DEBRISFLOW_SAMPLES) + "/" + rel; }
 
-/// Loads a case file; dp > 0 overrides numerics.dp (the sound speed and walls follow the case).
+/// Loads a case file; dp > 0 overrides numerics.dp the way `--set numerics.dp=...` does (the
+/// sound speed, wall layers and every check follow from the case).
 inline CaseDefinition load_sample(const std::string& rel, double dp = 0.0) {
-    CaseDefinition c = load_case(sample(rel));
+    std::vector<std::string> overrides;
     if (dp > 0.0) {
-        c.solver.dp = dp;
-        for (auto& w : c.walls)
-            if (w.type == WallBlock::Type::Tank)
-                w.layers = static_cast<int>(std::ceil(2.0 * c.solver.h() / dp));
+        std::ostringstream o;
+        o.precision(17);
+        o << "numerics.dp=" << dp;
+        overrides.push_back(o.str());
     }
-    return c;
+    return load_case(sample(rel), overrides);
 }
 
 inline std::unique_ptr<Solver> make_solver(const CaseDefinition& c) {

@@ -13,8 +13,6 @@ namespace debrisflow {
 
 namespace {
 
-constexpr std::size_t kBlock = 256;  // particles per parallel work item
-
 // Gradient factors F(r) = (dW/dr)/r in single precision for the pair loops.
 struct WendlandGrad {
     Real inv_h, k;  // k = -105/(16 pi h^5)
@@ -352,39 +350,31 @@ void Solver::restore_start_of_step() {
     update_pressure();
 }
 
-void Solver::check_state() {
+// Why fluid particle i is in an invalid state, or nullptr.
+const char* Solver::invalid_state(std::size_t i) const {
+    if (ps_.kind[i] != Kind::Fluid) return nullptr;
+    const Real v[7] = {ps_.x[i], ps_.y[i], ps_.z[i], ps_.vx[i], ps_.vy[i], ps_.vz[i], ps_.rho[i]};
+    for (Real c : v)
+        if (!std::isfinite(c)) return "non-finite value (NaN or Inf)";
+    static const char* left[3] = {"left the domain along x", "left the domain along y", "left the domain along z"};
     const Domain& dom = cfg_.domain;
-    // First offending particle in storage order: deterministic and cheap to find serially
-    // because the scan stops early only on failure.
-    const double bad = parallel_max(ps_.size(), -1.0, [&](std::size_t i) {
-        if (ps_.kind[i] != Kind::Fluid) return -1.0;
-        const Real v[7] = {ps_.x[i], ps_.y[i], ps_.z[i], ps_.vx[i], ps_.vy[i], ps_.vz[i], ps_.rho[i]};
-        for (Real c : v)
-            if (!std::isfinite(c)) return 1.0;
-        const Real pos[3] = {ps_.x[i], ps_.y[i], ps_.z[i]};
-        for (int a = 0; a < 3; ++a)
-            if (!dom.periodic[a] && (pos[a] < dom.lo[a] || pos[a] > dom.hi[a])) return 1.0;
-        return -1.0;
-    });
+    for (int a = 0; a < 3; ++a)
+        if (!dom.periodic[a] && (v[a] < dom.lo[a] || v[a] > dom.hi[a])) return left[a];
+    return nullptr;
+}
+
+void Solver::check_state() {
+    // Parallel scan for any failure; then the first offender in storage order (deterministic).
+    const double bad = parallel_max(ps_.size(), -1.0, [&](std::size_t i) { return invalid_state(i) ? 1.0 : -1.0; });
     if (bad < 0.0) return;
-    for (std::size_t i = 0; i < ps_.size(); ++i) {
-        if (ps_.kind[i] != Kind::Fluid) continue;
-        std::string reason;
-        const Real v[7] = {ps_.x[i], ps_.y[i], ps_.z[i], ps_.vx[i], ps_.vy[i], ps_.vz[i], ps_.rho[i]};
-        for (Real c : v)
-            if (!std::isfinite(c)) reason = "non-finite value (NaN or Inf)";
-        const Real pos[3] = {ps_.x[i], ps_.y[i], ps_.z[i]};
-        for (int a = 0; a < 3 && reason.empty(); ++a)
-            if (!dom.periodic[a] && (pos[a] < dom.lo[a] || pos[a] > dom.hi[a]))
-                reason = std::string("left the domain along ") + "xyz"[a];
-        if (reason.empty()) continue;
-        std::ostringstream msg;
-        msg << "unstable run at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: " << reason << ": "
-            << describe_particle(ps_, i);
-        const std::uint32_t id = ps_.id[i];
-        restore_start_of_step();
-        throw SimulationError(msg.str(), steps_ + 1, time_ + dt_, id);
-    }
+    std::size_t i = 0;
+    while (!invalid_state(i)) ++i;
+    std::ostringstream msg;
+    msg << "unstable run at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: " << invalid_state(i) << ": "
+        << describe_particle(ps_, i);
+    const std::uint32_t id = ps_.id[i];
+    restore_start_of_step();
+    throw SimulationError(msg.str(), steps_ + 1, time_ + dt_, id);
 }
 
 void Solver::step() {
@@ -490,14 +480,22 @@ Diagnostics Solver::diagnostics() const {
 }
 
 double Solver::bytes_per_particle() const {
-    // particle set: 9 Real arrays + kind + body + id; solver: 30 Real arrays; search: cell_of + sort order;
-    // active list (at most one index per particle).
-    const double ps = 9 * sizeof(Real) + sizeof(Kind) + sizeof(std::uint16_t) + sizeof(std::uint32_t);
-    const double work = 30 * sizeof(Real);
-    const double search = 2 * sizeof(std::uint32_t);
-    const double active = sizeof(std::uint32_t) * double(active_.size()) / std::max<std::size_t>(1, ps_.size());
-    const double cells = sizeof(std::uint32_t) * double(search_.cell_count()) / std::max<std::size_t>(1, ps_.size());
-    return ps + work + search + active + cells;
+    // Everything held per particle, counted from the arrays themselves.
+    std::size_t bytes = 0;
+    auto add = [&](const auto& v) { bytes += v.size() * sizeof(v[0]); };
+    for (const auto* v : {&ps_.x, &ps_.y, &ps_.z, &ps_.vx, &ps_.vy, &ps_.vz, &ps_.rho, &ps_.p, &ps_.mass})
+        add(*v);
+    add(ps_.kind);
+    add(ps_.body);
+    add(ps_.id);
+    for (const auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_,
+                          &tzz_, &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_})
+        add(*v);
+    for (const auto& l : l_) add(l);
+    add(active_);
+    bytes += search_.bytes();
+    bytes += ps_.size() * sizeof(std::uint32_t);  // the sort permutation built each step
+    return double(bytes) / double(std::max<std::size_t>(1, ps_.size()));
 }
 
 }  // namespace debrisflow

@@ -313,7 +313,6 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     RheologyParams& r = cfg.rheology;
     r.law = rheology_from_name(
         mat.string_or("rheology", "", {"newtonian", "bingham", "herschel_bulkley", "hbp", "modified_hbp"}));
-    const bool yield = r.law != Rheology::Newtonian;
     r.mu = mat.number("mu", 0.0, 1e9, "Pa s^n");
     r.n = (r.law == Rheology::HerschelBulkley || r.law == Rheology::HBP || r.law == Rheology::ModifiedHBP)
               ? mat.number_or("n", 1.0, 0.05, 5.0, "")
@@ -335,7 +334,6 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
                                    " law diverges at rest and needs a cap on mu_eff (required)");
         cfg.numerics.mu_max = mat.number("mu_max", 0.0, kInf, "Pa s", nullptr, true);
     }
-    (void)yield;
     mat.reject_unknown();
 
     // Fluid blocks.

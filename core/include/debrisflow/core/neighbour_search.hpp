@@ -43,6 +43,11 @@ public:
     void build(const Real* x, const Real* y, const Real* z, std::size_t n);
 
     double support() const { return support_; }
+    /// Memory held by the index [bytes].
+    std::size_t bytes() const {
+        return cell_of_.size() * sizeof(std::uint32_t) + cell_start_.size() * sizeof(std::uint32_t) +
+               xkey_.size() * sizeof(Real);
+    }
     /// Points may have moved by up to `drift` since build() (e.g. the half step of a
     /// predictor-corrector); the x-window of each row is widened by it.
     void set_drift(double drift) { drift_ = static_cast<Real>(drift); }

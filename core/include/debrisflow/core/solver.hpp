@@ -91,7 +91,8 @@ public:
     std::size_t active_count() const { return active_.size(); }
     /// Pair interactions evaluated since construction (both passes), for the benchmark.
     std::uint64_t interactions() const { return interactions_; }
-    /// Bytes held per particle by the particle set, the solver's work arrays and the cell index.
+    /// Bytes held per particle by the particle set, the solver's work arrays and the cell index
+    /// (measured from the array sizes).
     double bytes_per_particle() const;
 
     /// Restores time and step count (resume from a snapshot).
@@ -112,6 +113,7 @@ private:
     template <class Grad> void pass_momentum(const Grad& grad);
     double next_dt() const;
     void check_state();
+    const char* invalid_state(std::size_t i) const;
     void restore_start_of_step();
 
     SolverConfig cfg_;
