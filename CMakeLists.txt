@@ -17,6 +17,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(terrain)
+add_subdirectory(structures)
 add_subdirectory(scenarios)
 add_subdirectory(app)
 

@@ -8,6 +8,8 @@
 #include "bench.hpp"
 #include "debrisflow/scenarios/output.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/synthetic_catchment.hpp"
 
 namespace {
 // Ctrl-C / kill: finish the current step, write a checkpoint, stop (a second signal kills).
@@ -50,6 +52,25 @@ int main(int argc, char** argv) {
     bench->add_option("--warmup", warmup, "Untimed steps first")->check(CLI::NonNegativeNumber);
     bench->add_option("--json", json_path, "Write the records as JSON");
 
+    auto* check = app.add_subcommand("check", "Validate a case file without running: particle counts and memory");
+    std::string check_path;
+    std::vector<std::string> check_overrides;
+    check->add_option("case", check_path, "Case file (TOML)")->required();
+    check->add_option("--set", check_overrides, "Override a case value: table.key=value");
+
+    auto* terrain = app.add_subcommand("terrain", "Terrain tools");
+    terrain->require_subcommand(1);
+    auto* synth = terrain->add_subcommand("synth", "Write a synthetic torrent-catchment DEM (GeoTIFF)");
+    debrisflow::CatchmentParams cp;
+    std::string synth_out;
+    synth->add_option("--out", synth_out, "GeoTIFF to write")->required();
+    synth->add_option("--cell", cp.cell, "Cell size [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--width", cp.width, "Valley width [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--upper-slope", cp.upper_slope_deg, "Upper channel slope [deg]")->capture_default_str()->check(CLI::Range(1.0, 59.0));
+    synth->add_option("--middle-slope", cp.middle_slope_deg, "Middle reach slope [deg]")->capture_default_str()->check(CLI::Range(1.0, 59.0));
+    synth->add_option("--fan-slope", cp.fan_slope_deg, "Fan slope [deg]")->capture_default_str()->check(CLI::Range(1.0, 59.0));
+    synth->add_option("--crs", cp.crs, "CRS of the map coordinates")->capture_default_str();
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) {
@@ -65,6 +86,22 @@ int main(int argc, char** argv) {
                 std::cerr << "error: " << r.error << "\n(last good state written to " << out_dir << ")\n";
                 return 3;
             }
+        } else if (*check) {
+            const auto c = debrisflow::load_case(check_path, check_overrides);
+            const auto ps = debrisflow::build_particles(c);
+            const std::size_t fluid = ps.count(debrisflow::Kind::Fluid);
+            std::cout << check_path << ": valid\n  " << fluid << " fluid + " << ps.size() - fluid
+                      << " boundary particles at dp = " << c.solver.dp << " m, Cs = " << c.solver.sound_speed << " m/s\n";
+            debrisflow::describe_scene(c, std::cout);
+            const debrisflow::Domain& d = c.solver.domain;
+            const double support = 2.0 * c.solver.h();
+            double cells = 1.0;
+            for (int a = 0; a < 3; ++a) cells *= std::max(1.0, std::floor(d.length(a) / support));
+            // ~180 bytes per particle (docs/performance.md) and 4 bytes per neighbour cell
+            std::cout << "  estimated memory: " << (180.0 * ps.size() + 4.0 * cells) / 1048576.0 << " MiB\n";
+        } else if (*synth) {
+            debrisflow::write_geotiff(synth_out, debrisflow::synthetic_catchment(cp), "elevation [m]");
+            std::cout << synth_out << "\n";
         } else if (*bench) {
             const auto recs = debrisflow::run_bench(dps, rheologies, bench_threads, steps, warmup);
             if (!json_path.empty()) {

@@ -4,6 +4,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libvtk9-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev
+  libgdal-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

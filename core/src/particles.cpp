@@ -33,7 +33,7 @@ void ParticleSet::add(double px, double py, double pz, double mass_, double rho_
 namespace {
 template <class T>
 void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
-    tmp.resize(v.size());
+    tmp.resize(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
     v.swap(tmp);
 }

@@ -49,16 +49,49 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
         else if (ps_.body[i] >= body_count)
             throw std::invalid_argument("solver: boundary particle with body id beyond body_count");
     }
-    const std::size_t n = ps_.size();
-    for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
-                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_})
-        v->assign(n, 0);
-    for (auto& l : l_) l.assign(n, 0);
+    resize_work_arrays();
     body_force_.assign(static_cast<std::size_t>(body_count), {0.0, 0.0, 0.0});
     update_pressure();
 }
 
+void Solver::resize_work_arrays() {
+    const std::size_t n = ps_.size();
+    for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
+                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_})
+        v->resize(n, 0);
+    for (auto& l : l_) l.resize(n, 0);
+}
+
+// Open boundaries: fluid particles outside the domain along a non-periodic axis leave the run.
+void Solver::remove_outflow() {
+    if (!cfg_.domain.outflow) return;
+    const Domain& dom = cfg_.domain;
+    auto outside = [&](std::size_t i) {
+        if (ps_.kind[i] != Kind::Fluid) return false;
+        const Real v[3] = {ps_.x[i], ps_.y[i], ps_.z[i]};
+        for (int a = 0; a < 3; ++a)
+            if (!dom.periodic[a] && (v[a] < dom.lo[a] || v[a] > dom.hi[a])) return true;
+        return false;
+    };
+    std::vector<std::uint32_t> keep;
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+        if (outside(i)) outflow_mass_ += ps_.mass[i];
+        else keep.push_back(static_cast<std::uint32_t>(i));
+    }
+    if (keep.size() == ps_.size()) return;
+    ps_.permute(keep);
+    std::vector<Real> tmp(keep.size());
+    for (auto* v : {&mu_, &gd_}) {
+        for (std::size_t i = 0; i < keep.size(); ++i) tmp[i] = (*v)[keep[i]];
+        v->swap(tmp);
+        tmp.resize(keep.size());
+    }
+    resize_work_arrays();
+    n_fluid_ = ps_.count(Kind::Fluid);
+}
+
 void Solver::sort_and_bin() {
+    remove_outflow();
     const auto order = search_.sort_order(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
     ps_.permute(order);
     search_.build(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
@@ -358,6 +391,7 @@ const char* Solver::invalid_state(std::size_t i) const {
         if (!std::isfinite(c)) return "non-finite value (NaN or Inf)";
     static const char* left[3] = {"left the domain along x", "left the domain along y", "left the domain along z"};
     const Domain& dom = cfg_.domain;
+    if (dom.outflow) return nullptr;  // removed at the next step instead
     for (int a = 0; a < 3; ++a)
         if (!dom.periodic[a] && (v[a] < dom.lo[a] || v[a] > dom.hi[a])) return left[a];
     return nullptr;

@@ -8,178 +8,12 @@
 #include <set>
 #include <sstream>
 
-#define TOML_EXCEPTIONS 1
-#include <toml++/toml.h>
+#include "terrain_scene.hpp"
+#include "toml_section.hpp"
 
 namespace debrisflow {
 
 namespace {
-
-// A TOML table that records which keys were read, so unknown keys can be reported.
-class Section {
-public:
-    Section(const toml::table* t, std::string prefix, const std::string& file)
-        : t_(t), prefix_(std::move(prefix)), file_(file) {}
-
-    bool present() const { return t_ != nullptr; }
-    bool has(const std::string& key) const { return t_ && t_->contains(key); }
-
-    [[noreturn]] void fail(const std::string& key, const std::string& expected) const {
-        throw CaseError(file_ + ": key '" + path(key) + "': expected " + expected);
-    }
-    std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
-
-    const toml::node* node(const std::string& key) {
-        seen_.insert(key);
-        return t_ ? t_->get(key) : nullptr;
-    }
-
-    double number(const std::string& key, double lo, double hi, const std::string& unit, const double* def = nullptr,
-                  bool lo_open = false) {
-        const toml::node* n = node(key);
-        if (!n) {
-            if (def) return *def;
-            fail(key, "a number" + range_text(lo, hi, unit, lo_open) + " (required)");
-        }
-        double v;
-        if (auto d = n->value_exact<double>()) v = *d;
-        else if (auto i = n->value_exact<int64_t>()) v = static_cast<double>(*i);
-        else fail(key, "a number" + range_text(lo, hi, unit, lo_open) + ", got " + type_name(*n));
-        if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo))
-            fail(key, "a number" + range_text(lo, hi, unit, lo_open) + ", got " + fmt(v));
-        return v;
-    }
-    double number_or(const std::string& key, double def, double lo, double hi, const std::string& unit,
-                     bool lo_open = false) {
-        return number(key, lo, hi, unit, &def, lo_open);
-    }
-    int integer_or(const std::string& key, int def, int lo, int hi) {
-        const toml::node* n = node(key);
-        if (!n) return def;
-        auto i = n->value_exact<int64_t>();
-        if (!i || *i < lo || *i > hi)
-            fail(key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + describe(*n));
-        return static_cast<int>(*i);
-    }
-    bool boolean_or(const std::string& key, bool def) {
-        const toml::node* n = node(key);
-        if (!n) return def;
-        auto b = n->value_exact<bool>();
-        if (!b) fail(key, "true or false, got " + describe(*n));
-        return *b;
-    }
-    std::string string_or(const std::string& key, const std::string& def, const std::vector<std::string>& allowed) {
-        const toml::node* n = node(key);
-        if (!n) {
-            if (!def.empty()) return def;
-            fail(key, "a string (required)");
-        }
-        auto s = n->value_exact<std::string>();
-        if (!s) fail(key, "a string, got " + describe(*n));
-        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
-            fail(key, "one of " + join(allowed) + ", got \"" + *s + "\"");
-        return *s;
-    }
-    std::array<double, 3> vec3(const std::string& key, const std::array<double, 3>* def, const std::string& unit) {
-        const toml::node* n = node(key);
-        if (!n) {
-            if (def) return *def;
-            fail(key, "an array of 3 numbers [" + unit + "] (required)");
-        }
-        const toml::array* a = n->as_array();
-        if (!a || a->size() != 3) fail(key, "an array of 3 numbers [" + unit + "], got " + describe(*n));
-        std::array<double, 3> v{};
-        for (std::size_t k = 0; k < 3; ++k) {
-            const toml::node& e = *a->get(k);
-            if (auto d = e.value_exact<double>()) v[k] = *d;
-            else if (auto i = e.value_exact<int64_t>()) v[k] = static_cast<double>(*i);
-            else fail(key, "an array of 3 numbers [" + unit + "], got " + describe(*n));
-            if (!std::isfinite(v[k])) fail(key, "finite numbers");
-        }
-        return v;
-    }
-    std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& allowed,
-                                     const std::vector<std::string>& def) {
-        const toml::node* n = node(key);
-        if (!n) return def;
-        const toml::array* a = n->as_array();
-        if (!a) fail(key, "an array of strings from " + join(allowed));
-        std::vector<std::string> out;
-        for (const auto& e : *a) {
-            auto s = e.value_exact<std::string>();
-            if (!s || std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
-                fail(key, "an array of strings from " + join(allowed) + ", got " + describe(*n));
-            out.push_back(*s);
-        }
-        return out;
-    }
-    /// Throws on any key that was not read.
-    void reject_unknown() const {
-        if (!t_) return;
-        for (const auto& [k, v] : *t_) {
-            const std::string key(k.str());
-            if (!seen_.count(key)) {
-                std::string known;
-                for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
-                throw CaseError(file_ + ": unknown key '" + path(key) + "' (known keys here: " + known + ")");
-            }
-        }
-    }
-
-    static std::string fmt(double v) {
-        std::ostringstream s;
-        s << v;
-        return s.str();
-    }
-    static std::string join(const std::vector<std::string>& v) {
-        std::string s;
-        for (const auto& e : v) s += (s.empty() ? "\"" : ", \"") + e + "\"";
-        return s;
-    }
-
-private:
-    static std::string type_name(const toml::node& n) {
-        switch (n.type()) {
-            case toml::node_type::string: return "a string";
-            case toml::node_type::boolean: return "a boolean";
-            case toml::node_type::array: return "an array";
-            case toml::node_type::table: return "a table";
-            default: return "a value of another type";
-        }
-    }
-    static std::string describe(const toml::node& n) {
-        std::ostringstream s;
-        if (n.is_string()) s << '"' << *n.value<std::string>() << '"';
-        else if (n.is_table() || n.is_array()) s << type_name(n);
-        else n.visit([&](auto&& v) { s << v; });
-        return s.str();
-    }
-    static std::string range_text(double lo, double hi, const std::string& unit, bool lo_open) {
-        std::string r;
-        if (lo > -1e300 && hi < 1e300) r = std::string(" in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
-        else if (lo > -1e300) r = std::string(lo_open ? " > " : " >= ") + fmt(lo);
-        else if (hi < 1e300) r = " <= " + fmt(hi);
-        if (!unit.empty()) r += " [" + unit + "]";
-        return r;
-    }
-
-    const toml::table* t_;
-    std::string prefix_;
-    const std::string& file_;
-    std::set<std::string> seen_;
-};
-
-constexpr double kInf = 1e308;
-
-Section section(const toml::table& root, const std::string& name, const std::string& file, bool required) {
-    const toml::node* n = root.get(name);
-    if (!n) {
-        if (required) throw CaseError(file + ": missing table [" + name + "]");
-        return Section(nullptr, name, file);
-    }
-    if (!n->is_table()) throw CaseError(file + ": key '" + name + "': expected a table [" + name + "]");
-    return Section(n->as_table(), name, file);
-}
 
 Box read_box(Section& s, const std::string& file) {
     Box b;
@@ -192,20 +26,6 @@ Box read_box(Section& s, const std::string& file) {
     return b;
 }
 
-std::vector<const toml::table*> array_of_tables(const toml::table& root, const std::string& name,
-                                                const std::string& file) {
-    std::vector<const toml::table*> out;
-    const toml::node* n = root.get(name);
-    if (!n) return out;
-    const toml::array* a = n->as_array();
-    if (!a) throw CaseError(file + ": key '" + name + "': expected an array of tables [[" + name + "]]");
-    for (const auto& e : *a) {
-        if (!e.is_table()) throw CaseError(file + ": key '" + name + "': expected an array of tables [[" + name + "]]");
-        out.push_back(e.as_table());
-    }
-    return out;
-}
-
 bool inside_domain(const Box& b, const Domain& d) {
     for (int a = 0; a < 3; ++a)
         if (b.lo[a] < d.lo[a] - 1e-12 || b.hi[a] > d.hi[a] + 1e-12) return false;
@@ -215,6 +35,7 @@ bool inside_domain(const Box& b, const Domain& d) {
 }  // namespace
 
 std::vector<std::string> CaseDefinition::body_names() const {
+    if (terrain) return terrain->body_names;
     std::vector<std::string> names;
     for (const auto& w : walls)
         if (std::find(names.begin(), names.end(), w.name) == names.end()) names.push_back(w.name);
@@ -245,12 +66,23 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         if (!t) throw CaseError("--set '" + o + "': " + file + " has no table [" + table + "]");
         t->insert_or_assign(key, *value.get("v"));
     }
-    static const std::set<std::string> tables = {"case", "domain", "physics", "material", "sound", "numerics", "fluid",
-                                                 "wall", "output"};
+    static const std::set<std::string> tables = {"case",  "domain", "physics", "material", "sound",     "numerics",
+                                                 "fluid", "wall",   "output",  "terrain",  "release",   "check_dam",
+                                                 "platform", "basin"};
     for (const auto& [k, v] : root)
         if (!tables.count(std::string(k.str())))
             throw CaseError(file + ": unknown key '" + std::string(k.str()) +
-                            "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output)");
+                            "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output, "
+                            "terrain, release, check_dam, platform, basin)");
+    const bool on_terrain = root.contains("terrain");
+    if (on_terrain)
+        for (const char* t : {"domain", "fluid", "wall"})
+            if (root.contains(t))
+                throw CaseError(file + ": key '" + t + "': not allowed in a terrain case (the domain comes from the area of "
+                                "interest, the fluid from [release], the walls from the structures)");
+    if (!on_terrain)
+        for (const char* t : {"release", "check_dam", "platform", "basin"})
+            if (root.contains(t)) throw CaseError(file + ": key '" + t + "': needs a [terrain] table");
 
     CaseDefinition c;
     c.source = file;
@@ -260,9 +92,10 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     c.name = cs.string_or("name", "case", {});
     cs.reject_unknown();
 
-    Section dom = section(root, "domain", file, true);
-    cfg.domain.lo = dom.vec3("min", nullptr, "m");
-    cfg.domain.hi = dom.vec3("max", nullptr, "m");
+    Section dom = section(root, "domain", file, !on_terrain);
+    if (on_terrain) cfg.domain.hi = {kInf, kInf, kInf};
+    else cfg.domain.lo = dom.vec3("min", nullptr, "m");
+    if (!on_terrain) cfg.domain.hi = dom.vec3("max", nullptr, "m");
     for (int a = 0; a < 3; ++a)
         if (!(cfg.domain.hi[a] > cfg.domain.lo[a]))
             throw CaseError(file + ": key 'domain.max': expected max > min on every axis");
@@ -276,6 +109,8 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     const double g = std::sqrt(cfg.gravity[0] * cfg.gravity[0] + cfg.gravity[1] * cfg.gravity[1] +
                                cfg.gravity[2] * cfg.gravity[2]);
     if (g > 100.0) throw CaseError(file + ": key 'physics.gravity': expected |g| <= 100 m/s2 (units are m/s2)");
+    if (on_terrain && (cfg.gravity[0] != 0.0 || cfg.gravity[1] != 0.0 || !(cfg.gravity[2] < 0.0)))
+        throw CaseError(file + ": key 'physics.gravity': expected [0, 0, -g] on terrain (the DEM gives the slopes)");
 
     Section num = section(root, "numerics", file, true);
     cfg.dp = num.number("dp", 0.0, kInf, "m", nullptr, true);
@@ -336,6 +171,8 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     }
     mat.reject_unknown();
 
+    if (on_terrain) load_terrain_scene(root, file, c);
+
     // Fluid blocks.
     for (const toml::table* t : array_of_tables(root, "fluid", file)) {
         Section s(t, "fluid", file);
@@ -348,7 +185,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         if (!inside_domain(f.box, cfg.domain)) throw CaseError(file + ": a [[fluid]] box lies outside [domain]");
         c.fluids.push_back(f);
     }
-    if (c.fluids.empty()) throw CaseError(file + ": key 'fluid': expected at least one [[fluid]] box");
+    if (c.fluids.empty() && !on_terrain) throw CaseError(file + ": key 'fluid': expected at least one [[fluid]] box");
 
     // Walls.
     const int min_layers = static_cast<int>(std::ceil(2.0 * cfg.h() / cfg.dp));
@@ -387,6 +224,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
             }
             hmax = std::max(hmax, top - bot);
         }
+        if (c.terrain) hmax = c.terrain->plan.max_height_m;
         hmax = snd.number_or("h_max", hmax, 0.0, 1e5, "m", true);
         if (g <= 0.0) throw CaseError(file + ": key 'sound.speed': expected a sound speed when gravity is zero");
         cfg.sound_speed = beta * std::sqrt(g * hmax);
@@ -449,6 +287,11 @@ void initialise_wall_pressure(ParticleSet& ps, const CaseDefinition& c) {
 
 ParticleSet build_particles(const CaseDefinition& c) {
     const SolverConfig& cfg = c.solver;
+    if (c.terrain) {
+        ParticleSet ps = c.terrain->particles;
+        add_release_particles(ps, c.terrain->columns, c.terrain->plan, cfg.rho0, -cfg.gravity[2], cfg.sound_speed);
+        return ps;
+    }
     ParticleBuilder b(cfg.dp, cfg.rho0);
     const auto names = c.body_names();
     for (const auto& w : c.walls) {

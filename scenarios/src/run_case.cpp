@@ -14,6 +14,8 @@
 #include "debrisflow/core/parallel.hpp"
 #include "debrisflow/scenarios/checkpoint.hpp"
 #include "debrisflow/scenarios/output.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/vector_io.hpp"
 
 namespace debrisflow {
 
@@ -27,7 +29,66 @@ std::string snapshot_name(int k) {
     return s.str();
 }
 
+// The scene of a terrain case as JSON (summary.json "terrain").
+nlohmann::json terrain_json(const TerrainScene& t) {
+    nlohmann::json j;
+    j["dem"] = t.dem_path;
+    j["crs"] = crs_label(t.dem.crs_wkt);
+    j["origin_m"] = {t.columns.frame.ox, t.columns.frame.oy, t.columns.frame.oz};
+    j["columns"] = t.columns.active_columns();
+    j["terrain_particles"] = t.terrain.particles;
+    j["terrain_layers"] = {t.terrain.min_layers, t.terrain.max_layers};
+    j["release"] = {{"particles", t.plan.particles},
+                    {"area_m2", t.plan.area_m2},
+                    {"depth_m", t.plan.depth_m},
+                    {"requested_volume_m3", t.plan.requested_volume_m3},
+                    {"realised_volume_m3", t.plan.realised_volume_m3},
+                    {"max_height_m", t.plan.max_height_m}};
+    nlohmann::json st = nlohmann::json::array();
+    for (const auto& b : t.built) {
+        nlohmann::json e{{"name", b.name}, {"type", b.type}};
+        if (b.body >= 0) {
+            e["body"] = b.body;
+            e["particles"] = b.particles;
+            e["crest_elevation_m"] = b.crest_elevation;
+            e["thickness_m"] = b.thickness_m;
+        }
+        if (b.type == "check_dam") {
+            e["face_area_m2"] = b.face_area_m2;
+            e["downstream_normal"] = b.downstream;
+        } else {
+            e["target_elevation_m"] = b.target_elevation;
+            e["cut_m3"] = b.cut_m3;
+            e["fill_m3"] = b.fill_m3;
+        }
+        st.push_back(e);
+    }
+    j["structures"] = st;
+    j["warnings"] = t.warnings;
+    return j;
+}
+
+void print_scene(const TerrainScene& t, std::ostream& out) {
+    out << "  terrain: " << t.dem_path << " in " << crs_label(t.dem.crs_wkt) << ", " << t.columns.active_columns()
+        << " columns, " << t.terrain.particles << " terrain particles (" << t.terrain.min_layers << "-"
+        << t.terrain.max_layers << " layers)\n";
+    out << "  release: " << t.plan.particles << " particles, requested " << t.plan.requested_volume_m3
+        << " m3, realised " << t.plan.realised_volume_m3 << " m3 (N dp^3)\n";
+    for (const auto& b : t.built)
+        out << "  " << b.type << " '" << b.name << "': "
+            << (b.body >= 0 ? std::to_string(b.particles) + " particles" : std::string("terrain edit"))
+            << (b.type == "check_dam" ? ", crest " + std::to_string(b.crest_elevation) + " m, face " +
+                                            std::to_string(b.face_area_m2) + " m2"
+                                      : "")
+            << "\n";
+    for (const auto& w : t.warnings) out << "  warning: " << w << "\n";
+}
+
 }  // namespace
+
+void describe_scene(const CaseDefinition& c, std::ostream& out) {
+    if (c.terrain) print_scene(*c.terrain, out);
+}
 
 RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     set_thread_count(opt.threads);
@@ -48,7 +109,15 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (opt.progress) {
         std::cerr << c.name << ": " << res.fluid_particles << " fluid + " << res.boundary_particles
                   << " boundary particles, dp = " << c.solver.dp << " m, Cs = " << c.solver.sound_speed << " m/s\n";
+        describe_scene(c, std::cerr);
         if (resuming) std::cerr << "  resuming from " << checkpoint_path << " at t = " << start.time << " s\n";
+    }
+    if (c.terrain && !resuming) {  // the edited terrain and the structures, for QGIS
+        write_geotiff((fs::path(opt.out_dir) / "terrain_edited.tif").string(), c.terrain->edited, "edited terrain elevation [m]");
+        std::vector<std::pair<std::string, Polygon>> fp;
+        for (const auto& b : c.terrain->built) fp.emplace_back(b.name, b.footprint);
+        for (const auto& p : c.terrain->release.area) fp.emplace_back("release", p);
+        write_polygons((fs::path(opt.out_dir) / "structures.geojson").string(), fp, c.terrain->dem.crs_wkt, "structures");
     }
     Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
     solver.set_clock(start.time, start.steps);
@@ -163,6 +232,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     j["mass_start_kg"] = res.mass_start;
     j["mass_end_kg"] = res.mass_end;
     j["bodies"] = names;
+    if (c.terrain) {
+        j["terrain"] = terrain_json(*c.terrain);
+        j["outflow_mass_kg"] = solver.outflow_mass();
+    }
     write_file_atomic((fs::path(opt.out_dir) / "summary.json").string(), j.dump(2) + "\n");
     if (opt.progress)
         std::cerr << c.name << ": " << (res.ok ? "completed" : (res.interrupted ? "interrupted" : "UNSTABLE")) << " at t = " << res.time << " s after "

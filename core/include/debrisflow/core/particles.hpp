@@ -27,7 +27,7 @@ struct ParticleSet {
     void reserve(std::size_t n);
     /// Appends one particle at rest; id = current size.
     void add(double px, double py, double pz, double mass_, double rho_, Kind k, std::uint16_t body_);
-    /// Reorders every array: new[i] = old[order[i]].
+    /// Reorders every array: new[i] = old[order[i]] (a shorter order drops the particles it omits).
     void permute(const std::vector<std::uint32_t>& order);
     double total_mass() const;
 };

@@ -97,6 +97,9 @@ public:
 
     /// Restores time and step count (resume from a snapshot).
     void set_clock(double time, std::size_t steps) { time_ = time; steps_ = steps; }
+    /// Fluid mass removed through open boundaries (Domain::outflow) so far [kg].
+    double outflow_mass() const { return outflow_mass_; }
+    void set_outflow_mass(double m) { outflow_mass_ = m; }
 
 private:
     // Read-only views of the fields the pair loops read.
@@ -106,6 +109,8 @@ private:
     };
     Fields fields() const;
     void sort_and_bin();
+    void remove_outflow();
+    void resize_work_arrays();
     void update_pressure();
     void evaluate();
     template <class Body> void for_each_slab_parallel(const Body& body) const;
@@ -135,6 +140,7 @@ private:
     std::vector<std::array<double, 3>> body_force_;
 
     double time_ = 0.0;
+    double outflow_mass_ = 0.0;
     double dt_ = 0.0;
     std::size_t steps_ = 0;
     std::uint64_t interactions_ = 0;

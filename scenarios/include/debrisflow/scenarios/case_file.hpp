@@ -3,12 +3,17 @@
 // fluid boxes, walls and output. Every key is checked; errors name the file, the key and what
 // is expected. See data-samples/verification/*.toml and docs/case-file.md.
 #include <array>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "debrisflow/core/particle_builder.hpp"
 #include "debrisflow/core/solver.hpp"
+#include "debrisflow/structures/structures.hpp"
+#include "debrisflow/terrain/columns.hpp"
+#include "debrisflow/terrain/raster.hpp"
+#include "debrisflow/terrain/release.hpp"
 
 namespace debrisflow {
 
@@ -39,6 +44,25 @@ struct OutputOptions {
     bool snapshots = true;
 };
 
+/// A case on a DEM ([terrain], [release], [[check_dam]], [[platform]], [[basin]]): the whole
+/// scene is built when the case is loaded, so errors surface before a run and the particle
+/// counts are known.
+struct TerrainScene {
+    std::string dem_path;
+    Raster dem;      // as read, in the working CRS
+    Raster edited;   // after platforms and basins
+    std::vector<Polygon> aoi;
+    ReleaseSpec release;
+    StructureSet structures;
+    ColumnGrid columns;
+    ReleasePlan plan;
+    StackStats terrain;
+    std::vector<BuiltStructure> built;  // edits and bodies, in input order of type
+    std::vector<std::string> body_names;  // "terrain", then the solid bodies
+    ParticleSet particles;
+    std::vector<std::string> warnings;
+};
+
 struct CaseDefinition {
     std::string source;  // file path (for messages)
     std::string name;
@@ -46,6 +70,7 @@ struct CaseDefinition {
     std::vector<FluidBlock> fluids;
     std::vector<WallBlock> walls;
     OutputOptions output;
+    std::shared_ptr<const TerrainScene> terrain;  // terrain cases only
     std::vector<std::string> body_names() const;
 };
 

@@ -3,6 +3,7 @@
 // the time series (timeseries.csv) and summary.json into the output folder, with progress
 // (simulated time, steps/s, ETA) on stderr.
 #include <atomic>
+#include <ostream>
 #include <string>
 
 #include "debrisflow/scenarios/case_file.hpp"
@@ -28,6 +29,9 @@ struct RunResult {
     std::size_t fluid_particles = 0, boundary_particles = 0;
     double mass_start = 0.0, mass_end = 0.0;
 };
+
+/// Prints what a terrain case builds (particle counts, release volumes, structures, warnings).
+void describe_scene(const CaseDefinition& c, std::ostream& out);
 
 /// Throws CaseError / std::runtime_error on bad input or I/O failure; an unstable run returns
 /// ok = false after writing the last good state and a summary with status "unstable".

@@ -1,0 +1,267 @@
+#include "terrain_scene.hpp"
+
+#include <filesystem>
+
+#include "debrisflow/structures/footprint.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/vector_io.hpp"
+
+namespace debrisflow {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string resolve(const std::string& file, const std::string& rel) {
+    const fs::path p(rel);
+    return p.is_absolute() ? rel : (fs::path(file).parent_path() / p).lexically_normal().string();
+}
+
+// A feature from a vector layer, chosen by its name attribute (or the only feature).
+struct LayerPick {
+    Feature feature;
+    bool from_layer = false;
+};
+
+LayerPick pick_feature(Section& s, const std::string& name, const std::string& wkt) {
+    LayerPick pick;
+    if (!s.has("file")) return pick;
+    const std::string path = resolve(s.file(), s.string_or("file", "", {}));
+    const std::string layer = s.has("layer") ? s.string_or("layer", "", {}) : "";
+    const std::string field = s.has("name_field") ? s.string_or("name_field", "", {}) : "name";
+    std::vector<Feature> fs;
+    try {
+        fs = read_features(path, wkt, layer);
+    } catch (const TerrainError& e) {
+        s.fail("file", std::string("a readable vector layer: ") + e.what());
+    }
+    std::vector<const Feature*> hits;
+    for (const Feature& f : fs)
+        if (!name.empty() && f.attribute(field) == name) hits.push_back(&f);
+    if (hits.empty() && fs.size() == 1) hits.push_back(&fs.front());
+    if (hits.size() != 1)
+        s.fail("file", "one feature with " + field + " = '" + name + "' in " + path + " (found " +
+                           std::to_string(hits.size()) + " of " + std::to_string(fs.size()) + " features)");
+    pick.feature = *hits.front();
+    pick.from_layer = true;
+    return pick;
+}
+
+// A number from the case file, else from the feature's attribute of the same name, else def.
+double attr_number(Section& s, const LayerPick& pick, const std::string& key, const double* def, double lo, double hi,
+                   const std::string& unit, bool lo_open = false) {
+    if (!s.has(key) && pick.from_layer) {
+        const std::string v = pick.feature.attribute(key);
+        if (!v.empty()) {
+            try {
+                std::size_t used = 0;
+                const double d = std::stod(v, &used);
+                if (used == v.size() && std::isfinite(d) && d >= lo && d <= hi && !(lo_open && d == lo)) return d;
+            } catch (const std::exception&) {
+            }
+            s.fail(key, "a number in [" + Section::fmt(lo) + ", " + Section::fmt(hi) + "] [" + unit +
+                            "] in the layer attribute '" + key + "', got \"" + v + "\"");
+        }
+    }
+    return s.number(key, lo, hi, unit, def, lo_open);
+}
+
+Polygon read_area(Section& s, const LayerPick& pick, const std::string& key) {
+    if (s.has(key) && pick.from_layer) s.fail(key, "either " + key + " or file, not both");
+    if (pick.from_layer) {
+        if (pick.feature.polygons.size() != 1) s.fail("file", "a feature with exactly one polygon");
+        return pick.feature.polygons.front();
+    }
+    Polygon p;
+    p.outer = s.points(key, 3);
+    return p;
+}
+
+Polyline read_line(Section& s, const LayerPick& pick, const std::string& key) {
+    if (s.has(key) && pick.from_layer) s.fail(key, "either " + key + " or file, not both");
+    if (pick.from_layer) {
+        if (pick.feature.lines.size() != 1) s.fail("file", "a feature with exactly one line");
+        return pick.feature.lines.front();
+    }
+    return s.points(key, 2);
+}
+
+std::string label(const std::string& table, std::size_t k) { return table + "[" + std::to_string(k) + "]"; }
+
+}  // namespace
+
+void load_terrain_scene(const toml::table& root, const std::string& file, CaseDefinition& c) {
+    auto scene = std::make_shared<TerrainScene>();
+    SolverConfig& cfg = c.solver;
+    const double dp = cfg.dp, support = 2.0 * cfg.h();
+
+    Section ter = section(root, "terrain", file, true);
+    scene->dem_path = resolve(file, ter.string_or("dem", "", {}));
+    DemReadOptions ro;
+    if (ter.has("crs")) ro.target_crs = ter.string_or("crs", "", {});
+    try {
+        scene->dem = read_dem(scene->dem_path, ro);
+    } catch (const TerrainError& e) {
+        ter.fail(ter.has("crs") ? "crs" : "dem", std::string("a readable DEM in a metric CRS: ") + e.what());
+    }
+    const Raster& dem = scene->dem;
+    const std::string& wkt = dem.crs_wkt;
+    if (ter.has("aoi") == ter.has("aoi_file"))
+        ter.fail("aoi", "the area of interest: either aoi = [xmin, ymin, xmax, ymax] or aoi_file (one of them)");
+    if (ter.has("aoi")) {
+        const toml::array* a = ter.node("aoi")->as_array();
+        std::vector<double> v;
+        if (a)
+            for (const auto& e : *a) {
+                if (auto d = e.value_exact<double>()) v.push_back(*d);
+                else if (auto i = e.value_exact<int64_t>()) v.push_back(static_cast<double>(*i));
+            }
+        if (v.size() != 4 || !(v[2] > v[0]) || !(v[3] > v[1]))
+            ter.fail("aoi", "[xmin, ymin, xmax, ymax] in map coordinates [m] with xmax > xmin and ymax > ymin");
+        scene->aoi.push_back(rectangle(v[0], v[1], v[2], v[3]));
+    } else {
+        const std::string path = resolve(file, ter.string_or("aoi_file", "", {}));
+        const std::string layer = ter.has("aoi_layer") ? ter.string_or("aoi_layer", "", {}) : "";
+        try {
+            for (const Feature& f : read_features(path, wkt, layer))
+                for (const Polygon& p : f.polygons) scene->aoi.push_back(p);
+        } catch (const TerrainError& e) {
+            ter.fail("aoi_file", std::string("a polygon layer: ") + e.what());
+        }
+        if (scene->aoi.empty()) ter.fail("aoi_file", "a layer with at least one polygon (" + path + " has none)");
+    }
+    const double headroom = ter.number_or("headroom", 30.0, 0.0, 1e4, "m", true);
+    cfg.domain.outflow = ter.boolean_or("outflow", true);
+    ter.reject_unknown();
+    const double extent = std::min(bbox_of(scene->aoi)[2] - bbox_of(scene->aoi)[0], bbox_of(scene->aoi)[3] - bbox_of(scene->aoi)[1]);
+    if (dp * 3 > extent)
+        throw CaseError(file + ": key 'numerics.dp': expected dp well below the size of the area of interest (" +
+                        Section::fmt(extent) + " m across)");
+
+    // Structures.
+    StructureSet& st = scene->structures;
+    const auto dams = array_of_tables(root, "check_dam", file);
+    for (std::size_t k = 0; k < dams.size(); ++k) {
+        Section s(dams[k], label("check_dam", k), file);
+        CheckDam d;
+        d.name = s.string_or("name", "", {});
+        const LayerPick pick = pick_feature(s, d.name, wkt);
+        d.crest = read_line(s, pick, "crest");
+        d.height = attr_number(s, pick, "height", nullptr, 0.0, 200.0, "m", true);
+        const double thick = 3.0, zero = 0.0;
+        d.thickness = attr_number(s, pick, "thickness", &thick, 0.0, 100.0, "m", true);
+        d.slit_width = attr_number(s, pick, "slit_width", &zero, 0.0, 1000.0, "m");
+        d.slit_depth = attr_number(s, pick, "slit_depth", &zero, 0.0, 200.0, "m");
+        if (s.has("slit_centre")) d.slit_centre = s.points("slit_centre", 1).front();
+        s.node("layer");
+        s.node("name_field");
+        s.reject_unknown();
+        st.dams.push_back(d);
+    }
+    const auto plats = array_of_tables(root, "platform", file);
+    for (std::size_t k = 0; k < plats.size(); ++k) {
+        Section s(plats[k], label("platform", k), file);
+        Platform p;
+        p.name = s.string_or("name", "", {});
+        const LayerPick pick = pick_feature(s, p.name, wkt);
+        p.area = read_area(s, pick, "polygon");
+        if (s.has("elevation") && s.has("slope_deg")) s.fail("elevation", "either elevation or slope_deg, not both");
+        if (s.has("elevation") || (pick.from_layer && !pick.feature.attribute("elevation").empty()))
+            p.elevation = attr_number(s, pick, "elevation", nullptr, -500.0, 9000.0, "m");
+        else
+            p.slope_deg = attr_number(s, pick, "slope_deg", nullptr, 0.0, 44.9, "deg");
+        if (s.has("direction_deg")) p.direction_deg = s.number("direction_deg", 0.0, 360.0, "deg");
+        s.node("layer");
+        s.node("name_field");
+        s.reject_unknown();
+        st.platforms.push_back(p);
+    }
+    const auto basins = array_of_tables(root, "basin", file);
+    for (std::size_t k = 0; k < basins.size(); ++k) {
+        Section s(basins[k], label("basin", k), file);
+        Basin b;
+        b.name = s.string_or("name", "", {});
+        const LayerPick pick = pick_feature(s, b.name, wkt);
+        b.area = read_area(s, pick, "polygon");
+        if (s.has("depth") && s.has("floor_elevation")) s.fail("depth", "either depth or floor_elevation, not both");
+        if (s.has("floor_elevation")) b.floor_elevation = s.number("floor_elevation", -500.0, 9000.0, "m");
+        else b.depth = attr_number(s, pick, "depth", nullptr, 0.0, 200.0, "m", true);
+        const double zero = 0.0, two = 2.0;
+        b.wall_height = attr_number(s, pick, "wall_height", &zero, 0.0, 100.0, "m");
+        b.wall_thickness = attr_number(s, pick, "wall_thickness", &two, 0.0, 100.0, "m", true);
+        b.open_edges = s.integers("open_edges", 0, 100000);
+        s.node("layer");
+        s.node("name_field");
+        s.reject_unknown();
+        st.basins.push_back(b);
+    }
+    try {
+        validate_structures(st, dem, scene->aoi, dp, support);
+    } catch (const StructureError& e) {
+        throw CaseError(file + ": " + e.what());
+    }
+
+    // Release.
+    Section rel = section(root, "release", file, true);
+    {
+        const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt);
+        if (pick.from_layer) scene->release.area = pick.feature.polygons;
+        else scene->release.area.push_back(read_area(rel, pick, "polygon"));
+        if (scene->release.area.empty()) rel.fail("file", "a feature with a polygon");
+        if (rel.has("depth") == rel.has("volume")) rel.fail("depth", "either depth [m] or volume [m3] (one of them)");
+        if (rel.has("depth")) scene->release.depth = rel.number("depth", 0.0, 500.0, "m", nullptr, true);
+        else scene->release.volume = rel.number("volume", 0.0, 1e9, "m3", nullptr, true);
+        rel.node("layer");
+        rel.node("name_field");
+        rel.reject_unknown();
+        for (const Polygon& p : scene->release.area)
+            if (!polygon_within(p, scene->aoi))
+                throw CaseError(file + ": key 'release': the release polygon reaches outside the area of interest");
+    }
+
+    // Terrain edits, columns, bodies, terrain particles, release.
+    try {
+        scene->edited = dem;
+        scene->built = apply_terrain_edits(scene->edited, st);
+        scene->columns = make_columns(scene->edited, scene->aoi, dp);
+        std::vector<std::uint8_t> blocked(scene->columns.ground.size(), 0);
+        ParticleSet& ps = scene->particles;
+        scene->terrain = add_terrain_particles(ps, scene->columns, support, cfg.rho0, 0);
+        auto bodies = add_structure_bodies(ps, scene->columns, scene->edited, dem, st, 1, cfg.rho0, support, blocked);
+        scene->body_names = {"terrain"};
+        for (auto& b : bodies) {
+            if (b.body >= 0) scene->body_names.push_back(b.name);
+            for (const auto& w : b.warnings) scene->warnings.push_back(w);
+            // a basin's earthworks record and its wall record are one structure
+            auto same = std::find_if(scene->built.begin(), scene->built.end(),
+                                     [&](const BuiltStructure& e) { return e.name == b.name; });
+            if (same != scene->built.end()) {
+                same->body = b.body;
+                same->particles = b.particles;
+                same->crest_elevation = b.crest_elevation;
+                same->thickness_m = b.thickness_m;
+            } else {
+                scene->built.push_back(b);
+            }
+        }
+        scene->plan = plan_release(scene->columns, scene->release, blocked);
+    } catch (const std::runtime_error& e) {
+        throw CaseError(file + ": " + e.what());
+    }
+
+    // Domain: the columns' box, from below the deepest terrain layer to headroom above the top.
+    const ParticleSet& ps = scene->particles;
+    double zlo = 1e300, zhi = -1e300;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        zlo = std::min(zlo, static_cast<double>(ps.z[i]));
+        zhi = std::max(zhi, static_cast<double>(ps.z[i]));
+    }
+    zhi = std::max(zhi, scene->plan.max_height_m + *std::max_element(scene->columns.ground.begin(), scene->columns.ground.end(),
+        [](double a, double b) { return !std::isfinite(a) || (std::isfinite(b) && a < b); }) - scene->columns.frame.oz);
+    cfg.domain.lo = {0.0, 0.0, zlo - dp};
+    cfg.domain.hi = {scene->columns.ni * dp, scene->columns.nj * dp, zhi + headroom};
+    cfg.domain.periodic = {false, false, false};
+    c.terrain = scene;
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,15 @@
+#pragma once
+// [terrain], [release], [[check_dam]], [[platform]], [[basin]] of a case file (private to the
+// scenarios library): reads the DEM and the vector layers, checks every structure, edits the
+// terrain and builds all particles (see docs/case-file.md).
+#include <string>
+
+#include "toml_section.hpp"
+
+namespace debrisflow {
+
+/// Fills c.terrain, c.solver.domain and the scene's particles; c.solver.dp, h() and rho0 must
+/// be set. Throws CaseError naming the file and key.
+void load_terrain_scene(const toml::table& root, const std::string& file, CaseDefinition& c);
+
+}  // namespace debrisflow

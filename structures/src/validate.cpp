@@ -1,0 +1,87 @@
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "debrisflow/structures/footprint.hpp"
+#include "debrisflow/structures/structures.hpp"
+
+namespace debrisflow {
+
+namespace {
+
+struct Named {
+    std::string label;  // "check dam 'Dam1'"
+    Polygon footprint;
+};
+
+[[noreturn]] void fail(const std::string& label, const std::string& what) { throw StructureError(label + ": " + what); }
+
+void check_ring(const std::string& label, const Ring& r) {
+    if (r.size() < 3) fail(label, "the polygon needs at least 3 vertices");
+    if (!is_simple_ring(r)) fail(label, "the polygon is not simple (its edges cross each other or it has no area)");
+}
+
+}  // namespace
+
+void validate_structures(const StructureSet& s, const Raster& dem, const std::vector<Polygon>& aoi, double dp,
+                         double support) {
+    std::vector<Named> all;
+    std::set<std::string> names;
+    auto add_name = [&](const std::string& label, const std::string& name) {
+        if (name.empty()) fail(label, "every structure needs a name");
+        if (!names.insert(name).second) fail(label, "the name is used by another structure");
+    };
+    for (const CheckDam& d : s.dams) {
+        const std::string label = "check dam '" + d.name + "'";
+        add_name(label, d.name);
+        if (d.crest.size() < 2) fail(label, "the crest line needs at least 2 points");
+        if (!(polyline_length(d.crest) > dp)) fail(label, "the crest line is shorter than dp");
+        if (!(d.height > 0)) fail(label, "height must be > 0 m");
+        if (!(d.thickness > 0)) fail(label, "thickness must be > 0 m");
+        if (d.slit_width < 0) fail(label, "slit_width must be >= 0 m");
+        if (d.slit_depth < 0 || d.slit_depth > d.height + 1e-9) fail(label, "slit_depth must lie in [0, height]");
+        if ((d.slit_width > 0) != (d.slit_depth > 0)) fail(label, "a slit needs both slit_width and slit_depth > 0");
+        const double half = 0.5 * std::max(d.thickness, std::ceil(support / dp) * dp);
+        all.push_back({label, buffer_polyline(d.crest, half)});
+    }
+    for (const Platform& p : s.platforms) {
+        const std::string label = "platform '" + p.name + "'";
+        add_name(label, p.name);
+        check_ring(label, p.area.outer);
+        if (!p.elevation && !(p.slope_deg >= 0 && p.slope_deg < 45)) fail(label, "slope_deg must lie in [0, 45) deg");
+        all.push_back({label, p.area});
+    }
+    for (const Basin& b : s.basins) {
+        const std::string label = "retention basin '" + b.name + "'";
+        add_name(label, b.name);
+        check_ring(label, b.area.outer);
+        if (!b.floor_elevation && !(b.depth > 0)) fail(label, "needs depth > 0 m or a floor_elevation");
+        if (b.wall_height < 0) fail(label, "wall_height must be >= 0 m");
+        if (b.wall_height > 0 && !(b.wall_thickness > 0)) fail(label, "wall_thickness must be > 0 m");
+        for (int e : b.open_edges)
+            if (e < 0 || e >= static_cast<int>(b.area.outer.size()))
+                fail(label, "open edge " + std::to_string(e) + " does not exist (the rim has " +
+                                std::to_string(b.area.outer.size()) + " edges, numbered from 0)");
+        const double half = 0.5 * std::max(b.wall_thickness, std::ceil(support / dp) * dp);
+        all.push_back({label, b.wall_height > 0 ? grow_polygon(b.area, half) : b.area});
+    }
+    const Polygon dem_box = rectangle(dem.xmin(), dem.ymin(), dem.xmax(), dem.ymax());
+    for (const Named& n : all) {
+        const auto bb = n.footprint.bbox();
+        std::ostringstream where;
+        where.precision(10);
+        where << "[" << bb[0] << ", " << bb[1] << "] - [" << bb[2] << ", " << bb[3] << "]";
+        if (!polygons_overlap(n.footprint, dem_box))
+            fail(n.label, "it does not touch the DEM (footprint " + where.str() + ", DEM " + dem.source +
+                              "): check its coordinates and their CRS");
+        if (!polygon_within(n.footprint, aoi))
+            fail(n.label, "its footprint " + where.str() +
+                              " crosses the boundary of the area of interest; move it or enlarge the area");
+    }
+    for (std::size_t a = 0; a < all.size(); ++a)
+        for (std::size_t b = a + 1; b < all.size(); ++b)
+            if (polygons_overlap(all[a].footprint, all[b].footprint))
+                fail(all[a].label, "it overlaps " + all[b].label);
+}
+
+}  // namespace debrisflow

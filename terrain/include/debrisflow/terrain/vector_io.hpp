@@ -1,0 +1,32 @@
+#pragma once
+// Vector layers through OGR (GeoJSON, Shapefile, GeoPackage, ...): the polygons, lines and
+// attributes users draw in QGIS, transformed into the working CRS.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "debrisflow/terrain/polygon.hpp"
+
+namespace debrisflow {
+
+struct Feature {
+    std::map<std::string, std::string> attributes;  // field name -> value as text
+    std::vector<Polygon> polygons;                  // (multi)polygons
+    std::vector<Polyline> lines;                    // (multi)linestrings
+    std::vector<Point2> points;
+    /// Attribute value or "" (names compare case-insensitively).
+    std::string attribute(const std::string& name) const;
+};
+
+/// Reads every feature of a layer (the first one when `layer` is empty). Coordinates are
+/// transformed from the layer's CRS into `target_wkt`; a layer without a CRS is taken to be in
+/// it already. Throws TerrainError naming the file (missing, unreadable, no such layer, CRS
+/// that cannot be transformed).
+std::vector<Feature> read_features(const std::string& path, const std::string& target_wkt, const std::string& layer = "");
+
+/// Writes polygons (with one "name" attribute each) as a GeoJSON or GeoPackage layer (by the
+/// extension) in the CRS `wkt`; atomic.
+void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
+                    const std::string& wkt, const std::string& layer_name);
+
+}  // namespace debrisflow

@@ -1,0 +1,94 @@
+#include "debrisflow/terrain/columns.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "debrisflow/core/particles.hpp"
+
+namespace debrisflow {
+
+bool ColumnGrid::column_of(double x, double y, int& a, int& b) const {
+    const long long i = static_cast<long long>(std::floor(x / dp)) - i0;
+    const long long j = static_cast<long long>(std::floor(y / dp)) - j0;
+    if (i < 0 || j < 0 || i >= ni || j >= nj) return false;
+    a = static_cast<int>(i);
+    b = static_cast<int>(j);
+    return true;
+}
+
+std::size_t ColumnGrid::active_columns() const {
+    return static_cast<std::size_t>(std::count_if(ground.begin(), ground.end(), [](double g) { return std::isfinite(g); }));
+}
+
+ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, double dp) {
+    if (aoi.empty()) throw TerrainError("area of interest: no polygon");
+    const auto bb = bbox_of(aoi);
+    const double tol = 1e-6 * std::max(dem.dx, dem.dy);
+    if (bb[0] < dem.xmin() - tol || bb[1] < dem.ymin() - tol || bb[2] > dem.xmax() + tol || bb[3] > dem.ymax() + tol) {
+        std::ostringstream s;
+        s.precision(10);
+        s << dem.source << ": the area of interest [" << bb[0] << ", " << bb[1] << "] - [" << bb[2] << ", " << bb[3]
+          << "] reaches beyond the DEM [" << dem.xmin() << ", " << dem.ymin() << "] - [" << dem.xmax() << ", "
+          << dem.ymax() << "] (check the coordinates and their CRS)";
+        throw TerrainError(s.str());
+    }
+    ColumnGrid g;
+    g.dp = dp;
+    g.i0 = static_cast<long long>(std::floor(bb[0] / dp));
+    g.j0 = static_cast<long long>(std::floor(bb[1] / dp));
+    g.ni = static_cast<int>(static_cast<long long>(std::ceil(bb[2] / dp)) - g.i0);
+    g.nj = static_cast<int>(static_cast<long long>(std::ceil(bb[3] / dp)) - g.j0);
+    if (static_cast<double>(g.ni) * g.nj > 2e9) throw TerrainError("area of interest: too many columns at this dp");
+    g.ground.assign(static_cast<std::size_t>(g.ni) * g.nj, Raster::nodata());
+    g.cos_slope.assign(g.ground.size(), 1.0);
+    double zmin = 1e300;
+    for (int b = 0; b < g.nj; ++b)
+        for (int a = 0; a < g.ni; ++a) {
+            const double x = g.map_x(a), y = g.map_y(b);
+            if (!contains_any(aoi, x, y)) continue;
+            const Raster::Sample s = dem.sample(x, y);
+            if (!s.ok) {
+                std::ostringstream m;
+                m.precision(10);
+                m << dem.source << ": no elevation (nodata) at DEM cell (column " << s.bad_c << ", row " << s.bad_r
+                  << "), needed at map point (" << x << ", " << y << ") inside the area of interest";
+                throw TerrainError(m.str());
+            }
+            g.ground[g.index(a, b)] = s.value;
+            g.cos_slope[g.index(a, b)] = 1.0 / std::sqrt(1.0 + s.dzdx * s.dzdx + s.dzdy * s.dzdy);
+            zmin = std::min(zmin, s.value);
+        }
+    if (zmin > 1e299) throw TerrainError("area of interest: it holds no lattice column at dp = " + std::to_string(dp) + " m");
+    g.frame.ox = static_cast<double>(g.i0) * dp;
+    g.frame.oy = static_cast<double>(g.j0) * dp;
+    g.frame.oz = std::floor(zmin);
+    return g;
+}
+
+int terrain_layers(double support, double dp, double cos_slope) {
+    const double c = std::max(cos_slope, 0.25);  // beyond 75 deg the DEM is a cliff: cap the stack
+    return std::max(1, static_cast<int>(std::ceil(support / (dp * c) - 1e-9)));
+}
+
+StackStats add_terrain_particles(ParticleSet& ps, const ColumnGrid& cols, double support, double rho0, std::uint16_t body) {
+    StackStats st;
+    st.min_layers = 1 << 30;
+    const double m = rho0 * cols.dp * cols.dp * cols.dp;
+    for (int b = 0; b < cols.nj; ++b)
+        for (int a = 0; a < cols.ni; ++a) {
+            if (!cols.inside(a, b)) continue;
+            const std::size_t k = cols.index(a, b);
+            const int n = terrain_layers(support, cols.dp, cols.cos_slope[k]);
+            st.min_layers = std::min(st.min_layers, n);
+            st.max_layers = std::max(st.max_layers, n);
+            const double x = cols.map_x(a) - cols.frame.ox, y = cols.map_y(b) - cols.frame.oy;
+            const double z = cols.ground[k] - cols.frame.oz;
+            for (int l = 0; l < n; ++l) ps.add(x, y, z - l * cols.dp, m, rho0, Kind::Boundary, body);
+            st.particles += static_cast<std::size_t>(n);
+        }
+    if (st.particles == 0) st.min_layers = 0;
+    return st;
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,157 @@
+#include "debrisflow/terrain/vector_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <memory>
+
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
+#include "debrisflow/terrain/raster.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+
+namespace debrisflow {
+
+namespace {
+
+struct DatasetCloser {
+    void operator()(GDALDataset* d) const { GDALClose(d); }
+};
+
+Ring ring_of(const OGRLinearRing* r) {
+    Ring out;
+    if (!r) return out;
+    for (int i = 0; i < r->getNumPoints(); ++i) out.push_back({r->getX(i), r->getY(i)});
+    if (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
+    return out;
+}
+
+void collect(const OGRGeometry* g, Feature& f) {
+    if (!g) return;
+    switch (wkbFlatten(g->getGeometryType())) {
+        case wkbPolygon: {
+            const auto* p = g->toPolygon();
+            Polygon poly;
+            poly.outer = ring_of(p->getExteriorRing());
+            for (int k = 0; k < p->getNumInteriorRings(); ++k) poly.holes.push_back(ring_of(p->getInteriorRing(k)));
+            f.polygons.push_back(poly);
+            break;
+        }
+        case wkbLineString: {
+            const auto* l = g->toLineString();
+            Polyline line;
+            for (int i = 0; i < l->getNumPoints(); ++i) line.push_back({l->getX(i), l->getY(i)});
+            f.lines.push_back(line);
+            break;
+        }
+        case wkbPoint: f.points.push_back({g->toPoint()->getX(), g->toPoint()->getY()}); break;
+        case wkbMultiPolygon:
+        case wkbMultiLineString:
+        case wkbMultiPoint:
+        case wkbGeometryCollection: {
+            const auto* c = g->toGeometryCollection();
+            for (int k = 0; k < c->getNumGeometries(); ++k) collect(c->getGeometryRef(k), f);
+            break;
+        }
+        default: break;
+    }
+}
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+}  // namespace
+
+std::string Feature::attribute(const std::string& name) const {
+    for (const auto& [k, v] : attributes)
+        if (lower(k) == lower(name)) return v;
+    return "";
+}
+
+std::vector<Feature> read_features(const std::string& path, const std::string& target_wkt, const std::string& layer) {
+    crs_label("");  // registers GDAL
+    if (!std::filesystem::exists(path)) throw TerrainError(path + ": vector file not found");
+    std::unique_ptr<GDALDataset, DatasetCloser> ds(
+        static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+    if (!ds) throw TerrainError(path + ": not a vector layer GDAL/OGR can read");
+    OGRLayer* lyr = layer.empty() ? (ds->GetLayerCount() > 0 ? ds->GetLayer(0) : nullptr) : ds->GetLayerByName(layer.c_str());
+    if (!lyr) throw TerrainError(path + ": no layer" + (layer.empty() ? std::string() : " named '" + layer + "'"));
+
+    std::unique_ptr<OGRCoordinateTransformation> ct;
+    const OGRSpatialReference* lsrs = lyr->GetSpatialRef();
+    if (lsrs && !target_wkt.empty()) {
+        char* w = nullptr;
+        lsrs->exportToWkt(&w);
+        const std::string lwkt = w ? w : "";
+        CPLFree(w);
+        if (!same_crs(lwkt, target_wkt)) {
+            OGRSpatialReference from(*lsrs), to;
+            to.importFromWkt(target_wkt.c_str());
+            from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+            to.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+            ct.reset(OGRCreateCoordinateTransformation(&from, &to));
+            if (!ct)
+                throw TerrainError(path + ": cannot transform the layer's CRS " + crs_label(lwkt) + " to the working CRS " +
+                                   crs_label(target_wkt));
+        }
+    }
+    std::vector<Feature> out;
+    lyr->ResetReading();
+    while (OGRFeature* raw = lyr->GetNextFeature()) {
+        std::unique_ptr<OGRFeature, void (*)(OGRFeature*)> feat(raw, OGRFeature::DestroyFeature);
+        Feature f;
+        for (int k = 0; k < feat->GetFieldCount(); ++k)
+            if (feat->IsFieldSetAndNotNull(k)) f.attributes[feat->GetFieldDefnRef(k)->GetNameRef()] = feat->GetFieldAsString(k);
+        OGRGeometry* g = feat->GetGeometryRef();
+        if (g && ct && g->transform(ct.get()) != OGRERR_NONE)
+            throw TerrainError(path + ": a feature could not be transformed to " + crs_label(target_wkt));
+        collect(g, f);
+        out.push_back(std::move(f));
+    }
+    return out;
+}
+
+void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
+                    const std::string& wkt, const std::string& layer_name) {
+    crs_label("");
+    const std::string ext = lower(std::filesystem::path(path).extension().string());
+    const char* driver = ext == ".gpkg" ? "GPKG" : "GeoJSON";
+    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver);
+    if (!drv) throw TerrainError(std::string("GDAL has no ") + driver + " driver");
+    const std::string tmp = path + ".tmp" + ext;
+    std::filesystem::remove(tmp);
+    {
+        std::unique_ptr<GDALDataset, DatasetCloser> ds(drv->Create(tmp.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+        if (!ds) throw TerrainError(path + ": cannot create the vector file");
+        OGRSpatialReference srs;
+        if (!wkt.empty()) srs.importFromWkt(wkt.c_str());
+        srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+        OGRLayer* lyr = ds->CreateLayer(layer_name.c_str(), wkt.empty() ? nullptr : &srs, wkbPolygon, nullptr);
+        if (!lyr) throw TerrainError(path + ": cannot create the layer");
+        OGRFieldDefn name_field("name", OFTString);
+        lyr->CreateField(&name_field);
+        for (const auto& [name, poly] : polygons) {
+            OGRFeature* f = OGRFeature::CreateFeature(lyr->GetLayerDefn());
+            f->SetField("name", name.c_str());
+            OGRPolygon g;
+            auto add_ring = [&](const Ring& r) {
+                OGRLinearRing lr;
+                for (const Point2& p : r) lr.addPoint(p.x, p.y);
+                if (!r.empty()) lr.addPoint(r.front().x, r.front().y);
+                g.addRing(&lr);
+            };
+            add_ring(poly.outer);
+            for (const Ring& h : poly.holes) add_ring(h);
+            f->SetGeometry(&g);
+            const OGRErr err = lyr->CreateFeature(f);
+            OGRFeature::DestroyFeature(f);
+            if (err != OGRERR_NONE) throw TerrainError(path + ": cannot write feature '" + name + "'");
+        }
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+}  // namespace debrisflow
