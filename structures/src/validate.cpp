@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -35,6 +36,10 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
         const std::string label = "check dam '" + d.name + "'";
         add_name(label, d.name);
         if (d.crest.size() < 2) fail(label, "the crest line needs at least 2 points");
+        const Polyline& c = d.crest;
+        if (std::none_of(c.begin(), c.end(), [&](const Point2& p) { return dem.sample(p.x, p.y).ok; }))
+            fail(label, "it does not touch the DEM (no crest point lies on it, DEM " + dem.source +
+                            "): check its coordinates and their CRS");
         if (!(polyline_length(d.crest) > dp)) fail(label, "the crest line is shorter than dp");
         if (!(d.height > 0)) fail(label, "height must be > 0 m");
         if (!(d.thickness > 0)) fail(label, "thickness must be > 0 m");

@@ -1,0 +1,315 @@
+// structures/: check dams, platforms, retention basins on the synthetic catchment, and the
+// error cases of structures and terrain case files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "debrisflow/core/particles.hpp"
+#include "debrisflow/structures/footprint.hpp"
+#include "debrisflow/structures/structures.hpp"
+#include "debrisflow/terrain/synthetic_catchment.hpp"
+#include "test_support.hpp"
+
+using namespace debrisflow;
+
+namespace {
+
+constexpr double X0 = 600000.0, Y0 = 5100150.0;  // west edge and valley axis of the sample catchment
+constexpr double kDeg = M_PI / 180.0;
+const CatchmentParams kP;
+
+struct Scene {
+    Raster dem, edited;
+    std::vector<Polygon> aoi{rectangle(X0, Y0 - 60, X0 + 600, Y0 + 60)};
+    ColumnGrid cols;
+    ParticleSet ps;
+    std::vector<BuiltStructure> built;
+    double dp = 1.0, support = 2 * 1.73;
+};
+
+Scene build(const StructureSet& s) {
+    Scene sc;
+    sc.dem = synthetic_catchment(kP);
+    validate_structures(s, sc.dem, sc.aoi, sc.dp, sc.support);
+    sc.edited = sc.dem;
+    sc.built = apply_terrain_edits(sc.edited, s);
+    sc.cols = make_columns(sc.edited, sc.aoi, sc.dp);
+    std::vector<std::uint8_t> blocked(sc.cols.ground.size(), 0);
+    auto bodies = add_structure_bodies(sc.ps, sc.cols, sc.edited, sc.dem, s, 1, 2000.0, sc.support, blocked);
+    sc.built.insert(sc.built.end(), bodies.begin(), bodies.end());
+    return sc;
+}
+
+// particles of one body by column
+std::map<std::pair<int, int>, std::vector<double>> columns_of(const Scene& sc, int body) {
+    std::map<std::pair<int, int>, std::vector<double>> m;
+    for (std::size_t i = 0; i < sc.ps.size(); ++i) {
+        if (sc.ps.body[i] != body) continue;
+        int a, b;
+        sc.cols.column_of(sc.ps.x[i] + sc.cols.frame.ox, sc.ps.y[i] + sc.cols.frame.oy, a, b);
+        m[{a, b}].push_back(sc.ps.z[i] + sc.cols.frame.oz);
+    }
+    return m;
+}
+
+CheckDam dam_at(double x, const std::string& name = "Dam") {
+    CheckDam d;
+    d.name = name;
+    d.crest = {{X0 + x, Y0 - 30}, {X0 + x, Y0 + 30}};
+    d.height = 8.0;
+    d.thickness = 4.0;
+    return d;
+}
+
+std::string error_of(const StructureSet& s, const std::vector<Polygon>& aoi) {
+    try {
+        validate_structures(s, synthetic_catchment(kP), aoi, 1.0, 3.46);
+    } catch (const StructureError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(CheckDam, SpansTheChannelFromGroundToCrest) {
+    StructureSet s;
+    s.dams.push_back(dam_at(180.0));
+    const Scene sc = build(s);
+    ASSERT_EQ(sc.built.size(), 1u);
+    const BuiltStructure& b = sc.built[0];
+    const double thalweg = catchment_thalweg(kP, 180.0);
+    // crest = lowest ground on the crest line + height. The DEM's cell centres nearest the
+    // channel axis lie 1 m off it, 8 m (1/12)^2 = 0.056 m above the analytic thalweg.
+    EXPECT_NEAR(b.crest_elevation, thalweg + 8.0 + 8.0 / 144.0, 0.01);
+    // face: the parabolic channel (depth D = 8 m = the dam height, half-width 12 m) below the
+    // crest: 2/3 x 24 m x 8 m = 128 m2
+    EXPECT_NEAR(b.face_area_m2, 128.0, 0.02 * 128.0);
+    EXPECT_NEAR(b.downstream[0], 1.0, 1e-9);  // the channel falls to +x
+    const auto cols = columns_of(sc, b.body);
+    // along the crest line, wherever the ground is below the crest, a column of the dam goes
+    // from one dp above the ground to the crest (top within dp of it)
+    int checked = 0;
+    for (double y = -29.5; y <= 29.5; y += 1.0) {
+        int a, bb;
+        ASSERT_TRUE(sc.cols.column_of(X0 + 180.0 + 0.5, Y0 + y, a, bb));
+        const double ground = sc.cols.ground[sc.cols.index(a, bb)];
+        auto it = cols.find({a, bb});
+        if (ground < b.crest_elevation - 1.0) {
+            ASSERT_NE(it, cols.end()) << "gap in the dam at y = " << y;
+            const double top = *std::max_element(it->second.begin(), it->second.end());
+            const double bottom = *std::min_element(it->second.begin(), it->second.end());
+            EXPECT_NEAR(top, b.crest_elevation, sc.dp);
+            EXPECT_NEAR(bottom, ground + sc.dp, 1e-3);
+            ++checked;
+        } else {
+            EXPECT_EQ(it, cols.end()) << "dam particles above the crest at y = " << y;
+        }
+    }
+    EXPECT_GT(checked, 15);
+    // the dam is at least the kernel support thick across the flow
+    std::set<int> across;
+    for (const auto& [ab, zs] : cols) across.insert(ab.first);
+    EXPECT_GE(static_cast<double>(across.size()) * sc.dp, sc.support - 1e-9);
+}
+
+TEST(CheckDam, SlitLowersTheCrestOverItsWidth) {
+    StructureSet s;
+    CheckDam d = dam_at(330.0);
+    d.slit_width = 4.0;
+    d.slit_depth = 3.0;
+    s.dams.push_back(d);
+    const Scene sc = build(s);
+    const BuiltStructure& b = sc.built[0];
+    EXPECT_NEAR(b.face_area_m2, 128.0 - 4.0 * 3.0, 0.02 * 128.0);
+    const auto cols = columns_of(sc, b.body);
+    int a, bb;
+    sc.cols.column_of(X0 + 330.5, Y0 + 0.5, a, bb);
+    const auto& zs = cols.at({a, bb});
+    EXPECT_NEAR(*std::max_element(zs.begin(), zs.end()), b.crest_elevation - 3.0, sc.dp);
+}
+
+TEST(Platform, FlatAtItsTargetOrAtItsSlope) {
+    StructureSet s;
+    Platform p;
+    p.name = "Flat";
+    p.area = rectangle(X0 + 262, Y0 - 12, X0 + 302, Y0 + 12);
+    p.elevation = 1090.0;
+    s.platforms.push_back(p);
+    Platform q;
+    q.name = "Tilted";
+    q.area = rectangle(X0 + 500, Y0 - 20, X0 + 560, Y0 + 20);
+    q.slope_deg = 3.0;
+    q.direction_deg = 90.0;  // falls to the east
+    s.platforms.push_back(q);
+    const Scene sc = build(s);
+    double worst = 0;
+    int n = 0;
+    for (int r = 0; r < sc.edited.ny; ++r)
+        for (int c = 0; c < sc.edited.nx; ++c)
+            if (p.area.contains(sc.edited.centre_x(c), sc.edited.centre_y(r))) {
+                worst = std::max(worst, std::abs(sc.edited.at(c, r) - 1090.0));
+                ++n;
+            }
+    EXPECT_GT(n, 100);
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_GT(sc.built[0].cut_m3, 0.0);
+    EXPECT_GT(sc.built[0].fill_m3, 0.0);
+    // the tilted platform: slope along x between two cells inside it, none across
+    int c0 = 0, c1 = 0, r0 = 0, r1 = 0;
+    ASSERT_TRUE(sc.edited.cell_of(X0 + 510, Y0, c0, r0));
+    ASSERT_TRUE(sc.edited.cell_of(X0 + 550, Y0 + 10, c1, r1));
+    const double sx = (sc.edited.at(c0, r0) - sc.edited.at(c1, r0)) / (sc.edited.centre_x(c1) - sc.edited.centre_x(c0));
+    EXPECT_NEAR(std::atan(sx) / kDeg, 3.0, 1e-6);
+    EXPECT_NEAR(sc.edited.at(c1, r1), sc.edited.at(c1, r0), 1e-9);
+    // terrain particles on the flat platform lie at its elevation
+    for (int b = 0; b < sc.cols.nj; ++b)
+        for (int a = 0; a < sc.cols.ni; ++a) {
+            const double x = sc.cols.map_x(a), y = sc.cols.map_y(b);
+            if (x > X0 + 266 && x < X0 + 298 && std::abs(y - Y0) < 8) {
+                EXPECT_NEAR(sc.cols.ground[sc.cols.index(a, b)], 1090.0, 1e-6);
+            }
+        }
+}
+
+TEST(Basin, FloorAndWallHeights) {
+    StructureSet s;
+    Basin bs;
+    bs.name = "Basin";
+    bs.area = rectangle(X0 + 480, Y0 - 25, X0 + 540, Y0 + 25);  // edges: 0 south, 1 east, 2 north, 3 west
+    bs.depth = 2.0;
+    bs.wall_height = 3.0;
+    bs.wall_thickness = 2.0;
+    bs.open_edges = {3};
+    s.basins.push_back(bs);
+    const Scene sc = build(s);
+    // floor: the lowest original ground inside minus the depth, flat
+    double lowest = 1e300;
+    for (int r = 0; r < sc.dem.ny; ++r)
+        for (int c = 0; c < sc.dem.nx; ++c)
+            if (bs.area.contains(sc.dem.centre_x(c), sc.dem.centre_y(r))) lowest = std::min(lowest, sc.dem.at(c, r));
+    const double floor = lowest - 2.0;
+    int a, b;
+    sc.cols.column_of(X0 + 510.5, Y0 + 0.5, a, b);
+    EXPECT_NEAR(sc.cols.ground[sc.cols.index(a, b)], floor, 1e-6);
+    // the wall along the downstream (east) edge: top = original ground + 3 m
+    const BuiltStructure* wall = nullptr;
+    for (const auto& x : sc.built)
+        if (x.type == "basin" && x.body >= 0) wall = &x;
+    ASSERT_NE(wall, nullptr);
+    const auto cols = columns_of(sc, wall->body);
+    for (double y : {-15.5, 0.5, 15.5}) {
+        sc.cols.column_of(X0 + 540.5, Y0 + y, a, b);
+        auto it = cols.find({a, b});
+        ASSERT_NE(it, cols.end()) << "no wall at y = " << y;
+        const double top = *std::max_element(it->second.begin(), it->second.end());
+        EXPECT_NEAR(top, sc.dem.sample(sc.cols.map_x(a), sc.cols.map_y(b)).value + 3.0, sc.dp);
+    }
+    // the open (west) edge has no wall
+    sc.cols.column_of(X0 + 480.5, Y0 + 0.5, a, b);
+    EXPECT_EQ(cols.count({a, b}), 0u);
+}
+
+TEST(StructureErrors, NameTheStructure) {
+    const std::vector<Polygon> aoi{rectangle(X0, Y0 - 60, X0 + 600, Y0 + 60)};
+    StructureSet outside;
+    CheckDam far = dam_at(0.0, "FarDam");
+    far.crest = {{X0 + 5000, Y0}, {X0 + 5050, Y0}};
+    outside.dams.push_back(far);
+    EXPECT_NE(error_of(outside, aoi).find("check dam 'FarDam': it does not touch the DEM"), std::string::npos)
+        << error_of(outside, aoi);
+
+    StructureSet crossing;
+    CheckDam wide = dam_at(200.0, "WideDam");
+    wide.crest = {{X0 + 200, Y0 - 80}, {X0 + 200, Y0 + 30}};
+    crossing.dams.push_back(wide);
+    EXPECT_NE(error_of(crossing, aoi).find("'WideDam': its footprint"), std::string::npos) << error_of(crossing, aoi);
+    EXPECT_NE(error_of(crossing, aoi).find("area of interest"), std::string::npos);
+
+    StructureSet overlap;
+    overlap.dams.push_back(dam_at(200.0, "A"));
+    overlap.dams.push_back(dam_at(202.0, "B"));
+    EXPECT_NE(error_of(overlap, aoi).find("check dam 'A': it overlaps check dam 'B'"), std::string::npos)
+        << error_of(overlap, aoi);
+
+    StructureSet bowtie;
+    Platform p;
+    p.name = "Bowtie";
+    p.area.outer = {{X0 + 100, Y0}, {X0 + 120, Y0 + 10}, {X0 + 120, Y0}, {X0 + 100, Y0 + 10}};
+    bowtie.platforms.push_back(p);
+    EXPECT_NE(error_of(bowtie, aoi).find("platform 'Bowtie': the polygon is not simple"), std::string::npos);
+
+    StructureSet edge;
+    Basin b;
+    b.name = "B1";
+    b.area = rectangle(X0 + 480, Y0 - 25, X0 + 540, Y0 + 25);
+    b.depth = 1;
+    b.open_edges = {7};
+    edge.basins.push_back(b);
+    EXPECT_NE(error_of(edge, aoi).find("retention basin 'B1': open edge 7 does not exist"), std::string::npos);
+
+    StructureSet unnamed;
+    unnamed.dams.push_back(dam_at(100.0, ""));
+    EXPECT_NE(error_of(unnamed, aoi).find("needs a name"), std::string::npos);
+}
+
+namespace {
+// A terrain case in data-samples/catchment/ from TOML text (paths resolve there).
+std::string case_error(const std::string& text) {
+    try {
+        parse_case(text, test::sample("catchment/inline.toml"));
+    } catch (const CaseError& e) {
+        return e.what();
+    }
+    return "";
+}
+const std::string kBase = R"(
+[material]
+rho0 = 2000.0
+rheology = "modified_hbp"
+mu = 97.0
+m = 0.15
+phi_deg = 20.0
+c = 4000.0
+[numerics]
+dp = 2.0
+[output]
+end_time = 1.0
+)";
+}  // namespace
+
+TEST(TerrainCaseErrors, NameTheFileAndKey) {
+    const std::string terrain = "[terrain]\ndem = \"catchment.tif\"\naoi = [600000, 5100110, 600300, 5100190]\n";
+    const std::string release = "[release]\nfile = \"release.geojson\"\ndepth = 3.0\n";
+    // a good case loads, with its particle counts
+    const CaseDefinition ok = parse_case(terrain + release + kBase, test::sample("catchment/inline.toml"));
+    ASSERT_TRUE(ok.terrain);
+    EXPECT_GT(ok.terrain->plan.particles, 0u);
+    EXPECT_EQ(ok.body_names().front(), "terrain");
+
+    auto expect = [&](const std::string& text, const std::string& needle) {
+        const std::string e = case_error(text);
+        EXPECT_NE(e.find(needle), std::string::npos) << "expected '" << needle << "' in: " << e;
+        EXPECT_NE(e.find("inline.toml"), std::string::npos) << e;
+    };
+    expect("[terrain]\ndem = \"missing.tif\"\naoi = [0, 0, 1, 1]\n" + release + kBase, "DEM file not found");
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[600100, 5100120], [600100, 5100180]]\nheight = 8\nheigth = 8\n",
+           "unknown key 'check_dam[0].heigth'");
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[600100, 5100120], [600100, 5100180]]\nheight = -8\n",
+           "key 'check_dam[0].height': expected a number in (0, 200] [m]");
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[600100, 5100120], [600100, 5100300]]\nheight = 8\n",
+           "check dam 'D': its footprint");
+    expect(terrain + "[release]\npolygon = [[600500, 5100140], [600520, 5100140], [600520, 5100160]]\ndepth = 2\n" + kBase,
+           "release polygon reaches outside the area of interest");
+    expect(terrain + "[release]\nfile = \"release.geojson\"\ndepth = 3.0\nvolume = 10\n" + kBase, "either depth");
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"Nope\"\nfile = \"dams.geojson\"\n",
+           "one feature with name = 'Nope'");
+    expect(terrain + release + kBase + "[[fluid]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n", "not allowed in a terrain case");
+    expect(terrain + release + kBase + "[physics]\ngravity = [1.0, 0.0, -9.8]\n", "expected [0, 0, -g] on terrain");
+    expect(terrain + "[release]\nfile = \"village.geojson\"\nfeature = \"Village\"\ndepth = 1\n" + kBase,
+           "release polygon reaches outside");
+    // a layer without CRS whose coordinates are not in the DEM's CRS (lon/lat degrees)
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[11.3, 46.0], [11.4, 46.0]]\nheight = 8\n",
+           "does not touch the DEM");
+}
