@@ -86,6 +86,8 @@ TEST(CheckDam, SpansTheChannelFromGroundToCrest) {
     // face: the parabolic channel (depth D = 8 m = the dam height, half-width 12 m) below the
     // crest: 2/3 x 24 m x 8 m = 128 m2
     EXPECT_NEAR(b.face_area_m2, 128.0, 0.02 * 128.0);
+    std::printf("crest %.3f m (thalweg + 8 m + 0.056 m: %.3f m), face %.2f m2 (analytic 128)\n", b.crest_elevation,
+                thalweg + 8.0 + 8.0 / 144.0, b.face_area_m2);
     EXPECT_NEAR(b.downstream[0], 1.0, 1e-9);  // the channel falls to +x
     const auto cols = columns_of(sc, b.body);
     // along the crest line, wherever the ground is below the crest, a column of the dam goes

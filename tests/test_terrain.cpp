@@ -96,6 +96,8 @@ TEST(Dem, JacksboroIsReprojectedToItsUtmZone) {
     for (int r = 0; r < dem.ny; ++r) col_valid += std::isfinite(dem.at(cm, r));
     EXPECT_NEAR(row_valid * dem.dx, width, 0.01 * width);
     EXPECT_NEAR(col_valid * dem.dy, height, 0.01 * height);
+    std::printf("extent: %.0f m x %.0f m (Snyder) vs %.0f m x %.0f m (valid cells, %.2f m cells)\n", width, height,
+                row_valid * dem.dx, col_valid * dem.dy, dem.dx);
 
     // A known cell's position: the summit (highest source cell) lands where Snyder puts it.
     std::size_t top = 0;
@@ -123,11 +125,14 @@ TEST(Dem, JacksboroIsReprojectedToItsUtmZone) {
     ASSERT_TRUE(at.ok);
     EXPECT_NEAR(at.value, z[static_cast<std::size_t>(pr) * nx + pc], best_misfit + 0.5)
         << "cell (" << pc << ", " << pr << "), plane misfit " << best_misfit << " m";
+    std::printf("known cell (%d, %d): %.2f m in the source, %.2f m reprojected at its UTM position (misfit %.2f m)\n", pc,
+                pr, z[static_cast<std::size_t>(pr) * nx + pc], at.value, best_misfit);
     std::size_t wtop = 0;
     for (std::size_t k = 0; k < dem.z.size(); ++k)
         if (std::isfinite(dem.z[k]) && (!std::isfinite(dem.z[wtop]) || dem.z[k] > dem.z[wtop])) wtop = k;
     const double wx = dem.centre_x(static_cast<int>(wtop % dem.nx)), wy = dem.centre_y(static_cast<int>(wtop / dem.nx));
     EXPECT_LT(std::hypot(wx - peak[0], wy - peak[1]), 1.5 * std::hypot(dem.dx, dem.dy));
+    std::printf("summit: %.1f m from its Snyder position (cells of %.1f m)\n", std::hypot(wx - peak[0], wy - peak[1]), dem.dx);
 }
 
 TEST(Dem, AsciiGridWithNodata) {
@@ -244,6 +249,7 @@ TEST(TerrainParticles, FollowTheSurfaceAndCoverTheSupport) {
             worst = std::max(worst, std::abs(top - surf));
         }
         EXPECT_LT(worst, 0.5 * dp) << slope << " deg";
+        std::printf("%.0f deg: top particles within %.2e m of the surface\n", slope, worst);
         // coverage: a fluid particle stays at least dp/2 (normal) above the top layer, so its
         // support reaches support - dp/2 below the surface: every point down to that depth,
         // along the inward normal, has a boundary particle within dp
@@ -268,6 +274,7 @@ TEST(TerrainParticles, FollowTheSurfaceAndCoverTheSupport) {
                     worst_gap = std::max(worst_gap, best);
                 }
         EXPECT_LT(worst_gap, dp) << slope << " deg";
+        std::printf("%.0f deg: largest gap below the surface %.3f dp\n", slope, worst_gap / dp);
     }
 }
 
@@ -282,6 +289,8 @@ TEST(Release, RealisedVolumeMatchesTheRequestWithin2Percent) {
     for (double depth : {2.5, 3.7}) {
         const ReleasePlan plan = plan_release(cols, {{tri}, depth, 0.0}, {});
         EXPECT_NEAR(plan.realised_volume_m3, area * depth, 0.02 * area * depth) << "depth " << depth;
+        std::printf("depth %.1f m: requested %.1f m3 (polygon area x depth), realised %.1f m3\n", depth, area * depth,
+                    plan.realised_volume_m3);
         // dithering: every column holds floor or ceil of depth/dp
         for (std::size_t k = 0; k < plan.count.size(); ++k)
             if (plan.count[k] > 0) {
@@ -304,4 +313,13 @@ TEST(Release, RealisedVolumeMatchesTheRequestWithin2Percent) {
     // a polygon on no column
     Polygon away = rectangle(X0 + 500, Y0, X0 + 510, Y0 + 10);
     EXPECT_THROW(plan_release(cols, {{away}, 1.0, 0.0}, {}), TerrainError);
+}
+
+TEST(Dem, JacksboroReleaseExampleBuilds) {
+    // the sample case on the real geographic DEM: reprojected, particles made, volume kept
+    const CaseDefinition c = test::load_sample("jacksboro/release_example.toml");
+    ASSERT_TRUE(c.terrain);
+    EXPECT_NE(crs_label(c.terrain->dem.crs_wkt).find("EPSG:32616"), std::string::npos);
+    EXPECT_NEAR(c.terrain->plan.realised_volume_m3, 100000.0, 2000.0);
+    EXPECT_GT(c.terrain->terrain.particles, 100000u);
 }

@@ -7,13 +7,16 @@
 
 namespace debrisflow {
 
-NeighbourSearch::NeighbourSearch(const Domain& domain, double support) : domain_(domain), support_(support) {
+NeighbourSearch::NeighbourSearch(const Domain& domain, double support, double min_cell)
+    : domain_(domain), support_(support) {
     if (!(support > 0.0)) throw std::invalid_argument("neighbour search: support must be positive");
+    // periodic axes keep cells of the support, so short periodic boxes still have 3 of them
     static const char* axis_name[3] = {"x", "y", "z"};
     for (int a = 0; a < 3; ++a) {
         const double len = domain.length(a);
         if (!(len > 0.0)) throw std::invalid_argument(std::string("domain: empty extent along ") + axis_name[a]);
-        nc_[a] = std::max(1, static_cast<int>(std::floor(len / support)));
+        const double cell = domain.periodic[a] ? support : std::max(support, min_cell);
+        nc_[a] = std::max(1, static_cast<int>(std::floor(len / cell)));
         if (domain.periodic[a] && nc_[a] < 3)
             throw std::invalid_argument(std::string("domain: periodic axis ") + axis_name[a] + " is " +
                                         std::to_string(len) + " m long; it must be at least 3 kernel supports (" +

@@ -29,6 +29,11 @@ struct CubicGrad {
     Real operator()(Real r) const { return static_cast<Real>(cubic_spline::grad_factor(r, h)); }
 };
 
+// Boundary particles within this distance of a fluid particle at the start of a step are
+// active: the support plus the largest predictor drift, 0.5 dt |v| <= 0.5 cfl h (the acoustic
+// limit dt <= cfl h / (Cs + |v|) bounds it whatever the speed).
+double active_reach(const SolverConfig& c) { return 2.0 * c.h() + 0.5 * c.numerics.cfl * c.h() * 1.01; }
+
 std::string describe_particle(const ParticleSet& ps, std::size_t i) {
     std::ostringstream s;
     s << "particle " << ps.id[i] << " at (" << ps.x[i] << ", " << ps.y[i] << ", " << ps.z[i] << ") with velocity ("
@@ -39,7 +44,7 @@ std::string describe_particle(const ParticleSet& ps, std::size_t i) {
 }  // namespace
 
 Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count)
-    : cfg_(config), ps_(std::move(particles)), search_(config.domain, 2.0 * config.h()), body_count_(body_count) {
+    : cfg_(config), ps_(std::move(particles)), search_(config.domain, 2.0 * config.h(), active_reach(config)), body_count_(body_count) {
     kernel_.type = cfg_.numerics.kernel;
     kernel_.h = cfg_.h();
     if (!(cfg_.dp > 0.0)) throw std::invalid_argument("solver: dp must be positive");
@@ -96,17 +101,53 @@ void Solver::sort_and_bin() {
     ps_.permute(order);
     search_.build(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
 
-    // Active set: every fluid particle and the boundary particles in cells next to fluid.
+    // Active set: every fluid particle and the boundary particles within active_reach() of one.
+    // Candidates are the boundary particles in cells next to fluid; where the cells are large
+    // enough for the reach (not in short periodic boxes) the candidates are narrowed to those
+    // within the reach, scanning from whichever side has fewer particles (the relation is
+    // symmetric, so the set does not depend on the side).
+    const std::size_t n = ps_.size();
+    const Kind* kind = ps_.kind.data();
     const std::size_t ncell = search_.cell_count();
-    std::vector<std::uint8_t> has_fluid(ncell, 0), near_fluid(ncell, 0);
-    for (std::size_t i = 0; i < ps_.size(); ++i)
-        if (ps_.kind[i] == Kind::Fluid) has_fluid[search_.cell_of_point(i)] = 1;
+    std::vector<std::uint8_t> has_fluid(ncell, 0), near_cell(ncell, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        if (kind[i] == Kind::Fluid) has_fluid[search_.cell_of_point(i)] = 1;
     for (std::uint32_t c = 0; c < ncell; ++c)
-        if (has_fluid[c]) search_.for_each_adjacent_cell(c, [&](std::uint32_t a) { near_fluid[a] = 1; });
+        if (has_fluid[c]) search_.for_each_adjacent_cell(c, [&](std::uint32_t a) { near_cell[a] = 1; });
+    near_fluid_.assign(n, 0);
+    std::size_t candidates = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        if (kind[i] != Kind::Fluid && near_cell[search_.cell_of_point(i)]) {
+            near_fluid_[i] = 1;
+            ++candidates;
+        }
+    const double reach = active_reach(cfg_);
+    if (search_.cell_size() >= reach) {
+        std::uint8_t* mark = near_fluid_.data();
+        const Real *px = ps_.x.data(), *py = ps_.y.data(), *pz = ps_.z.data();
+        if (candidates <= n_fluid_) {
+            parallel_for(n, [&](std::size_t i) {
+                if (!mark[i]) return;
+                bool found = false;
+                search_.for_each_within(i, reach, px, py, pz,
+                                        [&](std::size_t j, Real, Real, Real, Real) { found |= kind[j] == Kind::Fluid; });
+                mark[i] = found;
+            });
+        } else {
+            std::vector<std::uint8_t> hit(n, 0);
+            std::uint8_t* h = hit.data();
+            parallel_for(n, [&](std::size_t i) {
+                if (kind[i] != Kind::Fluid) return;
+                search_.for_each_within(i, reach, px, py, pz, [&](std::size_t j, Real, Real, Real, Real) {
+                    if (mark[j]) __atomic_store_n(&h[j], std::uint8_t{1}, __ATOMIC_RELAXED);
+                });
+            });
+            near_fluid_.swap(hit);
+        }
+    }
     active_.clear();
-    for (std::size_t i = 0; i < ps_.size(); ++i)
-        if (ps_.kind[i] == Kind::Fluid || near_fluid[search_.cell_of_point(i)])
-            active_.push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t i = 0; i < n; ++i)
+        if (kind[i] == Kind::Fluid || near_fluid_[i]) active_.push_back(static_cast<std::uint32_t>(i));
     // z-slabs of the active list (contiguous: particles are sorted by cell, z slowest) and their
     // colours: slab s writes to s and s + 1 only. With a periodic z axis of odd length the last
     // slab would share its colour with slab 0, which it writes to: it gets a colour of its own.

@@ -33,8 +33,9 @@ namespace debrisflow {
 
 class NeighbourSearch {
 public:
-    /// Throws std::invalid_argument if a periodic axis is shorter than 3 supports.
-    NeighbourSearch(const Domain& domain, double support);
+    /// Cells are at least max(support, min_cell) wide (periodic axes: the support). Throws
+    /// std::invalid_argument if a periodic axis is shorter than 3 supports.
+    NeighbourSearch(const Domain& domain, double support, double min_cell = 0.0);
 
     /// Permutation that sorts points by cell (stable: equal cells keep their order).
     std::vector<std::uint32_t> sort_order(const Real* x, const Real* y, const Real* z, std::size_t n);
@@ -69,6 +70,19 @@ public:
     template <class F>
     void for_each_half_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const;
 
+    /// All j != i closer than `radius` (at most the cell size, see cell_size()).
+    template <class F>
+    void for_each_within(std::size_t i, double radius, const Real* x, const Real* y, const Real* z, const F& f) const {
+        const auto k = cell_coords(cell_of_[i]);
+        scan_rows(k[0], k[1], k[2], x[i], y[i], z[i], i, false, x, y, z, f, static_cast<Real>(radius));
+    }
+    /// Smallest cell edge [m].
+    double cell_size() const {
+        double c = 1e300;
+        for (int a = 0; a < 3; ++a) c = std::min(c, domain_.length(a) / nc_[a]);
+        return c;
+    }
+
     /// Neighbours of an arbitrary point (probes, tests): f(j, dx, dy, dz, r2), no self-exclusion.
     template <class F>
     void for_each_point_neighbour(double px, double py, double pz, const Real* x, const Real* y,
@@ -91,7 +105,7 @@ private:
     template <class F> void for_each_row(int cx, int cy, int cz, bool half, const F& f) const;
     template <class F>
     void scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half, const Real* x,
-                   const Real* y, const Real* z, const F& f) const;
+                   const Real* y, const Real* z, const F& f, Real radius = 0) const;
 
     Domain domain_;
     double support_;
@@ -141,15 +155,17 @@ void NeighbourSearch::for_each_row(int cx, int cy, int cz, bool half, const F& f
 
 template <class F>
 void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half,
-                                const Real* x, const Real* y, const Real* z, const F& f) const {
-    const Real s2 = static_cast<Real>(support_ * support_);
+                                const Real* x, const Real* y, const Real* z, const F& f, Real radius) const {
+    // radius 0: the kernel support
+    const Real rad = radius > 0 ? radius : static_cast<Real>(support_);
+    const Real s2 = rad * rad;
     // Candidates are screened branch-free into a small buffer (the hit pattern is irregular, so
     // a branch per candidate mispredicts often), then the hits are handed to f.
     constexpr std::uint32_t kChunk = 64;
     std::uint32_t hit[kChunk];
     Real hx[kChunk], hy[kChunk], hz[kChunk], hr2[kChunk];
     const Real* key = xkey_.data();
-    const Real reach = static_cast<Real>(support_) + drift_;
+    const Real reach = rad + drift_;
     for_each_row(cx, cy, cz, half, [&](const Row& row) DEBRISFLOW_INLINE {
         // Shifting the point by -shift equals shifting the candidates by +shift.
         const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;

@@ -129,6 +129,7 @@ private:
     int body_count_ = 0;
 
     std::vector<std::uint32_t> active_;  // fluid + boundary particles near fluid (sorted order)
+    std::vector<std::uint8_t> near_fluid_;  // per particle: a boundary particle near fluid
     // ranges [begin, end) of active_ per z-slab, grouped by colour (see solver.cpp)
     std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> slab_colours_;
     // work arrays (sorted order)
