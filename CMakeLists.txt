@@ -13,6 +13,9 @@ set(DEBRISFLOW_ARCH_FLAGS "-march=x86-64-v2" CACHE STRING "Architecture flags fo
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG ${DEBRISFLOW_ARCH_FLAGS}")
 add_compile_options(-Wall -Wextra)
 
+# before any find_package: CGAL's package files declare BUILD_TESTING OFF otherwise
+include(CTest)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 
@@ -22,7 +25,6 @@ add_subdirectory(structures)
 add_subdirectory(scenarios)
 add_subdirectory(app)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
