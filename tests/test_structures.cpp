@@ -315,3 +315,36 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[11.3, 46.0], [11.4, 46.0]]\nheight = 8\n",
            "does not touch the DEM");
 }
+
+TEST(CheckDam, SameGeometryGivesTheSameParticlesInEveryScenario) {
+    // Dam1 alone, and Dam1 with a basin and a platform elsewhere: identical dam particles
+    StructureSet alone, with_others;
+    alone.dams.push_back(dam_at(180.0, "Dam1"));
+    with_others.dams.push_back(dam_at(180.0, "Dam1"));
+    Basin bs;
+    bs.name = "Basin";
+    bs.area = rectangle(X0 + 480, Y0 - 25, X0 + 540, Y0 + 25);
+    bs.depth = 2.0;
+    bs.wall_height = 3.0;
+    with_others.basins.push_back(bs);
+    Platform p;
+    p.name = "Platform";
+    p.area = rectangle(X0 + 262, Y0 - 12, X0 + 302, Y0 + 12);
+    with_others.platforms.push_back(p);
+    const Scene a = build(alone), b = build(with_others);
+    auto dam_points = [](const Scene& sc) {
+        std::vector<std::array<double, 3>> pts;
+        for (std::size_t i = 0; i < sc.ps.size(); ++i)
+            if (sc.ps.body[i] == 1)
+                pts.push_back({sc.ps.x[i] + sc.cols.frame.ox, sc.ps.y[i] + sc.cols.frame.oy, sc.ps.z[i] + sc.cols.frame.oz});
+        std::sort(pts.begin(), pts.end());
+        return pts;
+    };
+    const auto pa = dam_points(a), pb = dam_points(b);
+    ASSERT_EQ(pa.size(), pb.size());
+    ASSERT_FALSE(pa.empty());
+    double worst = 0;
+    for (std::size_t k = 0; k < pa.size(); ++k)
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(pa[k][c] - pb[k][c]));
+    EXPECT_LT(worst, 1e-3);  // single-precision local coordinates
+}
