@@ -44,7 +44,7 @@ std::string describe_particle(const ParticleSet& ps, std::size_t i) {
 }  // namespace
 
 Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count)
-    : cfg_(config), ps_(std::move(particles)), search_(config.domain, 2.0 * config.h(), active_reach(config)), body_count_(body_count) {
+    : cfg_(config), ps_(std::move(particles)), search_(config.domain, 2.0 * config.h(), config.numerics.narrow_active_set ? active_reach(config) : 0.0), body_count_(body_count) {
     kernel_.type = cfg_.numerics.kernel;
     kernel_.h = cfg_.h();
     if (!(cfg_.dp > 0.0)) throw std::invalid_argument("solver: dp must be positive");
@@ -101,11 +101,11 @@ void Solver::sort_and_bin() {
     ps_.permute(order);
     search_.build(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
 
-    // Active set: every fluid particle and the boundary particles within active_reach() of one.
-    // Candidates are the boundary particles in cells next to fluid; where the cells are large
-    // enough for the reach (not in short periodic boxes) the candidates are narrowed to those
-    // within the reach, scanning from whichever side has fewer particles (the relation is
-    // symmetric, so the set does not depend on the side).
+    // Active set: every fluid particle and the boundary particles near one. Candidates are the
+    // boundary particles in cells next to fluid. With narrow_active_set, where they far
+    // outnumber the fluid (a thin flow on a deep terrain stack) and the cells are large enough
+    // for the reach (not in short periodic boxes), one scan from the fluid narrows them to
+    // those within active_reach(); in fluid-dominated cases that scan costs more than it saves.
     const std::size_t n = ps_.size();
     const Kind* kind = ps_.kind.data();
     const std::size_t ncell = search_.cell_count();
@@ -122,28 +122,18 @@ void Solver::sort_and_bin() {
             ++candidates;
         }
     const double reach = active_reach(cfg_);
-    if (search_.cell_size() >= reach) {
+    if (cfg_.numerics.narrow_active_set && search_.cell_size() >= reach && candidates > 2 * n_fluid_) {
         std::uint8_t* mark = near_fluid_.data();
         const Real *px = ps_.x.data(), *py = ps_.y.data(), *pz = ps_.z.data();
-        if (candidates <= n_fluid_) {
-            parallel_for(n, [&](std::size_t i) {
-                if (!mark[i]) return;
-                bool found = false;
-                search_.for_each_within(i, reach, px, py, pz,
-                                        [&](std::size_t j, Real, Real, Real, Real) { found |= kind[j] == Kind::Fluid; });
-                mark[i] = found;
+        std::vector<std::uint8_t> hit(n, 0);
+        std::uint8_t* h = hit.data();
+        parallel_for(n, [&](std::size_t i) {
+            if (kind[i] != Kind::Fluid) return;
+            search_.for_each_within(i, reach, px, py, pz, [&](std::size_t j, Real, Real, Real, Real) {
+                if (mark[j]) __atomic_store_n(&h[j], std::uint8_t{1}, __ATOMIC_RELAXED);
             });
-        } else {
-            std::vector<std::uint8_t> hit(n, 0);
-            std::uint8_t* h = hit.data();
-            parallel_for(n, [&](std::size_t i) {
-                if (kind[i] != Kind::Fluid) return;
-                search_.for_each_within(i, reach, px, py, pz, [&](std::size_t j, Real, Real, Real, Real) {
-                    if (mark[j]) __atomic_store_n(&h[j], std::uint8_t{1}, __ATOMIC_RELAXED);
-                });
-            });
-            near_fluid_.swap(hit);
-        }
+        });
+        near_fluid_.swap(hit);
     }
     active_.clear();
     for (std::size_t i = 0; i < n; ++i)

@@ -132,6 +132,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     }
     const double headroom = ter.number_or("headroom", 30.0, 0.0, 1e4, "m", true);
     cfg.domain.outflow = ter.boolean_or("outflow", true);
+    cfg.numerics.narrow_active_set = true;  // a thin flow over a deep stack of terrain particles
     ter.reject_unknown();
     const double extent = std::min(bbox_of(scene->aoi)[2] - bbox_of(scene->aoi)[0], bbox_of(scene->aoi)[3] - bbox_of(scene->aoi)[1]);
     if (dp * 3 > extent)

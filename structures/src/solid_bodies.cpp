@@ -30,7 +30,7 @@ std::size_t stack_body(ParticleSet& ps, const ColumnGrid& cols, const std::vecto
             bb[0] = std::min(bb[0], p.x - half); bb[1] = std::min(bb[1], p.y - half);
             bb[2] = std::max(bb[2], p.x + half); bb[3] = std::max(bb[3], p.y + half);
         }
-    int a0, b0, a1, b1;
+    int a0 = 0, b0 = 0, a1 = cols.ni - 1, b1 = cols.nj - 1;  // the bbox clamped into the grid
     cols.column_of(std::max(bb[0], cols.map_x(0)), std::max(bb[1], cols.map_y(0)), a0, b0);
     cols.column_of(std::min(bb[2], cols.map_x(cols.ni - 1)), std::min(bb[3], cols.map_y(cols.nj - 1)), a1, b1);
     const double dp = cols.dp, m = rho0 * dp * dp * dp;

@@ -38,6 +38,10 @@ struct NumericalOptions {
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
     double dt_max = 1.0e-2;              // [s]
     double mu_max = std::numeric_limits<double>::infinity();  // cap on mu_eff [Pa s]
+    /// Narrow the active boundary set to the particles within the support (+ drift) of fluid
+    /// (cells then grow by the drift margin). Pays on terrain (a thin flow over a deep stack of
+    /// resting boundary particles); costs in fluid-dominated boxes. Terrain cases set it.
+    bool narrow_active_set = false;
 };
 
 struct SolverConfig {
