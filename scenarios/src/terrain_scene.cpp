@@ -25,7 +25,11 @@ struct LayerPick {
 
 LayerPick pick_feature(Section& s, const std::string& name, const std::string& wkt) {
     LayerPick pick;
-    if (!s.has("file")) return pick;
+    if (!s.has("file")) {
+        for (const char* k : {"layer", "name_field"})
+            if (s.has(k)) s.fail(k, "a vector layer's setting: only together with file");
+        return pick;
+    }
     const std::string path = resolve(s.file(), s.string_or("file", "", {}));
     const std::string layer = s.has("layer") ? s.string_or("layer", "", {}) : "";
     const std::string field = s.has("name_field") ? s.string_or("name_field", "", {}) : "name";
@@ -154,8 +158,6 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         d.slit_width = attr_number(s, pick, "slit_width", &zero, 0.0, 1000.0, "m");
         d.slit_depth = attr_number(s, pick, "slit_depth", &zero, 0.0, 200.0, "m");
         if (s.has("slit_centre")) d.slit_centre = s.points("slit_centre", 1).front();
-        s.node("layer");
-        s.node("name_field");
         s.reject_unknown();
         st.dams.push_back(d);
     }
@@ -172,8 +174,6 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         else
             p.slope_deg = attr_number(s, pick, "slope_deg", nullptr, 0.0, 44.9, "deg");
         if (s.has("direction_deg")) p.direction_deg = s.number("direction_deg", 0.0, 360.0, "deg");
-        s.node("layer");
-        s.node("name_field");
         s.reject_unknown();
         st.platforms.push_back(p);
     }
@@ -191,8 +191,6 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         b.wall_height = attr_number(s, pick, "wall_height", &zero, 0.0, 100.0, "m");
         b.wall_thickness = attr_number(s, pick, "wall_thickness", &two, 0.0, 100.0, "m", true);
         b.open_edges = s.integers("open_edges", 0, 100000);
-        s.node("layer");
-        s.node("name_field");
         s.reject_unknown();
         st.basins.push_back(b);
     }
@@ -212,8 +210,6 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         if (rel.has("depth") == rel.has("volume")) rel.fail("depth", "either depth [m] or volume [m3] (one of them)");
         if (rel.has("depth")) scene->release.depth = rel.number("depth", 0.0, 500.0, "m", nullptr, true);
         else scene->release.volume = rel.number("volume", 0.0, 1e9, "m3", nullptr, true);
-        rel.node("layer");
-        rel.node("name_field");
         rel.reject_unknown();
         for (const Polygon& p : scene->release.area)
             if (!polygon_within(p, scene->aoi))
