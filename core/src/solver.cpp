@@ -67,7 +67,19 @@ void Solver::resize_work_arrays() {
     for (auto& l : l_) l.resize(n, 0);
 }
 
+// mu_ and gd_ are outputs of the last evaluation: they follow the particles through a
+// reordering (new[i] = old[order[i]]).
+void Solver::carry_outputs(const std::vector<std::uint32_t>& order) {
+    std::vector<Real> tmp(order.size());
+    for (auto* v : {&mu_, &gd_}) {
+        for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = (*v)[order[i]];
+        v->swap(tmp);
+        tmp.resize(order.size());
+    }
+}
+
 // Open boundaries: fluid particles outside the domain along a non-periodic axis leave the run.
+// Only fluid can leave, and every fluid particle is in the active list of the last step.
 void Solver::remove_outflow() {
     if (!cfg_.domain.outflow) return;
     const Domain& dom = cfg_.domain;
@@ -78,19 +90,15 @@ void Solver::remove_outflow() {
             if (!dom.periodic[a] && (v[a] < dom.lo[a] || v[a] > dom.hi[a])) return true;
         return false;
     };
+    if (std::none_of(active_.begin(), active_.end(), outside)) return;
     std::vector<std::uint32_t> keep;
+    keep.reserve(ps_.size());
     for (std::size_t i = 0; i < ps_.size(); ++i) {
         if (outside(i)) outflow_mass_ += ps_.mass[i];
         else keep.push_back(static_cast<std::uint32_t>(i));
     }
-    if (keep.size() == ps_.size()) return;
     ps_.permute(keep);
-    std::vector<Real> tmp(keep.size());
-    for (auto* v : {&mu_, &gd_}) {
-        for (std::size_t i = 0; i < keep.size(); ++i) tmp[i] = (*v)[keep[i]];
-        v->swap(tmp);
-        tmp.resize(keep.size());
-    }
+    carry_outputs(keep);
     resize_work_arrays();
     n_fluid_ = ps_.count(Kind::Fluid);
 }
@@ -108,36 +116,39 @@ void Solver::sort_and_bin() {
     // those within active_reach(); in fluid-dominated cases that scan costs more than it saves.
     const std::size_t n = ps_.size();
     const Kind* kind = ps_.kind.data();
+    // cell_flag_: bit 0 the cell holds fluid, bit 1 it is next to a cell that does.
+    // near_fluid_: bit 0 a candidate, bit 1 within the reach of a fluid particle.
+    constexpr std::uint8_t kHasFluid = 1, kNearFluid = 2, kCandidate = 1, kInReach = 2;
     const std::size_t ncell = search_.cell_count();
-    std::vector<std::uint8_t> has_fluid(ncell, 0), near_cell(ncell, 0);
+    cell_flag_.assign(ncell, 0);
     for (std::size_t i = 0; i < n; ++i)
-        if (kind[i] == Kind::Fluid) has_fluid[search_.cell_of_point(i)] = 1;
+        if (kind[i] == Kind::Fluid) cell_flag_[search_.cell_of_point(i)] |= kHasFluid;
     for (std::uint32_t c = 0; c < ncell; ++c)
-        if (has_fluid[c]) search_.for_each_adjacent_cell(c, [&](std::uint32_t a) { near_cell[a] = 1; });
+        if (cell_flag_[c] & kHasFluid)
+            search_.for_each_adjacent_cell(c, [&](std::uint32_t a) { cell_flag_[a] |= kNearFluid; });
     near_fluid_.assign(n, 0);
     std::size_t candidates = 0;
     for (std::size_t i = 0; i < n; ++i)
-        if (kind[i] != Kind::Fluid && near_cell[search_.cell_of_point(i)]) {
-            near_fluid_[i] = 1;
+        if (kind[i] != Kind::Fluid && (cell_flag_[search_.cell_of_point(i)] & kNearFluid)) {
+            near_fluid_[i] = kCandidate;
             ++candidates;
         }
     const double reach = active_reach(cfg_);
+    std::uint8_t wanted = kCandidate;
     if (cfg_.numerics.narrow_active_set && search_.cell_size() >= reach && candidates > 2 * n_fluid_) {
         std::uint8_t* mark = near_fluid_.data();
         const Real *px = ps_.x.data(), *py = ps_.y.data(), *pz = ps_.z.data();
-        std::vector<std::uint8_t> hit(n, 0);
-        std::uint8_t* h = hit.data();
         parallel_for(n, [&](std::size_t i) {
             if (kind[i] != Kind::Fluid) return;
             search_.for_each_within(i, reach, px, py, pz, [&](std::size_t j, Real, Real, Real, Real) {
-                if (mark[j]) __atomic_store_n(&h[j], std::uint8_t{1}, __ATOMIC_RELAXED);
+                if (mark[j] & kCandidate) __atomic_fetch_or(&mark[j], kInReach, __ATOMIC_RELAXED);
             });
         });
-        near_fluid_.swap(hit);
+        wanted = kInReach;
     }
     active_.clear();
     for (std::size_t i = 0; i < n; ++i)
-        if (kind[i] == Kind::Fluid || near_fluid_[i]) active_.push_back(static_cast<std::uint32_t>(i));
+        if (kind[i] == Kind::Fluid || (near_fluid_[i] & wanted)) active_.push_back(static_cast<std::uint32_t>(i));
     // z-slabs of the active list (contiguous: particles are sorted by cell, z slowest) and their
     // colours: slab s writes to s and s + 1 only. With a periodic z axis of odd length the last
     // slab would share its colour with slab 0, which it writes to: it gets a colour of its own.
@@ -153,13 +164,8 @@ void Solver::sort_and_bin() {
         slab_colours_[colour].emplace_back(k, e);
         k = e;
     }
-    // The solver's per-particle work arrays are recomputed each step, except mu_/gd_ (output only),
-    // which are carried along so output order matches the particles.
-    std::vector<Real> tmp(ps_.size());
-    for (auto* v : {&mu_, &gd_}) {
-        for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = (*v)[order[i]];
-        v->swap(tmp);
-    }
+    // The solver's per-particle work arrays are recomputed each step, except mu_/gd_.
+    carry_outputs(order);
 }
 
 void Solver::update_pressure() {
@@ -558,6 +564,8 @@ double Solver::bytes_per_particle() const {
         add(*v);
     for (const auto& l : l_) add(l);
     add(active_);
+    add(near_fluid_);
+    add(cell_flag_);
     bytes += search_.bytes();
     bytes += ps_.size() * sizeof(std::uint32_t);  // the sort permutation built each step
     return double(bytes) / double(std::max<std::size_t>(1, ps_.size()));

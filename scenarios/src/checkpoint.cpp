@@ -10,7 +10,7 @@ namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '1'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '2'};
 
 template <class T>
 void put(std::ofstream& o, const T& v) {
@@ -47,6 +47,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         put(o, c.time);
         put<std::uint64_t>(o, c.steps);
         put(o, c.next_output);
+        put(o, c.outflow_mass);
         const ParticleSet& p = c.particles;
         for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.rho, &p.p, &p.mass}) put_vec(o, *v);
         put_vec(o, p.kind);
@@ -73,6 +74,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.time = get<double>(in, path);
     c.steps = get<std::uint64_t>(in, path);
     c.next_output = get<double>(in, path);
+    c.outflow_mass = get<double>(in, path);
     ParticleSet& p = c.particles;
     for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.rho, &p.p, &p.mass}) get_vec(in, *v, path);
     get_vec(in, p.kind, path);

@@ -68,7 +68,11 @@ nlohmann::json terrain_json(const TerrainScene& t) {
     return j;
 }
 
-void print_scene(const TerrainScene& t, std::ostream& out) {
+}  // namespace
+
+void describe_scene(const CaseDefinition& c, std::ostream& out) {
+    if (!c.terrain) return;
+    const TerrainScene& t = *c.terrain;
     out << "  terrain: " << t.dem_path << " in " << crs_label(t.dem.crs_wkt) << ", " << t.columns.active_columns()
         << " columns, " << t.terrain.particles << " terrain particles (" << t.terrain.min_layers << "-"
         << t.terrain.max_layers << " layers)\n";
@@ -84,12 +88,6 @@ void print_scene(const TerrainScene& t, std::ostream& out) {
     for (const auto& w : t.warnings) out << "  warning: " << w << "\n";
 }
 
-}  // namespace
-
-void describe_scene(const CaseDefinition& c, std::ostream& out) {
-    if (c.terrain) print_scene(*c.terrain, out);
-}
-
 RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     set_thread_count(opt.threads);
     fs::create_directories(fs::path(opt.out_dir) / "snapshots");
@@ -103,7 +101,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     RunResult res;
     res.fluid_particles = start.particles.count(Kind::Fluid);
     res.boundary_particles = start.particles.size() - res.fluid_particles;
-    res.mass_start = 0.0;
+    res.mass_start = start.outflow_mass;  // on resume: what had already left counts too
     for (std::size_t i = 0; i < start.particles.size(); ++i)
         if (start.particles.kind[i] == Kind::Fluid) res.mass_start += start.particles.mass[i];
     if (opt.progress) {
@@ -121,6 +119,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     }
     Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
     solver.set_clock(start.time, start.steps);
+    solver.set_outflow_mass(start.outflow_mass);
 
     AtomicTextFile series(csv_path);
     auto& csv = series.stream();
@@ -156,6 +155,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.time = solver.time();
         k.steps = solver.step_count();
         k.next_output = next_out;
+        k.outflow_mass = solver.outflow_mass();
         k.snapshots = pvd;
         write_checkpoint(checkpoint_path, k);
     };

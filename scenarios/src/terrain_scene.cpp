@@ -17,6 +17,11 @@ std::string resolve(const std::string& file, const std::string& rel) {
     return p.is_absolute() ? rel : (fs::path(file).parent_path() / p).lexically_normal().string();
 }
 
+// At most one of two alternative keys.
+void at_most_one(Section& s, const std::string& a, const std::string& b) {
+    if (s.has(a) && s.has(b)) s.fail(a, "either " + a + " or " + b + ", not both");
+}
+
 // A feature from a vector layer, chosen by its name attribute (or the only feature).
 struct LayerPick {
     Feature feature;
@@ -71,7 +76,7 @@ double attr_number(Section& s, const LayerPick& pick, const std::string& key, co
 }
 
 Polygon read_area(Section& s, const LayerPick& pick, const std::string& key) {
-    if (s.has(key) && pick.from_layer) s.fail(key, "either " + key + " or file, not both");
+    at_most_one(s, key, "file");
     if (pick.from_layer) {
         if (pick.feature.polygons.size() != 1) s.fail("file", "a feature with exactly one polygon");
         return pick.feature.polygons.front();
@@ -82,7 +87,7 @@ Polygon read_area(Section& s, const LayerPick& pick, const std::string& key) {
 }
 
 Polyline read_line(Section& s, const LayerPick& pick, const std::string& key) {
-    if (s.has(key) && pick.from_layer) s.fail(key, "either " + key + " or file, not both");
+    at_most_one(s, key, "file");
     if (pick.from_layer) {
         if (pick.feature.lines.size() != 1) s.fail("file", "a feature with exactly one line");
         return pick.feature.lines.front();
@@ -138,7 +143,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     cfg.domain.outflow = ter.boolean_or("outflow", true);
     cfg.numerics.narrow_active_set = true;  // a thin flow over a deep stack of terrain particles
     ter.reject_unknown();
-    const double extent = std::min(bbox_of(scene->aoi)[2] - bbox_of(scene->aoi)[0], bbox_of(scene->aoi)[3] - bbox_of(scene->aoi)[1]);
+    const auto aoi_box = bbox_of(scene->aoi);
+    const double extent = std::min(aoi_box[2] - aoi_box[0], aoi_box[3] - aoi_box[1]);
     if (dp * 3 > extent)
         throw CaseError(file + ": key 'numerics.dp': expected dp well below the size of the area of interest (" +
                         Section::fmt(extent) + " m across)");
@@ -168,7 +174,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         p.name = s.string_or("name", "", {});
         const LayerPick pick = pick_feature(s, p.name, wkt);
         p.area = read_area(s, pick, "polygon");
-        if (s.has("elevation") && s.has("slope_deg")) s.fail("elevation", "either elevation or slope_deg, not both");
+        at_most_one(s, "elevation", "slope_deg");
         if (s.has("elevation") || (pick.from_layer && !pick.feature.attribute("elevation").empty()))
             p.elevation = attr_number(s, pick, "elevation", nullptr, -500.0, 9000.0, "m");
         else
@@ -184,7 +190,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         b.name = s.string_or("name", "", {});
         const LayerPick pick = pick_feature(s, b.name, wkt);
         b.area = read_area(s, pick, "polygon");
-        if (s.has("depth") && s.has("floor_elevation")) s.fail("depth", "either depth or floor_elevation, not both");
+        at_most_one(s, "depth", "floor_elevation");
         if (s.has("floor_elevation")) b.floor_elevation = s.number("floor_elevation", -500.0, 9000.0, "m");
         else b.depth = attr_number(s, pick, "depth", nullptr, 0.0, 200.0, "m", true);
         const double zero = 0.0, two = 2.0;
@@ -253,8 +259,10 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         zlo = std::min(zlo, static_cast<double>(ps.z[i]));
         zhi = std::max(zhi, static_cast<double>(ps.z[i]));
     }
-    zhi = std::max(zhi, scene->plan.max_height_m + *std::max_element(scene->columns.ground.begin(), scene->columns.ground.end(),
-        [](double a, double b) { return !std::isfinite(a) || (std::isfinite(b) && a < b); }) - scene->columns.frame.oz);
+    double ground_top = -1e300;
+    for (double g : scene->columns.ground)
+        if (std::isfinite(g)) ground_top = std::max(ground_top, g);
+    zhi = std::max(zhi, ground_top - scene->columns.frame.oz + scene->plan.max_height_m);
     cfg.domain.lo = {0.0, 0.0, zlo - dp};
     cfg.domain.hi = {scene->columns.ni * dp, scene->columns.nj * dp, zhi + headroom};
     cfg.domain.periodic = {false, false, false};

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -13,17 +12,11 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include "gdal_init.hpp"
+
 namespace debrisflow {
 
 namespace {
-
-void ensure_gdal() {
-    static std::once_flag once;
-    std::call_once(once, [] {
-        GDALAllRegister();
-        CPLSetErrorHandler(CPLQuietErrorHandler);  // errors are reported through exceptions
-    });
-}
 
 std::string last_gdal_error() {
     const char* m = CPLGetLastErrorMsg();

@@ -9,6 +9,7 @@
 #include <ogrsf_frmts.h>
 
 #include "debrisflow/terrain/raster.hpp"
+#include "gdal_init.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 
 namespace debrisflow {
@@ -72,7 +73,7 @@ std::string Feature::attribute(const std::string& name) const {
 }
 
 std::vector<Feature> read_features(const std::string& path, const std::string& target_wkt, const std::string& layer) {
-    crs_label("");  // registers GDAL
+    ensure_gdal();
     if (!std::filesystem::exists(path)) throw TerrainError(path + ": vector file not found");
     std::unique_ptr<GDALDataset, DatasetCloser> ds(
         static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
@@ -116,7 +117,7 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
 
 void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
                     const std::string& wkt, const std::string& layer_name) {
-    crs_label("");
+    ensure_gdal();
     const std::string ext = lower(std::filesystem::path(path).extension().string());
     const char* driver = ext == ".gpkg" ? "GPKG" : "GeoJSON";
     GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver);

@@ -114,6 +114,7 @@ private:
     Fields fields() const;
     void sort_and_bin();
     void remove_outflow();
+    void carry_outputs(const std::vector<std::uint32_t>& order);
     void resize_work_arrays();
     void update_pressure();
     void evaluate();
@@ -133,7 +134,8 @@ private:
     int body_count_ = 0;
 
     std::vector<std::uint32_t> active_;  // fluid + boundary particles near fluid (sorted order)
-    std::vector<std::uint8_t> near_fluid_;  // per particle: a boundary particle near fluid
+    std::vector<std::uint8_t> near_fluid_;  // per particle: boundary near fluid (see sort_and_bin)
+    std::vector<std::uint8_t> cell_flag_;   // per cell: fluid in or next to it
     // ranges [begin, end) of active_ per z-slab, grouped by colour (see solver.cpp)
     std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> slab_colours_;
     // work arrays (sorted order)

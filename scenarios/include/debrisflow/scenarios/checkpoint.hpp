@@ -15,6 +15,7 @@ struct Checkpoint {
     double time = 0.0;
     std::size_t steps = 0;
     double next_output = 0.0;
+    double outflow_mass = 0.0;  // fluid mass removed through open boundaries so far [kg]
     std::vector<std::pair<double, std::string>> snapshots;  // the .pvd entries so far
 };
 
