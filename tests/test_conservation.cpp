@@ -136,6 +136,34 @@ TEST(Instability, LeavingTheDomainStopsWithStepTimeAndParticleAndKeepsTheLastGoo
     EXPECT_FALSE(std::filesystem::exists(out + "/timeseries.csv.tmp"));
 }
 
+TEST(Conservation, OutflowRemovesWhatLeavesAnOpenDomainAndCountsItsMass) {
+    // the same runaway block, with an open domain: the particles that leave are removed and
+    // fluid mass + outflow mass stays the initial mass (exactly: masses are summed the same way)
+    std::string text = kPeriodicBox;
+    auto replace = [&](const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+    };
+    replace("periodic = [\"x\", \"y\", \"z\"]", "periodic = [\"y\", \"z\"]");
+    replace("max = [0.1, 0.1, 0.1]\nvelocity = [0.3, -0.2, 0.1]", "max = [0.05, 0.1, 0.1]\nvelocity = [50.0, 0.0, 0.0]");
+    CaseDefinition c = parse_case(text, "runaway.toml");
+    c.solver.domain.outflow = true;
+    auto s = test::make_solver(c);
+    const double m0 = s->diagnostics().fluid_mass;
+    const std::size_t n0 = s->fluid_count();
+    for (int k = 0; k < 400 && s->fluid_count() == n0; ++k) s->step();
+    for (int k = 0; k < 20; ++k) s->step();  // and runs on: leaving is not an instability here
+    ASSERT_LT(s->fluid_count(), n0) << "nothing left the domain";
+    EXPECT_GT(s->outflow_mass(), 0.0);
+    EXPECT_NEAR(s->diagnostics().fluid_mass + s->outflow_mass(), m0, 1e-9 * m0);
+    for (std::size_t i = 0; i < s->particles().size(); ++i)
+        if (s->particles().kind[i] == Kind::Fluid) {
+            EXPECT_GE(s->particles().x[i], c.solver.domain.lo[0] - 0.1);
+            EXPECT_LE(s->particles().x[i], c.solver.domain.hi[0] + 0.1);
+        }
+}
+
 TEST(Instability, TimeStepBelowDtMinIsReported) {
     std::string text = kPeriodicBox;
     text.replace(text.find("dp = 0.01\n"), 10, "dp = 0.01\ndt_min = 0.005\n");
