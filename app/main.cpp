@@ -1,12 +1,15 @@
-// debrisflow command line: run a case, benchmark the engine.
+// debrisflow command line: run a case, report on it, check a case, benchmark the engine, terrain tools.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "bench.hpp"
+#include "debrisflow/scenarios/matrix_run.hpp"
 #include "debrisflow/scenarios/output.hpp"
+#include "debrisflow/scenarios/report.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/synthetic_catchment.hpp"
@@ -58,6 +61,25 @@ int main(int argc, char** argv) {
     check->add_option("case", check_path, "Case file (TOML)")->required();
     check->add_option("--set", check_overrides, "Override a case value: table.key=value");
 
+    auto* report = app.add_subcommand("report", "Write RUN_DIR/report/report.html (maps, hydrographs, forces) and its PNGs");
+    std::string report_dir;
+    report->add_option("run_dir", report_dir, "A run's output folder")->required()->check(CLI::ExistingDirectory);
+
+    auto* matrix = app.add_subcommand("matrix", "Run a scenario matrix (dam layouts, sweeps), compare and rank the groups");
+    std::string matrix_path, matrix_out, matrix_group, collect_dir;
+    int jobs = 1, matrix_threads = 0;
+    bool emit = false, matrix_quiet = false;
+    std::vector<std::string> matrix_overrides;
+    matrix->add_option("matrix", matrix_path, "Matrix file (TOML)");
+    matrix->add_option("--out", matrix_out, "Output folder (one sub-folder per group)");
+    matrix->add_option("--jobs", jobs, "Groups run at a time (separate processes)")->check(CLI::PositiveNumber);
+    matrix->add_option("--threads", matrix_threads, "OpenMP threads per group (default: cores / jobs)")->check(CLI::NonNegativeNumber);
+    matrix->add_option("--set", matrix_overrides, "Override a scenario value in every group: table.key=value");
+    matrix->add_option("--group", matrix_group, "Run only this group, in this process (what each job and cluster task does)");
+    matrix->add_flag("--emit-slurm", emit, "Write OUT/slurm.sh, a job array with one group per task, instead of running");
+    matrix->add_option("--collect", collect_dir, "Build the comparison and report from the finished group folders in DIR");
+    matrix->add_flag("--quiet", matrix_quiet, "No progress output");
+
     auto* terrain = app.add_subcommand("terrain", "Terrain tools");
     terrain->require_subcommand(1);
     auto* synth = terrain->add_subcommand("synth", "Write a synthetic torrent-catchment DEM (GeoTIFF)");
@@ -77,7 +99,13 @@ int main(int argc, char** argv) {
             const auto c = debrisflow::load_case(case_path, overrides);
             std::signal(SIGINT, on_signal);
             std::signal(SIGTERM, on_signal);
-            const auto r = debrisflow::run_case(c, {out_dir, threads, !quiet, resume, &g_stop});
+            debrisflow::RunOptions ro;
+            ro.out_dir = out_dir;
+            ro.threads = threads;
+            ro.progress = !quiet;
+            ro.resume = resume;
+            ro.stop = &g_stop;
+            const auto r = debrisflow::run_case(c, ro);
             if (r.interrupted) {
                 std::cerr << r.error << "\n";
                 return 130;
@@ -99,6 +127,40 @@ int main(int argc, char** argv) {
             for (int a = 0; a < 3; ++a) cells *= std::max(1.0, std::floor(d.length(a) / support));
             // ~180 bytes per particle (docs/performance.md) and 4 bytes per neighbour cell
             std::cout << "  estimated memory: " << (180.0 * ps.size() + 4.0 * cells) / 1048576.0 << " MiB\n";
+        } else if (*matrix) {
+            if (!collect_dir.empty()) {
+                std::cout << debrisflow::collect_matrix(collect_dir) << "\n";
+                return 0;
+            }
+            if (matrix_path.empty() || matrix_out.empty()) throw std::runtime_error("matrix: give MATRIX.toml and --out DIR (or --collect DIR)");
+            const auto m = debrisflow::load_matrix(matrix_path, matrix_overrides, matrix_group.empty());
+            const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
+            if (emit) {
+                std::cout << debrisflow::emit_slurm(m, matrix_out, exe, matrix_threads) << "\n";
+                return 0;
+            }
+            std::signal(SIGINT, on_signal);
+            std::signal(SIGTERM, on_signal);
+            if (!matrix_group.empty()) {
+                const auto r = debrisflow::run_group(m, matrix_group, matrix_out, matrix_threads, &g_stop, !matrix_quiet);
+                if (r.interrupted) return 130;
+                if (!r.ok) {
+                    std::cerr << "error: " << r.error << "\n";
+                    return 3;
+                }
+                return 0;
+            }
+            if (!matrix_quiet) std::cerr << m.name << ": " << m.groups.size() << " groups from " << m.base << "\n";
+            debrisflow::MatrixRunOptions mo;
+            mo.out_dir = matrix_out;
+            mo.jobs = jobs;
+            mo.threads = matrix_threads;
+            mo.executable = exe;
+            mo.progress = !matrix_quiet;
+            mo.stop = &g_stop;
+            return debrisflow::run_matrix(m, mo);
+        } else if (*report) {
+            std::cout << debrisflow::write_run_report(report_dir) << "\n";
         } else if (*synth) {
             debrisflow::write_geotiff(synth_out, debrisflow::synthetic_catchment(cp), "elevation [m]");
             std::cout << synth_out << "\n";

@@ -5,6 +5,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libvtk9-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev
   libgdal-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libhdf5-dev libcairo2-dev fonts-dejavu-core
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -122,7 +122,7 @@ TEST(Instability, LeavingTheDomainStopsWithStepTimeAndParticleAndKeepsTheLastGoo
     CaseDefinition c = parse_case(text, "runaway.toml");
     const std::string out = (std::filesystem::temp_directory_path() / "debrisflow_runaway").string();
     std::filesystem::remove_all(out);
-    const RunResult r = run_case(c, {out, 0, false});
+    const RunResult r = run_case(c, test::quiet(out));
     ASSERT_FALSE(r.ok);
     EXPECT_NE(r.error.find("left the domain along x"), std::string::npos) << r.error;
     EXPECT_NE(r.error.find("step"), std::string::npos);

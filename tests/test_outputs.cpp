@@ -21,7 +21,7 @@ TEST(Outputs, RunWritesSnapshotsSeriesAndSummary) {
     c.output.interval = 0.005;
     const std::string out = (fs::temp_directory_path() / "debrisflow_outputs").string();
     fs::remove_all(out);
-    const RunResult r = run_case(c, {out, 0, false});
+    const RunResult r = run_case(c, test::quiet(out));
     ASSERT_TRUE(r.ok) << r.error;
     std::ifstream pvd(out + "/particles.pvd");
     std::stringstream ss;
@@ -65,15 +65,15 @@ TEST(Outputs, InterruptedRunResumesToTheSameResult) {
     const std::string whole = (tmp / "debrisflow_whole").string(), parts = (tmp / "debrisflow_parts").string();
     fs::remove_all(whole);
     fs::remove_all(parts);
-    ASSERT_TRUE(run_case(c, {whole, 0, false}).ok);
+    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
     // a stop request: the run ends after its current step with a checkpoint
     std::atomic<bool> stop{true};
-    const RunResult first = run_case(c, {parts, 0, false, false, &stop});
+    const RunResult first = run_case(c, test::quiet(parts, false, &stop));
     ASSERT_TRUE(first.interrupted);
     ASSERT_EQ(first.steps, 1u);
     std::ifstream js(parts + "/summary.json");
     EXPECT_EQ(nlohmann::json::parse(js)["status"], "interrupted");
-    const RunResult second = run_case(c, {parts, 0, false, true});
+    const RunResult second = run_case(c, test::quiet(parts, true));
     ASSERT_TRUE(second.ok) << second.error;
     const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
     EXPECT_EQ(a.steps, b.steps);

@@ -8,6 +8,7 @@
 
 #include "debrisflow/core/solver.hpp"
 #include "debrisflow/scenarios/case_file.hpp"
+#include "debrisflow/scenarios/run_case.hpp"
 
 namespace debrisflow::test {
 
@@ -29,6 +30,16 @@ inline CaseDefinition load_sample(const std::string& rel, double dp = 0.0) {
 
 inline std::unique_ptr<Solver> make_solver(const CaseDefinition& c) {
     return std::make_unique<Solver>(c.solver, build_particles(c), static_cast<int>(c.body_names().size()));
+}
+
+/// Options of a run without progress output into `out`.
+inline RunOptions quiet(const std::string& out, bool resume = false, const std::atomic<bool>* stop = nullptr) {
+    RunOptions o;
+    o.out_dir = out;
+    o.progress = false;
+    o.resume = resume;
+    o.stop = stop;
+    return o;
 }
 
 /// Steps until time >= t_end, calling on_step after every step.

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "monitor_spec.hpp"
 #include "terrain_scene.hpp"
 #include "toml_section.hpp"
 
@@ -42,7 +43,40 @@ std::vector<std::string> CaseDefinition::body_names() const {
     return names;
 }
 
-CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+namespace {
+
+// Removes the named structures ([[check_dam]], [[platform]], [[basin]]; the structures a scenario
+// matrix group leaves out) and the pressure points on them.
+void drop_structures(toml::table& root, const std::vector<std::string>& drop, const std::string& file) {
+    std::set<std::string> found;
+    for (const char* kind : {"check_dam", "platform", "basin"}) {
+        toml::array* a = root[kind].as_array();
+        if (!a) continue;
+        for (std::size_t k = a->size(); k-- > 0;) {
+            const toml::table* t = a->get(k)->as_table();
+            const std::string name = t ? t->get("name") && t->get("name")->value<std::string>() ? *t->get("name")->value<std::string>() : "" : "";
+            if (std::find(drop.begin(), drop.end(), name) == drop.end()) continue;
+            found.insert(name);
+            a->erase(a->begin() + static_cast<std::ptrdiff_t>(k));
+        }
+        if (a->empty()) root.erase(kind);
+    }
+    for (const auto& n : drop)
+        if (!found.count(n)) throw CaseError(file + ": the matrix names structure '" + n + "', which this scenario does not define");
+    if (toml::array* a = root["pressure_point"].as_array()) {
+        for (std::size_t k = a->size(); k-- > 0;) {
+            const toml::table* t = a->get(k)->as_table();
+            const auto s = t && t->get("structure") ? t->get("structure")->value<std::string>() : std::nullopt;
+            if (s && found.count(*s)) a->erase(a->begin() + static_cast<std::ptrdiff_t>(k));
+        }
+        if (a->empty()) root.erase("pressure_point");
+    }
+}
+
+}  // namespace
+
+CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+                          const std::vector<std::string>* without) {
     toml::table root;
     try {
         root = toml::parse(text, file);
@@ -66,14 +100,15 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         if (!t) throw CaseError("--set '" + o + "': " + file + " has no table [" + table + "]");
         t->insert_or_assign(key, *value.get("v"));
     }
+    if (without) drop_structures(root, *without, file);
     static const std::set<std::string> tables = {"case",  "domain", "physics", "material", "sound",     "numerics",
                                                  "fluid", "wall",   "output",  "terrain",  "release",   "check_dam",
-                                                 "platform", "basin"};
+                                                 "platform", "basin", "monitors", "section", "pressure_point", "maps"};
     for (const auto& [k, v] : root)
         if (!tables.count(std::string(k.str())))
             throw CaseError(file + ": unknown key '" + std::string(k.str()) +
                             "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output, "
-                            "terrain, release, check_dam, platform, basin)");
+                            "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps)");
     const bool on_terrain = root.contains("terrain");
     if (on_terrain)
         for (const char* t : {"domain", "fluid", "wall"})
@@ -100,11 +135,19 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         if (!(cfg.domain.hi[a] > cfg.domain.lo[a]))
             throw CaseError(file + ": key 'domain.max': expected max > min on every axis");
     for (const auto& ax : dom.strings("periodic", {"x", "y", "z"}, {})) cfg.domain.periodic[ax[0] - 'x'] = true;
+    // open boundaries: fluid leaving the box is removed and counted as outflow (else: unstable)
+    if (!on_terrain) cfg.domain.outflow = dom.boolean_or("outflow", false);
     dom.reject_unknown();
 
     Section phys = section(root, "physics", file, false);
     const std::array<double, 3> g_default{0.0, 0.0, -9.81};
-    cfg.gravity = phys.vec3("gravity", &g_default, "m/s2");
+    if (phys.has("slope_deg")) {  // an inclined flume: gravity tilted about y, the bed along +x downhill
+        if (phys.has("gravity")) phys.fail("slope_deg", "either slope_deg or gravity, not both");
+        const double a = phys.number("slope_deg", 0.0, 89.0, "deg") * M_PI / 180.0;
+        cfg.gravity = {9.81 * std::sin(a), 0.0, -9.81 * std::cos(a)};
+    } else {
+        cfg.gravity = phys.vec3("gravity", &g_default, "m/s2");
+    }
     phys.reject_unknown();
     const double g = std::sqrt(cfg.gravity[0] * cfg.gravity[0] + cfg.gravity[1] * cfg.gravity[1] +
                                cfg.gravity[2] * cfg.gravity[2]);
@@ -203,6 +246,25 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
             w.sides.fill(false);
             for (const auto& sd : sides) w.sides[std::find(all.begin(), all.end(), sd) - all.begin()] = true;
         }
+        if (s.has("face_normal")) {  // a monitored face: force normal to it, wetted area, pressure
+            if (w.type != WallBlock::Type::Box) s.fail("face_normal", "a [[wall]] of type \"box\"");
+            FaceSpec f;
+            f.body = w.name;
+            f.normal = s.vec3("face_normal", nullptr, "unit vector, the direction the fluid pushes the wall");
+            const double n = std::sqrt(f.normal[0] * f.normal[0] + f.normal[1] * f.normal[1] + f.normal[2] * f.normal[2]);
+            if (!(n > 0)) s.fail("face_normal", "a non-zero vector");
+            for (double& v : f.normal) v /= n;
+            // default area: the box face across an axis-aligned normal
+            double area = 0.0;
+            for (int a = 0; a < 3; ++a)
+                if (std::abs(std::abs(f.normal[a]) - 1.0) < 1e-9)
+                    area = (w.box.hi[(a + 1) % 3] - w.box.lo[(a + 1) % 3]) * (w.box.hi[(a + 2) % 3] - w.box.lo[(a + 2) % 3]);
+            f.area_m2 = s.number_or("face_area", area, 0.0, kInf, "m2", true);
+            if (!(f.area_m2 > 0)) s.fail("face_area", "the loaded face area (required when face_normal is not along an axis)");
+            c.monitors.faces.push_back(f);
+        } else if (s.has("face_area")) {
+            s.fail("face_area", "only together with face_normal");
+        }
         s.reject_unknown();
         c.walls.push_back(w);
     }
@@ -237,15 +299,17 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     c.output.series_every_steps = out.integer_or("series_every_steps", 1, 1, 1000000);
     c.output.snapshots = out.boolean_or("snapshots", true);
     out.reject_unknown();
+    read_monitor_spec(root, file, c);
     return c;
 }
 
-CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides) {
+CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides,
+                         const std::vector<std::string>* without) {
     std::ifstream in(path);
     if (!in) throw CaseError(path + ": cannot open the case file (missing or unreadable)");
     std::stringstream ss;
     ss << in.rdbuf();
-    return parse_case(ss.str(), path, overrides);
+    return parse_case(ss.str(), path, overrides, without);
 }
 
 namespace {

@@ -13,6 +13,7 @@
 
 #include "debrisflow/core/parallel.hpp"
 #include "debrisflow/scenarios/checkpoint.hpp"
+#include "debrisflow/scenarios/monitors.hpp"
 #include "debrisflow/scenarios/output.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
@@ -120,6 +121,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
     solver.set_clock(start.time, start.steps);
     solver.set_outflow_mass(start.outflow_mass);
+    const std::string monitor_state = (fs::path(opt.out_dir) / "monitors.state").string();
+    RunMonitors monitors(c, solver.particles());
+    if (resuming) monitors.load(monitor_state);
 
     AtomicTextFile series(csv_path);
     auto& csv = series.stream();
@@ -157,6 +161,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.next_output = next_out;
         k.outflow_mass = solver.outflow_mass();
         k.snapshots = pvd;
+        monitors.save(monitor_state);
         write_checkpoint(checkpoint_path, k);
     };
     auto write_snapshot = [&]() {
@@ -173,12 +178,15 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (!resuming) {
         write_snapshot();
         write_row();
+        monitors.sample(solver);
     }
-    double last_report = 0.0;
+    double last_report = 0.0, last_checkpoint = 0.0;
     const double end = c.output.end_time;
     try {
         while (solver.time() < end - 1e-12) {
             solver.step();
+            monitors.after_step(solver);
+            if (monitors.due(solver.time())) monitors.sample(solver);
             if (solver.step_count() % static_cast<std::size_t>(c.output.series_every_steps) == 0) write_row();
             if (solver.time() >= next_out - 1e-12) {
                 write_snapshot();
@@ -194,15 +202,27 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                 break;
             }
             const double w = elapsed();
-            if (opt.progress && w - last_report > 2.0) {
+            if (opt.checkpoint_wall_s > 0 && w - last_checkpoint > opt.checkpoint_wall_s) {
+                last_checkpoint = w;
+                checkpoint();
+            }
+            if (w - last_report > 2.0) {
                 last_report = w;
                 const double rate = (solver.step_count() - start.steps) / w;
                 const double eta = w / (solver.time() - start.time) * (end - solver.time());
-                std::ostringstream line;  // own stream: the format flags stay local
-                line << std::fixed << std::setprecision(4) << "  t = " << solver.time() << " / " << end << " s, "
-                     << std::setprecision(1) << rate << " steps/s, dt = " << std::scientific << std::setprecision(2)
-                     << solver.dt() << " s, ETA " << std::fixed << std::setprecision(0) << eta << " s\n";
-                std::cerr << line.str();
+                if (opt.progress) {
+                    std::ostringstream line;  // own stream: the format flags stay local
+                    line << std::fixed << std::setprecision(4) << "  t = " << solver.time() << " / " << end << " s, "
+                         << std::setprecision(1) << rate << " steps/s, dt = " << std::scientific << std::setprecision(2)
+                         << solver.dt() << " s, ETA " << std::fixed << std::setprecision(0) << eta << " s\n";
+                    std::cerr << line.str();
+                }
+                if (!opt.progress_file.empty())
+                    write_file_atomic(opt.progress_file, nlohmann::json{{"time_s", solver.time()},
+                                                                        {"end_time_s", end},
+                                                                        {"steps_per_s", rate},
+                                                                        {"eta_s", eta}}
+                                                             .dump() + "\n");
             }
         }
     } catch (const SimulationError& e) {
@@ -236,6 +256,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         j["terrain"] = terrain_json(*c.terrain);
         j["outflow_mass_kg"] = solver.outflow_mass();
     }
+    if (!res.interrupted) monitors.finish(solver, opt.out_dir, j);
     write_file_atomic((fs::path(opt.out_dir) / "summary.json").string(), j.dump(2) + "\n");
     if (opt.progress)
         std::cerr << c.name << ": " << (res.ok ? "completed" : (res.interrupted ? "interrupted" : "UNSTABLE")) << " at t = " << res.time << " s after "

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 
+#include <gdal_alg.h>
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
@@ -115,44 +118,94 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
     return out;
 }
 
-void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
-                    const std::string& wkt, const std::string& layer_name) {
-    ensure_gdal();
-    const std::string ext = lower(std::filesystem::path(path).extension().string());
-    const char* driver = ext == ".gpkg" ? "GPKG" : "GeoJSON";
-    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver);
-    if (!drv) throw TerrainError(std::string("GDAL has no ") + driver + " driver");
-    const std::string tmp = path + ".tmp" + ext;
-    std::filesystem::remove(tmp);
-    {
-        std::unique_ptr<GDALDataset, DatasetCloser> ds(drv->Create(tmp.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
-        if (!ds) throw TerrainError(path + ": cannot create the vector file");
+namespace {
+
+// A new vector file (GeoJSON or GeoPackage, by the extension) at a temporary path with one layer
+// in the CRS `wkt`; commit() renames it onto the path.
+class VectorOut {
+public:
+    VectorOut(const std::string& path, const std::string& wkt, const std::string& layer_name)
+        : path_(path) {
+        ensure_gdal();
+        const std::string ext = lower(std::filesystem::path(path).extension().string());
+        const char* driver = ext == ".gpkg" ? "GPKG" : "GeoJSON";
+        GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver);
+        if (!drv) throw TerrainError(std::string("GDAL has no ") + driver + " driver");
+        tmp_ = path + ".tmp" + ext;
+        std::filesystem::remove(tmp_);
+        ds_.reset(drv->Create(tmp_.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+        if (!ds_) throw TerrainError(path + ": cannot create the vector file");
         OGRSpatialReference srs;
         if (!wkt.empty()) srs.importFromWkt(wkt.c_str());
         srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-        OGRLayer* lyr = ds->CreateLayer(layer_name.c_str(), wkt.empty() ? nullptr : &srs, wkbPolygon, nullptr);
-        if (!lyr) throw TerrainError(path + ": cannot create the layer");
-        OGRFieldDefn name_field("name", OFTString);
-        lyr->CreateField(&name_field);
-        for (const auto& [name, poly] : polygons) {
-            OGRFeature* f = OGRFeature::CreateFeature(lyr->GetLayerDefn());
-            f->SetField("name", name.c_str());
-            OGRPolygon g;
-            auto add_ring = [&](const Ring& r) {
-                OGRLinearRing lr;
-                for (const Point2& p : r) lr.addPoint(p.x, p.y);
-                if (!r.empty()) lr.addPoint(r.front().x, r.front().y);
-                g.addRing(&lr);
-            };
-            add_ring(poly.outer);
-            for (const Ring& h : poly.holes) add_ring(h);
-            f->SetGeometry(&g);
-            const OGRErr err = lyr->CreateFeature(f);
-            OGRFeature::DestroyFeature(f);
-            if (err != OGRERR_NONE) throw TerrainError(path + ": cannot write feature '" + name + "'");
+        layer_ = ds_->CreateLayer(layer_name.c_str(), wkt.empty() ? nullptr : &srs, wkbPolygon, nullptr);
+        if (!layer_) throw TerrainError(path + ": cannot create the layer");
+    }
+    ~VectorOut() {
+        if (ds_) {
+            ds_.reset();
+            std::filesystem::remove(tmp_);
         }
     }
-    std::filesystem::rename(tmp, path);
+    OGRLayer* layer() { return layer_; }
+    const std::string& path() const { return path_; }
+    void commit() {
+        ds_.reset();
+        std::filesystem::rename(tmp_, path_);
+    }
+
+private:
+    std::string path_, tmp_;
+    std::unique_ptr<GDALDataset, DatasetCloser> ds_;
+    OGRLayer* layer_ = nullptr;
+};
+
+}  // namespace
+
+void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
+                    const std::string& wkt, const std::string& layer_name) {
+    VectorOut out(path, wkt, layer_name);
+    OGRLayer* lyr = out.layer();
+    OGRFieldDefn name_field("name", OFTString);
+    lyr->CreateField(&name_field);
+    for (const auto& [name, poly] : polygons) {
+        OGRFeature* f = OGRFeature::CreateFeature(lyr->GetLayerDefn());
+        f->SetField("name", name.c_str());
+        OGRPolygon g;
+        auto add_ring = [&](const Ring& r) {
+            OGRLinearRing lr;
+            for (const Point2& p : r) lr.addPoint(p.x, p.y);
+            if (!r.empty()) lr.addPoint(r.front().x, r.front().y);
+            g.addRing(&lr);
+        };
+        add_ring(poly.outer);
+        for (const Ring& h : poly.holes) add_ring(h);
+        f->SetGeometry(&g);
+        const OGRErr err = lyr->CreateFeature(f);
+        OGRFeature::DestroyFeature(f);
+        if (err != OGRERR_NONE) throw TerrainError(path + ": cannot write feature '" + name + "'");
+    }
+    out.commit();
+}
+
+void write_mask_polygons(const std::string& path, const Raster& mask, const std::string& layer_name) {
+    VectorOut out(path, mask.crs_wkt, layer_name);
+    OGRFieldDefn value_field("value", OFTInteger);
+    out.layer()->CreateField(&value_field);
+    GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+    if (!mem) throw TerrainError("GDAL has no MEM driver");
+    std::unique_ptr<GDALDataset, DatasetCloser> ds(mem->Create("", mask.nx, mask.ny, 1, GDT_Byte, nullptr));
+    double gt[6] = {mask.x0, mask.dx, 0.0, mask.y0, 0.0, -mask.dy};
+    ds->SetGeoTransform(gt);
+    std::vector<std::uint8_t> buf(mask.z.size());
+    for (std::size_t i = 0; i < buf.size(); ++i) buf[i] = std::isfinite(mask.z[i]) && mask.z[i] > 0.5 ? 1 : 0;
+    GDALRasterBand* band = ds->GetRasterBand(1);
+    if (band->RasterIO(GF_Write, 0, 0, mask.nx, mask.ny, buf.data(), mask.nx, mask.ny, GDT_Byte, 0, 0) != CE_None)
+        throw TerrainError(path + ": cannot prepare the mask");
+    // the band is its own mask: only the cells set become polygons
+    if (GDALPolygonize(band, band, out.layer(), 0, nullptr, nullptr, nullptr) != CE_None)
+        throw TerrainError(path + ": cannot polygonise the mask");
+    out.commit();
 }
 
 }  // namespace debrisflow

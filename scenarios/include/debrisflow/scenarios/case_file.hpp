@@ -10,6 +10,7 @@
 
 #include "debrisflow/core/particle_builder.hpp"
 #include "debrisflow/core/solver.hpp"
+#include "debrisflow/scenarios/monitor_spec.hpp"
 #include "debrisflow/structures/structures.hpp"
 #include "debrisflow/terrain/columns.hpp"
 #include "debrisflow/terrain/raster.hpp"
@@ -70,16 +71,21 @@ struct CaseDefinition {
     std::vector<FluidBlock> fluids;
     std::vector<WallBlock> walls;
     OutputOptions output;
+    MonitorSpec monitors;
     std::shared_ptr<const TerrainScene> terrain;  // terrain cases only
     std::vector<std::string> body_names() const;
 };
 
 /// Parses and validates a case file; throws CaseError. `overrides` are "table.key=value" with a
 /// TOML value (e.g. "numerics.dp=0.01"), applied before validation, so they are checked too.
-CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides = {});
-/// Same, from TOML text (`source` names it in messages).
+/// `without` (scenario matrices): leave out these [[check_dam]], [[platform]] and [[basin]]
+/// entries (by name; an unknown name is an error) and the pressure points on them.
+CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides = {},
+                         const std::vector<std::string>* without = nullptr);
+/// Same, from TOML text (`source` names it in messages and anchors relative paths).
 CaseDefinition parse_case(const std::string& text, const std::string& source,
-                          const std::vector<std::string>& overrides = {});
+                          const std::vector<std::string>& overrides = {},
+                          const std::vector<std::string>* without = nullptr);
 
 /// Builds the particles (walls first, fluid on free lattice points).
 ParticleSet build_particles(const CaseDefinition& c);

@@ -17,6 +17,10 @@ struct RunOptions {
     bool resume = false;    // continue from out_dir/checkpoint.bin if it is there
     /// Set (e.g. by a SIGINT handler) to stop after the current step with a checkpoint.
     const std::atomic<bool>* stop = nullptr;
+    /// Written (atomically, JSON: time, end time, steps/s, ETA) every couple of seconds when set.
+    std::string progress_file;
+    /// A checkpoint also at least every this many wall-clock seconds (0: only at snapshots).
+    double checkpoint_wall_s = 120.0;
 };
 
 struct RunResult {

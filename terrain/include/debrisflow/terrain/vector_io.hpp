@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "debrisflow/terrain/polygon.hpp"
+#include "debrisflow/terrain/raster.hpp"
 
 namespace debrisflow {
 
@@ -28,5 +29,9 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
 /// extension) in the CRS `wkt`; atomic.
 void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
                     const std::string& wkt, const std::string& layer_name);
+
+/// The cells of `mask` with value > 0.5 as polygons (GDALPolygonize; attribute "value" = 1),
+/// GeoJSON or GeoPackage by the extension, in the raster's CRS; atomic.
+void write_mask_polygons(const std::string& path, const Raster& mask, const std::string& layer_name);
 
 }  // namespace debrisflow

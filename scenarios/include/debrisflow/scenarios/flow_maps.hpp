@@ -1,0 +1,62 @@
+#pragma once
+// Maps of a run on a raster grid (the DEM's, or a chosen cell size): flow depth, maximum flow
+// depth, maximum velocity, maximum impact pressure rho v^2, maximum v h, arrival time, final
+// deposit depth, inundation and intensity classes.
+//
+// Depth from particles: each fluid particle is a column of volume V = m / rho0 standing on a
+// dp x dp square (its share of the plan area). The squares are spread over the cells by their
+// overlap area, so a uniform slab of particles on the lattice gives depth = thickness in every
+// cell it covers, whatever the cell size (tests/test_flow_maps.cpp). Depths are vertical.
+#include <iosfwd>
+#include <vector>
+
+#include "debrisflow/core/particles.hpp"
+#include "debrisflow/scenarios/monitor_spec.hpp"
+#include "debrisflow/terrain/columns.hpp"
+#include "debrisflow/terrain/raster.hpp"
+
+namespace debrisflow {
+
+/// Adds `value` spread over the cells that the side x side square centred on (x, y) overlaps,
+/// each cell getting value * overlap / side^2 (the part outside the grid is lost).
+void splat_square(std::vector<double>& cells, const Raster& grid, double x, double y, double side, double value);
+
+/// Intensity class of one cell: 3 high, 2 medium, 1 low (h > the inundation depth), 0 none.
+int intensity_class(double h, double vh, double inundation_depth, const IntensityRule& rule);
+
+class FlowMaps {
+public:
+    /// `grid` fixes the geometry and CRS; its NaN cells are outside the area of interest.
+    FlowMaps(const Raster& grid, double dp, double rho0, const MapSpec& spec);
+
+    /// One sample at time t of the fluid particles (simulation coordinates = map - origin).
+    void sample(double t, const ParticleSet& ps, const LocalFrame& origin);
+
+    const Raster& depth() const { return depth_; }  // at the last sample (the deposit at the end)
+    const Raster& max_depth() const { return max_depth_; }
+    const Raster& max_velocity() const { return max_speed_; }
+    const Raster& max_pressure() const { return max_pressure_; }
+    const Raster& max_vh() const { return max_vh_; }
+    const Raster& arrival() const { return arrival_; }  // NaN where never inundated
+    Raster inundation() const;  // 1 inundated, 0 not, NaN outside
+    Raster intensity() const;   // classes 0..3, NaN outside
+    /// Cell area inundated [m2], inside `zone` when given (cells whose centre lies in it).
+    double inundated_area_m2(const Polygon* zone = nullptr) const;
+    /// Area per intensity class 1..3 [m2] (index 0 unused).
+    std::array<double, 4> intensity_area_m2() const;
+    double deposit_volume_m3() const;
+    double max_deposit_depth_m() const;
+    const MapSpec& spec() const { return spec_; }
+
+    void save(std::ostream& out) const;
+    void load(std::istream& in);
+
+private:
+    std::vector<Raster*> fields();
+    MapSpec spec_;
+    double dp_, rho0_;
+    Raster depth_, max_depth_, max_speed_, max_pressure_, max_vh_, arrival_;
+    std::vector<double> vol_, speed_, speed2_;  // per-sample scratch
+};
+
+}  // namespace debrisflow

@@ -1,0 +1,94 @@
+#pragma once
+// Monitors computed during a run (docs/case-file.md "Monitors and maps"):
+//  - cross sections: discharge Q(t) from the particle volume (m / rho0) whose path crosses the
+//    section line within its vertical extent, signed (positive down the flow path);
+//  - structures: force vector on each solid body, its component along the face normal
+//    (the direction the debris pushes), the wetted face area and the mean pressure
+//    F_n / wetted area, pressure at points on the face; all averaged over each sampling
+//    interval (this filters the acoustic ringing of weakly compressible SPH);
+//  - flow front: position along a flow path (a quantile of the particles' path coordinate),
+//    front velocity, run-out;
+//  - mass and energy balance;
+//  - maps (terrain cases, FlowMaps) and, at the end, the volume retained by each structure.
+#include <array>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "debrisflow/core/solver.hpp"
+#include "debrisflow/scenarios/case_file.hpp"
+#include "debrisflow/scenarios/flow_maps.hpp"
+#include "debrisflow/scenarios/hydrograph.hpp"
+
+namespace debrisflow {
+
+/// A table of samples: one row per time, named columns (first column: time_s).
+struct Series {
+    std::string name;
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+    std::vector<double> column(std::size_t k) const;
+    std::vector<double> column(const std::string& name) const;
+};
+
+/// +1 / -1 when the step from a to b crosses segment (p, q) towards / against `normal`
+/// (a unit vector across the segment), 0 when it does not cross. z of the crossing in
+/// [z_min, z_max] is checked by the caller.
+int segment_crossing(const Point2& a, const Point2& b, const Point2& p, const Point2& q, const Point2& normal,
+                     double* fraction = nullptr);
+
+class RunMonitors {
+public:
+    RunMonitors(const CaseDefinition& c, const ParticleSet& initial);
+    ~RunMonitors();
+
+    /// After every solver step: section crossings and the body-force integral.
+    void after_step(const Solver& s);
+    /// Is a sample due at the solver's time?
+    bool due(double t) const { return t >= next_sample_ - 1e-12; }
+    /// Records one row of every series and one map sample.
+    void sample(const Solver& s);
+    /// Final values (retained volumes, hydrograph figures, ...) into the summary; writes the
+    /// series (CSV), the maps (GeoTIFF, polygons) and run.h5 into out_dir.
+    void finish(const Solver& s, const std::string& out_dir, nlohmann::json& summary);
+
+    /// Monitor state for resuming (written with each checkpoint).
+    void save(const std::string& path) const;
+    void load(const std::string& path);
+
+    double interval() const { return interval_; }
+    const std::vector<Series>& series() const { return series_; }
+    const FlowMaps* maps() const { return maps_.get(); }
+
+private:
+    struct Section;
+    struct Body;
+    struct PressurePoint;
+    void record_sections(double t, double dt);
+    void record_structures(const Solver& s, double dt);
+    void record_front(const Solver& s, double t);
+    void record_balance(const Solver& s, double t);
+    nlohmann::json retained(const Solver& s) const;
+    std::vector<double> path_coordinates(const ParticleSet& ps) const;
+
+    const CaseDefinition& case_;
+    LocalFrame origin_;
+    double interval_ = 0.1, next_sample_ = 0.0, last_sample_ = 0.0;
+    double volume_per_mass_ = 0.0;  // 1 / rho0
+    std::vector<Section> sections_;
+    std::vector<Body> bodies_;
+    std::vector<PressurePoint> points_;
+    Polyline path_;  // local coordinates
+    // per particle id: previous position (local), for the crossings
+    std::vector<std::array<Real, 3>> prev_;
+    std::vector<std::uint8_t> seen_;
+    std::vector<Series> series_;  // sections, structures, front, balance
+    std::unique_ptr<FlowMaps> maps_;
+    double energy0_ = 0.0, front0_ = 0.0, last_front_ = 0.0, max_front_speed_ = 0.0;
+    bool have_front_ = false;
+};
+
+}  // namespace debrisflow

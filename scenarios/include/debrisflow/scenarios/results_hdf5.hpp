@@ -1,0 +1,23 @@
+#pragma once
+// The whole run in one HDF5 file (run.h5), for scripting (h5py, MATLAB, R):
+//   /series/<name>/<column>   1-D float64 datasets (sections, structures, front, balance)
+//   /maps/<name>              2-D float64 [rows][cols], row 0 north, NaN outside the area;
+//                             attributes geotransform (GDAL order) and crs_wkt
+//   /summary                  attribute json: summary.json as text
+// Written to "<path>.tmp" and renamed.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "debrisflow/scenarios/monitors.hpp"
+#include "debrisflow/terrain/raster.hpp"
+
+namespace debrisflow {
+
+void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
+                    const std::vector<std::pair<std::string, Raster>>& maps, const std::string& summary_json);
+
+/// Reads one 1-D dataset (e.g. "/series/sections/S1_Q_m3s") or a 2-D map as a flat vector.
+std::vector<double> read_hdf5_dataset(const std::string& path, const std::string& dataset);
+
+}  // namespace debrisflow

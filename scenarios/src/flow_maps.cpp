@@ -1,0 +1,136 @@
+#include "debrisflow/scenarios/flow_maps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <ostream>
+
+namespace debrisflow {
+
+void splat_square(std::vector<double>& cells, const Raster& g, double x, double y, double side, double value) {
+    const double h = 0.5 * side;
+    // column range in grid units (u east, v south)
+    const double u0 = (x - h - g.x0) / g.dx, u1 = (x + h - g.x0) / g.dx;
+    const double v0 = (g.y0 - (y + h)) / g.dy, v1 = (g.y0 - (y - h)) / g.dy;
+    const int c0 = std::max(0, static_cast<int>(std::floor(u0))), c1 = std::min(g.nx - 1, static_cast<int>(std::floor(u1)));
+    const int r0 = std::max(0, static_cast<int>(std::floor(v0))), r1 = std::min(g.ny - 1, static_cast<int>(std::floor(v1)));
+    if (c0 > c1 || r0 > r1) return;
+    const double per_area = value / (side * side);
+    for (int r = r0; r <= r1; ++r) {
+        const double oy = (std::min(v1, r + 1.0) - std::max(v0, static_cast<double>(r))) * g.dy;
+        if (oy <= 0) continue;
+        for (int c = c0; c <= c1; ++c) {
+            const double ox = (std::min(u1, c + 1.0) - std::max(u0, static_cast<double>(c))) * g.dx;
+            if (ox > 0) cells[static_cast<std::size_t>(r) * g.nx + c] += per_area * ox * oy;
+        }
+    }
+}
+
+int intensity_class(double h, double vh, double inundation_depth, const IntensityRule& rule) {
+    auto holds = [&](double hd, double vhd) { return rule.use_and ? (h > hd && vh > vhd) : (h > hd || vh > vhd); };
+    if (!(h > inundation_depth)) return 0;
+    if (holds(rule.high_depth_m, rule.high_vh_m2s)) return 3;
+    if (holds(rule.medium_depth_m, rule.medium_vh_m2s)) return 2;
+    return 1;
+}
+
+FlowMaps::FlowMaps(const Raster& grid, double dp, double rho0, const MapSpec& spec) : spec_(spec), dp_(dp), rho0_(rho0) {
+    Raster zero = grid;
+    for (double& v : zero.z) v = std::isfinite(v) ? 0.0 : Raster::nodata();
+    depth_ = max_depth_ = max_speed_ = max_pressure_ = max_vh_ = zero;
+    arrival_ = grid.like();
+    vol_.assign(grid.z.size(), 0.0);
+    speed_ = speed2_ = vol_;
+}
+
+void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
+    std::fill(vol_.begin(), vol_.end(), 0.0);
+    std::fill(speed_.begin(), speed_.end(), 0.0);
+    std::fill(speed2_.begin(), speed2_.end(), 0.0);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.kind[i] != Kind::Fluid) continue;
+        const double v = ps.mass[i] / rho0_;
+        const double u2 = double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i];
+        const double x = ps.x[i] + o.ox, y = ps.y[i] + o.oy;
+        splat_square(vol_, depth_, x, y, dp_, v);
+        splat_square(speed_, depth_, x, y, dp_, v * std::sqrt(u2));
+        splat_square(speed2_, depth_, x, y, dp_, v * u2);
+    }
+    const double area = depth_.dx * depth_.dy;
+    for (std::size_t k = 0; k < vol_.size(); ++k) {
+        if (!std::isfinite(depth_.z[k])) continue;
+        const double h = vol_[k] / area;
+        depth_.z[k] = h;
+        if (vol_[k] <= 0) continue;
+        const double u = speed_[k] / vol_[k], u2 = speed2_[k] / vol_[k];
+        max_depth_.z[k] = std::max(max_depth_.z[k], h);
+        max_speed_.z[k] = std::max(max_speed_.z[k], u);
+        max_pressure_.z[k] = std::max(max_pressure_.z[k], rho0_ * u2);
+        max_vh_.z[k] = std::max(max_vh_.z[k], u * h);
+        if (h > spec_.inundation_depth_m && !std::isfinite(arrival_.z[k])) arrival_.z[k] = t;
+    }
+}
+
+Raster FlowMaps::inundation() const {
+    Raster r = max_depth_;
+    for (double& v : r.z)
+        if (std::isfinite(v)) v = v > spec_.inundation_depth_m ? 1.0 : 0.0;
+    return r;
+}
+
+Raster FlowMaps::intensity() const {
+    Raster r = max_depth_;
+    for (std::size_t k = 0; k < r.z.size(); ++k)
+        if (std::isfinite(r.z[k]))
+            r.z[k] = intensity_class(max_depth_.z[k], max_vh_.z[k], spec_.inundation_depth_m, spec_.intensity);
+    return r;
+}
+
+double FlowMaps::inundated_area_m2(const Polygon* zone) const {
+    double a = 0.0;
+    for (int r = 0; r < max_depth_.ny; ++r)
+        for (int c = 0; c < max_depth_.nx; ++c) {
+            const double h = max_depth_.at(c, r);
+            if (!(h > spec_.inundation_depth_m)) continue;
+            if (zone && !zone->contains(max_depth_.centre_x(c), max_depth_.centre_y(r))) continue;
+            a += max_depth_.dx * max_depth_.dy;
+        }
+    return a;
+}
+
+std::array<double, 4> FlowMaps::intensity_area_m2() const {
+    std::array<double, 4> a{0, 0, 0, 0};
+    const Raster cls = intensity();
+    for (double v : cls.z)
+        if (std::isfinite(v) && v > 0.5) a[static_cast<int>(v + 0.5)] += cls.dx * cls.dy;
+    return a;
+}
+
+double FlowMaps::deposit_volume_m3() const {
+    double v = 0.0;
+    for (double h : depth_.z)
+        if (std::isfinite(h)) v += h * depth_.dx * depth_.dy;
+    return v;
+}
+
+double FlowMaps::max_deposit_depth_m() const {
+    double m = 0.0;
+    for (double h : depth_.z)
+        if (std::isfinite(h)) m = std::max(m, h);
+    return m;
+}
+
+std::vector<Raster*> FlowMaps::fields() { return {&depth_, &max_depth_, &max_speed_, &max_pressure_, &max_vh_, &arrival_}; }
+
+void FlowMaps::save(std::ostream& out) const {
+    for (const Raster* r : {&depth_, &max_depth_, &max_speed_, &max_pressure_, &max_vh_, &arrival_})
+        out.write(reinterpret_cast<const char*>(r->z.data()), static_cast<std::streamsize>(r->z.size() * sizeof(double)));
+}
+
+void FlowMaps::load(std::istream& in) {
+    for (Raster* r : fields())
+        in.read(reinterpret_cast<char*>(r->z.data()), static_cast<std::streamsize>(r->z.size() * sizeof(double)));
+    if (!in) throw std::runtime_error("monitor state: the map fields are truncated");
+}
+
+}  // namespace debrisflow

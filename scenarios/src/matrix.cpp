@@ -1,0 +1,351 @@
+#include "debrisflow/scenarios/matrix.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "toml_section.hpp"
+
+namespace debrisflow {
+
+namespace fs = std::filesystem;
+
+std::vector<MatrixGroup> subset_groups(const std::vector<std::string>& candidates, const std::string& prefix) {
+    std::vector<MatrixGroup> out;
+    const std::size_t n = candidates.size();
+    std::vector<std::size_t> pick;
+    // subsets of size k in lexicographic order of positions
+    for (std::size_t k = 0; k <= n; ++k) {
+        pick.resize(k);
+        for (std::size_t i = 0; i < k; ++i) pick[i] = i;
+        while (true) {
+            MatrixGroup g;
+            g.name = prefix + std::to_string(out.size());
+            for (std::size_t i : pick) g.structures.push_back(candidates[i]);
+            for (std::size_t i = 0; i < k; ++i) g.label += (i ? "+" : "") + candidates[pick[i]];
+            if (k == 0) g.label = "none";
+            out.push_back(g);
+            // next combination
+            std::size_t i = k;
+            while (i > 0 && pick[i - 1] == n - k + i - 1) --i;
+            if (i == 0) break;
+            ++pick[i - 1];
+            for (std::size_t j = i; j < k; ++j) pick[j] = pick[j - 1] + 1;
+        }
+    }
+    return out;
+}
+
+namespace {
+
+std::string resolve(const std::string& file, const std::string& rel) {
+    const fs::path p(rel);
+    return p.is_absolute() ? rel : (fs::path(file).parent_path() / p).lexically_normal().string();
+}
+
+std::string value_text(const toml::node& n) {
+    std::ostringstream s;
+    if (n.is_string()) s << '"' << *n.value<std::string>() << '"';
+    else n.visit([&](auto&& v) { s << v; });
+    return s.str();
+}
+
+bool valid_group_name(const std::string& s) {
+    if (s.empty() || s.size() > 64) return false;
+    for (char ch : s)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.')) return false;
+    return s != "." && s != "..";
+}
+
+}  // namespace
+
+MatrixDefinition load_matrix(const std::string& path, const std::vector<std::string>& overrides, bool check_groups) {
+    std::ifstream in(path);
+    if (!in) throw CaseError(path + ": cannot open the matrix file (missing or unreadable)");
+    toml::table root;
+    try {
+        root = toml::parse(in, path);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream s;
+        s << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": malformed TOML: " << e.description();
+        throw CaseError(s.str());
+    }
+    for (const auto& [k, v] : root) {
+        const std::string key(k.str());
+        if (key != "matrix" && key != "subsets" && key != "group" && key != "sweep")
+            throw CaseError(path + ": unknown key '" + key + "' (known tables: matrix, subsets, group, sweep)");
+    }
+    MatrixDefinition m;
+    m.source = path;
+    m.overrides = overrides;
+    Section mat = section(root, "matrix", path, true);
+    m.name = mat.string_or("name", fs::path(path).stem().string(), {});
+    m.base = resolve(path, mat.string_or("base", "", {}));
+    if (!fs::exists(m.base)) mat.fail("base", "an existing scenario file (" + m.base + " is missing)");
+    for (const auto& o : mat.strings("set", {}, {})) m.overrides.insert(m.overrides.begin(), o);
+    const std::string baseline = mat.has("baseline") ? mat.string_or("baseline", "", {}) : "";
+    std::vector<std::string> rank;
+    if (mat.has("rank_by")) {
+        const toml::array* a = mat.node("rank_by")->as_array();
+        if (!a || a->empty()) mat.fail("rank_by", "an array of comparison column names (\"-name\" ranks larger first)");
+        for (const auto& e : *a) {
+            auto s = e.value_exact<std::string>();
+            if (!s || s->empty()) mat.fail("rank_by", "an array of comparison column names");
+            rank.push_back(*s);
+        }
+    }
+    mat.reject_unknown();
+
+    const int kinds = root.contains("subsets") + root.contains("group") + root.contains("sweep");
+    if (kinds != 1)
+        throw CaseError(path + ": expected exactly one of [subsets], [[group]] or [sweep] (found " + std::to_string(kinds) + ")");
+    if (root.contains("subsets")) {
+        m.kind = "subsets";
+        Section s = section(root, "subsets", path, true);
+        const toml::node* n = s.node("candidates");
+        const toml::array* a = n ? n->as_array() : nullptr;
+        if (!a || a->empty() || a->size() > 10) s.fail("candidates", "an array of 1 to 10 structure names");
+        for (const auto& e : *a) {
+            auto v = e.value_exact<std::string>();
+            if (!v) s.fail("candidates", "an array of structure names (strings)");
+            if (std::find(m.optional.begin(), m.optional.end(), *v) != m.optional.end())
+                s.fail("candidates", "distinct names, \"" + *v + "\" appears twice");
+            m.optional.push_back(*v);
+        }
+        const std::string prefix = s.string_or("prefix", "G", {});
+        s.reject_unknown();
+        m.groups = subset_groups(m.optional, prefix);
+    } else if (root.contains("group")) {
+        m.kind = "groups";
+        int k = 0;
+        for (const toml::table* t : array_of_tables(root, "group", path)) {
+            Section s(t, "group[" + std::to_string(k++) + "]", path);
+            MatrixGroup g;
+            g.name = s.string_or("name", "", {});
+            for (const auto& st : s.strings("structures", {}, {})) {
+                g.structures.push_back(st);
+                if (std::find(m.optional.begin(), m.optional.end(), st) == m.optional.end()) m.optional.push_back(st);
+            }
+            g.overrides = s.strings("set", {}, {});
+            g.label = s.string_or("label", "", {});
+            if (g.label.empty()) {
+                for (std::size_t i = 0; i < g.structures.size(); ++i) g.label += (i ? "+" : "") + g.structures[i];
+                if (g.structures.empty()) g.label = "none";
+            }
+            s.reject_unknown();
+            m.groups.push_back(g);
+        }
+        if (m.groups.empty()) throw CaseError(path + ": key 'group': expected at least one [[group]]");
+    } else {
+        m.kind = "sweep";
+        Section s = section(root, "sweep", path, true);
+        const std::string key = s.string_or("key", "", {});
+        if (key.find('.') == std::string::npos) s.fail("key", "a scenario key as table.key, e.g. \"physics.slope_deg\"");
+        const toml::node* n = s.node("values");
+        const toml::array* a = n ? n->as_array() : nullptr;
+        if (!a || a->empty()) s.fail("values", "a non-empty array of values for " + key);
+        const std::string prefix = s.string_or("prefix", key.substr(key.rfind('.') + 1) + "_", {});
+        for (const auto& e : *a) {
+            MatrixGroup g;
+            const std::string v = value_text(e);
+            std::string clean = v;
+            clean.erase(std::remove(clean.begin(), clean.end(), '"'), clean.end());
+            g.name = prefix + clean;
+            g.overrides = {key + "=" + v};
+            g.label = key + " = " + clean;
+            m.groups.push_back(g);
+        }
+        s.reject_unknown();
+    }
+    std::set<std::string> names;
+    for (const auto& g : m.groups) {
+        if (!valid_group_name(g.name))
+            throw CaseError(path + ": group name '" + g.name + "': expected letters, digits, '_', '-' or '.' (it names a folder)");
+        if (!names.insert(g.name).second) throw CaseError(path + ": group name '" + g.name + "' is used twice");
+    }
+    m.baseline = baseline.empty() ? m.groups.front().name : baseline;
+    if (!names.count(m.baseline)) throw CaseError(path + ": key 'matrix.baseline': expected one of the group names, got \"" + m.baseline + "\"");
+    for (const auto& r : rank) m.rank.push_back({r[0] == '-' ? r.substr(1) : r, r[0] == '-'});
+    if (check_groups)
+        for (const auto& g : m.groups) {
+            try {
+                (void)group_case(m, g);
+            } catch (const CaseError& e) {
+                throw CaseError(std::string(e.what()) + " (in group " + g.name + " of " + path + ")");
+            }
+        }
+    return m;
+}
+
+CaseDefinition group_case(const MatrixDefinition& m, const MatrixGroup& g) {
+    std::vector<std::string> without;
+    for (const auto& s : m.optional)
+        if (std::find(g.structures.begin(), g.structures.end(), s) == g.structures.end()) without.push_back(s);
+    std::vector<std::string> overrides = m.overrides;
+    overrides.insert(overrides.end(), g.overrides.begin(), g.overrides.end());
+    CaseDefinition c = load_case(m.base, overrides, &without);
+    c.name = m.name + "/" + g.name;
+    return c;
+}
+
+namespace {
+
+nlohmann::json get_or_null(const nlohmann::json& j, const std::string& k) {
+    return j.contains(k) ? j[k] : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json compare_groups(const MatrixDefinition& m, const std::vector<nlohmann::json>& summaries) {
+    // columns in a stable order: sections (in the order of the first summary that has them),
+    // then structures, then the areas
+    std::vector<std::string> sections, forced, retained, columns{"group", "label", "status"};
+    auto add = [](std::vector<std::string>& v, const std::string& s) {
+        if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
+    };
+    for (const auto& s : summaries) {
+        if (s.contains("sections"))
+            for (const auto& e : s["sections"]) add(sections, e["name"].get<std::string>());
+        if (s.contains("structures"))
+            for (const auto& e : s["structures"]) {
+                if (!e["peak_force_N"].is_null()) add(forced, e["name"].get<std::string>());
+                if (e.contains("retained_volume_m3") && !e["retained_volume_m3"].is_null()) add(retained, e["name"].get<std::string>());
+            }
+    }
+    for (const auto& s : sections)
+        for (const char* k : {"_Qm_m3s", "_t0_s", "_volume_m3"}) columns.push_back(s + k);
+    for (const auto& s : forced)
+        for (const char* k : {"_peak_force_N", "_peak_pressure_Pa"}) columns.push_back(s + k);
+    for (const auto& s : retained) columns.push_back(s + "_retained_m3");
+    for (const auto& s : retained) columns.push_back(s + "_mean_deposit_m");
+    for (const char* k : {"inundated_area_m2", "protected_zone_inundated_area_m2", "intensity_high_m2", "intensity_medium_m2",
+                          "intensity_low_m2", "deposit_volume_m3", "max_deposit_depth_m", "runout_m",
+                          "max_front_velocity_ms", "outflow_mass_kg", "mass_error"})
+        columns.push_back(k);
+
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t gi = 0; gi < m.groups.size(); ++gi) {
+        const nlohmann::json& s = gi < summaries.size() ? summaries[gi] : nlohmann::json::object();
+        nlohmann::json r = nlohmann::json::object();
+        for (const auto& c : columns) r[c] = nullptr;
+        r["group"] = m.groups[gi].name;
+        r["label"] = m.groups[gi].label;
+        r["status"] = s.value("status", "missing");
+        if (s.contains("sections"))
+            for (const auto& e : s["sections"]) {
+                const std::string n = e["name"];
+                r[n + "_Qm_m3s"] = e["peak_discharge_m3s"];
+                r[n + "_t0_s"] = e["arrival_time_s"];
+                r[n + "_volume_m3"] = e["volume_m3"];
+            }
+        if (s.contains("structures"))
+            for (const auto& e : s["structures"]) {
+                const std::string n = e["name"];
+                if (r.contains(n + "_peak_force_N")) {
+                    r[n + "_peak_force_N"] = e["peak_force_N"];
+                    r[n + "_peak_pressure_Pa"] = e["peak_pressure_Pa"];
+                }
+                if (r.contains(n + "_retained_m3")) {
+                    r[n + "_retained_m3"] = get_or_null(e, "retained_volume_m3");
+                    r[n + "_mean_deposit_m"] = get_or_null(e, "mean_deposit_depth_m");
+                }
+            }
+        for (const char* k : {"inundated_area_m2", "deposit_volume_m3", "max_deposit_depth_m", "runout_m",
+                              "max_front_velocity_ms", "outflow_mass_kg", "mass_error"})
+            r[k] = get_or_null(s, k);
+        if (s.contains("protected_zone")) r["protected_zone_inundated_area_m2"] = s["protected_zone"]["inundated_area_m2"];
+        if (s.contains("intensity_area_m2"))
+            for (const char* c : {"high", "medium", "low"}) r[std::string("intensity_") + c + "_m2"] = s["intensity_area_m2"][c];
+        rows.push_back(r);
+    }
+    // change against the baseline
+    const auto base_it = std::find_if(rows.begin(), rows.end(), [&](const nlohmann::json& r) { return r["group"] == m.baseline; });
+    for (auto& r : rows) {
+        nlohmann::json d = nlohmann::json::object(), p = nlohmann::json::object();
+        for (const auto& c : columns) {
+            if (c == "group" || c == "label" || c == "status") continue;
+            const nlohmann::json& a = r[c];
+            const nlohmann::json& b = (*base_it)[c];
+            if (a.is_number() && b.is_number()) {
+                const double dv = a.get<double>() - b.get<double>();
+                d[c] = dv;
+                p[c] = b.get<double>() != 0.0 ? nlohmann::json(100.0 * dv / b.get<double>()) : nlohmann::json(nullptr);
+            } else {
+                d[c] = nullptr;
+                p[c] = nullptr;
+            }
+        }
+        r["change"] = d;
+        r["change_pct"] = p;
+    }
+    // ranking
+    std::vector<RankKey> keys = m.rank;
+    if (keys.empty()) {
+        const bool zone = std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& r) {
+            return r["protected_zone_inundated_area_m2"].is_number();
+        });
+        keys.push_back({zone ? "protected_zone_inundated_area_m2" : "inundated_area_m2", false});
+        if (!sections.empty()) keys.push_back({sections.back() + "_Qm_m3s", false});
+    }
+    for (const auto& k : keys)
+        if (std::find(columns.begin(), columns.end(), k.column) == columns.end()) {
+            std::string known;
+            for (std::size_t i = 3; i < columns.size(); ++i) known += (known.empty() ? "" : ", ") + columns[i];
+            throw CaseError(m.source + ": key 'matrix.rank_by': unknown column '" + k.column + "' (columns: " + known + ")");
+        }
+    std::vector<std::size_t> order(rows.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        for (const auto& k : keys) {
+            const nlohmann::json &x = rows[a][k.column], &y = rows[b][k.column];
+            if (!x.is_number() || !y.is_number()) {
+                if (x.is_number() != y.is_number()) return x.is_number();  // missing values last
+                continue;
+            }
+            const double u = x.get<double>(), v = y.get<double>();
+            if (u != v) return k.descending ? u > v : u < v;
+        }
+        return false;
+    });
+    nlohmann::json ranking = nlohmann::json::array();
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        rows[order[k]]["rank"] = k + 1;
+        ranking.push_back(rows[order[k]]["group"]);
+    }
+    nlohmann::json rk = nlohmann::json::array();
+    for (const auto& k : keys) rk.push_back((k.descending ? "-" : "") + k.column);
+    return {{"matrix", m.name}, {"kind", m.kind}, {"baseline", m.baseline}, {"rank_by", rk}, {"columns", columns},
+            {"sections", sections}, {"structures", forced}, {"rows", rows}, {"ranking", ranking}};
+}
+
+std::string comparison_csv(const nlohmann::json& cmp) {
+    std::ostringstream o;
+    o.precision(8);
+    std::vector<std::string> cols = cmp["columns"].get<std::vector<std::string>>();
+    o << "rank";
+    for (const auto& c : cols) o << "," << c;
+    for (std::size_t i = 3; i < cols.size(); ++i) o << ",delta_" << cols[i];
+    for (std::size_t i = 3; i < cols.size(); ++i) o << ",pct_" << cols[i];
+    o << "\n";
+    auto cell = [&](const nlohmann::json& v) {
+        if (v.is_null()) return std::string();
+        if (v.is_string()) return v.get<std::string>();
+        std::ostringstream s;
+        s.precision(8);
+        if (v.is_number_float()) s << v.get<double>();
+        else s << v.dump();
+        return s.str();
+    };
+    for (const auto& r : cmp["rows"]) {
+        o << cell(r["rank"]);
+        for (const auto& c : cols) o << "," << cell(r[c]);
+        for (std::size_t i = 3; i < cols.size(); ++i) o << "," << cell(r["change"][cols[i]]);
+        for (std::size_t i = 3; i < cols.size(); ++i) o << "," << cell(r["change_pct"][cols[i]]);
+        o << "\n";
+    }
+    return o.str();
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,283 @@
+#include "debrisflow/scenarios/matrix_run.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "debrisflow/scenarios/output.hpp"
+#include "debrisflow/scenarios/report.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+
+extern char** environ;
+
+namespace debrisflow {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json read_json_file(const fs::path& p) {
+    std::ifstream in(p);
+    if (!in) return nlohmann::json();
+    try {
+        return nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+        return nlohmann::json();
+    }
+}
+
+std::string shell_quote(const std::string& s) {
+    std::string o = "'";
+    for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return o + "'";
+}
+
+}  // namespace
+
+std::string group_status(const std::string& dir) {
+    const nlohmann::json s = read_json_file(fs::path(dir) / "summary.json");
+    if (s.is_object() && s.contains("status")) return s["status"].get<std::string>();
+    return fs::exists(fs::path(dir) / "checkpoint.bin") ? "interrupted" : "pending";
+}
+
+RunResult run_group(const MatrixDefinition& m, const std::string& group, const std::string& out_dir, int threads,
+                    const std::atomic<bool>* stop, bool progress) {
+    const auto it = std::find_if(m.groups.begin(), m.groups.end(), [&](const MatrixGroup& g) { return g.name == group; });
+    if (it == m.groups.end()) throw CaseError(m.source + ": no group named '" + group + "'");
+    const CaseDefinition c = group_case(m, *it);
+    const fs::path dir = fs::path(out_dir) / group;
+    fs::create_directories(dir);
+    RunOptions o;
+    o.out_dir = dir.string();
+    o.threads = threads;
+    o.progress = progress;
+    o.resume = fs::exists(dir / "checkpoint.bin");
+    o.stop = stop;
+    o.progress_file = (dir / "progress.json").string();
+    o.checkpoint_wall_s = 60.0;
+    return run_case(c, o);
+}
+
+void write_matrix_manifest(const MatrixDefinition& m, const std::string& out_dir) {
+    nlohmann::json groups = nlohmann::json::array();
+    for (const auto& g : m.groups)
+        groups.push_back({{"name", g.name}, {"label", g.label}, {"structures", g.structures}, {"set", g.overrides}});
+    nlohmann::json rank = nlohmann::json::array();
+    for (const auto& r : m.rank) rank.push_back((r.descending ? "-" : "") + r.column);
+    const nlohmann::json j{{"matrix_file", fs::absolute(m.source).string()},
+                           {"name", m.name},
+                           {"base", fs::absolute(m.base).string()},
+                           {"kind", m.kind},
+                           {"optional", m.optional},
+                           {"baseline", m.baseline},
+                           {"rank_by", rank},
+                           {"set", m.overrides},
+                           {"groups", groups}};
+    fs::create_directories(out_dir);
+    write_file_atomic((fs::path(out_dir) / "matrix.json").string(), j.dump(2) + "\n");
+}
+
+MatrixDefinition read_matrix_manifest(const std::string& out_dir) {
+    const fs::path p = fs::path(out_dir) / "matrix.json";
+    const nlohmann::json j = read_json_file(p);
+    if (!j.is_object()) throw CaseError(p.string() + ": missing or unreadable (is " + out_dir + " a matrix output folder?)");
+    MatrixDefinition m;
+    m.source = j["matrix_file"];
+    m.name = j["name"];
+    m.base = j["base"];
+    m.kind = j["kind"];
+    m.optional = j["optional"].get<std::vector<std::string>>();
+    m.baseline = j["baseline"];
+    m.overrides = j["set"].get<std::vector<std::string>>();
+    for (const auto& r : j["rank_by"]) {
+        const std::string s = r;
+        m.rank.push_back({s[0] == '-' ? s.substr(1) : s, s[0] == '-'});
+    }
+    for (const auto& g : j["groups"])
+        m.groups.push_back({g["name"], g["structures"].get<std::vector<std::string>>(), g["set"].get<std::vector<std::string>>(),
+                            g["label"]});
+    return m;
+}
+
+int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
+    write_matrix_manifest(m, o.out_dir);
+    const int jobs = std::max(1, o.jobs);
+    const int threads = o.threads > 0 ? o.threads
+                                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / jobs);
+    std::vector<std::string> todo;
+    for (const auto& g : m.groups) {
+        const std::string st = group_status((fs::path(o.out_dir) / g.name).string());
+        if (st == "completed") {
+            if (o.progress) std::cerr << "  " << g.name << " (" << g.label << "): already completed\n";
+            continue;
+        }
+        todo.push_back(g.name);
+    }
+    std::map<pid_t, std::string> running;
+    std::vector<std::string> failed;
+    std::size_t next = 0, done = m.groups.size() - todo.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    double last_report = -10.0;
+    bool stopping = false;
+    while (next < todo.size() || !running.empty()) {
+        if (o.stop && o.stop->load() && !stopping) {
+            stopping = true;
+            for (const auto& [pid, g] : running) kill(pid, SIGINT);  // each child checkpoints and exits
+            if (o.progress) std::cerr << "stopping: the running groups write a checkpoint\n";
+        }
+        while (!stopping && next < todo.size() && static_cast<int>(running.size()) < jobs) {
+            const std::string g = todo[next++];
+            const fs::path dir = fs::path(o.out_dir) / g;
+            fs::create_directories(dir);
+            std::vector<std::string> args{o.executable, "matrix", m.source, "--out", o.out_dir, "--group", g,
+                                          "--threads", std::to_string(threads), "--quiet"};
+            for (const auto& s : m.overrides) {
+                args.push_back("--set");
+                args.push_back(s);
+            }
+            std::vector<char*> argv;
+            for (auto& a : args) argv.push_back(a.data());
+            argv.push_back(nullptr);
+            posix_spawn_file_actions_t fa;
+            posix_spawn_file_actions_init(&fa);
+            const std::string log = (dir / "run.log").string();
+            posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+            posix_spawn_file_actions_adddup2(&fa, 1, 2);
+            // own process group: a Ctrl-C at the terminal reaches only this process, which asks
+            // each child once to checkpoint and stop (a second signal would kill it outright)
+            posix_spawnattr_t attr;
+            posix_spawnattr_init(&attr);
+            posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+            posix_spawnattr_setpgroup(&attr, 0);
+            pid_t pid = 0;
+            const int rc = posix_spawn(&pid, o.executable.c_str(), &fa, &attr, argv.data(), environ);
+            posix_spawn_file_actions_destroy(&fa);
+            posix_spawnattr_destroy(&attr);
+            if (rc != 0) throw std::runtime_error("cannot start " + o.executable + " for group " + g);
+            running[pid] = g;
+            if (o.progress) std::cerr << "  " << g << ": started (log " << log << ")\n";
+        }
+        int status = 0;
+        const pid_t pid = waitpid(-1, &status, WNOHANG);
+        if (pid > 0 && running.count(pid)) {
+            const std::string g = running[pid];
+            running.erase(pid);
+            const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+            const std::string st = group_status((fs::path(o.out_dir) / g).string());
+            if (st == "completed") ++done;
+            else if (!stopping || code != 130) failed.push_back(g);
+            if (o.progress)
+                std::cerr << "  " << g << ": " << st << (st == "completed" ? "" : " (exit " + std::to_string(code) + ", see " + g + "/run.log)")
+                          << "  [" << done << "/" << m.groups.size() << " groups done]\n";
+            continue;
+        }
+        if (o.progress && elapsed() - last_report > 10.0) {
+            last_report = elapsed();
+            std::ostringstream line;
+            line << std::fixed << std::setprecision(1) << "  [" << done << "/" << m.groups.size() << " done, "
+                 << running.size() << " running, " << todo.size() - next << " waiting]";
+            double eta_run = 0;
+            for (const auto& [p, g] : running) {
+                const nlohmann::json pr = read_json_file(fs::path(o.out_dir) / g / "progress.json");
+                if (!pr.is_object()) continue;
+                line << " " << g << ": t = " << pr["time_s"].get<double>() << "/" << pr["end_time_s"].get<double>()
+                     << " s, ETA " << std::setprecision(0) << pr["eta_s"].get<double>() << " s" << std::setprecision(1);
+                eta_run = std::max(eta_run, pr["eta_s"].get<double>());
+            }
+            // overall: the running groups' ETA plus the waiting groups at the mean pace so far
+            const double per_group = done > m.groups.size() - todo.size() ? elapsed() / (done - (m.groups.size() - todo.size())) * running.size() / jobs : 0.0;
+            if (per_group > 0) line << "; overall ETA " << std::setprecision(0) << eta_run + per_group * (todo.size() - next) / jobs << " s";
+            std::cerr << line.str() << "\n";
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    if (stopping) {
+        std::cerr << "matrix stopped: " << done << " of " << m.groups.size()
+                  << " groups completed; run the same command again to continue\n";
+        return 130;
+    }
+    const std::string report = collect_matrix(o.out_dir);
+    if (o.progress) std::cerr << "comparison: " << (fs::path(o.out_dir) / "comparison.csv").string() << "\n";
+    std::cout << report << "\n";
+    if (!failed.empty()) {
+        std::cerr << "failed groups:";
+        for (const auto& g : failed) std::cerr << " " << g;
+        std::cerr << "\n";
+        return 3;
+    }
+    return 0;
+}
+
+std::string collect_matrix(const std::string& out_dir) {
+    const MatrixDefinition m = read_matrix_manifest(out_dir);
+    std::vector<nlohmann::json> sums;
+    for (const auto& g : m.groups) {
+        const nlohmann::json s = read_json_file(fs::path(out_dir) / g.name / "summary.json");
+        sums.push_back(s.is_object() ? s : nlohmann::json{{"status", "missing"}});
+    }
+    const nlohmann::json cmp = compare_groups(m, sums);
+    write_file_atomic((fs::path(out_dir) / "comparison.json").string(), cmp.dump(2) + "\n");
+    write_file_atomic((fs::path(out_dir) / "comparison.csv").string(), comparison_csv(cmp));
+    // difference maps against the baseline
+    const fs::path base_maps = fs::path(out_dir) / m.baseline / "maps";
+    for (const char* field : {"deposit_depth", "max_depth"}) {
+        const fs::path bp = base_maps / (std::string(field) + ".tif");
+        if (!fs::exists(bp)) continue;
+        const Raster b = read_dem(bp.string());
+        for (const auto& g : m.groups) {
+            if (g.name == m.baseline) continue;
+            const fs::path gp = fs::path(out_dir) / g.name / "maps" / (std::string(field) + ".tif");
+            if (!fs::exists(gp)) continue;
+            Raster r = read_dem(gp.string());
+            if (r.nx != b.nx || r.ny != b.ny || std::abs(r.x0 - b.x0) > 1e-6 || std::abs(r.y0 - b.y0) > 1e-6) {
+                std::cerr << "warning: " << gp.string() << " is not on the baseline's grid; no difference map\n";
+                continue;
+            }
+            for (std::size_t k = 0; k < r.z.size(); ++k) r.z[k] -= b.z[k];
+            fs::create_directories(fs::path(out_dir) / "differences");
+            write_geotiff((fs::path(out_dir) / "differences" / (g.name + "_minus_" + m.baseline + "_" + field + ".tif")).string(),
+                          r, std::string(field) + " of " + g.name + " minus " + m.baseline + " [m]");
+        }
+    }
+    return write_matrix_report(out_dir, cmp);
+}
+
+std::string emit_slurm(const MatrixDefinition& m, const std::string& out_dir, const std::string& exe, int threads) {
+    write_matrix_manifest(m, out_dir);
+    const int t = threads > 0 ? threads : 8;
+    std::ostringstream s;
+    s << "#!/bin/bash\n"
+      << "# One debrisflow matrix group per array task; the folders are resumable: resubmit to\n"
+      << "# continue interrupted groups (finished ones are skipped). When every task is done:\n"
+      << "#   " << exe << " matrix --collect " << shell_quote(fs::absolute(out_dir).string()) << "\n"
+      << "#SBATCH --job-name=" << m.name << "\n"
+      << "#SBATCH --array=0-" << m.groups.size() - 1 << "\n"
+      << "#SBATCH --cpus-per-task=" << t << "\n"
+      << "#SBATCH --output=" << fs::absolute(out_dir).string() << "/slurm-%A_%a.log\n"
+      << "set -euo pipefail\nGROUPS_=(";
+    for (const auto& g : m.groups) s << " " << g.name;
+    s << " )\nexport OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-" << t << "}\n"
+      << "exec " << shell_quote(exe) << " matrix " << shell_quote(fs::absolute(m.source).string()) << " --out "
+      << shell_quote(fs::absolute(out_dir).string()) << " --group \"${GROUPS_[$SLURM_ARRAY_TASK_ID]}\" --threads \"$OMP_NUM_THREADS\"";
+    for (const auto& o : m.overrides) s << " --set " << shell_quote(o);
+    s << "\n";
+    const std::string path = (fs::path(out_dir) / "slurm.sh").string();
+    write_file_atomic(path, s.str());
+    fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+    return path;
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,170 @@
+#include "monitor_spec.hpp"
+
+#include <filesystem>
+#include <set>
+
+#include "debrisflow/terrain/vector_io.hpp"
+
+namespace debrisflow {
+
+namespace {
+
+std::string resolve(const std::string& file, const std::string& rel) {
+    const std::filesystem::path p(rel);
+    return p.is_absolute() ? rel : (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
+}
+
+// One feature of a vector layer: the one whose "name" is `name`, or the only one.
+Feature feature_from(Section& s, const std::string& name, const std::string& wkt) {
+    const std::string path = resolve(s.file(), s.string_or("file", "", {}));
+    std::vector<Feature> fs;
+    try {
+        fs = read_features(path, wkt);
+    } catch (const TerrainError& e) {
+        s.fail("file", std::string("a readable vector layer: ") + e.what());
+    }
+    std::vector<const Feature*> hits;
+    for (const Feature& f : fs)
+        if (!name.empty() && f.attribute("name") == name) hits.push_back(&f);
+    if (hits.empty() && fs.size() == 1) hits.push_back(&fs.front());
+    if (hits.size() != 1)
+        s.fail("file", "one feature with name = '" + name + "' in " + path + " (found " + std::to_string(hits.size()) +
+                           " of " + std::to_string(fs.size()) + " features)");
+    return *hits.front();
+}
+
+// The map extent a monitor must lie in: the DEM (terrain cases) or the domain (box cases).
+struct Extent {
+    double x0, y0, x1, y1;
+    std::string what;
+    bool contains(const Point2& p) const { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
+};
+
+void check_inside(Section& s, const std::string& key, const std::vector<Point2>& pts, const Extent& e) {
+    for (const Point2& p : pts)
+        if (!e.contains(p))
+            s.fail(key, "points inside " + e.what + " (x " + Section::fmt(e.x0) + ".." + Section::fmt(e.x1) + ", y " +
+                            Section::fmt(e.y0) + ".." + Section::fmt(e.y1) + "), got (" + Section::fmt(p.x) + ", " +
+                            Section::fmt(p.y) + "): check the coordinates and their CRS");
+}
+
+}  // namespace
+
+void read_monitor_spec(const toml::table& root, const std::string& file, CaseDefinition& c) {
+    MonitorSpec& m = c.monitors;
+    const bool on_terrain = static_cast<bool>(c.terrain);
+    const std::string wkt = on_terrain ? c.terrain->dem.crs_wkt : "";
+    Extent ext;
+    if (on_terrain) {
+        const Raster& d = c.terrain->dem;
+        ext = {d.xmin(), d.ymin(), d.xmax(), d.ymax(), "the DEM"};
+    } else {
+        const Domain& d = c.solver.domain;
+        ext = {d.lo[0], d.lo[1], d.hi[0], d.hi[1], "[domain]"};
+    }
+
+    Section mon = section(root, "monitors", file, false);
+    m.interval_s = mon.number_or("interval", 0.0, 0.0, c.output.end_time, "s", true);
+    if (!mon.has("interval")) m.interval_s = 0.0;
+    if (mon.has("flow_path")) {
+        m.flow_path = mon.points("flow_path", 2);
+        check_inside(mon, "flow_path", m.flow_path, ext);
+    }
+    m.front_quantile = mon.number_or("front_quantile", 0.99, 0.5, 1.0, "");
+    if (mon.has("protected_zone") && mon.has("protected_zone_file"))
+        mon.fail("protected_zone", "either protected_zone or protected_zone_file, not both");
+    m.protected_zone_name = mon.string_or("protected_zone_name", "protected zone", {});
+    if (mon.has("protected_zone")) {
+        Polygon p;
+        p.outer = mon.points("protected_zone", 3);
+        check_inside(mon, "protected_zone", p.outer, ext);
+        m.protected_zone = p;
+    } else if (mon.has("protected_zone_file")) {
+        const std::string path = resolve(file, mon.string_or("protected_zone_file", "", {}));
+        std::vector<Feature> fs;
+        try {
+            fs = read_features(path, wkt);
+        } catch (const TerrainError& e) {
+            mon.fail("protected_zone_file", std::string("a readable polygon layer: ") + e.what());
+        }
+        if (fs.empty() || fs.front().polygons.empty())
+            mon.fail("protected_zone_file", "a layer whose first feature is a polygon (" + path + ")");
+        m.protected_zone = fs.front().polygons.front();
+        if (fs.front().attribute("name") != "" && !mon.has("protected_zone_name"))
+            m.protected_zone_name = fs.front().attribute("name");
+    }
+    mon.reject_unknown();
+
+    std::set<std::string> names;
+    int k = 0;
+    for (const toml::table* t : array_of_tables(root, "section", file)) {
+        Section s(t, "section[" + std::to_string(k++) + "]", file);
+        SectionSpec sec;
+        sec.name = s.string_or("name", "", {});
+        if (!names.insert(sec.name).second) s.fail("name", "a name not used by another section, got \"" + sec.name + "\"");
+        if (s.has("line") && s.has("file")) s.fail("line", "either line or file, not both");
+        if (s.has("file")) {
+            const Feature f = feature_from(s, sec.name, wkt);
+            if (f.lines.empty()) s.fail("file", "a line feature named '" + sec.name + "'");
+            sec.line = f.lines.front();
+        } else {
+            sec.line = s.points("line", 2);
+        }
+        check_inside(s, s.has("file") ? "file" : "line", sec.line, ext);
+        if (s.has("z_range")) {
+            const toml::node* n = s.node("z_range");
+            const toml::array* a = n->as_array();
+            auto num = [&](std::size_t i) -> double {
+                const toml::node* e = a && a->size() == 2 ? a->get(i) : nullptr;
+                if (e && e->value<double>()) return *e->value<double>();
+                s.fail("z_range", "[z_min, z_max] in m (elevations)");
+            };
+            sec.z_min = num(0);
+            sec.z_max = num(1);
+            if (!(sec.z_max > sec.z_min)) s.fail("z_range", "z_max > z_min");
+        }
+        if (s.has("threshold")) sec.threshold_m3s = s.number("threshold", 0.0, kInf, "m3/s");
+        s.reject_unknown();
+        m.sections.push_back(sec);
+    }
+
+    // the structures a pressure point may sit on: dams and walls
+    std::set<std::string> solid;
+    if (on_terrain)
+        for (const auto& b : c.terrain->built)
+            if (b.type == "check_dam") solid.insert(b.name);
+    for (const auto& f : m.faces) solid.insert(f.body);
+    k = 0;
+    for (const toml::table* t : array_of_tables(root, "pressure_point", file)) {
+        Section s(t, "pressure_point[" + std::to_string(k) + "]", file);
+        PressurePointSpec p;
+        std::vector<std::string> allowed(solid.begin(), solid.end());
+        if (allowed.empty()) s.fail("structure", "a check dam or a wall with face_normal (none in this case)");
+        p.structure = s.string_or("structure", "", allowed);
+        p.name = s.string_or("name", "P" + std::to_string(k + 1), {});
+        p.point = s.vec3("point", nullptr, "m");
+        check_inside(s, "point", {{p.point[0], p.point[1]}}, ext);
+        s.reject_unknown();
+        m.pressure_points.push_back(p);
+        ++k;
+    }
+
+    Section maps = section(root, "maps", file, false);
+    if (maps.present() && !on_terrain) throw CaseError(file + ": key 'maps': needs a [terrain] table (maps lie on the DEM)");
+    if (on_terrain) {
+        const Raster& d = c.terrain->dem;
+        const double extent = std::min(d.xmax() - d.xmin(), d.ymax() - d.ymin());
+        m.maps.cell_m = maps.number_or("cell", 0.0, 0.0, extent, "m", true);
+        if (!maps.has("cell")) m.maps.cell_m = 0.0;
+        m.maps.inundation_depth_m = maps.number_or("inundation_depth", 0.1, 0.0, 100.0, "m");
+        IntensityRule& r = m.maps.intensity;
+        r.use_and = maps.string_or("intensity_rule", "or", {"or", "and"}) == "and";
+        r.high_depth_m = maps.number_or("high_depth", r.high_depth_m, 0.0, 1000.0, "m");
+        r.high_vh_m2s = maps.number_or("high_vh", r.high_vh_m2s, 0.0, 1e6, "m2/s");
+        r.medium_depth_m = maps.number_or("medium_depth", r.medium_depth_m, 0.0, r.high_depth_m, "m");
+        r.medium_vh_m2s = maps.number_or("medium_vh", r.medium_vh_m2s, 0.0, r.high_vh_m2s, "m2/s");
+        maps.reject_unknown();
+    }
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,714 @@
+#include "debrisflow/scenarios/monitors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "debrisflow/core/kernel.hpp"
+#include "debrisflow/core/neighbour_search.hpp"
+#include "debrisflow/scenarios/output.hpp"
+#include "debrisflow/scenarios/results_hdf5.hpp"
+#include "debrisflow/structures/footprint.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/vector_io.hpp"
+
+namespace debrisflow {
+
+namespace fs = std::filesystem;
+
+std::vector<double> Series::column(std::size_t k) const {
+    std::vector<double> v;
+    v.reserve(rows.size());
+    for (const auto& r : rows) v.push_back(k < r.size() ? r[k] : std::numeric_limits<double>::quiet_NaN());
+    return v;
+}
+
+std::vector<double> Series::column(const std::string& n) const {
+    const auto it = std::find(columns.begin(), columns.end(), n);
+    if (it == columns.end()) throw std::out_of_range("series " + name + " has no column " + n);
+    return column(static_cast<std::size_t>(it - columns.begin()));
+}
+
+int segment_crossing(const Point2& a, const Point2& b, const Point2& p, const Point2& q, const Point2& normal,
+                     double* fraction) {
+    // a + s (b - a) = p + u (q - p), s, u in [0, 1]; the end of a step on the line counts once
+    // (s in (0, 1]) so a particle resting on the line is not counted twice.
+    const double rx = b.x - a.x, ry = b.y - a.y, sx = q.x - p.x, sy = q.y - p.y;
+    const double den = rx * sy - ry * sx;
+    if (std::abs(den) < 1e-300) return 0;
+    const double wx = p.x - a.x, wy = p.y - a.y;
+    const double s = (wx * sy - wy * sx) / den, u = (wx * ry - wy * rx) / den;
+    if (!(s > 0.0 && s <= 1.0 && u >= 0.0 && u < 1.0)) return 0;
+    if (fraction) *fraction = s;
+    return rx * normal.x + ry * normal.y > 0 ? 1 : -1;
+}
+
+namespace {
+
+// Positions of a subset of particles with a neighbour search for radius queries around points.
+class PointCloud {
+public:
+    PointCloud(const ParticleSet& ps, const std::vector<std::size_t>& pick, double radius) : radius_(radius) {
+        Domain d;
+        d.lo = {1e300, 1e300, 1e300};
+        d.hi = {-1e300, -1e300, -1e300};
+        for (std::size_t i : pick) {
+            const double p[3] = {ps.x[i], ps.y[i], ps.z[i]};
+            for (int a = 0; a < 3; ++a) {
+                d.lo[a] = std::min(d.lo[a], p[a] - 2 * radius);
+                d.hi[a] = std::max(d.hi[a], p[a] + 2 * radius);
+            }
+        }
+        if (pick.empty()) return;
+        search_ = std::make_unique<NeighbourSearch>(d, radius);
+        std::vector<Real> x, y, z;
+        for (std::size_t i : pick) {
+            x.push_back(ps.x[i]);
+            y.push_back(ps.y[i]);
+            z.push_back(ps.z[i]);
+        }
+        const auto order = search_->sort_order(x.data(), y.data(), z.data(), x.size());
+        for (auto k : order) {
+            x_.push_back(x[k]);
+            y_.push_back(y[k]);
+            z_.push_back(z[k]);
+            index_.push_back(pick[k]);
+        }
+        search_->build(x_.data(), y_.data(), z_.data(), x_.size());
+    }
+    /// f(particle index, r^2) for every point within the radius of (px, py, pz).
+    template <class F> void near(double px, double py, double pz, const F& f) const {
+        if (!search_) return;
+        const double r2max = radius_ * radius_;
+        search_->for_each_point_neighbour(px, py, pz, x_.data(), y_.data(), z_.data(),
+                                          [&](std::size_t j, Real, Real, Real, Real r2) {
+                                              if (r2 <= r2max) f(index_[j], static_cast<double>(r2));
+                                          });
+    }
+    bool any_near(double px, double py, double pz) const {
+        bool hit = false;
+        near(px, py, pz, [&](std::size_t, double) { hit = true; });
+        return hit;
+    }
+
+private:
+    double radius_;
+    std::unique_ptr<NeighbourSearch> search_;
+    std::vector<Real> x_, y_, z_;
+    std::vector<std::size_t> index_;
+};
+
+std::vector<std::size_t> fluid_indices(const ParticleSet& ps) {
+    std::vector<std::size_t> v;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == Kind::Fluid) v.push_back(i);
+    return v;
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+}
+
+Point2 unit(double x, double y) {
+    const double n = std::hypot(x, y);
+    return n > 0 ? Point2{x / n, y / n} : Point2{1, 0};
+}
+
+template <class T> void put(std::ostream& o, const T& v) { o.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+template <class T> void get(std::istream& i, T& v) { i.read(reinterpret_cast<char*>(&v), sizeof(T)); }
+template <class T> void put_vec(std::ostream& o, const std::vector<T>& v) {
+    put(o, static_cast<std::uint64_t>(v.size()));
+    o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <class T> void get_vec(std::istream& i, std::vector<T>& v) {
+    std::uint64_t n = 0;
+    get(i, n);
+    if (!i || n > (1ull << 34)) throw std::runtime_error("monitor state: corrupt");
+    v.resize(n);
+    i.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+}
+
+}  // namespace
+
+struct RunMonitors::Section {
+    std::string name;
+    std::vector<std::pair<Point2, Point2>> segments;  // local coordinates
+    std::vector<Point2> normals;                      // per segment, unit, downstream
+    double z_min, z_max;
+    double threshold = -1;
+    double interval_volume = 0, total_volume = 0;
+};
+
+struct RunMonitors::Body {
+    std::string name, type;
+    int body = 0;
+    std::array<double, 3> normal{0, 0, 0};  // zero: the horizontal force is the normal force
+    double face_area = 0;                    // area of the whole face [m2]
+    std::vector<std::array<Real, 3>> face;   // surface particles on the loaded side (local)
+    std::array<double, 3> impulse{0, 0, 0};  // integral of F dt over the current interval
+    double peak_force = 0, peak_pressure = 0, time_of_peak = 0, time_of_peak_pressure = 0;
+    double peak_force_vector_norm = 0;
+};
+
+struct RunMonitors::PressurePoint {
+    std::string name, structure;
+    std::array<double, 3> x;  // local
+    double peak = 0, time_of_peak = 0;
+};
+
+RunMonitors::~RunMonitors() = default;
+
+RunMonitors::RunMonitors(const CaseDefinition& c, const ParticleSet& ps) : case_(c) {
+    const MonitorSpec& m = c.monitors;
+    if (c.terrain) origin_ = c.terrain->columns.frame;
+    const double dp = c.solver.dp;
+    volume_per_mass_ = 1.0 / c.solver.rho0;
+    interval_ = m.interval_s > 0 ? m.interval_s : std::min(c.output.interval, c.output.end_time / 200.0);
+    auto local = [&](const Point2& p) { return Point2{p.x - origin_.ox, p.y - origin_.oy}; };
+
+    // flow path: given, or a straight line down the mean slope (terrain) / horizontal gravity
+    if (!m.flow_path.empty()) {
+        for (const auto& p : m.flow_path) path_.push_back(local(p));
+    } else {
+        Point2 dir{1, 0}, centre{0, 0};
+        double reach = 0;
+        if (c.terrain) {
+            const ColumnGrid& g = c.terrain->columns;
+            // least-squares plane z = a + b x + c y over the area of interest
+            double s[6] = {0, 0, 0, 0, 0, 0}, n = 0, sz = 0, sxz = 0, syz = 0;
+            for (int jb = 0; jb < g.nj; ++jb)
+                for (int ia = 0; ia < g.ni; ++ia) {
+                    if (!g.inside(ia, jb)) continue;
+                    const double x = g.map_x(ia), y = g.map_y(jb), z = g.ground[g.index(ia, jb)];
+                    n += 1;
+                    s[0] += x; s[1] += y; s[2] += x * x; s[3] += y * y; s[4] += x * y;
+                    sz += z; sxz += x * z; syz += y * z;
+                }
+            const double mx = s[0] / n, my = s[1] / n, mz = sz / n;
+            const double cxx = s[2] / n - mx * mx, cyy = s[3] / n - my * my, cxy = s[4] / n - mx * my;
+            const double cxz = sxz / n - mx * mz, cyz = syz / n - my * mz;
+            const double det = cxx * cyy - cxy * cxy;
+            const double b = (cxz * cyy - cyz * cxy) / det, cc = (cyz * cxx - cxz * cxy) / det;
+            dir = unit(-b, -cc);
+            double rx = 0, ry = 0;
+            const auto& rel = c.terrain->release.area;
+            double ra = 0;
+            for (const auto& poly : rel) {
+                const auto [x0, y0, x1, y1] = poly.bbox();
+                const double a = poly.area();
+                rx += 0.5 * (x0 + x1) * a;
+                ry += 0.5 * (y0 + y1) * a;
+                ra += a;
+            }
+            centre = ra > 0 ? local({rx / ra, ry / ra}) : local({mx, my});
+            reach = std::hypot(g.ni * dp, g.nj * dp);
+        } else {
+            const auto& gv = c.solver.gravity;
+            if (std::hypot(gv[0], gv[1]) > 1e-9) dir = unit(gv[0], gv[1]);
+            const Domain& d = c.solver.domain;
+            centre = {0.5 * (d.lo[0] + d.hi[0]), 0.5 * (d.lo[1] + d.hi[1])};
+            reach = std::hypot(d.length(0), d.length(1));
+        }
+        path_ = {{centre.x - reach * dir.x, centre.y - reach * dir.y}, {centre.x + reach * dir.x, centre.y + reach * dir.y}};
+    }
+    auto path_direction = [&](const Point2& p) {
+        const PolylinePoint np = nearest_on_polyline(path_, p.x, p.y);
+        const double L = polyline_length(path_), e = std::min(1.0, 0.5 * L);
+        const Point2 a = point_at_arc(path_, std::max(0.0, np.arc - e)), b = point_at_arc(path_, std::min(L, np.arc + e));
+        return unit(b.x - a.x, b.y - a.y);
+    };
+
+    for (const auto& s : m.sections) {
+        Section sec;
+        sec.name = s.name;
+        sec.z_min = s.z_min - origin_.oz;
+        sec.z_max = s.z_max - origin_.oz;
+        sec.threshold = s.threshold_m3s ? *s.threshold_m3s : -1.0;
+        for (std::size_t k = 0; k + 1 < s.line.size(); ++k) {
+            const Point2 a = local(s.line[k]), b = local(s.line[k + 1]);
+            Point2 n = unit(b.y - a.y, -(b.x - a.x));
+            const Point2 f = path_direction({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)});
+            if (n.x * f.x + n.y * f.y < 0) n = {-n.x, -n.y};
+            sec.segments.emplace_back(a, b);
+            sec.normals.push_back(n);
+        }
+        sections_.push_back(sec);
+    }
+
+    // solid bodies: dams (normal and face from their geometry), box walls with a face, basins
+    const auto names = c.body_names();
+    auto add_body = [&](const std::string& name, const std::string& type, int id, std::array<double, 3> n, double area) {
+        Body b;
+        b.name = name;
+        b.type = type;
+        b.body = id;
+        b.normal = n;
+        b.face_area = area;
+        bodies_.push_back(b);
+    };
+    if (c.terrain) {
+        for (const auto& s : c.terrain->built)
+            if (s.body >= 0)
+                add_body(s.name, s.type, s.body,
+                         s.type == "check_dam" ? std::array<double, 3>{s.downstream[0], s.downstream[1], 0.0}
+                                               : std::array<double, 3>{0, 0, 0},
+                         s.type == "check_dam" ? s.face_area_m2 : 0.0);
+    }
+    for (const auto& f : m.faces) {
+        const auto it = std::find(names.begin(), names.end(), f.body);
+        add_body(f.body, "wall", static_cast<int>(it - names.begin()), f.normal, f.area_m2);
+    }
+    // face particles: body particles with no particle of the same body one spacing upstream
+    // (against the normal); without a normal, those open towards any horizontal axis direction
+    for (Body& b : bodies_) {
+        std::vector<std::size_t> mine;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.kind[i] == Kind::Boundary && ps.body[i] == b.body) mine.push_back(i);
+        const PointCloud cloud(ps, mine, 0.5 * dp);
+        std::vector<std::array<double, 2>> dirs;
+        if (std::hypot(b.normal[0], b.normal[1]) + std::abs(b.normal[2]) > 0) dirs = {{-b.normal[0], -b.normal[1]}};
+        else dirs = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        const double nz = -b.normal[2];
+        for (std::size_t i : mine) {
+            bool open = false;
+            for (const auto& d : dirs)
+                open = open || !cloud.any_near(ps.x[i] + d[0] * dp, ps.y[i] + d[1] * dp, ps.z[i] + (dirs.size() == 1 ? nz * dp : 0.0));
+            if (open) b.face.push_back({ps.x[i], ps.y[i], ps.z[i]});
+        }
+        if (b.face_area <= 0) b.face_area = static_cast<double>(b.face.size()) * dp * dp;
+    }
+    for (const auto& p : m.pressure_points) {
+        PressurePoint q;
+        q.name = p.name;
+        q.structure = p.structure;
+        q.x = {p.point[0] - origin_.ox, p.point[1] - origin_.oy, p.point[2] - origin_.oz};
+        points_.push_back(q);
+    }
+
+    // series
+    Series sec{"sections", {"time_s"}, {}};
+    for (const auto& s : sections_) sec.columns.push_back(s.name + "_Q_m3s");
+    for (const auto& s : sections_) sec.columns.push_back(s.name + "_volume_m3");
+    Series st{"structures", {"time_s"}, {}};
+    for (const auto& b : bodies_)
+        for (const char* k : {"_Fx_N", "_Fy_N", "_Fz_N", "_Fn_N", "_wetted_area_m2", "_mean_pressure_Pa"})
+            st.columns.push_back(b.name + k);
+    for (const auto& p : points_) st.columns.push_back(p.structure + "_" + p.name + "_pressure_Pa");
+    Series fr{"front", {"time_s", "front_position_m", "front_velocity_ms"}, {}};
+    Series bal{"balance",
+               {"time_s", "fluid_mass_kg", "outflow_mass_kg", "mass_error", "kinetic_energy_J", "potential_energy_J",
+                "dissipated_energy_J"},
+               {}};
+    series_ = {sec, st, fr, bal};
+
+    if (c.terrain) {
+        const TerrainScene& t = *c.terrain;
+        // map grid: the edited DEM's cells over the area of interest (or a chosen cell size)
+        double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+        for (const auto& p : t.aoi) {
+            const auto [a, b, cc, d] = p.bbox();
+            x0 = std::min(x0, a); y0 = std::min(y0, b); x1 = std::max(x1, cc); y1 = std::max(y1, d);
+        }
+        Raster g;
+        g.crs_wkt = t.edited.crs_wkt;
+        g.dx = g.dy = m.maps.cell_m > 0 ? m.maps.cell_m : t.edited.dx;
+        const double ax = t.edited.x0, ay = t.edited.y0;  // snap to the DEM's cell corners
+        g.x0 = m.maps.cell_m > 0 ? x0 : ax + std::floor((x0 - ax) / g.dx) * g.dx;
+        g.y0 = m.maps.cell_m > 0 ? y1 : ay - std::floor((ay - y1) / g.dy) * g.dy;
+        g.nx = static_cast<int>(std::ceil((x1 - g.x0) / g.dx - 1e-9));
+        g.ny = static_cast<int>(std::ceil((g.y0 - y0) / g.dy - 1e-9));
+        g.z.assign(static_cast<std::size_t>(g.nx) * g.ny, Raster::nodata());
+        for (int r = 0; r < g.ny; ++r)
+            for (int cc = 0; cc < g.nx; ++cc)
+                for (const auto& p : t.aoi)
+                    if (p.contains(g.centre_x(cc), g.centre_y(r))) g.at(cc, r) = 0.0;
+        maps_ = std::make_unique<FlowMaps>(g, dp, c.solver.rho0, m.maps);
+    }
+
+    // initial energy and positions
+    prev_.assign(ps.size(), {0, 0, 0});
+    seen_.assign(ps.size(), 0);
+    const auto& gv = c.solver.gravity;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.kind[i] != Kind::Fluid) continue;
+        energy0_ += ps.mass[i] * (0.5 * (double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]) -
+                                  (gv[0] * ps.x[i] + gv[1] * ps.y[i] + gv[2] * ps.z[i]));
+    }
+}
+
+void RunMonitors::after_step(const Solver& s) {
+    const ParticleSet& ps = s.particles();
+    const Domain& d = case_.solver.domain;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.kind[i] != Kind::Fluid) continue;
+        const std::uint32_t id = ps.id[i];
+        if (id >= prev_.size()) continue;
+        std::array<Real, 3> cur{ps.x[i], ps.y[i], ps.z[i]};
+        if (seen_[id]) {
+            std::array<double, 3> a{prev_[id][0], prev_[id][1], prev_[id][2]};
+            for (int k = 0; k < 3; ++k)  // a jump across a periodic boundary is no motion
+                if (d.periodic[k]) {
+                    const double L = d.length(k);
+                    if (cur[k] - a[k] > 0.5 * L) a[k] += L;
+                    else if (a[k] - cur[k] > 0.5 * L) a[k] -= L;
+                }
+            for (Section& sec : sections_)
+                for (std::size_t k = 0; k < sec.segments.size(); ++k) {
+                    double f = 0;
+                    const int sign = segment_crossing({a[0], a[1]}, {cur[0], cur[1]}, sec.segments[k].first,
+                                                      sec.segments[k].second, sec.normals[k], &f);
+                    if (!sign) continue;
+                    const double z = a[2] + f * (cur[2] - a[2]);
+                    if (z < sec.z_min || z > sec.z_max) continue;
+                    sec.interval_volume += sign * ps.mass[i] * volume_per_mass_;
+                }
+        }
+        prev_[id] = cur;
+        seen_[id] = 1;
+    }
+    const auto& f = s.body_forces();
+    for (Body& b : bodies_)
+        if (b.body >= 0 && static_cast<std::size_t>(b.body) < f.size())
+            for (int k = 0; k < 3; ++k) b.impulse[k] += f[static_cast<std::size_t>(b.body)][k] * s.dt();
+}
+
+void RunMonitors::record_sections(double t, double dt) {
+    std::vector<double> row{t};
+    for (Section& s : sections_) {
+        row.push_back(dt > 0 ? s.interval_volume / dt : 0.0);
+        s.total_volume += s.interval_volume;
+        s.interval_volume = 0;
+    }
+    for (const Section& s : sections_) row.push_back(s.total_volume);
+    series_[0].rows.push_back(row);
+}
+
+void RunMonitors::record_structures(const Solver& s, double dt) {
+    const ParticleSet& ps = s.particles();
+    const double dp = case_.solver.dp, h = case_.solver.h();
+    const auto fluid = fluid_indices(ps);
+    std::vector<double> row{s.time()};
+    {
+        // a face particle is wetted when fluid lies within 1.25 dp of it: the nearest fluid
+        // layer rests about dp from the boundary particles, the next (diagonal) one further
+        const PointCloud wet_cloud(ps, fluid, 1.25 * dp);
+        for (Body& b : bodies_) {
+            std::array<double, 3> F{0, 0, 0};
+            for (int k = 0; k < 3; ++k) F[k] = dt > 0 ? b.impulse[k] / dt : 0.0;
+            b.impulse = {0, 0, 0};
+            const bool has_normal = std::abs(b.normal[0]) + std::abs(b.normal[1]) + std::abs(b.normal[2]) > 0;
+            const double Fn = has_normal ? F[0] * b.normal[0] + F[1] * b.normal[1] + F[2] * b.normal[2] : std::hypot(F[0], F[1]);
+            std::size_t wet = 0;
+            for (const auto& q : b.face) wet += wet_cloud.any_near(q[0], q[1], q[2]);
+            const double share = b.face.empty() ? dp * dp : b.face_area / static_cast<double>(b.face.size());
+            const double area = static_cast<double>(wet) * share;
+            const double p = area > 0 ? std::max(0.0, Fn) / area : 0.0;
+            if (Fn > b.peak_force) {
+                b.peak_force = Fn;
+                b.time_of_peak = s.time();
+            }
+            if (p > b.peak_pressure) {
+                b.peak_pressure = p;
+                b.time_of_peak_pressure = s.time();
+            }
+            row.insert(row.end(), {F[0], F[1], F[2], Fn, area, p});
+        }
+    }
+    if (!points_.empty()) {
+        const Kernel w{case_.solver.numerics.kernel, h};
+        const PointCloud near(ps, fluid, w.support());
+        for (PressurePoint& q : points_) {
+            double sw = 0, swp = 0;
+            near.near(q.x[0], q.x[1], q.x[2], [&](std::size_t j, double r2) {
+                const double wt = w.w(std::sqrt(r2));
+                sw += wt;
+                swp += wt * ps.p[j];
+            });
+            const double p = sw > 0 ? swp / sw : 0.0;
+            if (p > q.peak) {
+                q.peak = p;
+                q.time_of_peak = s.time();
+            }
+            row.push_back(p);
+        }
+    }
+    series_[1].rows.push_back(row);
+}
+
+std::vector<double> RunMonitors::path_coordinates(const ParticleSet& ps) const {
+    std::vector<double> s;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == Kind::Fluid) s.push_back(nearest_on_polyline(path_, ps.x[i], ps.y[i]).arc);
+    return s;
+}
+
+void RunMonitors::record_front(const Solver& s, double t) {
+    const double front = quantile(path_coordinates(s.particles()), case_.monitors.front_quantile);
+    double v = 0;
+    if (!have_front_) {
+        front0_ = front;
+        have_front_ = true;
+    } else if (t > last_sample_) {
+        v = (front - last_front_) / (t - last_sample_);
+    }
+    if (std::isfinite(v)) max_front_speed_ = std::max(max_front_speed_, v);
+    last_front_ = front;
+    series_[2].rows.push_back({t, front, v});
+}
+
+void RunMonitors::record_balance(const Solver& s, double t) {
+    const ParticleSet& ps = s.particles();
+    const auto& gv = case_.solver.gravity;
+    double mass = 0, ke = 0, pe = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.kind[i] != Kind::Fluid) continue;
+        mass += ps.mass[i];
+        ke += 0.5 * ps.mass[i] * (double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]);
+        pe -= ps.mass[i] * (gv[0] * ps.x[i] + gv[1] * ps.y[i] + gv[2] * ps.z[i]);
+    }
+    const double m0 = series_[3].rows.empty() ? mass + s.outflow_mass() : series_[3].rows.front()[1] + series_[3].rows.front()[2];
+    const double err = m0 > 0 ? (mass + s.outflow_mass() - m0) / m0 : 0.0;
+    series_[3].rows.push_back({t, mass, s.outflow_mass(), err, ke, pe, energy0_ - ke - pe});
+}
+
+void RunMonitors::sample(const Solver& s) {
+    const double t = s.time();
+    const double dt = t - last_sample_;
+    record_sections(t, series_[0].rows.empty() ? 0.0 : dt);
+    record_structures(s, series_[1].rows.empty() ? 0.0 : dt);
+    record_front(s, t);
+    record_balance(s, t);
+    if (maps_) maps_->sample(t, s.particles(), origin_);
+    last_sample_ = t;
+    while (next_sample_ <= t + 1e-12) next_sample_ += interval_;
+}
+
+nlohmann::json RunMonitors::retained(const Solver& s) const {
+    nlohmann::json out = nlohmann::json::object();
+    if (!case_.terrain) return out;
+    const TerrainScene& t = *case_.terrain;
+    const ParticleSet& ps = s.particles();
+    for (const auto& b : t.built) {
+        double v = 0;
+        const CheckDam* dam = nullptr;
+        for (const auto& d : t.structures.dams)
+            if (d.name == b.name) dam = &d;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Fluid) continue;
+            const Point2 p{ps.x[i] + origin_.ox, ps.y[i] + origin_.oy};
+            bool in = false;
+            if (dam) {
+                // the storage space behind the dam: upstream of the crest chord, within its
+                // span, where the ground lies below the crest
+                const Point2 a = dam->crest.front(), e = dam->crest.back();
+                const double L = std::hypot(e.x - a.x, e.y - a.y);
+                const double along = ((p.x - a.x) * (e.x - a.x) + (p.y - a.y) * (e.y - a.y)) / (L * L);
+                const double off = (p.x - a.x) * b.downstream[0] + (p.y - a.y) * b.downstream[1];
+                const auto g = t.edited.sample(p.x, p.y);
+                in = along >= 0 && along <= 1 && off < 0 && g.ok && g.value < b.crest_elevation;
+            } else {
+                in = b.footprint.contains(p.x, p.y);
+            }
+            if (in) v += ps.mass[i] * volume_per_mass_;
+        }
+        out[b.name] = v;
+    }
+    return out;
+}
+
+void RunMonitors::finish(const Solver& s, const std::string& out_dir, nlohmann::json& j) {
+    if (s.time() > last_sample_ + 1e-12 || series_[0].rows.empty()) sample(s);
+    const fs::path dir(out_dir);
+    j["monitor_interval_s"] = interval_;
+    // sections
+    nlohmann::json secs = nlohmann::json::array();
+    const auto times = series_[0].column(0);
+    for (std::size_t k = 0; k < sections_.size(); ++k) {
+        const auto q = series_[0].column(k + 1);
+        const HydrographStats h = hydrograph_stats(times, q, times.empty() ? 0.0 : times.front(), sections_[k].threshold);
+        nlohmann::json e{{"name", sections_[k].name},
+                         {"peak_discharge_m3s", h.peak_m3s},
+                         {"time_of_peak_s", h.time_of_peak_s},
+                         {"volume_m3", sections_[k].total_volume},
+                         {"threshold_m3s", h.threshold_m3s}};
+        e["arrival_time_s"] = h.arrival_s >= 0 ? nlohmann::json(h.arrival_s) : nlohmann::json(nullptr);
+        secs.push_back(e);
+    }
+    j["sections"] = secs;
+    // structures
+    const nlohmann::json kept = retained(s);
+    nlohmann::json st = nlohmann::json::array();
+    for (const Body& b : bodies_) {
+        nlohmann::json e{{"name", b.name},
+                         {"type", b.type},
+                         {"peak_force_N", b.peak_force},
+                         {"peak_pressure_Pa", b.peak_pressure},
+                         {"time_of_peak_s", b.time_of_peak},
+                         {"time_of_peak_pressure_s", b.time_of_peak_pressure},
+                         {"face_area_m2", b.face_area}};
+        e["retained_volume_m3"] = kept.contains(b.name) ? kept[b.name] : nlohmann::json(nullptr);
+        nlohmann::json pts = nlohmann::json::array();
+        for (const auto& p : points_)
+            if (p.structure == b.name)
+                pts.push_back({{"name", p.name}, {"peak_pressure_Pa", p.peak}, {"time_of_peak_s", p.time_of_peak}});
+        if (!pts.empty()) e["pressure_points"] = pts;
+        st.push_back(e);
+    }
+    if (case_.terrain)  // platforms (no body): retained volume only
+        for (const auto& b : case_.terrain->built)
+            if (b.body < 0)
+                st.push_back({{"name", b.name}, {"type", b.type}, {"retained_volume_m3", kept[b.name]},
+                              {"peak_force_N", nullptr}, {"peak_pressure_Pa", nullptr}, {"time_of_peak_s", nullptr}});
+    if (maps_ && case_.terrain)  // mean deposit thickness over each platform and basin
+        for (auto& e : st)
+            for (const auto& b : case_.terrain->built)
+                if (b.name == e["name"] && b.type != "check_dam") {
+                    const Raster& h = maps_->depth();
+                    double sum = 0;
+                    int n = 0;
+                    for (int r = 0; r < h.ny; ++r)
+                        for (int cc = 0; cc < h.nx; ++cc)
+                            if (std::isfinite(h.at(cc, r)) && b.footprint.contains(h.centre_x(cc), h.centre_y(r))) {
+                                sum += h.at(cc, r);
+                                ++n;
+                            }
+                    e["mean_deposit_depth_m"] = n ? sum / n : 0.0;
+                }
+    j["structures"] = st;
+    // front and balance
+    j["max_front_velocity_ms"] = max_front_speed_;
+    j["front_position_m"] = last_front_;
+    j["runout_m"] = last_front_ - front0_;
+    j["front_quantile"] = case_.monitors.front_quantile;
+    j["mass_error"] = series_[3].rows.empty() ? 0.0 : series_[3].rows.back()[3];
+    j["flow_path"] = nlohmann::json::array();
+    for (const auto& p : path_) j["flow_path"].push_back({p.x + origin_.ox, p.y + origin_.oy});
+    j["section_lines"] = nlohmann::json::object();
+    for (const auto& sec : case_.monitors.sections) {
+        nlohmann::json l = nlohmann::json::array();
+        for (const auto& p : sec.line) l.push_back({p.x, p.y});
+        j["section_lines"][sec.name] = l;
+    }
+    // files
+    for (const Series& ser : series_) {
+        if (ser.columns.size() <= 1 && ser.name != "front" && ser.name != "balance") continue;
+        AtomicTextFile f((dir / (ser.name + ".csv")).string());
+        auto& o = f.stream();
+        o.precision(9);
+        for (std::size_t k = 0; k < ser.columns.size(); ++k) o << (k ? "," : "") << ser.columns[k];
+        o << "\n";
+        for (const auto& r : ser.rows) {
+            for (std::size_t k = 0; k < r.size(); ++k) o << (k ? "," : "") << r[k];
+            o << "\n";
+        }
+        f.commit();
+    }
+    std::vector<std::pair<std::string, Raster>> rasters;
+    if (maps_) {
+        const FlowMaps& m = *maps_;
+        rasters = {{"deposit_depth", m.depth()},          {"max_depth", m.max_depth()},
+                   {"max_velocity", m.max_velocity()},    {"max_pressure", m.max_pressure()},
+                   {"max_vh", m.max_vh()},                {"arrival_time", m.arrival()},
+                   {"inundation", m.inundation()},        {"intensity", m.intensity()}};
+        const std::map<std::string, std::string> what = {
+            {"deposit_depth", "final deposit depth [m]"}, {"max_depth", "maximum flow depth [m]"},
+            {"max_velocity", "maximum flow velocity [m/s]"}, {"max_pressure", "maximum impact pressure rho v^2 [Pa]"},
+            {"max_vh", "maximum v h [m2/s]"}, {"arrival_time", "arrival time [s] (nodata: never inundated)"},
+            {"inundation", "inundated (max depth above the threshold) [1/0]"},
+            {"intensity", "intensity class: 0 none, 1 low, 2 medium, 3 high"}};
+        fs::create_directories(dir / "maps");
+        nlohmann::json files = nlohmann::json::object();
+        for (const auto& [name, r] : rasters) {
+            write_geotiff((dir / "maps" / (name + ".tif")).string(), r, what.at(name));
+            files[name] = "maps/" + name + ".tif";
+        }
+        write_mask_polygons((dir / "maps" / "inundation.geojson").string(), m.inundation(), "inundation");
+        write_mask_polygons((dir / "maps" / "inundation.gpkg").string(), m.inundation(), "inundation");
+        files["inundation_polygons"] = "maps/inundation.geojson";
+        j["maps"] = {{"files", files},
+                     {"crs", crs_label(m.depth().crs_wkt)},
+                     {"cell_m", m.depth().dx},
+                     {"inundation_depth_m", m.spec().inundation_depth_m}};
+        j["inundated_area_m2"] = m.inundated_area_m2();
+        const auto ia = m.intensity_area_m2();
+        j["intensity_area_m2"] = {{"low", ia[1]}, {"medium", ia[2]}, {"high", ia[3]}};
+        j["deposit_volume_m3"] = m.deposit_volume_m3();
+        j["max_deposit_depth_m"] = m.max_deposit_depth_m();
+        if (case_.monitors.protected_zone)
+        {
+            nlohmann::json ring = nlohmann::json::array();
+            for (const auto& p : case_.monitors.protected_zone->outer) ring.push_back({p.x, p.y});
+            j["protected_zone"] = {{"name", case_.monitors.protected_zone_name},
+                                   {"inundated_area_m2", m.inundated_area_m2(&*case_.monitors.protected_zone)},
+                                   {"polygon", ring}};
+        }
+    }
+    write_run_hdf5((dir / "run.h5").string(), series_, rasters, j.dump());
+}
+
+void RunMonitors::save(const std::string& path) const {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream o(tmp, std::ios::binary);
+        put_vec(o, prev_);
+        put_vec(o, seen_);
+        for (const Section& s : sections_) {
+            put(o, s.interval_volume);
+            put(o, s.total_volume);
+        }
+        for (const Body& b : bodies_) {
+            put(o, b.impulse);
+            for (double v : {b.peak_force, b.peak_pressure, b.time_of_peak, b.time_of_peak_pressure}) put(o, v);
+        }
+        for (const PressurePoint& p : points_) {
+            put(o, p.peak);
+            put(o, p.time_of_peak);
+        }
+        for (const Series& s : series_) {
+            put(o, static_cast<std::uint64_t>(s.rows.size()));
+            for (const auto& r : s.rows) put_vec(o, r);
+        }
+        for (double v : {next_sample_, last_sample_, energy0_, front0_, last_front_, max_front_speed_}) put(o, v);
+        put(o, have_front_);
+        if (maps_) maps_->save(o);
+        if (!o) throw std::runtime_error(tmp + ": cannot write the monitor state");
+    }
+    fs::rename(tmp, path);
+}
+
+void RunMonitors::load(const std::string& path) {
+    std::ifstream i(path, std::ios::binary);
+    if (!i) throw std::runtime_error(path + ": cannot read the monitor state (needed to resume)");
+    get_vec(i, prev_);
+    get_vec(i, seen_);
+    for (Section& s : sections_) {
+        get(i, s.interval_volume);
+        get(i, s.total_volume);
+    }
+    for (Body& b : bodies_) {
+        get(i, b.impulse);
+        for (double* v : {&b.peak_force, &b.peak_pressure, &b.time_of_peak, &b.time_of_peak_pressure}) get(i, *v);
+    }
+    for (PressurePoint& p : points_) {
+        get(i, p.peak);
+        get(i, p.time_of_peak);
+    }
+    for (Series& s : series_) {
+        std::uint64_t n = 0;
+        get(i, n);
+        if (!i || n > (1ull << 32)) throw std::runtime_error(path + ": corrupt monitor state");
+        s.rows.resize(n);
+        for (auto& r : s.rows) get_vec(i, r);
+    }
+    for (double* v : {&next_sample_, &last_sample_, &energy0_, &front0_, &last_front_, &max_front_speed_}) get(i, *v);
+    get(i, have_front_);
+    if (maps_) maps_->load(i);
+    if (!i) throw std::runtime_error(path + ": truncated monitor state");
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,488 @@
+#include "debrisflow/scenarios/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "debrisflow/scenarios/output.hpp"
+#include "debrisflow/scenarios/plot.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/vector_io.hpp"
+
+namespace debrisflow {
+
+namespace fs = std::filesystem;
+
+Series read_series_csv(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open the series file");
+    Series s;
+    s.name = fs::path(path).stem().string();
+    std::string line;
+    if (!std::getline(in, line)) throw std::runtime_error(path + ": empty series file");
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) s.columns.push_back(c);
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        std::vector<double> row;
+        std::stringstream r(line);
+        for (std::string c; std::getline(r, c, ',');) row.push_back(std::strtod(c.c_str(), nullptr));
+        s.rows.push_back(row);
+    }
+    return s;
+}
+
+std::string base64_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path + ": cannot read");
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((bytes.size() + 2) / 3 * 4);
+    for (std::size_t i = 0; i < bytes.size(); i += 3) {
+        const unsigned a = static_cast<unsigned char>(bytes[i]);
+        const unsigned b = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0;
+        const unsigned c = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0;
+        const unsigned v = (a << 16) | (b << 8) | c;
+        out += tbl[(v >> 18) & 63];
+        out += tbl[(v >> 12) & 63];
+        out += i + 1 < bytes.size() ? tbl[(v >> 6) & 63] : '=';
+        out += i + 2 < bytes.size() ? tbl[v & 63] : '=';
+    }
+    return out;
+}
+
+namespace {
+
+std::string html_escape(const std::string& s) {
+    std::string o;
+    for (char ch : s) {
+        if (ch == '<') o += "&lt;";
+        else if (ch == '>') o += "&gt;";
+        else if (ch == '&') o += "&amp;";
+        else o += ch;
+    }
+    return o;
+}
+
+std::string num(const nlohmann::json& v, int prec = 3) {
+    if (v.is_null()) return "&ndash;";
+    if (!v.is_number()) return html_escape(v.dump());
+    std::ostringstream s;
+    const double d = v.get<double>();
+    if (d != 0 && (std::abs(d) >= 1e6 || std::abs(d) < 1e-3)) s << std::scientific << std::setprecision(prec) << d;
+    else s << std::fixed << std::setprecision(std::abs(d) >= 100 ? 0 : prec) << d;
+    return s.str();
+}
+
+double robust_max(const Raster& r, double q = 0.99) {
+    std::vector<double> v;
+    for (double z : r.z)
+        if (std::isfinite(z) && z > 0) v.push_back(z);
+    if (v.empty()) return 1.0;
+    std::sort(v.begin(), v.end());
+    const double m = v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1)))];
+    return m > 0 ? m : 1.0;
+}
+
+Polyline points_of(const nlohmann::json& a) {
+    Polyline l;
+    for (const auto& p : a) l.push_back({p[0].get<double>(), p[1].get<double>()});
+    return l;
+}
+
+// The backdrop of a run's maps: the hillshade of its edited terrain and the outlines drawn over
+// every map (inundation, structures, release, sections, protected zone).
+struct MapBackdrop {
+    Raster relief;
+    std::vector<MapOverlay> overlays;
+    std::array<double, 4> extent{};
+};
+
+MapBackdrop map_backdrop(const fs::path& dir, const nlohmann::json& j) {
+    MapBackdrop bd;
+    const Raster dem = read_dem((dir / "terrain_edited.tif").string());
+    bd.relief = hillshade(dem);
+    const Raster depth = read_dem((dir / "maps" / "deposit_depth.tif").string());
+    bd.extent = {depth.xmin(), depth.ymin(), depth.xmax(), depth.ymax()};
+    MapOverlay inund;
+    for (const auto& f : read_features((dir / "maps" / "inundation.geojson").string(), dem.crs_wkt))
+        for (const auto& p : f.polygons) inund.polygons.push_back(p);
+    inund.colour = {0.0, 0.0, 0.55};
+    inund.width = 1.6;
+    inund.legend = "inundated (h > " + num(j["maps"]["inundation_depth_m"], 2) + " m)";
+    MapOverlay structs;
+    structs.colour = {0.1, 0.1, 0.1};
+    structs.width = 2.0;
+    structs.fill = true;
+    structs.legend = "structures";
+    MapOverlay release;
+    release.colour = {0.55, 0.27, 0.07};
+    release.dashed = true;
+    release.legend = "release area";
+    if (fs::exists(dir / "structures.geojson"))
+        for (const auto& f : read_features((dir / "structures.geojson").string(), dem.crs_wkt)) {
+            const std::string n = f.attribute("name");
+            for (const auto& p : f.polygons) {
+                if (n == "release") {
+                    release.polygons.push_back(p);
+                    continue;
+                }
+                structs.polygons.push_back(p);
+                const auto b = p.bbox();
+                structs.labels.push_back({{0.5 * (b[0] + b[2]), b[3] + 6}, n});
+            }
+        }
+    MapOverlay secs;
+    secs.colour = {0.75, 0.0, 0.55};
+    secs.width = 2.0;
+    secs.legend = "cross sections";
+    if (j.contains("section_lines"))
+        for (const auto& [name, line] : j["section_lines"].items()) {
+            const Polyline l = points_of(line);
+            secs.lines.push_back(l);
+            if (!l.empty()) secs.labels.push_back({{l.front().x, l.front().y - 9}, name});
+        }
+    MapOverlay zone;
+    zone.colour = {0.85, 0.0, 0.0};
+    zone.dashed = true;
+    zone.width = 2.0;
+    if (j.contains("protected_zone") && j["protected_zone"].contains("polygon")) {
+        Polygon p;
+        p.outer = points_of(j["protected_zone"]["polygon"]);
+        zone.polygons.push_back(p);
+        zone.legend = j["protected_zone"]["name"].get<std::string>();
+    }
+    bd.overlays = {inund, structs, release, secs, zone};
+    return bd;
+}
+
+std::string html_head(const std::string& title) {
+    return "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + html_escape(title) +
+           "</title>\n<style>body{font-family:'DejaVu Sans',Arial,sans-serif;margin:24px auto;max-width:1150px;color:#222}"
+           "h1{font-size:24px}h2{font-size:19px;margin-top:30px;border-bottom:1px solid #ccc}"
+           "table{border-collapse:collapse;margin:8px 0;font-size:13px}td,th{border:1px solid #bbb;padding:4px 8px;"
+           "text-align:right}th{background:#eef}td:first-child,th:first-child{text-align:left}figure{margin:18px 0}"
+           "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:13px;color:#555}"
+           ".grid{display:grid;grid-template-columns:1fr 1fr;gap:10px}</style></head><body>\n";
+}
+
+std::string img_tag(const fs::path& png, const std::string& rel) {
+    return "<img src=\"data:image/png;base64," + base64_file(png.string()) + "\" alt=\"" + rel + "\">";
+}
+
+// A figure of the report: its file and caption.
+struct Figure {
+    std::string file, caption;
+};
+
+}  // namespace
+
+std::string write_run_report(const std::string& run_dir) {
+    const fs::path dir(run_dir);
+    const fs::path sum_path = dir / "summary.json";
+    std::ifstream sin(sum_path);
+    if (!sin) throw std::runtime_error(sum_path.string() + ": cannot open (is " + run_dir + " a run folder?)");
+    nlohmann::json j;
+    try {
+        sin >> j;
+    } catch (const std::exception& e) {
+        throw std::runtime_error(sum_path.string() + ": not valid JSON: " + e.what());
+    }
+    const fs::path out = dir / "report";
+    fs::create_directories(out);
+    std::vector<Figure> figs;
+    auto exists = [&](const std::string& rel) { return fs::exists(dir / rel); };
+
+    // maps
+    if (j.contains("maps") && exists("terrain_edited.tif")) {
+        const MapBackdrop bd = map_backdrop(dir, j);
+        const Raster& relief = bd.relief;
+        const auto& overlays = bd.overlays;
+        const auto& extent = bd.extent;
+        auto map = [&](const std::string& name) { return read_dem((dir / "maps" / (name + ".tif")).string()); };
+        const Raster depth = map("deposit_depth");
+        auto picture = [&](const std::string& file, const std::string& title, const Raster& values,
+                           const std::string& ramp, const std::string& unit, double hide, const std::vector<MapOverlay>& ov,
+                           const std::string& caption, double vmin = 0.0, double vmax = -1.0) {
+            MapPicture m;
+            m.title = title;
+            m.relief = &relief;
+            m.values = &values;
+            m.hide_below = hide;
+            m.vmin = vmin;
+            m.vmax = vmax > vmin ? vmax : robust_max(values);
+            m.ramp = colour_ramp(ramp);
+            m.unit = unit;
+            m.overlays = ov;
+            m.extent = extent;
+            render_map((out / file).string(), m);
+            figs.push_back({file, caption});
+        };
+        const double thr = j["maps"]["inundation_depth_m"].get<double>();
+        picture("map_deposit_depth.png", "Final deposit depth", depth, "depth", "depth [m]", 0.01, overlays,
+                "Deposit depth at the end of the run over the hillshaded terrain (as edited by the structures), with the "
+                "inundation outline (maximum flow depth above the threshold), the structures, the release area, the "
+                "cross sections and the protected zone.");
+        picture("map_max_depth.png", "Maximum flow depth", map("max_depth"), "depth", "depth [m]", thr, overlays,
+                "Maximum flow depth over the run.");
+        picture("map_max_velocity.png", "Maximum flow velocity", map("max_velocity"), "velocity", "velocity [m/s]", 0.0,
+                overlays, "Maximum depth-averaged flow velocity over the run (cells ever reached by debris).");
+        picture("map_max_pressure.png", "Maximum impact pressure (rho v^2)", map("max_pressure"), "pressure",
+                "pressure [Pa]", 0.0, overlays, "Maximum dynamic impact pressure rho v^2 over the run.");
+        const Raster cls = map("intensity");
+        MapPicture m;
+        m.title = "Intensity classes";
+        m.relief = &relief;
+        m.values = &cls;
+        m.hide_below = 0.5;
+        m.ramp = colour_ramp("classes");
+        m.unit = "intensity";
+        m.classes = {"low", "medium", "high"};
+        m.overlays = overlays;
+        m.extent = extent;
+        render_map((out / "map_intensity.png").string(), m);
+        figs.push_back({"map_intensity.png", "Intensity classes from the maximum flow depth h and the maximum v h "
+                                             "(rule in summary.json / docs/case-file.md)."});
+        const Raster arr = map("arrival_time");
+        double tmax = 0;
+        for (double v : arr.z)
+            if (std::isfinite(v)) tmax = std::max(tmax, v);
+        picture("map_arrival_time.png", "Arrival time", arr, "time", "time [s]", -1.0, overlays,
+                "Time at which the flow depth first exceeds the inundation threshold.", 0.0, std::max(tmax, 1e-6));
+    }
+
+    // charts
+    auto chart = [&](const std::string& file, const std::string& title, const std::string& xl, const std::string& yl,
+                     std::vector<Curve> curves, const std::string& caption) {
+        if (curves.empty()) return;
+        render_chart((out / file).string(), {title, xl, yl, std::move(curves)});
+        figs.push_back({file, caption});
+    };
+    auto curves_of = [&](const Series& s, const std::string& suffix, const std::string& strip) {
+        std::vector<Curve> cv;
+        const auto t = s.column(0);
+        for (std::size_t k = 1; k < s.columns.size(); ++k) {
+            const std::string& c = s.columns[k];
+            if (c.size() < suffix.size() || c.compare(c.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+            std::string lbl = c.substr(0, c.size() - suffix.size());
+            if (!strip.empty() && lbl.size() > strip.size() && lbl.compare(lbl.size() - strip.size(), strip.size(), strip) == 0)
+                lbl = lbl.substr(0, lbl.size() - strip.size());
+            cv.push_back({lbl, t, s.column(k)});
+        }
+        return cv;
+    };
+    if (exists("sections.csv")) {
+        const Series s = read_series_csv((dir / "sections.csv").string());
+        chart("hydrographs.png", "Hydrographs", "time [s]", "discharge Q [m3/s]", curves_of(s, "_Q_m3s", ""),
+              "Discharge through each cross section (particle volume crossing per sampling interval, positive "
+              "downstream).");
+    }
+    if (exists("structures.csv")) {
+        const Series s = read_series_csv((dir / "structures.csv").string());
+        chart("structure_force.png", "Force normal to the face", "time [s]", "force F_n [N]", curves_of(s, "_Fn_N", ""),
+              "Force of the debris on each structure along its face normal (mean over each sampling interval).");
+        auto pc = curves_of(s, "_mean_pressure_Pa", "");
+        for (auto& c : curves_of(s, "_pressure_Pa", "")) {
+            if (c.label.size() > 5 && c.label.compare(c.label.size() - 5, 5, "_mean") == 0) continue;
+            c.dashed = true;
+            pc.push_back(c);
+        }
+        chart("structure_pressure.png", "Pressure on the structures", "time [s]", "pressure [Pa]", pc,
+              "Mean pressure F_n / wetted face area per structure (solid) and the pressure at the monitoring points "
+              "(dashed).");
+    }
+    if (exists("front.csv")) {
+        const Series s = read_series_csv((dir / "front.csv").string());
+        chart("front_position.png", "Flow front", "time [s]", "front position along the flow path [m]",
+              {{"front", s.column(0), s.column(1)}}, "Position of the flow front along the flow path.");
+        chart("front_velocity.png", "Front velocity", "time [s]", "front velocity [m/s]",
+              {{"front velocity", s.column(0), s.column(2)}}, "Velocity of the flow front.");
+    }
+    if (exists("balance.csv")) {
+        const Series s = read_series_csv((dir / "balance.csv").string());
+        chart("energy.png", "Energy balance", "time [s]", "energy [J]",
+              {{"kinetic", s.column(0), s.column(4)}, {"dissipated", s.column(0), s.column(6)}},
+              "Kinetic energy of the debris and the energy dissipated since the start (initial kinetic + potential "
+              "minus current).");
+    }
+
+    // HTML
+    std::ostringstream h;
+    h << html_head("debrisflow report: " + j.value("case", "run"));
+    std::time_t now = std::time(nullptr);
+    char when[64];
+    std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    h << "<h1>debrisflow report: " << html_escape(j.value("case", "run")) << "</h1>\n<p>Status <b>"
+      << html_escape(j.value("status", "?")) << "</b>, case file " << html_escape(j.value("case_file", "")) << ", report written "
+      << when << ".</p>\n";
+    h << "<h2>Run</h2><table>";
+    auto row = [&](const std::string& k, const std::string& v) { h << "<tr><td>" << k << "</td><td>" << v << "</td></tr>"; };
+    if (j.contains("terrain")) row("DEM and CRS", html_escape(j["terrain"]["dem"].get<std::string>() + ", " + j["terrain"]["crs"].get<std::string>()));
+    row("particles (fluid / boundary)", num(j["particles"]["fluid"]) + " / " + num(j["particles"]["boundary"]));
+    row("particle spacing dp [m]", num(j["dp_m"]));
+    row("simulated time [s]", num(j["simulated_time_s"]));
+    row("steps", num(j["steps"]));
+    row("wall time [s]", num(j["wall_time_s"], 1));
+    row("mass error (fluid + outflow vs start)", num(j.value("mass_error", nlohmann::json(nullptr)), 2));
+    if (j.contains("release_volume_m3")) row("release volume [m3]", num(j["release_volume_m3"]));
+    h << "</table>\n";
+    h << "<h2>Key figures</h2><table>";
+    for (const auto& [k, label] : std::vector<std::pair<std::string, std::string>>{
+             {"inundated_area_m2", "inundated area [m2]"},
+             {"deposit_volume_m3", "deposit volume in the area [m3]"},
+             {"max_deposit_depth_m", "maximum deposit depth [m]"},
+             {"max_front_velocity_ms", "maximum front velocity [m/s]"},
+             {"runout_m", "run-out of the front along the flow path [m]"},
+             {"outflow_mass_kg", "mass leaving the area [kg]"}})
+        if (j.contains(k)) row(label, num(j[k]));
+    if (j.contains("protected_zone"))
+        row("inundated area of " + html_escape(j["protected_zone"]["name"].get<std::string>()) + " [m2]",
+            num(j["protected_zone"]["inundated_area_m2"]));
+    if (j.contains("intensity_area_m2"))
+        for (const char* c : {"high", "medium", "low"})
+            row(std::string("area of intensity ") + c + " [m2]", num(j["intensity_area_m2"][c]));
+    h << "</table>\n";
+    if (j.contains("sections") && !j["sections"].empty()) {
+        h << "<h2>Cross sections</h2><table><tr><th>section</th><th>peak discharge Qm [m3/s]</th><th>time of peak [s]</th>"
+             "<th>arrival t0 [s]</th><th>volume passed [m3]</th></tr>";
+        for (const auto& s : j["sections"])
+            h << "<tr><td>" << html_escape(s["name"].get<std::string>()) << "</td><td>" << num(s["peak_discharge_m3s"])
+              << "</td><td>" << num(s["time_of_peak_s"]) << "</td><td>" << num(s["arrival_time_s"]) << "</td><td>"
+              << num(s["volume_m3"]) << "</td></tr>";
+        h << "</table>\n";
+    }
+    if (j.contains("structures") && !j["structures"].empty()) {
+        h << "<h2>Structures</h2><table><tr><th>structure</th><th>type</th><th>peak force [N]</th><th>peak mean pressure "
+             "[Pa]</th><th>time of peak force [s]</th><th>retained volume [m3]</th></tr>";
+        for (const auto& s : j["structures"]) {
+            h << "<tr><td>" << html_escape(s["name"].get<std::string>()) << "</td><td>" << html_escape(s["type"].get<std::string>())
+              << "</td><td>" << num(s["peak_force_N"]) << "</td><td>" << num(s["peak_pressure_Pa"]) << "</td><td>"
+              << num(s["time_of_peak_s"]) << "</td><td>" << num(s.value("retained_volume_m3", nlohmann::json(nullptr)))
+              << "</td></tr>";
+            if (s.contains("pressure_points"))
+                for (const auto& p : s["pressure_points"])
+                    h << "<tr><td>&nbsp;&nbsp;point " << html_escape(p["name"].get<std::string>()) << "</td><td></td><td></td><td>"
+                      << num(p["peak_pressure_Pa"]) << "</td><td>" << num(p["time_of_peak_s"]) << "</td><td></td></tr>";
+        }
+        h << "</table>\n";
+    }
+    h << "<h2>Pictures</h2>\n";
+    for (const Figure& f : figs)
+        h << "<figure>" << img_tag(out / f.file, f.file) << "<figcaption>" << html_escape(f.caption) << " (<a href=\"" << f.file << "\">" << f.file
+          << "</a>)</figcaption></figure>\n";
+    h << "<h2>Files</h2><p>Series: sections.csv, structures.csv, front.csv, balance.csv, timeseries.csv; everything in "
+         "run.h5; maps (GeoTIFF, the DEM's CRS) in maps/; particles in particles.pvd (ParaView).</p>\n</body></html>\n";
+    const std::string html = (out / "report.html").string();
+    write_file_atomic(html, h.str());
+    return html;
+}
+
+std::string write_matrix_report(const std::string& out_dir, const nlohmann::json& cmp) {
+    const fs::path dir(out_dir), out = dir / "report";
+    fs::create_directories(out);
+    const auto& rows = cmp["rows"];
+    const std::vector<std::string> sections = cmp["sections"].get<std::vector<std::string>>();
+    const std::vector<std::string> forced = cmp["structures"].get<std::vector<std::string>>();
+    std::ostringstream h;
+    h << html_head("debrisflow matrix: " + cmp["matrix"].get<std::string>());
+    h << "<h1>Scenario matrix " << html_escape(cmp["matrix"].get<std::string>()) << "</h1>\n<p>" << rows.size()
+      << " groups (" << html_escape(cmp["kind"].get<std::string>()) << "), baseline <b>"
+      << html_escape(cmp["baseline"].get<std::string>()) << "</b>; ranked by";
+    for (const auto& k : cmp["rank_by"]) h << " " << html_escape(k.get<std::string>());
+    h << " (smaller first; '-' larger first).</p>\n";
+    // the table: the paper's Table 4 layout (Qm, t0 per section), then loads, retention, areas
+    h << "<h2>Comparison</h2><table><tr><th>rank</th><th>group</th><th>structures</th>";
+    for (const auto& s : sections) h << "<th>Qm " << html_escape(s) << " [m3/s]</th>";
+    for (const auto& s : sections) h << "<th>t0 " << html_escape(s) << " [s]</th>";
+    for (const auto& s : forced) h << "<th>peak force " << html_escape(s) << " [kN]</th><th>peak pressure " << html_escape(s) << " [kPa]</th>";
+    h << "<th>inundated [m2]</th><th>protected zone inundated [m2]</th><th>run-out [m]</th><th>status</th></tr>\n";
+    auto kilo = [](const nlohmann::json& v) { return v.is_number() ? nlohmann::json(v.get<double>() / 1000.0) : v; };
+    for (const auto& r : rows) {
+        h << "<tr><td>" << num(r["rank"]) << "</td><td>" << html_escape(r["group"].get<std::string>()) << "</td><td>"
+          << html_escape(r["label"].get<std::string>()) << "</td>";
+        for (const auto& s : sections) h << "<td>" << num(r[s + "_Qm_m3s"]) << "</td>";
+        for (const auto& s : sections) h << "<td>" << num(r[s + "_t0_s"], 1) << "</td>";
+        for (const auto& s : forced)
+            h << "<td>" << num(kilo(r[s + "_peak_force_N"])) << "</td><td>" << num(kilo(r[s + "_peak_pressure_Pa"])) << "</td>";
+        h << "<td>" << num(r["inundated_area_m2"]) << "</td><td>" << num(r["protected_zone_inundated_area_m2"]) << "</td><td>"
+          << num(r["runout_m"], 1) << "</td><td>" << html_escape(r["status"].get<std::string>()) << "</td></tr>\n";
+    }
+    h << "</table><p>Every column, the retained volumes, intensity areas and the change of each group against the "
+         "baseline are in comparison.csv and comparison.json.</p>\n";
+
+    // hydrographs of all groups per section, force curves of all groups per structure
+    std::vector<Series> sec_series, st_series;
+    for (const auto& r : rows) {
+        const fs::path g = dir / r["group"].get<std::string>();
+        sec_series.push_back(fs::exists(g / "sections.csv") ? read_series_csv((g / "sections.csv").string()) : Series{});
+        st_series.push_back(fs::exists(g / "structures.csv") ? read_series_csv((g / "structures.csv").string()) : Series{});
+    }
+    auto overlay = [&](const std::vector<Series>& ser, const std::string& column) {
+        std::vector<Curve> cv;
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            const auto& c = ser[k].columns;
+            if (std::find(c.begin(), c.end(), column) == c.end()) continue;
+            cv.push_back({rows[k]["group"].get<std::string>() + " " + rows[k]["label"].get<std::string>(), ser[k].column(0),
+                          ser[k].column(column)});
+        }
+        return cv;
+    };
+    h << "<h2>Hydrographs</h2>\n";
+    for (const auto& s : sections) {
+        const std::string file = "hydrograph_" + s + ".png";
+        render_chart((out / file).string(), {"Discharge at " + s + ", all groups", "time [s]", "Q [m3/s]", overlay(sec_series, s + "_Q_m3s")});
+        h << "<figure>" << img_tag(out / file, file) << "<figcaption>Q(t) at " << html_escape(s) << " for every group.</figcaption></figure>\n";
+    }
+    h << "<h2>Loads on the structures</h2>\n";
+    for (const auto& s : forced) {
+        const std::string file = "force_" + s + ".png";
+        render_chart((out / file).string(), {"Force normal to " + s + ", all groups", "time [s]", "F_n [N]", overlay(st_series, s + "_Fn_N")});
+        h << "<figure>" << img_tag(out / file, file) << "<figcaption>Force on " << html_escape(s)
+          << " along its face normal (interval means) in every group that has it.</figcaption></figure>\n";
+    }
+    // deposit maps side by side on one colour scale
+    const fs::path first = dir / rows[0]["group"].get<std::string>();
+    if (fs::exists(first / "maps" / "deposit_depth.tif")) {
+        double vmax = 0;
+        std::vector<Raster> depths;
+        for (const auto& r : rows) {
+            const fs::path p = dir / r["group"].get<std::string>() / "maps" / "deposit_depth.tif";
+            depths.push_back(fs::exists(p) ? read_dem(p.string()) : Raster{});
+            vmax = std::max(vmax, depths.back().z.empty() ? 0.0 : robust_max(depths.back(), 0.995));
+        }
+        h << "<h2>Deposit depth</h2><div class=\"grid\">\n";
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            if (depths[k].z.empty()) continue;
+            const fs::path g = dir / rows[k]["group"].get<std::string>();
+            const nlohmann::json sj = nlohmann::json::parse(std::ifstream(g / "summary.json"));
+            const MapBackdrop bd = map_backdrop(g, sj);
+            MapPicture m;
+            m.title = rows[k]["group"].get<std::string>() + ": " + rows[k]["label"].get<std::string>();
+            m.relief = &bd.relief;
+            m.values = &depths[k];
+            m.hide_below = 0.01;
+            m.vmax = vmax > 0 ? vmax : 1.0;
+            m.ramp = colour_ramp("depth");
+            m.unit = "depth [m]";
+            m.overlays = bd.overlays;
+            m.extent = bd.extent;
+            const std::string file = "deposit_" + rows[k]["group"].get<std::string>() + ".png";
+            render_map((out / file).string(), m, 900);
+            h << "<figure>" << img_tag(out / file, file) << "<figcaption>" << html_escape(m.title) << "</figcaption></figure>\n";
+        }
+        h << "</div><p>Difference maps (group minus baseline) of the deposit and the maximum depth: differences/*.tif.</p>\n";
+    }
+    h << "</body></html>\n";
+    const std::string html = (out / "matrix.html").string();
+    write_file_atomic(html, h.str());
+    return html;
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,85 @@
+#include "debrisflow/scenarios/results_hdf5.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include <hdf5.h>
+
+namespace debrisflow {
+
+namespace {
+
+// Closes an HDF5 handle at scope exit.
+struct H5Handle {
+    hid_t id;
+    herr_t (*close)(hid_t);
+    H5Handle(hid_t i, herr_t (*c)(hid_t), const std::string& what) : id(i), close(c) {
+        if (id < 0) throw std::runtime_error("HDF5: cannot " + what);
+    }
+    ~H5Handle() { close(id); }
+    H5Handle(const H5Handle&) = delete;
+    H5Handle& operator=(const H5Handle&) = delete;
+};
+
+void write_dataset(hid_t parent, const std::string& name, const std::vector<double>& v, const std::vector<hsize_t>& dims) {
+    H5Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose, "create a dataspace");
+    H5Handle set(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose, "create dataset " + name);
+    if (H5Dwrite(set.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+        throw std::runtime_error("HDF5: cannot write dataset " + name);
+}
+
+void write_string_attribute(hid_t obj, const std::string& name, const std::string& text) {
+    H5Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy a string type");
+    H5Tset_size(type.id, text.empty() ? 1 : text.size());
+    H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a dataspace");
+    H5Handle attr(H5Acreate2(obj, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                  "create attribute " + name);
+    H5Awrite(attr.id, type.id, text.empty() ? "" : text.c_str());
+}
+
+}  // namespace
+
+void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
+                    const std::vector<std::pair<std::string, Raster>>& maps, const std::string& summary_json) {
+    const std::string tmp = path + ".tmp";
+    std::filesystem::remove(tmp);
+    {
+        H5Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create " + tmp);
+        H5Handle root(H5Gopen2(file.id, "/", H5P_DEFAULT), H5Gclose, "open /");
+        write_string_attribute(root.id, "summary", summary_json);
+        H5Handle sg(H5Gcreate2(file.id, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create /series");
+        for (const Series& s : series) {
+            H5Handle g(H5Gcreate2(sg.id, s.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                       "create /series/" + s.name);
+            for (std::size_t k = 0; k < s.columns.size(); ++k)
+                write_dataset(g.id, s.columns[k], s.column(k), {static_cast<hsize_t>(s.rows.size())});
+        }
+        H5Handle mg(H5Gcreate2(file.id, "maps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create /maps");
+        for (const auto& [name, r] : maps) {
+            write_dataset(mg.id, name, r.z, {static_cast<hsize_t>(r.ny), static_cast<hsize_t>(r.nx)});
+            H5Handle set(H5Dopen2(mg.id, name.c_str(), H5P_DEFAULT), H5Dclose, "open /maps/" + name);
+            const double gt[6] = {r.x0, r.dx, 0.0, r.y0, 0.0, -r.dy};
+            const hsize_t six = 6;
+            H5Handle space(H5Screate_simple(1, &six, nullptr), H5Sclose, "create a dataspace");
+            H5Handle attr(H5Acreate2(set.id, "geotransform", H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT),
+                          H5Aclose, "create attribute geotransform");
+            H5Awrite(attr.id, H5T_NATIVE_DOUBLE, gt);
+            write_string_attribute(set.id, "crs_wkt", r.crs_wkt);
+        }
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+std::vector<double> read_hdf5_dataset(const std::string& path, const std::string& dataset) {
+    H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+    H5Handle set(H5Dopen2(file.id, dataset.c_str(), H5P_DEFAULT), H5Dclose, "open " + dataset + " in " + path);
+    H5Handle space(H5Dget_space(set.id), H5Sclose, "read the dataspace of " + dataset);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id);
+    std::vector<double> v(static_cast<std::size_t>(n));
+    if (n > 0 && H5Dread(set.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+        throw std::runtime_error("HDF5: cannot read " + dataset + " in " + path);
+    return v;
+}
+
+}  // namespace debrisflow

@@ -1,0 +1,380 @@
+// Monitors and maps (issue 4): discharge through a section, force and pressure on a wall,
+// depth and inundation from particles, hydrograph figures, the GeoTIFFs and run.h5.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include <nlohmann/json.hpp>
+
+#include "debrisflow/scenarios/flow_maps.hpp"
+#include "debrisflow/scenarios/hydrograph.hpp"
+#include "debrisflow/scenarios/report.hpp"
+#include "debrisflow/scenarios/results_hdf5.hpp"
+#include "debrisflow/scenarios/run_case.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/vector_io.hpp"
+#include "test_support.hpp"
+
+using namespace debrisflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+std::string temp_dir(const std::string& name) {
+    const fs::path p = fs::temp_directory_path() / ("debrisflow_" + name);
+    fs::remove_all(p);
+    return p.string();
+}
+
+// A slab of fluid particles on the lattice (i + 1/2) dp over [x0, x1] x [y0, y1], `layers` thick.
+ParticleSet slab(double dp, double x0, double x1, double y0, double y1, int layers, double rho0) {
+    ParticleSet ps;
+    for (int k = 0; k < layers; ++k)
+        for (double y = y0 + 0.5 * dp; y < y1; y += dp)
+            for (double x = x0 + 0.5 * dp; x < x1; x += dp)
+                ps.add(x, y, (k + 0.5) * dp, rho0 * dp * dp * dp, rho0, Kind::Fluid, 0);
+    return ps;
+}
+
+Raster grid(double x0, double y0, int nx, int ny, double cell) {
+    Raster g;
+    g.nx = nx;
+    g.ny = ny;
+    g.x0 = x0;
+    g.y0 = y0;
+    g.dx = g.dy = cell;
+    g.z.assign(static_cast<std::size_t>(nx) * ny, 0.0);
+    g.crs_wkt = crs_wkt_from("EPSG:32632", "test grid");
+    return g;
+}
+
+}  // namespace
+
+TEST(Hydrograph, PeakArrivalAndVolumeOfASyntheticSeriesAreExact) {
+    // Q rises linearly to 12 m3/s at t = 6 s and falls back to 0 at t = 12 s, sampled every 0.5 s
+    std::vector<double> t, q;
+    for (int k = 1; k <= 30; ++k) {
+        t.push_back(0.5 * k);
+        q.push_back(std::max(0.0, 12.0 - 2.0 * std::abs(0.5 * k - 6.0)));
+    }
+    const HydrographStats s = hydrograph_stats(t, q, 0.0, 3.0);
+    EXPECT_NEAR(s.peak_m3s, 12.0, 1e-12);
+    EXPECT_NEAR(s.time_of_peak_s, 6.0, 1e-12);
+    EXPECT_NEAR(s.arrival_s, 1.5, 1e-12);  // first sample with Q >= 3: Q(1.5) = 3
+    // piecewise-constant intervals of 0.5 s: 0.5 * sum(Q) = 0.5 * 144 = 72 m3 (the triangle's area)
+    EXPECT_NEAR(s.volume_m3, 72.0, 1e-9);
+    const HydrographStats d = hydrograph_stats(t, q, 0.0);  // default threshold: 5% of the peak
+    EXPECT_NEAR(d.threshold_m3s, 0.6, 1e-12);
+    EXPECT_NEAR(d.arrival_s, 0.5, 1e-12);  // Q(0.5) = 1 >= 0.6
+    const HydrographStats none = hydrograph_stats(t, std::vector<double>(30, 0.0), 0.0);
+    EXPECT_LT(none.arrival_s, 0.0);
+}
+
+TEST(FlowMaps, DepthOfAUniformSlabIsItsThickness) {
+    // 5 layers of dp = 0.4 m: a 2.0 m slab over [3.0, 17.4] x [2.2, 10.2]; cells of 1.3 m that
+    // do not line up with the lattice
+    const double dp = 0.4, rho0 = 2000.0;
+    const ParticleSet ps = slab(dp, 3.0, 17.4, 2.2, 10.2, 5, rho0);
+    const Raster g = grid(0.0, 14.0, 16, 11, 1.3);
+    FlowMaps maps(g, dp, rho0, MapSpec{});
+    maps.sample(0.0, ps, LocalFrame{});
+    const Raster& h = maps.depth();
+    int inside = 0;
+    double worst = 0.0, volume = 0.0;
+    for (int r = 0; r < h.ny; ++r)
+        for (int c = 0; c < h.nx; ++c) {
+            volume += h.at(c, r) * 1.3 * 1.3;
+            const bool full = h.x0 + c * 1.3 >= 3.0 && h.x0 + (c + 1) * 1.3 <= 17.4 && h.y0 - (r + 1) * 1.3 >= 2.2 &&
+                              h.y0 - r * 1.3 <= 10.2;
+            if (!full) continue;
+            ++inside;
+            worst = std::max(worst, std::abs(h.at(c, r) - 2.0));
+        }
+    std::printf("slab: %d interior cells, worst depth error %.2e m (dp/2 = %.2f m)\n", inside, worst, dp / 2);
+    ASSERT_GT(inside, 40);
+    EXPECT_LT(worst, 0.5 * dp);
+    EXPECT_LT(worst, 1e-5);  // the footprints tile the plane: exact up to the float positions (7 digits)
+    EXPECT_NEAR(volume, 14.4 * 8.0 * 2.0, 1e-6);  // no volume is lost or made
+}
+
+TEST(FlowMaps, InundatedAreaOfAKnownFootprintWithinOneCellRow) {
+    // a disc of radius 12 m, 3 layers of 0.25 m (0.75 m > the 0.1 m threshold), cells of 1 m
+    const double dp = 0.25, R = 12.0, cx = 20.3, cy = 19.6;
+    ParticleSet ps;
+    for (int k = 0; k < 3; ++k)
+        for (double y = 0.5 * dp; y < 40; y += dp)
+            for (double x = 0.5 * dp; x < 40; x += dp)
+                if (std::hypot(x - cx, y - cy) < R) ps.add(x, y, (k + 0.5) * dp, 1000 * dp * dp * dp, 1000, Kind::Fluid, 0);
+    const Raster g = grid(0.0, 40.0, 40, 40, 1.0);
+    FlowMaps maps(g, dp, 1000.0, MapSpec{});
+    maps.sample(0.0, ps, LocalFrame{});
+    const double exact = M_PI * R * R, row = 2 * M_PI * R * 1.0;  // one cell row along the perimeter
+    const double a = maps.inundated_area_m2();
+    const std::string path = temp_dir("inundation.geojson");
+    write_mask_polygons(path, maps.inundation(), "inundation");
+    double poly_area = 0.0;
+    for (const auto& f : read_features(path, g.crs_wkt))
+        for (const auto& p : f.polygons) poly_area += p.area();
+    std::printf("inundated area %.1f m2 (raster), %.1f m2 (polygons) vs pi R^2 = %.1f m2 (one cell row: %.1f m2)\n", a,
+                poly_area, exact, row);
+    EXPECT_NEAR(a, exact, row);
+    EXPECT_NEAR(poly_area, a, 1e-6);  // the polygons are the raster's cells
+    // inside a zone covering the left half of the disc
+    const Polygon left = rectangle(0.0, 0.0, 20.0, 40.0);
+    EXPECT_NEAR(maps.inundated_area_m2(&left), 0.5 * exact, 0.5 * row + 2 * R);
+}
+
+TEST(FlowMaps, IntensityClassesFollowTheRule) {
+    const IntensityRule either{};  // high: h > 1 or v h > 1; medium: h > 0.5 or v h > 0.5
+    EXPECT_EQ(intensity_class(0.05, 5.0, 0.1, either), 0);  // not inundated
+    EXPECT_EQ(intensity_class(1.2, 0.0, 0.1, either), 3);
+    EXPECT_EQ(intensity_class(0.3, 1.2, 0.1, either), 3);
+    EXPECT_EQ(intensity_class(0.6, 0.1, 0.1, either), 2);
+    EXPECT_EQ(intensity_class(0.2, 0.1, 0.1, either), 1);
+    IntensityRule both = either;
+    both.use_and = true;
+    EXPECT_EQ(intensity_class(1.2, 0.4, 0.1, both), 1);
+    EXPECT_EQ(intensity_class(1.2, 1.2, 0.1, both), 3);
+    EXPECT_EQ(intensity_class(0.7, 0.7, 0.1, both), 2);
+}
+
+namespace {
+
+// A slab of fluid moving at u through a box periodic in x and y, without gravity (nothing acts
+// on it: it keeps its speed), with a section across the flow at x = 0.5 m.
+std::string uniform_flow_case(double u) {
+    std::ostringstream s;
+    s << R"([case]
+name = "uniform_periodic_flow"
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.6, 1.0]
+periodic = ["x", "y"]
+[physics]
+gravity = [0.0, 0.0, 0.0]
+[material]
+rho0 = 1000.0
+rheology = "newtonian"
+mu = 1.0e-3
+[sound]
+speed = 20.0
+[numerics]
+dp = 0.05
+[[fluid]]
+min = [0.0, 0.0, 0.3]
+max = [1.0, 0.6, 0.5]
+velocity = [)" << u << R"(, 0.0, 0.0]
+[[section]]
+name = "X"
+line = [[0.5, 0.0], [0.5, 0.6]]
+[monitors]
+interval = 0.1
+[output]
+end_time = 2.0
+interval = 0.5
+snapshots = false
+)";
+    return s.str();
+}
+
+}  // namespace
+
+TEST(Monitors, DischargeOfAUniformPeriodicFlowIsUA) {
+    const double u = 1.0, area = 0.2 * 0.6;  // 4 layers of 0.05 m across the 0.6 m wide box
+    const CaseDefinition c = parse_case(uniform_flow_case(u), "uniform_flow.toml");
+    const std::string out = temp_dir("uniform_flow");
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const auto j = read_json(out + "/summary.json");
+    const auto& sec = j["sections"][0];
+    const double T = j["simulated_time_s"].get<double>();
+    const Series q = read_series_csv(out + "/sections.csv");
+    const auto qs = q.column("X_Q_m3s");
+    const double mean_q = std::accumulate(qs.begin() + 1, qs.end(), 0.0) / static_cast<double>(qs.size() - 1);
+    std::printf("uniform flow: volume %.4f m3 in %.3f s (u A T = %.4f m3), mean Q %.4f m3/s vs u A = %.4f m3/s\n",
+                sec["volume_m3"].get<double>(), T, u * area * T, mean_q, u * area);
+    EXPECT_NEAR(sec["volume_m3"].get<double>(), u * area * T, 0.05 * u * area * T);
+    EXPECT_NEAR(mean_q, u * area, 0.05 * u * area);
+    EXPECT_NEAR(sec["peak_discharge_m3s"].get<double>(), u * area, 0.5 * u * area);  // one interval's count
+    // the reverse flow gives the negative discharge
+    const std::string back = temp_dir("uniform_flow_back");
+    ASSERT_TRUE(run_case(parse_case(uniform_flow_case(-u), "uniform_flow.toml"), test::quiet(back)).ok);
+    EXPECT_NEAR(read_json(back + "/summary.json")["sections"][0]["volume_m3"].get<double>(), -u * area * T,
+                0.05 * u * area * T);
+}
+
+TEST(Monitors, InterruptedRunResumesToTheSameSeries) {
+    CaseDefinition c = parse_case(uniform_flow_case(1.0), "uniform_flow.toml");
+    c.output.end_time = 0.6;
+    c.output.interval = 0.2;
+    const std::string whole = temp_dir("mon_whole"), parts = temp_dir("mon_parts");
+    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
+    // a stop request: the run ends after its first step with a checkpoint and the monitor state
+    std::atomic<bool> stop{true};
+    ASSERT_TRUE(run_case(c, test::quiet(parts, false, &stop)).interrupted);
+    const RunResult second = run_case(c, test::quiet(parts, true));
+    ASSERT_TRUE(second.ok) << second.error;
+    const Series a = read_series_csv(whole + "/sections.csv"), b = read_series_csv(parts + "/sections.csv");
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    for (std::size_t k = 0; k < a.rows.size(); ++k)
+        for (std::size_t m = 0; m < a.rows[k].size(); ++m) EXPECT_NEAR(a.rows[k][m], b.rows[k][m], 1e-9) << k << "," << m;
+}
+
+TEST(Monitors, ForceAndPressureOnAWallFromAFluidColumnAtRest) {
+    // the hydrostatic tank of data-samples/verification with the right wall monitored
+    std::ifstream in(test::sample("verification/hydrostatic_tank.toml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const std::string key = "name = \"right_wall\"";
+    text.replace(text.find(key), key.size(), key + "\nface_normal = [1.0, 0.0, 0.0]");
+    text += "\n[monitors]\ninterval = 0.1\n";
+    CaseDefinition c = parse_case(text, test::sample("verification/hydrostatic_tank.toml"),
+                                  {"numerics.dp=0.02", "output.end_time=0.8", "output.snapshots=false"});
+    const std::string out = temp_dir("wall_at_rest");
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const Series s = read_series_csv(out + "/structures.csv");
+    const double fn = s.column("right_wall_Fn_N").back();  // mean over (0.7, 0.8] s
+    const double area = s.column("right_wall_wetted_area_m2").back();
+    const double p = s.column("right_wall_mean_pressure_Pa").back();
+    const double rho = 1000, g = 9.81, h = 0.3, w = 0.2;
+    const double f_exact = 0.5 * rho * g * h * h * w;
+    std::printf("wall at rest: F_n %.2f N vs 1/2 rho g h^2 w = %.2f N (%+.2f%%); wetted %.4f m2 vs h w = %.4f m2; "
+                "mean pressure %.0f Pa vs rho g h / 2 = %.0f Pa\n",
+                fn, f_exact, 100 * (fn / f_exact - 1), area, h * w, p, 0.5 * rho * g * h);
+    EXPECT_NEAR(fn, f_exact, 0.05 * f_exact);
+    EXPECT_NEAR(area, h * w, 0.02 * w + 1e-9);  // within one particle row
+    EXPECT_NEAR(p, 0.5 * rho * g * h, 0.10 * 0.5 * rho * g * h);
+}
+
+TEST(Monitors, ForceOfASteadyJetOnAPlateIsRhoV2A) {
+    // a 0.2 x 0.2 m bar of water at v = 1 m/s, without gravity, hits a plate square to it; while
+    // it streams onto the plate the force is the momentum flux rho v^2 A (analytic.md)
+    const std::string text = R"([case]
+name = "jet_on_plate"
+[domain]
+min = [-0.1, -0.5, -0.5]
+max = [0.9, 0.7, 0.7]
+outflow = true   # the sheet leaving the plate's edges goes out
+[physics]
+gravity = [0.0, 0.0, 0.0]
+[material]
+rho0 = 1000.0
+rheology = "newtonian"
+mu = 1.0e-3
+[sound]
+speed = 15.0
+[numerics]
+dp = 0.02
+coef_h = 1.5
+artificial_viscosity = 0.05
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.6, 0.2, 0.2]
+velocity = [1.0, 0.0, 0.0]
+[[wall]]
+name = "plate"
+min = [0.7, -0.2, -0.2]
+max = [0.76, 0.4, 0.4]
+face_normal = [1.0, 0.0, 0.0]
+[monitors]
+interval = 0.05
+[output]
+end_time = 0.7
+interval = 0.7
+snapshots = false
+)";
+    const CaseDefinition c = parse_case(text, "jet.toml");
+    const std::string out = temp_dir("jet");
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const Series s = read_series_csv(out + "/structures.csv");
+    const auto t = s.column(0), f = s.column("plate_Fn_N");
+    // the front reaches the plate at 0.1 s, the tail at 0.7 s: steady in between, once the
+    // stagnation zone has formed
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+        if (t[k] > 0.3 + 1e-9 && t[k] <= 0.65 + 1e-9) {
+            sum += f[k];
+            ++n;
+        }
+    const double fm = sum / n, exact = 1000.0 * 1.0 * 1.0 * 0.2 * 0.2;
+    std::printf("jet: mean F_n over (0.3, 0.65] s = %.2f N vs rho v^2 A = %.2f N (%+.1f%%)\n", fm, exact,
+                100 * (fm / exact - 1));
+    ASSERT_GE(n, 6);
+    EXPECT_NEAR(fm, exact, 0.10 * exact);
+}
+
+TEST(Monitors, TerrainRunWritesEveryOutputOnTheDemGrid) {
+    // a 30 m x 16 m plane sloping 20 degrees down to the east, a release block and a section
+    Raster dem = grid(500000.0, 5000016.0, 30, 16, 1.0);
+    for (int r = 0; r < dem.ny; ++r)
+        for (int c = 0; c < dem.nx; ++c) dem.at(c, r) = 100.0 - std::tan(20.0 * M_PI / 180.0) * dem.centre_x(c) + 500000.0 * std::tan(20.0 * M_PI / 180.0);
+    const std::string dir = temp_dir("terrain_maps_case");
+    fs::create_directories(dir);
+    write_geotiff(dir + "/plane.tif", dem, "elevation");
+    std::ofstream(dir + "/case.toml") << R"([case]
+name = "plane"
+[terrain]
+dem = "plane.tif"
+aoi = [500001.0, 5000001.0, 500029.0, 5000015.0]
+headroom = 6.0
+[release]
+polygon = [[500003.0, 5000005.0], [500008.0, 5000005.0], [500008.0, 5000011.0], [500003.0, 5000011.0]]
+depth = 1.0
+[[section]]
+name = "S"
+line = [[500012.0, 5000002.0], [500012.0, 5000014.0]]
+[monitors]
+protected_zone = [[500020.0, 5000001.0], [500029.0, 5000001.0], [500029.0, 5000015.0], [500020.0, 5000015.0]]
+[material]
+rho0 = 2000.0
+rheology = "newtonian"
+mu = 1.0
+[numerics]
+dp = 0.5
+[output]
+end_time = 0.3
+interval = 0.3
+snapshots = false
+)";
+    const CaseDefinition c = load_case(dir + "/case.toml");
+    const std::string out = temp_dir("terrain_maps_run");
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const auto j = read_json(out + "/summary.json");
+    for (const char* k : {"sections", "structures", "inundated_area_m2", "deposit_volume_m3", "max_deposit_depth_m",
+                          "max_front_velocity_ms", "runout_m", "mass_error", "intensity_area_m2", "protected_zone"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_NEAR(j["deposit_volume_m3"].get<double>(), 30.0, 0.3);  // 5 x 6 x 1 m released, all still in the area
+    EXPECT_LT(std::abs(j["mass_error"].get<double>()), 1e-6);
+    for (const char* name : {"deposit_depth", "max_depth", "max_velocity", "max_pressure", "arrival_time", "inundation",
+                             "intensity", "max_vh"}) {
+        const Raster r = read_dem(out + "/maps/" + name + ".tif");
+        EXPECT_TRUE(same_crs(r.crs_wkt, dem.crs_wkt)) << name;
+        EXPECT_NEAR(r.dx, dem.dx, 1e-9) << name;
+        EXPECT_NEAR(r.dy, dem.dy, 1e-9) << name;
+        // the map grid is the DEM's: its corner lies on the DEM's cell corners
+        const double fx = (r.x0 - dem.x0) / dem.dx, fy = (dem.y0 - r.y0) / dem.dy;
+        EXPECT_NEAR(fx, std::round(fx), 1e-9) << name;
+        EXPECT_NEAR(fy, std::round(fy), 1e-9) << name;
+    }
+    ASSERT_TRUE(fs::exists(out + "/maps/inundation.geojson"));
+    ASSERT_TRUE(fs::exists(out + "/maps/inundation.gpkg"));
+    // run.h5: the series and the maps
+    const auto mass = read_hdf5_dataset(out + "/run.h5", "/series/balance/fluid_mass_kg");
+    EXPECT_NEAR(mass.front(), 30.0 / 0.125 * 2000.0 * 0.125, 1e-3);
+    const Raster depth = read_dem(out + "/maps/max_depth.tif");
+    EXPECT_EQ(read_hdf5_dataset(out + "/run.h5", "/maps/max_depth").size(), depth.z.size());
+    // and the report renders
+    const std::string html = write_run_report(out);
+    EXPECT_TRUE(fs::exists(html));
+    EXPECT_TRUE(fs::exists(out + "/report/map_deposit_depth.png"));
+    EXPECT_TRUE(fs::exists(out + "/report/hydrographs.png"));
+}
