@@ -3,6 +3,7 @@
 #include <atomic>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,14 @@
 #include "debrisflow/terrain/synthetic_catchment.hpp"
 
 namespace {
+// A matrix file has a [matrix] table (scenarios do not).
+bool is_matrix_file(const std::string& path) {
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("[matrix]", 0) == 0) return true;
+    return false;
+}
+
 // Ctrl-C / kill: finish the current step, write a checkpoint, stop (a second signal kills).
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int sig) {
@@ -55,7 +64,7 @@ int main(int argc, char** argv) {
     bench->add_option("--warmup", warmup, "Untimed steps first")->check(CLI::NonNegativeNumber);
     bench->add_option("--json", json_path, "Write the records as JSON");
 
-    auto* check = app.add_subcommand("check", "Validate a case file without running: particle counts and memory");
+    auto* check = app.add_subcommand("check", "Validate a case or matrix file without running: particle counts and memory");
     std::string check_path;
     std::vector<std::string> check_overrides;
     check->add_option("case", check_path, "Case file (TOML)")->required();
@@ -92,6 +101,17 @@ int main(int argc, char** argv) {
     synth->add_option("--middle-slope", cp.middle_slope_deg, "Middle reach slope [deg]")->capture_default_str()->check(CLI::Range(1.0, 59.0));
     synth->add_option("--fan-slope", cp.fan_slope_deg, "Fan slope [deg]")->capture_default_str()->check(CLI::Range(1.0, 59.0));
     synth->add_option("--crs", cp.crs, "CRS of the map coordinates")->capture_default_str();
+    synth->add_option("--upper-length", cp.upper_length, "Upper channel length [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--middle-length", cp.middle_length, "Middle reach length [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--fan-length", cp.fan_length, "Fan length [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--village-length", cp.village_length, "Village area length [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--village-slope", cp.village_slope_deg, "Village area slope [deg]")->capture_default_str()->check(CLI::Range(1.0, 59.0));
+    synth->add_option("--transition", cp.transition, "Length of the slope changes [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--channel-half-width", cp.channel_half_width, "Channel half-width [m]")->capture_default_str()->check(CLI::PositiveNumber);
+    synth->add_option("--channel-depth", cp.channel_depth, "Channel incision [m]")->capture_default_str()->check(CLI::NonNegativeNumber);
+    synth->add_option("--outlet-elevation", cp.outlet_elevation, "Elevation at the lower end [m]")->capture_default_str();
+    synth->add_option("--x0", cp.x0, "Map x of the south-west corner [m]")->capture_default_str();
+    synth->add_option("--y0", cp.y0, "Map y of the south-west corner [m]")->capture_default_str();
 
     CLI11_PARSE(app, argc, argv);
     try {
@@ -113,6 +133,17 @@ int main(int argc, char** argv) {
             if (!r.ok) {
                 std::cerr << "error: " << r.error << "\n(last good state written to " << out_dir << ")\n";
                 return 3;
+            }
+        } else if (*check && is_matrix_file(check_path)) {
+            const auto m = debrisflow::load_matrix(check_path, check_overrides);  // loads every group's scenario
+            std::cout << check_path << ": valid matrix '" << m.name << "' (" << m.kind << "), " << m.groups.size()
+                      << " groups from " << m.base << ", baseline " << m.baseline << "\n";
+            for (const auto& g : m.groups) {
+                const auto c = debrisflow::group_case(m, g);
+                const auto ps = debrisflow::build_particles(c);
+                const std::size_t fluid = ps.count(debrisflow::Kind::Fluid);
+                std::cout << "  " << g.name << " (" << g.label << "): " << fluid << " fluid + " << ps.size() - fluid
+                          << " boundary particles\n";
             }
         } else if (*check) {
             const auto c = debrisflow::load_case(check_path, check_overrides);

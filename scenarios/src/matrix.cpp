@@ -129,7 +129,7 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
                 if (std::find(m.optional.begin(), m.optional.end(), st) == m.optional.end()) m.optional.push_back(st);
             }
             g.overrides = s.strings("set", {}, {});
-            g.label = s.string_or("label", "", {});
+            g.label = s.has("label") ? s.string_or("label", "", {}) : "";
             if (g.label.empty()) {
                 for (std::size_t i = 0; i < g.structures.size(); ++i) g.label += (i ? "+" : "") + g.structures[i];
                 if (g.structures.empty()) g.label = "none";
@@ -201,7 +201,7 @@ nlohmann::json get_or_null(const nlohmann::json& j, const std::string& k) {
 nlohmann::json compare_groups(const MatrixDefinition& m, const std::vector<nlohmann::json>& summaries) {
     // columns in a stable order: sections (in the order of the first summary that has them),
     // then structures, then the areas
-    std::vector<std::string> sections, forced, retained, columns{"group", "label", "status"};
+    std::vector<std::string> sections, forced, retained, deposit, columns{"group", "label", "status"};
     auto add = [](std::vector<std::string>& v, const std::string& s) {
         if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
     };
@@ -212,6 +212,7 @@ nlohmann::json compare_groups(const MatrixDefinition& m, const std::vector<nlohm
             for (const auto& e : s["structures"]) {
                 if (!e["peak_force_N"].is_null()) add(forced, e["name"].get<std::string>());
                 if (e.contains("retained_volume_m3") && !e["retained_volume_m3"].is_null()) add(retained, e["name"].get<std::string>());
+                if (e.contains("mean_deposit_depth_m")) add(deposit, e["name"].get<std::string>());
             }
     }
     for (const auto& s : sections)
@@ -219,7 +220,7 @@ nlohmann::json compare_groups(const MatrixDefinition& m, const std::vector<nlohm
     for (const auto& s : forced)
         for (const char* k : {"_peak_force_N", "_peak_pressure_Pa"}) columns.push_back(s + k);
     for (const auto& s : retained) columns.push_back(s + "_retained_m3");
-    for (const auto& s : retained) columns.push_back(s + "_mean_deposit_m");
+    for (const auto& s : deposit) columns.push_back(s + "_mean_deposit_m");
     for (const char* k : {"inundated_area_m2", "protected_zone_inundated_area_m2", "intensity_high_m2", "intensity_medium_m2",
                           "intensity_low_m2", "deposit_volume_m3", "max_deposit_depth_m", "runout_m",
                           "max_front_velocity_ms", "outflow_mass_kg", "mass_error"})
@@ -247,10 +248,8 @@ nlohmann::json compare_groups(const MatrixDefinition& m, const std::vector<nlohm
                     r[n + "_peak_force_N"] = e["peak_force_N"];
                     r[n + "_peak_pressure_Pa"] = e["peak_pressure_Pa"];
                 }
-                if (r.contains(n + "_retained_m3")) {
-                    r[n + "_retained_m3"] = get_or_null(e, "retained_volume_m3");
-                    r[n + "_mean_deposit_m"] = get_or_null(e, "mean_deposit_depth_m");
-                }
+                if (r.contains(n + "_retained_m3")) r[n + "_retained_m3"] = get_or_null(e, "retained_volume_m3");
+                if (r.contains(n + "_mean_deposit_m")) r[n + "_mean_deposit_m"] = get_or_null(e, "mean_deposit_depth_m");
             }
         for (const char* k : {"inundated_area_m2", "deposit_volume_m3", "max_deposit_depth_m", "runout_m",
                               "max_front_velocity_ms", "outflow_mass_kg", "mass_error"})

@@ -143,7 +143,7 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             const fs::path dir = fs::path(o.out_dir) / g;
             fs::create_directories(dir);
             std::vector<std::string> args{o.executable, "matrix", m.source, "--out", o.out_dir, "--group", g,
-                                          "--threads", std::to_string(threads), "--quiet"};
+                                          "--threads", std::to_string(threads)};
             for (const auto& s : m.overrides) {
                 args.push_back("--set");
                 args.push_back(s);

@@ -103,12 +103,13 @@ public:
         const toml::node* n = node(key);
         if (!n) return def;
         const toml::array* a = n->as_array();
-        if (!a) fail(key, "an array of strings from " + join(allowed));
+        if (!a) fail(key, allowed.empty() ? std::string("an array of strings") : "an array of strings from " + join(allowed));
         std::vector<std::string> out;
         for (const auto& e : *a) {
             auto s = e.value_exact<std::string>();
-            if (!s || std::find(allowed.begin(), allowed.end(), *s) == allowed.end())
-                fail(key, "an array of strings from " + join(allowed) + ", got " + describe(*n));
+            if (!s || (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *s) == allowed.end()))
+                fail(key, (allowed.empty() ? std::string("an array of strings") : "an array of strings from " + join(allowed)) +
+                              ", got " + describe(*n));
             out.push_back(*s);
         }
         return out;

@@ -33,7 +33,8 @@ double catchment_thalweg(const CatchmentParams& p, double x) {
     // z(x) = z_outlet + integral from x to L of tan(slope)
     const double L = total_length(p);
     x = std::clamp(x, 0.0, L);
-    const int n = std::max(1, static_cast<int>(std::ceil((L - x) / 0.25)));
+    const double step = std::min({0.25, p.cell / 2, std::max(p.transition, 1e-9) / 8});  // small flumes too
+    const int n = std::max(1, static_cast<int>(std::ceil((L - x) / step)));
     const double h = (L - x) / n;
     double z = 0;
     for (int k = 0; k < n; ++k) z += std::tan(slope_at(p, x + (k + 0.5) * h)) * h;  // midpoint rule

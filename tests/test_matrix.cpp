@@ -1,0 +1,287 @@
+// Scenario matrices (issue 5): all-subsets naming, parsing and its errors, the comparison
+// arithmetic on synthetic results, resuming an interrupted matrix, and the C0..C7 flume end to
+// end at a tiny resolution.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "debrisflow/scenarios/matrix.hpp"
+#include "debrisflow/scenarios/matrix_run.hpp"
+#include "test_support.hpp"
+
+using namespace debrisflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_dir(const std::string& name) {
+    const fs::path p = fs::temp_directory_path() / ("debrisflow_" + name);
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p.string();
+}
+
+std::string write(const std::string& dir, const std::string& name, const std::string& text) {
+    const std::string p = dir + "/" + name;
+    std::ofstream(p) << text;
+    return p;
+}
+
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
+
+nlohmann::json read_json(const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST(Matrix, AllSubsetsAreNamedAndOrderedAsInTheModel) {
+    const auto g = subset_groups({"Dam1", "Dam2", "Dam3"}, "G");
+    const std::vector<std::string> labels{"none",      "Dam1",      "Dam2",      "Dam3",
+                                          "Dam1+Dam2", "Dam1+Dam3", "Dam2+Dam3", "Dam1+Dam2+Dam3"};
+    ASSERT_EQ(g.size(), 8u);
+    for (std::size_t k = 0; k < 8; ++k) {
+        EXPECT_EQ(g[k].name, "G" + std::to_string(k));
+        EXPECT_EQ(g[k].label, labels[k]);
+    }
+    EXPECT_EQ(g[5].structures, (std::vector<std::string>{"Dam1", "Dam3"}));
+    const auto four = subset_groups({"A", "B", "C", "D"}, "S");
+    ASSERT_EQ(four.size(), 16u);
+    for (std::size_t k = 1; k < four.size(); ++k) EXPECT_LE(four[k - 1].structures.size(), four[k].structures.size());
+    EXPECT_EQ(four[15].label, "A+B+C+D");
+}
+
+TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
+    const std::string dir = temp_dir("matrix_parse");
+    const std::string base = test::sample("catchment/all_structures.toml");
+    auto matrix = [&](const std::string& body) { return write(dir, "m.toml", "[matrix]\nbase = \"" + base + "\"\n" + body); };
+    const auto m = load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\", \"Dam2\", \"Dam3\"]\n"), {}, false);
+    EXPECT_EQ(m.kind, "subsets");
+    EXPECT_EQ(m.groups.size(), 8u);
+    EXPECT_EQ(m.baseline, "G0");
+    const auto s = load_matrix(matrix("[sweep]\nkey = \"material.phi_deg\"\nvalues = [18, 20.5]\n"), {}, false);
+    ASSERT_EQ(s.groups.size(), 2u);
+    EXPECT_EQ(s.groups[1].name, "phi_deg_20.5");
+    EXPECT_EQ(s.groups[1].overrides, (std::vector<std::string>{"material.phi_deg=20.5"}));
+    const auto e = load_matrix(matrix("[[group]]\nname = \"C0\"\n[[group]]\nname = \"C1\"\nstructures = [\"Dam2\"]\n"), {}, false);
+    EXPECT_EQ(e.optional, (std::vector<std::string>{"Dam2"}));
+
+    EXPECT_NE(error_of([&] { load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\"]\n[sweep]\nkey = \"a.b\"\nvalues = [1]\n")); })
+                  .find("exactly one of"), std::string::npos);
+    EXPECT_NE(error_of([&] { load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\"]\ncolour = 1\n")); }).find("subsets.colour"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\"]\n[extra]\n")); }).find("unknown key 'extra'"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { load_matrix(matrix("baseline = \"G9\"\n[subsets]\ncandidates = [\"Dam1\"]\n")); })
+                  .find("matrix.baseline"), std::string::npos);
+    EXPECT_NE(error_of([&] { load_matrix(matrix("[[group]]\nname = \"C0\"\n[[group]]\nname = \"C0\"\n")); }).find("used twice"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { load_matrix(matrix("[[group]]\nname = \"a/b\"\n")); }).find("names a folder"), std::string::npos);
+    EXPECT_NE(error_of([&] { load_matrix(write(dir, "n.toml", "[matrix]\nbase = \"missing.toml\"\n[subsets]\ncandidates = [\"A\"]\n")); })
+                  .find("matrix.base"), std::string::npos);
+    // a candidate the scenario does not have: named with the group, checked at load
+    const std::string err = error_of([&] {
+        load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\", \"Dam9\"]\n"), {"numerics.dp=4.0"});
+    });
+    EXPECT_NE(err.find("'Dam9'"), std::string::npos) << err;
+    EXPECT_NE(err.find("group G2"), std::string::npos) << err;
+    // a bad value in the scenario of one group
+    const std::string bad = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"material.phi_deg\"\nvalues = [20, 95]\n"), {"numerics.dp=4.0"}); });
+    EXPECT_NE(bad.find("material.phi_deg"), std::string::npos) << bad;
+    EXPECT_NE(bad.find("phi_deg_95"), std::string::npos) << bad;
+}
+
+TEST(Matrix, GroupScenariosKeepOnlyTheirStructures) {
+    const std::string dir = temp_dir("matrix_groups");
+    const auto m = load_matrix(write(dir, "m.toml", "[matrix]\nbase = \"" + test::sample("catchment/all_structures.toml") +
+                                                        "\"\n[subsets]\ncandidates = [\"Dam1\", \"Dam2\", \"Dam3\"]\n"),
+                               {"numerics.dp=4.0"}, false);
+    const CaseDefinition g5 = group_case(m, m.groups[5]);  // Dam1 + Dam3
+    std::vector<std::string> names;
+    for (const auto& b : g5.terrain->built) names.push_back(b.name);
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(names, (std::vector<std::string>{"Basin", "Dam1", "Dam3", "Platform"}));
+    EXPECT_EQ(group_case(m, m.groups[0]).terrain->built.size(), 2u);  // platform and basin only
+}
+
+TEST(Matrix, ComparisonArithmeticOnSyntheticResults) {
+    MatrixDefinition m;
+    m.source = "synthetic";
+    m.name = "synthetic";
+    m.kind = "subsets";
+    m.groups = subset_groups({"Dam1"}, "G");  // G0 none, G1 Dam1
+    m.groups.push_back({"G2", {}, {}, "other"});
+    m.baseline = "G0";
+    auto summary = [](double qm1, double qm2, double t02, double zone, double force, bool dam) {
+        nlohmann::json s{{"status", "completed"},
+                         {"sections", {{{"name", "S1"}, {"peak_discharge_m3s", qm1}, {"arrival_time_s", 5.0}, {"volume_m3", 100.0}},
+                                       {{"name", "S2"}, {"peak_discharge_m3s", qm2}, {"arrival_time_s", t02}, {"volume_m3", 80.0}}}},
+                         {"inundated_area_m2", 1000.0 + zone},
+                         {"protected_zone", {{"name", "Village"}, {"inundated_area_m2", zone}}},
+                         {"runout_m", 300.0}};
+        s["structures"] = nlohmann::json::array();
+        if (dam)
+            s["structures"].push_back({{"name", "Dam1"}, {"type", "check_dam"}, {"peak_force_N", force},
+                                       {"peak_pressure_Pa", force / 100}, {"time_of_peak_s", 3.0}, {"retained_volume_m3", 40.0}});
+        return s;
+    };
+    const std::vector<nlohmann::json> sums{summary(90, 80, 20, 500, 0, false), summary(90, 60, 26, 200, 5e6, true),
+                                           summary(95, 60, 21, 200, 0, false)};
+    const nlohmann::json c = compare_groups(m, sums);
+    const auto& rows = c["rows"];
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_NEAR(rows[1]["S2_Qm_m3s"].get<double>(), 60.0, 1e-12);
+    EXPECT_NEAR(rows[1]["change"]["S2_Qm_m3s"].get<double>(), -20.0, 1e-12);
+    EXPECT_NEAR(rows[1]["change_pct"]["S2_Qm_m3s"].get<double>(), -25.0, 1e-12);
+    EXPECT_NEAR(rows[1]["change"]["S2_t0_s"].get<double>(), 6.0, 1e-12);
+    EXPECT_NEAR(rows[1]["Dam1_peak_force_N"].get<double>(), 5e6, 1e-6);
+    EXPECT_TRUE(rows[0]["Dam1_peak_force_N"].is_null());  // G0 has no Dam1
+    EXPECT_TRUE(rows[1]["change"]["Dam1_peak_force_N"].is_null());
+    EXPECT_NEAR(rows[1]["Dam1_retained_m3"].get<double>(), 40.0, 1e-12);
+    // default ranking: the protected zone's inundated area, then Qm at the last section (S2):
+    // G1 and G2 tie on the zone (200) and on Qm S2 (60): their order stays; G0 last
+    EXPECT_EQ(c["ranking"], (nlohmann::json{"G1", "G2", "G0"}));
+    EXPECT_EQ(rows[0]["rank"], 3);
+    // a user ranking: the peak discharge at S1, larger first
+    MatrixDefinition m2 = m;
+    m2.rank = {{"S1_Qm_m3s", true}};
+    EXPECT_EQ(compare_groups(m2, sums)["ranking"][0], "G2");
+    m2.rank = {{"no_such_column", false}};
+    EXPECT_NE(error_of([&] { compare_groups(m2, sums); }).find("no_such_column"), std::string::npos);
+    // the CSV has a header and a row per group
+    const std::string csv = comparison_csv(c);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+    EXPECT_NE(csv.find(",pct_S2_Qm_m3s"), std::string::npos);
+}
+
+namespace {
+
+// Two quick groups (a uniform flow in a periodic box at two sound speeds) for the runner tests.
+std::string quick_matrix(const std::string& dir) {
+    write(dir, "flow.toml", R"([case]
+name = "flow"
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.6, 1.0]
+periodic = ["x", "y"]
+[physics]
+gravity = [0.0, 0.0, -9.81]
+[material]
+rho0 = 1000.0
+rheology = "newtonian"
+mu = 1.0e-3
+[sound]
+speed = 20.0
+[numerics]
+dp = 0.05
+[[fluid]]
+min = [0.0, 0.0, 0.05]
+max = [1.0, 0.6, 0.25]
+velocity = [1.0, 0.0, 0.0]
+[[wall]]
+name = "floor"
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.6, 0.05]
+[[section]]
+name = "X"
+line = [[0.5, 0.0], [0.5, 0.6]]
+[monitors]
+interval = 0.05
+[output]
+end_time = 0.6
+interval = 0.1
+snapshots = false
+)");
+    return write(dir, "m.toml", "[matrix]\nname = \"quick\"\nbase = \"flow.toml\"\n[sweep]\nkey = \"sound.speed\"\nvalues = [20.0, 25.0, 30.0]\n");
+}
+
+MatrixRunOptions runner(const std::string& out, const std::atomic<bool>* stop = nullptr) {
+    MatrixRunOptions o;
+    o.out_dir = out;
+    o.jobs = 1;
+    o.threads = 1;
+    o.executable = DEBRISFLOW_EXE;
+    o.progress = false;
+    o.stop = stop;
+    return o;
+}
+
+// The comparison rows without what legitimately differs between two runs (nothing should).
+nlohmann::json comparable(const std::string& out) {
+    nlohmann::json c = read_json(out + "/comparison.json");
+    return c["rows"];
+}
+
+}  // namespace
+
+TEST(Matrix, AnInterruptedMatrixResumesToTheSameComparison) {
+    const std::string dir = temp_dir("matrix_resume");
+    const MatrixDefinition m = load_matrix(quick_matrix(dir));
+    const std::string whole = dir + "/whole", parts = dir + "/parts";
+    ASSERT_EQ(run_matrix(m, runner(whole)), 0);
+    // stop once the second group has written its first checkpoint
+    std::atomic<bool> stop{false};
+    std::thread stopper([&] {
+        const fs::path ck = fs::path(parts) / m.groups[1].name / "checkpoint.bin";
+        for (int k = 0; k < 6000 && !fs::exists(ck); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        stop = true;
+    });
+    const int first = run_matrix(m, runner(parts, &stop));
+    stopper.join();
+    ASSERT_EQ(first, 130);
+    EXPECT_EQ(group_status(parts + "/" + m.groups[0].name), "completed");
+    EXPECT_NE(group_status(parts + "/" + m.groups[1].name), "completed");
+    EXPECT_FALSE(fs::exists(parts + "/comparison.json"));
+    ASSERT_EQ(run_matrix(m, runner(parts)), 0);
+    const nlohmann::json a = comparable(whole), b = comparable(parts);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+        for (const auto& [key, v] : a[k].items()) {
+            if (!v.is_number()) {
+                EXPECT_EQ(v, b[k][key]) << key;
+                continue;
+            }
+            EXPECT_NEAR(v.get<double>(), b[k][key].get<double>(), 1e-9 * (1 + std::abs(v.get<double>()))) << key;
+        }
+    // collecting again from the folders gives the same table
+    collect_matrix(parts);
+    EXPECT_EQ(comparable(parts), b);
+    // the cluster script names every group
+    const std::string script = emit_slurm(m, dir + "/cluster", DEBRISFLOW_EXE, 4);
+    std::ifstream in(script);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("--array=0-2"), std::string::npos);
+    EXPECT_NE(text.find("speed_30"), std::string::npos);
+}
+
+TEST(Matrix, FlumeC0toC7RunsEndToEnd) {
+    const std::string out = temp_dir("flume_matrix");
+    const MatrixDefinition m = load_matrix(test::sample("flume/flume_C0-C7.toml"),
+                                           {"numerics.dp=0.025", "output.end_time=2.5", "output.snapshots=false"});
+    ASSERT_EQ(m.groups.size(), 8u);
+    MatrixRunOptions o = runner(out);
+    o.jobs = 2;
+    ASSERT_EQ(run_matrix(m, o), 0);
+    const nlohmann::json c = read_json(out + "/comparison.json");
+    ASSERT_EQ(c["rows"].size(), 8u);
+    for (const auto& r : c["rows"]) {
+        EXPECT_EQ(r["status"], "completed") << r["group"];
+        EXPECT_LT(std::abs(r["mass_error"].get<double>()), 1e-9) << r["group"];
+    }
+    EXPECT_TRUE(fs::exists(out + "/comparison.csv"));
+    EXPECT_TRUE(fs::exists(out + "/report/matrix.html"));
+    EXPECT_TRUE(fs::exists(out + "/differences/C3_minus_C0_deposit_depth.tif"));
+}
