@@ -97,7 +97,7 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
         load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\", \"Dam9\"]\n"), {"numerics.dp=4.0"});
     });
     EXPECT_NE(err.find("'Dam9'"), std::string::npos) << err;
-    EXPECT_NE(err.find("group G2"), std::string::npos) << err;
+    EXPECT_NE(err.find("in group G0"), std::string::npos) << err;  // the first group that leaves it out
     // a bad value in the scenario of one group
     const std::string bad = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"material.phi_deg\"\nvalues = [20, 95]\n"), {"numerics.dp=4.0"}); });
     EXPECT_NE(bad.find("material.phi_deg"), std::string::npos) << bad;

@@ -227,6 +227,34 @@ TEST(SyntheticCatchment, ReachSlopesAndGeoTiffRoundTrip) {
     fs::remove_all(dir);
 }
 
+TEST(SyntheticCatchment, TheFlumeSampleIsTheGeneratorsOutput) {
+    // data-samples/flume/flume.tif: the parameters in data-samples/flume/SOURCE.md
+    CatchmentParams p;
+    p.cell = 0.01;
+    p.width = 0.6;
+    p.upper_length = 1.6;
+    p.upper_slope_deg = 35;
+    p.middle_length = 0.8;
+    p.middle_slope_deg = 15;
+    p.fan_length = 0.4;
+    p.fan_slope_deg = 3;
+    p.village_length = 0.2;
+    p.village_slope_deg = 2;
+    p.transition = 0.1;
+    p.channel_half_width = 0.15;
+    p.channel_depth = 0.12;
+    p.outlet_elevation = 10;
+    const Raster dem = synthetic_catchment(p);
+    const Raster sample = read_dem(test::sample("flume/flume.tif"));
+    ASSERT_EQ(sample.z.size(), dem.z.size());
+    double worst = 0;
+    for (std::size_t k = 0; k < dem.z.size(); ++k) worst = std::max(worst, std::abs(sample.z[k] - dem.z[k]));
+    EXPECT_LT(worst, 1e-5);  // float GeoTIFF around 10 m
+    // the upper reach falls at 35 degrees along the thalweg
+    const double drop = catchment_thalweg(p, 0.3) - catchment_thalweg(p, 1.3);
+    EXPECT_NEAR(std::atan(drop / 1.0) * 180 / M_PI, 35.0, 0.1);
+}
+
 TEST(TerrainParticles, FollowTheSurfaceAndCoverTheSupport) {
     for (double slope : {0.0, 30.0}) {
         const Raster dem = plane(60, 40, 2.0, slope);

@@ -132,7 +132,7 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     double last_report = -10.0;
     bool stopping = false;
-    while (next < todo.size() || !running.empty()) {
+    while ((!stopping && next < todo.size()) || !running.empty()) {
         if (o.stop && o.stop->load() && !stopping) {
             stopping = true;
             for (const auto& [pid, g] : running) kill(pid, SIGINT);  // each child checkpoints and exits

@@ -74,6 +74,7 @@ std::string html_escape(const std::string& s) {
 std::string num(const nlohmann::json& v, int prec = 3) {
     if (v.is_null()) return "&ndash;";
     if (!v.is_number()) return html_escape(v.dump());
+    if (v.is_number_integer()) return std::to_string(v.get<long long>());
     std::ostringstream s;
     const double d = v.get<double>();
     if (d != 0 && (std::abs(d) >= 1e6 || std::abs(d) < 1e-3)) s << std::scientific << std::setprecision(prec) << d;
