@@ -10,7 +10,7 @@ namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '2'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '3'};
 
 template <class T>
 void put(std::ofstream& o, const T& v) {
@@ -59,7 +59,14 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
             put<std::uint64_t>(o, f.size());
             o.write(f.data(), static_cast<std::streamsize>(f.size()));
         }
-        if (!o) throw std::runtime_error(tmp + ": write failed");
+        put<std::uint64_t>(o, c.initial_fluid);
+        put<std::uint64_t>(o, c.monitors.size());
+        o.write(c.monitors.data(), static_cast<std::streamsize>(c.monitors.size()));
+        o.close();  // the last buffered bytes are written (and checked) before the rename
+        if (o.fail()) {
+            std::filesystem::remove(tmp);
+            throw std::runtime_error(tmp + ": write failed (disk full?); the previous checkpoint is kept");
+        }
     }
     std::filesystem::rename(tmp, path);
 }
@@ -93,6 +100,11 @@ Checkpoint read_checkpoint(const std::string& path) {
         if (!in.read(f.data(), static_cast<std::streamsize>(len))) throw std::runtime_error(path + ": truncated checkpoint");
         c.snapshots.emplace_back(t, f);
     }
+    c.initial_fluid = get<std::uint64_t>(in, path);
+    const auto nm = get<std::uint64_t>(in, path);
+    if (nm > (1ull << 36)) throw std::runtime_error(path + ": corrupt checkpoint");
+    c.monitors.resize(nm);
+    if (!in.read(c.monitors.data(), static_cast<std::streamsize>(nm))) throw std::runtime_error(path + ": truncated checkpoint");
     return c;
 }
 

@@ -84,7 +84,8 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
     m.name = mat.string_or("name", fs::path(path).stem().string(), {});
     m.base = resolve(path, mat.string_or("base", "", {}));
     if (!fs::exists(m.base)) mat.fail("base", "an existing scenario file (" + m.base + " is missing)");
-    for (const auto& o : mat.strings("set", {}, {})) m.overrides.insert(m.overrides.begin(), o);
+    const auto sets = mat.strings("set", {}, {});  // before the command line's, in their order
+    m.overrides.insert(m.overrides.begin(), sets.begin(), sets.end());
     const std::string baseline = mat.has("baseline") ? mat.string_or("baseline", "", {}) : "";
     std::vector<std::string> rank;
     if (mat.has("rank_by")) {
@@ -330,7 +331,13 @@ std::string comparison_csv(const nlohmann::json& cmp) {
     o << "\n";
     auto cell = [&](const nlohmann::json& v) {
         if (v.is_null()) return std::string();
-        if (v.is_string()) return v.get<std::string>();
+        if (v.is_string()) {  // RFC 4180: quoted when it holds a comma, a quote or a line break
+            const std::string t = v.get<std::string>();
+            if (t.find_first_of(",\"\n") == std::string::npos) return t;
+            std::string q = "\"";
+            for (char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+            return q + "\"";
+        }
         std::ostringstream s;
         s.precision(8);
         if (v.is_number_float()) s << v.get<double>();

@@ -1,6 +1,7 @@
 #include "debrisflow/scenarios/matrix_run.hpp"
 
 #include <chrono>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -125,7 +126,16 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
         }
         todo.push_back(g.name);
     }
+    std::signal(SIGCHLD, SIG_DFL);  // an inherited SIG_IGN would reap the children behind our back
     std::map<pid_t, std::string> running;
+    // on any error below, the running groups are asked to checkpoint and are waited for
+    struct StopChildren {
+        std::map<pid_t, std::string>& running;
+        ~StopChildren() {
+            for (const auto& [pid, g] : running) kill(pid, SIGINT);
+            for (const auto& [pid, g] : running) waitpid(pid, nullptr, 0);
+        }
+    } guard{running};
     std::vector<std::string> failed;
     std::size_t next = 0, done = m.groups.size() - todo.size();
     const auto t0 = std::chrono::steady_clock::now();
@@ -172,6 +182,15 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
         }
         int status = 0;
         const pid_t pid = waitpid(-1, &status, WNOHANG);
+        if (pid < 0 && errno == ECHILD && !running.empty()) {  // reaped elsewhere: judge by the folders
+            for (const auto& [p, g] : running) {
+                const std::string st = group_status((fs::path(o.out_dir) / g).string());
+                if (st == "completed") ++done;
+                else failed.push_back(g);
+            }
+            running.clear();
+            continue;
+        }
         if (pid > 0 && running.count(pid)) {
             const std::string g = running[pid];
             running.erase(pid);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <limits>
+#include <map>
 
 #include "debrisflow/core/kernel.hpp"
 #include "debrisflow/core/neighbour_search.hpp"
@@ -50,7 +52,9 @@ namespace {
 // Positions of a subset of particles with a neighbour search for radius queries around points.
 class PointCloud {
 public:
-    PointCloud(const ParticleSet& ps, const std::vector<std::size_t>& pick, double radius) : radius_(radius) {
+    /// Cells are at least min_cell wide (keep the grid as coarse as the solver's for small radii).
+    PointCloud(const ParticleSet& ps, const std::vector<std::size_t>& pick, double radius, double min_cell = 0.0)
+        : radius_(radius) {
         Domain d;
         d.lo = {1e300, 1e300, 1e300};
         d.hi = {-1e300, -1e300, -1e300};
@@ -62,7 +66,7 @@ public:
             }
         }
         if (pick.empty()) return;
-        search_ = std::make_unique<NeighbourSearch>(d, radius);
+        search_ = std::make_unique<NeighbourSearch>(d, radius, min_cell);
         std::vector<Real> x, y, z;
         for (std::size_t i : pick) {
             x.push_back(ps.x[i]);
@@ -152,7 +156,6 @@ struct RunMonitors::Body {
     std::vector<std::array<Real, 3>> face;   // surface particles on the loaded side (local)
     std::array<double, 3> impulse{0, 0, 0};  // integral of F dt over the current interval
     double peak_force = 0, peak_pressure = 0, time_of_peak = 0, time_of_peak_pressure = 0;
-    double peak_force_vector_norm = 0;
 };
 
 struct RunMonitors::PressurePoint {
@@ -193,8 +196,10 @@ RunMonitors::RunMonitors(const CaseDefinition& c, const ParticleSet& ps) : case_
             const double cxx = s[2] / n - mx * mx, cyy = s[3] / n - my * my, cxy = s[4] / n - mx * my;
             const double cxz = sxz / n - mx * mz, cyz = syz / n - my * mz;
             const double det = cxx * cyy - cxy * cxy;
-            const double b = (cxz * cyy - cyz * cxy) / det, cc = (cyz * cxx - cxz * cxy) / det;
-            dir = unit(-b, -cc);
+            if (n > 0 && std::abs(det) > 1e-12 * (cxx * cyy + 1e-300)) {
+                const double b = (cxz * cyy - cyz * cxy) / det, cc = (cyz * cxx - cxz * cxy) / det;
+                dir = unit(-b, -cc);
+            }
             double rx = 0, ry = 0;
             const auto& rel = c.terrain->release.area;
             double ra = 0;
@@ -205,7 +210,7 @@ RunMonitors::RunMonitors(const CaseDefinition& c, const ParticleSet& ps) : case_
                 ry += 0.5 * (y0 + y1) * a;
                 ra += a;
             }
-            centre = ra > 0 ? local({rx / ra, ry / ra}) : local({mx, my});
+            centre = ra > 0 ? local({rx / ra, ry / ra}) : (n > 0 ? local({mx, my}) : Point2{0, 0});
             reach = std::hypot(g.ni * dp, g.nj * dp);
         } else {
             const auto& gv = c.solver.gravity;
@@ -269,7 +274,7 @@ RunMonitors::RunMonitors(const CaseDefinition& c, const ParticleSet& ps) : case_
         std::vector<std::size_t> mine;
         for (std::size_t i = 0; i < ps.size(); ++i)
             if (ps.kind[i] == Kind::Boundary && ps.body[i] == b.body) mine.push_back(i);
-        const PointCloud cloud(ps, mine, 0.5 * dp);
+        const PointCloud cloud(ps, mine, 0.5 * dp, 2.0 * c.solver.h());
         std::vector<std::array<double, 2>> dirs;
         if (std::hypot(b.normal[0], b.normal[1]) + std::abs(b.normal[2]) > 0) dirs = {{-b.normal[0], -b.normal[1]}};
         else dirs = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
@@ -333,6 +338,11 @@ RunMonitors::RunMonitors(const CaseDefinition& c, const ParticleSet& ps) : case_
     // initial energy and positions
     prev_.assign(ps.size(), {0, 0, 0});
     seen_.assign(ps.size(), 0);
+    for (std::size_t i = 0; i < ps.size(); ++i)  // crossings in the first step count too
+        if (ps.kind[i] == Kind::Fluid && ps.id[i] < prev_.size()) {
+            prev_[ps.id[i]] = {ps.x[i], ps.y[i], ps.z[i]};
+            seen_[ps.id[i]] = 1;
+        }
     const auto& gv = c.solver.gravity;
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.kind[i] != Kind::Fluid) continue;
@@ -393,10 +403,10 @@ void RunMonitors::record_structures(const Solver& s, double dt) {
     const double dp = case_.solver.dp, h = case_.solver.h();
     const auto fluid = fluid_indices(ps);
     std::vector<double> row{s.time()};
-    {
+    if (!bodies_.empty()) {
         // a face particle is wetted when fluid lies within 1.25 dp of it: the nearest fluid
         // layer rests about dp from the boundary particles, the next (diagonal) one further
-        const PointCloud wet_cloud(ps, fluid, 1.25 * dp);
+        const PointCloud wet_cloud(ps, fluid, 1.25 * dp, 2.0 * h);
         for (Body& b : bodies_) {
             std::array<double, 3> F{0, 0, 0};
             for (int k = 0; k < 3; ++k) F[k] = dt > 0 ? b.impulse[k] / dt : 0.0;
@@ -651,39 +661,45 @@ void RunMonitors::finish(const Solver& s, const std::string& out_dir, nlohmann::
     write_run_hdf5((dir / "run.h5").string(), series_, rasters, j.dump());
 }
 
-void RunMonitors::save(const std::string& path) const {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream o(tmp, std::ios::binary);
-        put_vec(o, prev_);
-        put_vec(o, seen_);
-        for (const Section& s : sections_) {
-            put(o, s.interval_volume);
-            put(o, s.total_volume);
-        }
-        for (const Body& b : bodies_) {
-            put(o, b.impulse);
-            for (double v : {b.peak_force, b.peak_pressure, b.time_of_peak, b.time_of_peak_pressure}) put(o, v);
-        }
-        for (const PressurePoint& p : points_) {
-            put(o, p.peak);
-            put(o, p.time_of_peak);
-        }
-        for (const Series& s : series_) {
-            put(o, static_cast<std::uint64_t>(s.rows.size()));
-            for (const auto& r : s.rows) put_vec(o, r);
-        }
-        for (double v : {next_sample_, last_sample_, energy0_, front0_, last_front_, max_front_speed_}) put(o, v);
-        put(o, have_front_);
-        if (maps_) maps_->save(o);
-        if (!o) throw std::runtime_error(tmp + ": cannot write the monitor state");
+std::string RunMonitors::save() const {
+    std::ostringstream o(std::ios::binary);
+    // the shape of the state, checked on load
+    put(o, static_cast<std::uint64_t>(sections_.size()));
+    put(o, static_cast<std::uint64_t>(bodies_.size()));
+    put(o, static_cast<std::uint64_t>(points_.size()));
+    put(o, static_cast<std::uint64_t>(maps_ ? maps_->depth().z.size() : 0));
+    put_vec(o, prev_);
+    put_vec(o, seen_);
+    for (const Section& s : sections_) {
+        put(o, s.interval_volume);
+        put(o, s.total_volume);
     }
-    fs::rename(tmp, path);
+    for (const Body& b : bodies_) {
+        put(o, b.impulse);
+        for (double v : {b.peak_force, b.peak_pressure, b.time_of_peak, b.time_of_peak_pressure}) put(o, v);
+    }
+    for (const PressurePoint& p : points_) {
+        put(o, p.peak);
+        put(o, p.time_of_peak);
+    }
+    for (const Series& s : series_) {
+        put(o, static_cast<std::uint64_t>(s.rows.size()));
+        for (const auto& r : s.rows) put_vec(o, r);
+    }
+    for (double v : {next_sample_, last_sample_, energy0_, front0_, last_front_, max_front_speed_}) put(o, v);
+    put(o, have_front_);
+    if (maps_) maps_->save(o);
+    return o.str();
 }
 
-void RunMonitors::load(const std::string& path) {
-    std::ifstream i(path, std::ios::binary);
-    if (!i) throw std::runtime_error(path + ": cannot read the monitor state (needed to resume)");
+void RunMonitors::load(const std::string& state) {
+    std::istringstream i(state, std::ios::binary);
+    std::uint64_t shape[4] = {0, 0, 0, 0};
+    for (auto& v : shape) get(i, v);
+    if (!i || shape[0] != sections_.size() || shape[1] != bodies_.size() || shape[2] != points_.size() ||
+        shape[3] != (maps_ ? maps_->depth().z.size() : 0))
+        throw std::runtime_error("the checkpoint's monitor state does not fit this case (sections, structures, pressure "
+                                 "points or maps changed since it was written): run without --resume");
     get_vec(i, prev_);
     get_vec(i, seen_);
     for (Section& s : sections_) {
@@ -701,14 +717,14 @@ void RunMonitors::load(const std::string& path) {
     for (Series& s : series_) {
         std::uint64_t n = 0;
         get(i, n);
-        if (!i || n > (1ull << 32)) throw std::runtime_error(path + ": corrupt monitor state");
+        if (!i || n > (1ull << 32)) throw std::runtime_error("corrupt monitor state in the checkpoint");
         s.rows.resize(n);
         for (auto& r : s.rows) get_vec(i, r);
     }
     for (double* v : {&next_sample_, &last_sample_, &energy0_, &front0_, &last_front_, &max_front_speed_}) get(i, *v);
     get(i, have_front_);
     if (maps_) maps_->load(i);
-    if (!i) throw std::runtime_error(path + ": truncated monitor state");
+    if (!i) throw std::runtime_error("truncated monitor state in the checkpoint");
 }
 
 }  // namespace debrisflow

@@ -38,6 +38,14 @@ AtomicTextFile::~AtomicTextFile() {
     }
 }
 
+void AtomicTextFile::publish() {
+    out_.flush();
+    if (!out_) throw std::runtime_error(path_ + ": write failed");
+    const std::string pub = path_ + ".pub";
+    fs::copy_file(tmp_, pub, fs::copy_options::overwrite_existing);
+    fs::rename(pub, path_);
+}
+
 void AtomicTextFile::commit() {
     out_.flush();
     if (!out_) throw std::runtime_error(path_ + ": write failed");

@@ -100,8 +100,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (resuming) start = read_checkpoint(checkpoint_path);
     else start.particles = build_particles(c);
     RunResult res;
-    res.fluid_particles = start.particles.count(Kind::Fluid);
-    res.boundary_particles = start.particles.size() - res.fluid_particles;
+    res.fluid_particles = resuming ? start.initial_fluid : start.particles.count(Kind::Fluid);
+    res.boundary_particles = start.particles.count(Kind::Boundary);
     res.mass_start = start.outflow_mass;  // on resume: what had already left counts too
     for (std::size_t i = 0; i < start.particles.size(); ++i)
         if (start.particles.kind[i] == Kind::Fluid) res.mass_start += start.particles.mass[i];
@@ -121,9 +121,14 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
     solver.set_clock(start.time, start.steps);
     solver.set_outflow_mass(start.outflow_mass);
-    const std::string monitor_state = (fs::path(opt.out_dir) / "monitors.state").string();
     RunMonitors monitors(c, solver.particles());
-    if (resuming) monitors.load(monitor_state);
+    if (resuming) {
+        try {
+            monitors.load(start.monitors);
+        } catch (const std::runtime_error& e) {
+            throw std::runtime_error(checkpoint_path + ": " + e.what());
+        }
+    }
 
     AtomicTextFile series(csv_path);
     auto& csv = series.stream();
@@ -134,7 +139,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         std::string line;
         bool header = true;
         while (std::getline(old, line)) {
-            if (!header && std::stod(line.substr(0, line.find(','))) > start.time + 1e-12) break;
+            // rows are at least a step apart; the times are printed with 9 digits
+            if (!header && std::stod(line.substr(0, line.find(','))) > start.time * (1 + 1e-8) + 1e-12) break;
             csv << line << "\n";
             header = false;
         }
@@ -161,7 +167,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.next_output = next_out;
         k.outflow_mass = solver.outflow_mass();
         k.snapshots = pvd;
-        monitors.save(monitor_state);
+        k.initial_fluid = res.fluid_particles;
+        k.monitors = monitors.save();
+        series.publish();  // the time series up to here survive a hard kill
         write_checkpoint(checkpoint_path, k);
     };
     auto write_snapshot = [&]() {
@@ -252,10 +260,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     j["mass_start_kg"] = res.mass_start;
     j["mass_end_kg"] = res.mass_end;
     j["bodies"] = names;
-    if (c.terrain) {
-        j["terrain"] = terrain_json(*c.terrain);
-        j["outflow_mass_kg"] = solver.outflow_mass();
-    }
+    if (c.terrain) j["terrain"] = terrain_json(*c.terrain);
+    if (c.solver.domain.outflow) j["outflow_mass_kg"] = solver.outflow_mass();
     if (!res.interrupted) monitors.finish(solver, opt.out_dir, j);
     write_file_atomic((fs::path(opt.out_dir) / "summary.json").string(), j.dump(2) + "\n");
     if (opt.progress)

@@ -2,6 +2,7 @@
 // Checkpoints: the whole particle state plus the clock, written atomically at every snapshot,
 // so an interrupted run (Ctrl-C, kill, a crash) resumes from the last one and continues
 // bit-identically (the solver's other arrays are recomputed from the particles every step).
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +18,8 @@ struct Checkpoint {
     double next_output = 0.0;
     double outflow_mass = 0.0;  // fluid mass removed through open boundaries so far [kg]
     std::vector<std::pair<double, std::string>> snapshots;  // the .pvd entries so far
+    std::uint64_t initial_fluid = 0;  // fluid particles at the start of the run
+    std::string monitors;             // the monitors' state (RunMonitors::save), saved with the particles
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);

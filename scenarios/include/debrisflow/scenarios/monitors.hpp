@@ -55,9 +55,10 @@ public:
     /// series (CSV), the maps (GeoTIFF, polygons) and run.h5 into out_dir.
     void finish(const Solver& s, const std::string& out_dir, nlohmann::json& summary);
 
-    /// Monitor state for resuming (written with each checkpoint).
-    void save(const std::string& path) const;
-    void load(const std::string& path);
+    /// Monitor state for resuming (stored inside each checkpoint, so the two always match).
+    std::string save() const;
+    /// Throws std::runtime_error if the state does not fit this case (other sections, bodies, maps).
+    void load(const std::string& state);
 
     double interval() const { return interval_; }
     const std::vector<Series>& series() const { return series_; }

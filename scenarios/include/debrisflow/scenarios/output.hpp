@@ -21,6 +21,8 @@ public:
     explicit AtomicTextFile(std::string path);
     ~AtomicTextFile();
     std::ofstream& stream() { return out_; }
+    /// Puts what has been written so far at the path (atomically) and goes on writing.
+    void publish();
     void commit();
 
 private:
