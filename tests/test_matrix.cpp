@@ -98,6 +98,13 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     });
     EXPECT_NE(err.find("'Dam9'"), std::string::npos) << err;
     EXPECT_NE(err.find("in group G0"), std::string::npos) << err;  // the first group that leaves it out
+    // a ranking column no group will have: refused before anything runs
+    const std::string rk = error_of([&] {
+        load_matrix(matrix("rank_by = [\"S9_Qm_m3s\"]\n[subsets]\ncandidates = [\"Dam1\"]\n"), {"numerics.dp=4.0"});
+    });
+    EXPECT_NE(rk.find("matrix.rank_by"), std::string::npos) << rk;
+    EXPECT_NE(rk.find("S3_Qm_m3s"), std::string::npos) << rk;  // the known columns are listed
+    EXPECT_NO_THROW(load_matrix(matrix("rank_by = [\"-Dam1_retained_m3\"]\n[subsets]\ncandidates = [\"Dam1\"]\n"), {"numerics.dp=4.0"}));
     // a bad value in the scenario of one group
     const std::string bad = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"material.phi_deg\"\nvalues = [20, 95]\n"), {"numerics.dp=4.0"}); });
     EXPECT_NE(bad.find("material.phi_deg"), std::string::npos) << bad;

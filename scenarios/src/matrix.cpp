@@ -169,14 +169,37 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
     m.baseline = baseline.empty() ? m.groups.front().name : baseline;
     if (!names.count(m.baseline)) throw CaseError(path + ": key 'matrix.baseline': expected one of the group names, got \"" + m.baseline + "\"");
     for (const auto& r : rank) m.rank.push_back({r[0] == '-' ? r.substr(1) : r, r[0] == '-'});
-    if (check_groups)
+    if (check_groups) {
+        // every group's scenario loads, and the ranking names columns some group will have
+        std::set<std::string> columns = {"inundated_area_m2", "protected_zone_inundated_area_m2", "intensity_high_m2",
+                                         "intensity_medium_m2", "intensity_low_m2", "deposit_volume_m3",
+                                         "max_deposit_depth_m", "runout_m", "max_front_velocity_ms", "outflow_mass_kg",
+                                         "mass_error"};
         for (const auto& g : m.groups) {
             try {
-                (void)group_case(m, g);
+                const CaseDefinition c = group_case(m, g);
+                for (const auto& sec : c.monitors.sections)
+                    for (const char* k : {"_Qm_m3s", "_t0_s", "_volume_m3"}) columns.insert(sec.name + k);
+                for (const auto& f : c.monitors.faces)
+                    for (const char* k : {"_peak_force_N", "_peak_pressure_Pa"}) columns.insert(f.body + k);
+                if (c.terrain)
+                    for (const auto& b : c.terrain->built) {
+                        if (b.body >= 0)
+                            for (const char* k : {"_peak_force_N", "_peak_pressure_Pa"}) columns.insert(b.name + k);
+                        columns.insert(b.name + "_retained_m3");
+                        if (b.type != "check_dam") columns.insert(b.name + "_mean_deposit_m");
+                    }
             } catch (const CaseError& e) {
                 throw CaseError(std::string(e.what()) + " (in group " + g.name + " of " + path + ")");
             }
         }
+        for (const auto& k : m.rank)
+            if (!columns.count(k.column)) {
+                std::string known;
+                for (const auto& c : columns) known += (known.empty() ? "" : ", ") + c;
+                throw CaseError(path + ": key 'matrix.rank_by': no group has a column '" + k.column + "' (columns: " + known + ")");
+            }
+    }
     return m;
 }
 
