@@ -77,14 +77,7 @@ void drop_structures(toml::table& root, const std::vector<std::string>& drop, co
 
 CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
                           const std::vector<std::string>* without) {
-    toml::table root;
-    try {
-        root = toml::parse(text, file);
-    } catch (const toml::parse_error& e) {
-        std::ostringstream s;
-        s << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": malformed TOML: " << e.description();
-        throw CaseError(s.str());
-    }
+    toml::table root = parse_toml(text, file);
     for (const std::string& o : overrides) {
         const auto eq = o.find('='), dot = o.find('.');
         if (eq == std::string::npos || dot == std::string::npos || dot > eq)

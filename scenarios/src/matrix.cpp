@@ -64,14 +64,9 @@ bool valid_group_name(const std::string& s) {
 MatrixDefinition load_matrix(const std::string& path, const std::vector<std::string>& overrides, bool check_groups) {
     std::ifstream in(path);
     if (!in) throw CaseError(path + ": cannot open the matrix file (missing or unreadable)");
-    toml::table root;
-    try {
-        root = toml::parse(in, path);
-    } catch (const toml::parse_error& e) {
-        std::ostringstream s;
-        s << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": malformed TOML: " << e.description();
-        throw CaseError(s.str());
-    }
+    std::stringstream text;
+    text << in.rdbuf();
+    toml::table root = parse_toml(text.str(), path);
     for (const auto& [k, v] : root) {
         const std::string key(k.str());
         if (key != "matrix" && key != "subsets" && key != "group" && key != "sweep")

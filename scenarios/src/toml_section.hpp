@@ -211,6 +211,17 @@ private:
 
 constexpr double kInf = 1e308;
 
+/// Parses TOML text; a syntax error becomes a CaseError "file:line:column: malformed TOML: ...".
+inline toml::table parse_toml(const std::string& text, const std::string& file) {
+    try {
+        return toml::parse(text, file);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream s;
+        s << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": malformed TOML: " << e.description();
+        throw CaseError(s.str());
+    }
+}
+
 inline Section section(const toml::table& root, const std::string& name, const std::string& file, bool required) {
     const toml::node* n = root.get(name);
     if (!n) {
