@@ -176,42 +176,9 @@ TEST(Matrix, ComparisonArithmeticOnSyntheticResults) {
 
 namespace {
 
-// Two quick groups (a uniform flow in a periodic box at two sound speeds) for the runner tests.
+// Three quick groups (the uniform periodic flow at three sound speeds) for the runner tests.
 std::string quick_matrix(const std::string& dir) {
-    write(dir, "flow.toml", R"([case]
-name = "flow"
-[domain]
-min = [0.0, 0.0, 0.0]
-max = [1.0, 0.6, 1.0]
-periodic = ["x", "y"]
-[physics]
-gravity = [0.0, 0.0, -9.81]
-[material]
-rho0 = 1000.0
-rheology = "newtonian"
-mu = 1.0e-3
-[sound]
-speed = 20.0
-[numerics]
-dp = 0.05
-[[fluid]]
-min = [0.0, 0.0, 0.05]
-max = [1.0, 0.6, 0.25]
-velocity = [1.0, 0.0, 0.0]
-[[wall]]
-name = "floor"
-min = [0.0, 0.0, 0.0]
-max = [1.0, 0.6, 0.05]
-[[section]]
-name = "X"
-line = [[0.5, 0.0], [0.5, 0.6]]
-[monitors]
-interval = 0.05
-[output]
-end_time = 0.6
-interval = 0.1
-snapshots = false
-)");
+    write(dir, "flow.toml", test::uniform_flow_case(1.0, 0.6));
     return write(dir, "m.toml", "[matrix]\nname = \"quick\"\nbase = \"flow.toml\"\n[sweep]\nkey = \"sound.speed\"\nvalues = [20.0, 25.0, 30.0]\n");
 }
 

@@ -146,50 +146,9 @@ TEST(FlowMaps, IntensityClassesFollowTheRule) {
     EXPECT_EQ(intensity_class(0.7, 0.7, 0.1, both), 2);
 }
 
-namespace {
-
-// A slab of fluid moving at u through a box periodic in x and y, without gravity (nothing acts
-// on it: it keeps its speed), with a section across the flow at x = 0.5 m.
-std::string uniform_flow_case(double u) {
-    std::ostringstream s;
-    s << R"([case]
-name = "uniform_periodic_flow"
-[domain]
-min = [0.0, 0.0, 0.0]
-max = [1.0, 0.6, 1.0]
-periodic = ["x", "y"]
-[physics]
-gravity = [0.0, 0.0, 0.0]
-[material]
-rho0 = 1000.0
-rheology = "newtonian"
-mu = 1.0e-3
-[sound]
-speed = 20.0
-[numerics]
-dp = 0.05
-[[fluid]]
-min = [0.0, 0.0, 0.3]
-max = [1.0, 0.6, 0.5]
-velocity = [)" << u << R"(, 0.0, 0.0]
-[[section]]
-name = "X"
-line = [[0.5, 0.0], [0.5, 0.6]]
-[monitors]
-interval = 0.1
-[output]
-end_time = 2.0
-interval = 0.5
-snapshots = false
-)";
-    return s.str();
-}
-
-}  // namespace
-
 TEST(Monitors, DischargeOfAUniformPeriodicFlowIsUA) {
     const double u = 1.0, area = 0.2 * 0.6;  // 4 layers of 0.05 m across the 0.6 m wide box
-    const CaseDefinition c = parse_case(uniform_flow_case(u), "uniform_flow.toml");
+    const CaseDefinition c = parse_case(test::uniform_flow_case(u, 2.0), "uniform_flow.toml");
     const std::string out = temp_dir("uniform_flow");
     ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
     const auto j = read_json(out + "/summary.json");
@@ -205,13 +164,13 @@ TEST(Monitors, DischargeOfAUniformPeriodicFlowIsUA) {
     EXPECT_NEAR(sec["peak_discharge_m3s"].get<double>(), u * area, 0.5 * u * area);  // one interval's count
     // the reverse flow gives the negative discharge
     const std::string back = temp_dir("uniform_flow_back");
-    ASSERT_TRUE(run_case(parse_case(uniform_flow_case(-u), "uniform_flow.toml"), test::quiet(back)).ok);
+    ASSERT_TRUE(run_case(parse_case(test::uniform_flow_case(-u, 2.0), "uniform_flow.toml"), test::quiet(back)).ok);
     EXPECT_NEAR(read_json(back + "/summary.json")["sections"][0]["volume_m3"].get<double>(), -u * area * T,
                 0.05 * u * area * T);
 }
 
 TEST(Monitors, InterruptedRunResumesToTheSameSeries) {
-    CaseDefinition c = parse_case(uniform_flow_case(1.0), "uniform_flow.toml");
+    CaseDefinition c = parse_case(test::uniform_flow_case(1.0, 0.6), "uniform_flow.toml");
     c.output.end_time = 0.6;
     c.output.interval = 0.2;
     const std::string whole = temp_dir("mon_whole"), parts = temp_dir("mon_parts");

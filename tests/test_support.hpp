@@ -42,6 +42,44 @@ inline RunOptions quiet(const std::string& out, bool resume = false, const std::
     return o;
 }
 
+/// A slab of water 0.2 m thick moving at u along x through a box periodic in x and y (1 x 0.6 m),
+/// without gravity (nothing acts on it: it keeps its speed), with a section "X" across the flow
+/// at x = 0.5 m sampled every 0.1 s (two particle rows cross it per interval at u = 1 m/s).
+inline std::string uniform_flow_case(double u, double end_time) {
+    std::ostringstream s;
+    s << R"([case]
+name = "uniform_periodic_flow"
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.6, 1.0]
+periodic = ["x", "y"]
+[physics]
+gravity = [0.0, 0.0, 0.0]
+[material]
+rho0 = 1000.0
+rheology = "newtonian"
+mu = 1.0e-3
+[sound]
+speed = 20.0
+[numerics]
+dp = 0.05
+[[fluid]]
+min = [0.0, 0.0, 0.3]
+max = [1.0, 0.6, 0.5]
+velocity = [)" << u << R"(, 0.0, 0.0]
+[[section]]
+name = "X"
+line = [[0.5, 0.0], [0.5, 0.6]]
+[monitors]
+interval = 0.1
+[output]
+end_time = )" << end_time << R"(
+interval = 0.1
+snapshots = false
+)";
+    return s.str();
+}
+
 /// Steps until time >= t_end, calling on_step after every step.
 inline void run_until(Solver& s, double t_end, const std::function<void(const Solver&)>& on_step = {}) {
     while (s.time() < t_end) {

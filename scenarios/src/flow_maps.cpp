@@ -7,23 +7,32 @@
 
 namespace debrisflow {
 
-void splat_square(std::vector<double>& cells, const Raster& g, double x, double y, double side, double value) {
+namespace {
+
+// Calls f(cell index, overlap fraction) for every cell the side x side square centred on (x, y)
+// overlaps (fractions of the square's area; the part outside the grid is left out).
+template <class F> void for_each_overlap(const Raster& g, double x, double y, double side, const F& f) {
     const double h = 0.5 * side;
     // column range in grid units (u east, v south)
     const double u0 = (x - h - g.x0) / g.dx, u1 = (x + h - g.x0) / g.dx;
     const double v0 = (g.y0 - (y + h)) / g.dy, v1 = (g.y0 - (y - h)) / g.dy;
     const int c0 = std::max(0, static_cast<int>(std::floor(u0))), c1 = std::min(g.nx - 1, static_cast<int>(std::floor(u1)));
     const int r0 = std::max(0, static_cast<int>(std::floor(v0))), r1 = std::min(g.ny - 1, static_cast<int>(std::floor(v1)));
-    if (c0 > c1 || r0 > r1) return;
-    const double per_area = value / (side * side);
+    const double per_area = 1.0 / (side * side);
     for (int r = r0; r <= r1; ++r) {
         const double oy = (std::min(v1, r + 1.0) - std::max(v0, static_cast<double>(r))) * g.dy;
         if (oy <= 0) continue;
         for (int c = c0; c <= c1; ++c) {
             const double ox = (std::min(u1, c + 1.0) - std::max(u0, static_cast<double>(c))) * g.dx;
-            if (ox > 0) cells[static_cast<std::size_t>(r) * g.nx + c] += per_area * ox * oy;
+            if (ox > 0) f(static_cast<std::size_t>(r) * g.nx + c, per_area * ox * oy);
         }
     }
+}
+
+}  // namespace
+
+void splat_square(std::vector<double>& cells, const Raster& g, double x, double y, double side, double value) {
+    for_each_overlap(g, x, y, side, [&](std::size_t k, double w) { cells[k] += value * w; });
 }
 
 int intensity_class(double h, double vh, double inundation_depth, const IntensityRule& rule) {
@@ -51,10 +60,12 @@ void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
         if (ps.kind[i] != Kind::Fluid) continue;
         const double v = ps.mass[i] / rho0_;
         const double u2 = double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i];
-        const double x = ps.x[i] + o.ox, y = ps.y[i] + o.oy;
-        splat_square(vol_, depth_, x, y, dp_, v);
-        splat_square(speed_, depth_, x, y, dp_, v * std::sqrt(u2));
-        splat_square(speed2_, depth_, x, y, dp_, v * u2);
+        const double speed = std::sqrt(u2);
+        for_each_overlap(depth_, ps.x[i] + o.ox, ps.y[i] + o.oy, dp_, [&](std::size_t k, double w) {
+            vol_[k] += v * w;
+            speed_[k] += v * speed * w;
+            speed2_[k] += v * u2 * w;
+        });
     }
     const double area = depth_.dx * depth_.dy;
     for (std::size_t k = 0; k < vol_.size(); ++k) {
@@ -120,15 +131,13 @@ double FlowMaps::max_deposit_depth_m() const {
     return m;
 }
 
-std::vector<Raster*> FlowMaps::fields() { return {&depth_, &max_depth_, &max_speed_, &max_pressure_, &max_vh_, &arrival_}; }
-
 void FlowMaps::save(std::ostream& out) const {
-    for (const Raster* r : {&depth_, &max_depth_, &max_speed_, &max_pressure_, &max_vh_, &arrival_})
+    for (const Raster* r : fields(*this))
         out.write(reinterpret_cast<const char*>(r->z.data()), static_cast<std::streamsize>(r->z.size() * sizeof(double)));
 }
 
 void FlowMaps::load(std::istream& in) {
-    for (Raster* r : fields())
+    for (Raster* r : fields(*this))
         in.read(reinterpret_cast<char*>(r->z.data()), static_cast<std::streamsize>(r->z.size() * sizeof(double)));
     if (!in) throw std::runtime_error("monitor state: the map fields are truncated");
 }

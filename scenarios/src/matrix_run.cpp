@@ -208,17 +208,19 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             std::ostringstream line;
             line << std::fixed << std::setprecision(1) << "  [" << done << "/" << m.groups.size() << " done, "
                  << running.size() << " running, " << todo.size() - next << " waiting]";
-            double eta_run = 0;
             for (const auto& [p, g] : running) {
                 const nlohmann::json pr = read_json_file(fs::path(o.out_dir) / g / "progress.json");
                 if (!pr.is_object()) continue;
                 line << " " << g << ": t = " << pr["time_s"].get<double>() << "/" << pr["end_time_s"].get<double>()
                      << " s, ETA " << std::setprecision(0) << pr["eta_s"].get<double>() << " s" << std::setprecision(1);
-                eta_run = std::max(eta_run, pr["eta_s"].get<double>());
             }
-            // overall: the running groups' ETA plus the waiting groups at the mean pace so far
-            const double per_group = done > m.groups.size() - todo.size() ? elapsed() / (done - (m.groups.size() - todo.size())) * running.size() / jobs : 0.0;
-            if (per_group > 0) line << "; overall ETA " << std::setprecision(0) << eta_run + per_group * (todo.size() - next) / jobs << " s";
+            // overall: the groups still to finish at the pace of those finished in this run
+            const std::size_t finished_here = done - (m.groups.size() - todo.size());
+            if (finished_here > 0) {
+                const double per_group = elapsed() / static_cast<double>(finished_here);
+                line << "; overall ETA " << std::setprecision(0)
+                     << per_group * static_cast<double>(todo.size() - finished_here) << " s";
+            }
             std::cerr << line.str() << "\n";
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(200));

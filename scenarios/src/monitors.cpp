@@ -508,15 +508,15 @@ nlohmann::json RunMonitors::retained(const Solver& s) const {
         const CheckDam* dam = nullptr;
         for (const auto& d : t.structures.dams)
             if (d.name == b.name) dam = &d;
+        // a dam's storage space: upstream of its crest chord a-e, within its span, where the
+        // ground lies below the crest
+        const Point2 a = dam ? dam->crest.front() : Point2{0, 0}, e = dam ? dam->crest.back() : Point2{1, 0};
+        const double L = std::hypot(e.x - a.x, e.y - a.y);
         for (std::size_t i = 0; i < ps.size(); ++i) {
             if (ps.kind[i] != Kind::Fluid) continue;
             const Point2 p{ps.x[i] + origin_.ox, ps.y[i] + origin_.oy};
             bool in = false;
             if (dam) {
-                // the storage space behind the dam: upstream of the crest chord, within its
-                // span, where the ground lies below the crest
-                const Point2 a = dam->crest.front(), e = dam->crest.back();
-                const double L = std::hypot(e.x - a.x, e.y - a.y);
                 const double along = ((p.x - a.x) * (e.x - a.x) + (p.y - a.y) * (e.y - a.y)) / (L * L);
                 const double off = (p.x - a.x) * b.downstream[0] + (p.y - a.y) * b.downstream[1];
                 const auto g = t.edited.sample(p.x, p.y);

@@ -7,6 +7,7 @@
 // dp x dp square (its share of the plan area). The squares are spread over the cells by their
 // overlap area, so a uniform slab of particles on the lattice gives depth = thickness in every
 // cell it covers, whatever the cell size (tests/test_flow_maps.cpp). Depths are vertical.
+#include <array>
 #include <iosfwd>
 #include <vector>
 
@@ -52,7 +53,10 @@ public:
     void load(std::istream& in);
 
 private:
-    std::vector<Raster*> fields();
+    // the saved state, in file order (const or not, like m)
+    template <class Self> static auto fields(Self& m) {
+        return std::array{&m.depth_, &m.max_depth_, &m.max_speed_, &m.max_pressure_, &m.max_vh_, &m.arrival_};
+    }
     MapSpec spec_;
     double dp_, rho0_;
     Raster depth_, max_depth_, max_speed_, max_pressure_, max_vh_, arrival_;
