@@ -8,8 +8,39 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# Portable optimisation: x86-64-v2 (SSE4.2) runs on every x86-64 machine of the last decade.
-set(DEBRISFLOW_ARCH_FLAGS "-march=x86-64-v2" CACHE STRING "Architecture flags for Release builds")
+# Release builds target the highest x86-64 micro-architecture level (psABI levels, portable
+# across vendors: no -march=native) that the building machine runs: the pair loops are written
+# for SIMD (core/include/debrisflow/core/simd.hpp) and take 16 float lanes with x86-64-v4
+# (AVX-512), 8 with v3 (AVX2, FMA), 4 with v2 (SSE4.2). The build is for the machine that builds
+# it, as in CI; to build for other machines set DEBRISFLOW_ARCH_FLAGS (e.g. -march=x86-64-v2).
+if(NOT DEFINED DEBRISFLOW_ARCH_FLAGS)
+  set(_level "-march=x86-64-v2")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    include(CheckCXXSourceRuns)
+    check_cxx_source_runs([=[
+      int main() {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+               __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("f16c") &&
+               __builtin_cpu_supports("movbe") ? 0 : 1;
+      }]=] DEBRISFLOW_HOST_X86_64_V3)
+    check_cxx_source_runs([=[
+      int main() {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+               __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+               __builtin_cpu_supports("avx512cd") ? 0 : 1;
+      }]=] DEBRISFLOW_HOST_X86_64_V4)
+    if(DEBRISFLOW_HOST_X86_64_V3)
+      set(_level "-march=x86-64-v3")
+      if(DEBRISFLOW_HOST_X86_64_V4)
+        set(_level "-march=x86-64-v4")
+      endif()
+    endif()
+  endif()
+  set(DEBRISFLOW_ARCH_FLAGS "${_level}" CACHE STRING "Architecture flags for Release builds")
+endif()
+message(STATUS "debrisflow: Release architecture flags ${DEBRISFLOW_ARCH_FLAGS}")
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG ${DEBRISFLOW_ARCH_FLAGS}")
 add_compile_options(-Wall -Wextra)
 

@@ -37,8 +37,11 @@ double image(double d, const Domain& dom, int a) {
     return d - L * std::round(d / L);
 }
 
-void check_against_brute_force(const Domain& dom, double support, std::size_t n, unsigned seed) {
-    Cloud c = random_cloud(n, dom, seed);
+// `spread`: the box the points are drawn from when it differs from the search domain (points
+// outside a non-periodic domain are binned into its edge cells).
+void check_against_brute_force(const Domain& dom, double support, std::size_t n, unsigned seed,
+                               const Domain* spread = nullptr) {
+    Cloud c = random_cloud(n, spread ? *spread : dom, seed);
     NeighbourSearch ns(dom, support);
     const auto order = ns.sort_order(c.x.data(), c.y.data(), c.z.data(), n);
     Cloud s;
@@ -89,6 +92,19 @@ void check_against_brute_force(const Domain& dom, double support, std::size_t n,
                 ++expected;
                 EXPECT_EQ((seen[{i, j}]), 1) << i << "," << j;
             }
+    // the candidate ranges of the vectorised loops, screened, give the same pairs
+    std::map<std::pair<std::size_t, std::size_t>, int> ranged;
+    const Real s2 = static_cast<Real>(support * support);
+    for (std::size_t i = 0; i < n; ++i)
+        ns.for_each_half_range(i, s.x.data(), s.y.data(), s.z.data(),
+                               [&](std::uint32_t b, std::uint32_t e, Real qx, Real qy, Real qz) {
+            EXPECT_LT(b, e);
+            for (std::uint32_t j = b; j < e; ++j) {
+                const Real dx = qx - s.x[j], dy = qy - s.y[j], dz = qz - s.z[j];
+                if (dx * dx + dy * dy + dz * dz < s2) ++ranged[{std::min<std::size_t>(i, j), std::max<std::size_t>(i, j)}];
+            }
+        });
+    EXPECT_EQ(ranged, seen);
     std::size_t visited = 0;
     for (const auto& [k, v] : seen) visited += v;
     // pairs within float rounding of the support radius were dropped from the oracle above
@@ -103,6 +119,16 @@ TEST(NeighbourSearch, EqualsBruteForceWithoutPeriodicity) {
     d.lo = {-0.3, 0.1, 0.0};
     d.hi = {0.5, 0.6, 0.35};
     check_against_brute_force(d, 0.07, 3000, 1);
+}
+
+TEST(NeighbourSearch, EqualsBruteForceWithPointsOutsideTheDomain) {
+    Domain d;
+    d.lo = {0.0, 0.0, 0.0};
+    d.hi = {0.4, 0.3, 0.25};
+    Domain wide = d;
+    wide.lo = {-0.1, -0.12, -0.05};
+    wide.hi = {0.5, 0.42, 0.33};
+    check_against_brute_force(d, 0.07, 3000, 7, &wide);
 }
 
 TEST(NeighbourSearch, EqualsBruteForceWithPeriodicAxes) {

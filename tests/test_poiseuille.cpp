@@ -5,7 +5,16 @@
 // fluid lattice fills |z| < H, the wall lattice starts half a spacing beyond it).
 #include <gtest/gtest.h>
 
+// GCC 12 warns -Wmaybe-uninitialized inside its own AVX-512 intrinsics (GCC bug 105593,
+// fixed in GCC 13) when Eigen uses them (x86-64-v4 builds): silenced for these headers only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <Eigen/Dense>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #include <cmath>
 
 #include "test_support.hpp"

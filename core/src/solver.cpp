@@ -7,26 +7,43 @@
 
 #include "debrisflow/core/equation_of_state_tait.hpp"
 #include "debrisflow/core/parallel.hpp"
+#include "debrisflow/core/simd.hpp"
 #include "debrisflow/core/strain_rate.hpp"
 
 namespace debrisflow {
 
 namespace {
 
-// Gradient factors F(r) = (dW/dr)/r in single precision for the pair loops.
+using simd::Block;
+using simd::MaskV;
+using simd::RealV;
+namespace stdx = simd::stdx;
+
+// Gradient factors F(r) = (dW/dr)/r in single precision, a block of lanes at a time (lanes
+// beyond the support are masked by the caller).
 struct WendlandGrad {
     Real inv_h, k;  // k = -105/(16 pi h^5)
     explicit WendlandGrad(double h)
         : inv_h(static_cast<Real>(1.0 / h)), k(static_cast<Real>(-105.0 / (16.0 * M_PI * std::pow(h, 5)))) {}
-    Real operator()(Real r) const {
-        const Real a = Real(1) - Real(0.5) * r * inv_h;
+    RealV operator()(const RealV& r) const {
+        const RealV a = Real(1) - Real(0.5) * r * inv_h;
         return k * a * a * a;
     }
 };
+// cubic_spline::grad_factor() per lane: for q < 1 the factor (-3 q + 9/4 q^2)/(q h) is written
+// as (-3 + 9/4 q)/h, which is also its limit at q = 0.
 struct CubicGrad {
-    double h;
-    explicit CubicGrad(double h_) : h(h_) {}
-    Real operator()(Real r) const { return static_cast<Real>(cubic_spline::grad_factor(r, h)); }
+    Real inv_h, s;  // s = 1/(pi h^5)
+    explicit CubicGrad(double h)
+        : inv_h(static_cast<Real>(1.0 / h)), s(static_cast<Real>(1.0 / (M_PI * std::pow(h, 5)))) {}
+    RealV operator()(const RealV& r) const {
+        const RealV q = r * inv_h;
+        const RealV a = Real(2) - q;
+        RealV g = Real(-0.75) * s * a * a / q;
+        stdx::where(q < Real(1), g) = s * (Real(-3) + Real(2.25) * q);
+        stdx::where(q >= Real(2), g) = Real(0);
+        return g;
+    }
 };
 
 // Boundary particles within this distance of a fluid particle at the start of a step are
@@ -62,7 +79,7 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
 void Solver::resize_work_arrays() {
     const std::size_t n = ps_.size();
     for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
-                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_})
+                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
         v->resize(n, 0);
     for (auto& l : l_) l.resize(n, 0);
 }
@@ -149,23 +166,10 @@ void Solver::sort_and_bin() {
     active_.clear();
     for (std::size_t i = 0; i < n; ++i)
         if (kind[i] == Kind::Fluid || (near_fluid_[i] & wanted)) active_.push_back(static_cast<std::uint32_t>(i));
-    // z-slabs of the active list (contiguous: particles are sorted by cell, z slowest) and their
-    // colours: slab s writes to s and s + 1 only. With a periodic z axis of odd length the last
-    // slab would share its colour with slab 0, which it writes to: it gets a colour of its own.
-    const auto nc = search_.cells_per_axis();
-    const std::uint32_t per_slab = static_cast<std::uint32_t>(nc[0]) * static_cast<std::uint32_t>(nc[1]);
-    const bool odd_ring = cfg_.domain.periodic[2] && nc[2] % 2 == 1;
-    for (auto& c : slab_colours_) c.clear();
-    for (std::size_t k = 0; k < active_.size();) {
-        const std::uint32_t slab = search_.cell_of_point(active_[k]) / per_slab;
-        std::size_t e = k + 1;
-        while (e < active_.size() && search_.cell_of_point(active_[e]) / per_slab == slab) ++e;
-        const int colour = odd_ring && static_cast<int>(slab) == nc[2] - 1 ? 2 : static_cast<int>(slab % 2);
-        slab_colours_[colour].emplace_back(k, e);
-        k = e;
-    }
+    colour_groups();
     // The solver's per-particle work arrays are recomputed each step, except mu_/gd_.
     carry_outputs(order);
+    parallel_for(n, [&](std::size_t i) { fluid_[i] = kind[i] == Kind::Fluid ? Real(1) : Real(0); });
 }
 
 void Solver::update_pressure() {
@@ -174,106 +178,198 @@ void Solver::update_pressure() {
 }
 
 Solver::Fields Solver::fields() const {
-    return {ps_.x.data(),  ps_.y.data(),   ps_.z.data(), ps_.vx.data(), ps_.vy.data(),
-            ps_.vz.data(), ps_.rho.data(), ps_.p.data(), vol_.data(),  ps_.kind.data()};
+    return {ps_.x.data(),  ps_.y.data(),   ps_.z.data(), ps_.vx.data(), ps_.vy.data(), ps_.vz.data(),
+            ps_.rho.data(), ps_.p.data(), vol_.data(),  fluid_.data(), ps_.kind.data()};
 }
 
-// Both passes visit every pair once (half stencil) and add its contribution to both particles.
-// Particle j lies in the z-slab of i or the next one, so slabs of one colour (every other slab)
-// never write to the same particle: the slabs of a colour run in parallel, the colours one
-// after the other, and every particle receives its contributions in the same order whatever the
-// thread count.
+// Both passes visit every pair once (half stencil) and add its contribution to both
+// particles. Along any axis a pair partner lies in the cell slab of the particle or the next
+// one on either side. The active particles are therefore cut along one axis into groups of
+// whole slabs, each at least two slabs thick: groups of one colour (every other group) never
+// write to the same particle, so they run in parallel, the colours one after the other. Every
+// particle is written by at most one group of each colour, and the groups do not depend on
+// the thread count, so it receives its contributions in the same order whatever that is. The
+// axis is the one along which the active particles occupy the most slabs (a flow on terrain:
+// along the flow, not through its depth), and the groups hold about equal numbers of
+// particles, so the threads get even shares. (Blocks cut along two axes, tried, were no faster.)
+namespace {
+
+struct AxisGroups {
+    std::vector<std::uint32_t> of_slab;  // group of each cell slab
+    std::uint32_t count = 1;
+    bool odd_ring = false;  // periodic with an odd count: the last group touches the first
+    int colour(std::uint32_t g) const { return odd_ring && g == count - 1 ? 2 : static_cast<int>(g % 2); }
+};
+
+// Consecutive slabs into about `aim` groups of equal particle counts, each at least 2 slabs thick.
+AxisGroups group_slabs(const std::vector<std::uint32_t>& per_slab, std::size_t aim, bool periodic) {
+    AxisGroups out;
+    const std::size_t ns = per_slab.size();
+    std::size_t total = 0;
+    for (std::uint32_t c : per_slab) total += c;
+    const std::size_t target = std::max<std::size_t>(1, total / aim);
+    out.of_slab.resize(ns);
+    std::uint32_t g = 0;
+    std::size_t filled = 0, thick = 0;
+    for (std::size_t s = 0; s < ns; ++s) {
+        out.of_slab[s] = g;
+        filled += per_slab[s];
+        ++thick;
+        if (filled >= target && thick >= 2 && ns - 1 - s >= 2) {  // the rest still makes a group
+            ++g;
+            filled = 0;
+            thick = 0;
+        }
+    }
+    out.count = g + 1;
+    out.odd_ring = periodic && out.count > 1 && out.count % 2 == 1;
+    return out;
+}
+
+}  // namespace
+
+void Solver::colour_groups() {
+    const auto nc = search_.cells_per_axis();
+    std::array<std::vector<std::uint32_t>, 3> per_slab;
+    for (int a = 0; a < 3; ++a) per_slab[a].assign(static_cast<std::size_t>(nc[a]), 0);
+    for (std::uint32_t i : active_) {
+        const auto k = search_.cell_coords(search_.cell_of_point(i));
+        for (int a = 0; a < 3; ++a) ++per_slab[a][static_cast<std::size_t>(k[a])];
+    }
+    std::array<std::size_t, 3> occupied{};
+    for (int a = 0; a < 3; ++a)
+        occupied[a] = static_cast<std::size_t>(
+            std::count_if(per_slab[a].begin(), per_slab[a].end(), [](std::uint32_t c) { return c > 0; }));
+    int axis = 2;  // ties: z, then y, then x
+    for (int a = 1; a >= 0; --a)
+        if (occupied[a] > occupied[axis]) axis = a;
+    constexpr std::size_t kGroups = 32;  // the aim; fewer where the axis has fewer slabs
+    const AxisGroups groups = group_slabs(per_slab[axis], kGroups, cfg_.domain.periodic[axis]);
+    auto group_of = [&](std::uint32_t i) {
+        return groups.of_slab[static_cast<std::size_t>(search_.cell_coords(search_.cell_of_point(i))[axis])];
+    };
+    // stable counting sort of the active list by group (storage order within a group)
+    std::vector<std::size_t> start(groups.count + 1, 0);
+    for (std::uint32_t i : active_) ++start[group_of(i) + 1];
+    for (std::uint32_t q = 0; q < groups.count; ++q) start[q + 1] += start[q];
+    std::vector<std::uint32_t> grouped(active_.size());
+    {
+        std::vector<std::size_t> next(start.begin(), start.end() - 1);
+        for (std::uint32_t i : active_) grouped[next[group_of(i)]++] = i;
+    }
+    active_.swap(grouped);
+    for (auto& c : group_colours_) c.clear();
+    for (std::uint32_t q = 0; q < groups.count; ++q)
+        if (start[q] < start[q + 1]) group_colours_[static_cast<std::size_t>(groups.colour(q))].emplace_back(start[q], start[q + 1]);
+}
+
 template <class Body>
-void Solver::for_each_slab_parallel(const Body& body) const {
-    for (const auto& colour : slab_colours_)
+void Solver::for_each_group_parallel(const Body& body) const {
+    for (const auto& colour : group_colours_)
         parallel_blocks(colour.size(), 1, [&](std::size_t c0, std::size_t c1) {
             for (std::size_t c = c0; c < c1; ++c)
                 for (std::size_t k = colour[c].first; k < colour[c].second; ++k) body(active_[k]);
         });
 }
 
+// The pair loops read their constants and array pointers from a private copy made per particle
+// (PairContext below): the compiler then knows that the stores of the pair loop cannot change
+// them and keeps them in registers. Read through the closure of the parallel loop, every one
+// of them is reloaded after every store.
+
 // Pass 1: continuity (with density diffusion) and the velocity gradient -> tau, for every
 // active particle.
 template <class Grad>
 void Solver::pass_strain_and_continuity(const Grad& grad) {
-    const Fields fd = fields();
     const double h = kernel_.h;
-    const Real eta2 = static_cast<Real>(0.01 * h * h);
-    const DensityDiffusion diffusion = cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None;
-    const Real diff_coef = static_cast<Real>(2.0 * cfg_.numerics.delta * h * cfg_.sound_speed);
     const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
     // Fourtakas hydrostatic correction: s = rho0 g.(x_j - x_i)/B = -(g rho0/B).(x_i - x_j).
     const double gb = cfg_.rho0 / eos.b();
-    const Real gx = static_cast<Real>(cfg_.gravity[0] * gb), gy = static_cast<Real>(cfg_.gravity[1] * gb),
-               gz = static_cast<Real>(cfg_.gravity[2] * gb);
-    const Real rho_ref = static_cast<Real>(cfg_.rho0);
-    const RheologyParams& rheo = cfg_.rheology;
-    const double mu_max = cfg_.numerics.mu_max;
-    const bool rate_limited = cfg_.numerics.viscous_limit == ViscousLimit::RateDependent;
-    Real* L[9];
-    for (int a = 0; a < 9; ++a) L[a] = l_[a].data();
+    struct PairContext {
+        Fields fd;
+        Real* drho;
+        Real* L[9];
+        Grad grad;
+        Real s2, eta2, diff_coef, gx, gy, gz, rho_ref;
+        DensityDiffusion diffusion;
+    } shared{fields(), drho_.data(), {}, grad,
+             static_cast<Real>(4.0 * h * h),  // support^2
+             static_cast<Real>(0.01 * h * h),
+             static_cast<Real>(2.0 * cfg_.numerics.delta * h * cfg_.sound_speed),
+             static_cast<Real>(cfg_.gravity[0] * gb), static_cast<Real>(cfg_.gravity[1] * gb),
+             static_cast<Real>(cfg_.gravity[2] * gb), static_cast<Real>(cfg_.rho0),
+             cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None};
+    for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
-        drho_[i] = 0;
-        for (int a = 0; a < 9; ++a) L[a][i] = 0;
+        shared.drho[i] = 0;
+        for (int a = 0; a < 9; ++a) shared.L[a][i] = 0;
     });
     std::atomic<std::uint64_t> pairs{0};
 
-    for_each_slab_parallel([&](std::size_t i) DEBRISFLOW_INLINE {
+    for_each_group_parallel([&](std::size_t i) DEBRISFLOW_INLINE {
+        const PairContext c = shared;
+        const Fields& fd = c.fd;
         std::uint64_t local_pairs = 0;
         const bool fluid_i = fd.kind[i] == Kind::Fluid;
         const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], voli = fd.volume[i];
-        Real dri = 0, l00 = 0, l01 = 0, l02 = 0, l10 = 0, l11 = 0, l12 = 0, l20 = 0, l21 = 0, l22 = 0;
-        search_.for_each_half_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
-            const bool fluid_j = fd.kind[j] == Kind::Fluid;
-            if (!fluid_i && !fluid_j) return;  // walls do not move: wall pairs add nothing
-            ++local_pairs;
-            const Real f = grad(std::sqrt(r2));
-            const Real volj = fd.volume[j], rhoj = fd.rho[j];
-            const Real dux = vxi - fd.vx[j], duy = vyi - fd.vy[j], duz = vzi - fd.vz[j];
-            const Real fdot = f * (dux * dx + duy * dy + duz * dz);  // (u_i - u_j) . grad_i W
-            Real add_i = rhoi * volj * fdot, add_j = rhoj * voli * fdot;
-            if (diffusion != DensityDiffusion::None) {
-                const Real w = diff_coef * f * r2 / (r2 + eta2);
-                if (diffusion == DensityDiffusion::Fourtakas) {
-                    if (fluid_i && fluid_j) {
-                        const Real s = -(gx * dx + gy * dy + gz * dz);  // rho0 g.(x_j - x_i) / B
-                        const Real hji = density_diffusion::hydrostatic_density_difference(rho_ref, s);
-                        const Real hij = density_diffusion::hydrostatic_density_difference(rho_ref, -s);
-                        add_i += w * (rhoi - rhoj + hji) * volj;
-                        add_j += w * (rhoj - rhoi + hij) * voli;
+        RealV dri = 0, li[9];
+        for (auto& v : li) v = 0;
+        search_.for_each_half_range(i, fd.x, fd.y, fd.z, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
+            simd::for_each_block(begin, end, [&](const Block& b) DEBRISFLOW_INLINE {
+                const RealV dx = qx - b.load(fd.x), dy = qy - b.load(fd.y), dz = qz - b.load(fd.z);
+                const RealV r2 = dx * dx + dy * dy + dz * dz;
+                const RealV fluid_j = b.load(fd.fluid);  // 1 fluid, 0 boundary
+                MaskV m = (r2 < c.s2) && b.valid;
+                if (!fluid_i) m = m && (fluid_j > Real(0));  // walls do not move: wall pairs add nothing
+                if (stdx::none_of(m)) return;
+                local_pairs += static_cast<std::uint64_t>(stdx::popcount(m));
+                const RealV f = simd::select(m, c.grad(simd::sqrt(r2)));
+                const RealV volj = b.load(fd.volume), rhoj = b.load(fd.rho);
+                const RealV dux = vxi - b.load(fd.vx), duy = vyi - b.load(fd.vy), duz = vzi - b.load(fd.vz);
+                const RealV fdot = f * (dux * dx + duy * dy + duz * dz);  // (u_i - u_j) . grad_i W
+                RealV add_i = rhoi * volj * fdot, add_j = rhoj * voli * fdot;
+                if (c.diffusion != DensityDiffusion::None) {
+                    const RealV w = c.diff_coef * f * r2 / (r2 + c.eta2);
+                    if (c.diffusion == DensityDiffusion::Fourtakas) {
+                        if (fluid_i) {  // between fluid particles only
+                            const RealV wf = w * fluid_j;
+                            const RealV s = -(c.gx * dx + c.gy * dy + c.gz * dz);  // rho0 g.(x_j - x_i) / B
+                            const RealV hji = density_diffusion::hydrostatic_density_difference(RealV(c.rho_ref), s);
+                            const RealV hij = density_diffusion::hydrostatic_density_difference(RealV(c.rho_ref), -s);
+                            add_i += wf * (rhoi - rhoj + hji) * volj;
+                            add_j += wf * (rhoj - rhoi + hij) * voli;
+                        }
+                    } else {
+                        if (fluid_i) add_i += w * (rhoi - rhoj) * volj;
+                        add_j += w * fluid_j * (rhoj - rhoi) * voli;
                     }
-                } else {
-                    if (fluid_i) add_i += w * (rhoi - rhoj) * volj;
-                    if (fluid_j) add_j += w * (rhoj - rhoi) * voli;
                 }
-            }
-            dri += add_i;
-            drho_[j] += add_j;
-            // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i
-            const Real wx = -f * dx, wy = -f * dy, wz = -f * dz;
-            const Real t00 = dux * wx, t01 = dux * wy, t02 = dux * wz;
-            const Real t10 = duy * wx, t11 = duy * wy, t12 = duy * wz;
-            const Real t20 = duz * wx, t21 = duz * wy, t22 = duz * wz;
-            l00 += volj * t00; l01 += volj * t01; l02 += volj * t02;
-            l10 += volj * t10; l11 += volj * t11; l12 += volj * t12;
-            l20 += volj * t20; l21 += volj * t21; l22 += volj * t22;
-            L[0][j] += voli * t00; L[1][j] += voli * t01; L[2][j] += voli * t02;
-            L[3][j] += voli * t10; L[4][j] += voli * t11; L[5][j] += voli * t12;
-            L[6][j] += voli * t20; L[7][j] += voli * t21; L[8][j] += voli * t22;
+                dri += add_i;
+                b.add_to(c.drho, add_j);
+                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i
+                const RealV du[3] = {dux, duy, duz}, gw[3] = {-f * dx, -f * dy, -f * dz};
+                for (int r = 0; r < 3; ++r)
+                    for (int q = 0; q < 3; ++q) {
+                        const RealV t = du[r] * gw[q];
+                        li[3 * r + q] += volj * t;
+                        b.add_to(c.L[3 * r + q], voli * t);
+                    }
+            });
         });
-        drho_[i] += dri;
-        L[0][i] += l00; L[1][i] += l01; L[2][i] += l02;
-        L[3][i] += l10; L[4][i] += l11; L[5][i] += l12;
-        L[6][i] += l20; L[7][i] += l21; L[8][i] += l22;
+        c.drho[i] += stdx::reduce(dri);
+        for (int a = 0; a < 9; ++a) c.L[a][i] += stdx::reduce(li[a]);
         pairs += local_pairs;
     });
     interactions_ += pairs.load();
 
+    const RheologyParams& rheo = cfg_.rheology;
+    const double mu_max = cfg_.numerics.mu_max;
+    const bool rate_limited = cfg_.numerics.viscous_limit == ViscousLimit::RateDependent;
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
         double Li[9];
-        for (int a = 0; a < 9; ++a) Li[a] = L[a][i];
+        for (int a = 0; a < 9; ++a) Li[a] = shared.L[a][i];
         const SymTensor d = deviatoric_strain_rate(Li);
         const double gd = strain_rate_magnitude(d);
         const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
@@ -291,89 +387,108 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
 // equal and opposite, so summing m a over a body gives the fluid's force on it).
 template <class Grad>
 void Solver::pass_momentum(const Grad& grad) {
-    const Fields fd = fields();
     const double h = kernel_.h;
-    const Real eta2 = static_cast<Real>(0.01 * h * h);
-    const Real alpha_ch = static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h);
-    const bool stabilise = cfg_.numerics.viscous_stabilisation;
-    const Real* L[9];
-    for (int a = 0; a < 9; ++a) L[a] = l_[a].data();
-    // The odd-even correction uses the rate-dependent viscosity only: the yield part of mu_eff
-    // stands for a bounded stress and must not become a viscous Laplacian.
-    const Real* mu = mu_dt_.data();
-    const Real* mass = ps_.mass.data();
+    struct PairContext {
+        Fields fd;
+        const Real *mu, *mass, *txx, *tyy, *tzz, *txy, *txz, *tyz;
+        const Real* L[9];
+        Real *ax, *ay, *az;
+        Grad grad;
+        Real s2, eta2, alpha_ch;
+        bool stabilise;
+    } shared{fields(),
+             // The odd-even correction uses the rate-dependent viscosity only: the yield part of
+             // mu_eff stands for a bounded stress and must not become a viscous Laplacian.
+             mu_dt_.data(), ps_.mass.data(), txx_.data(), tyy_.data(), tzz_.data(), txy_.data(), txz_.data(),
+             tyz_.data(), {}, ax_.data(), ay_.data(), az_.data(), grad,
+             static_cast<Real>(4.0 * h * h),  // support^2
+             static_cast<Real>(0.01 * h * h),
+             static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h),
+             cfg_.numerics.viscous_stabilisation};
+    for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
-        ax_[i] = ay_[i] = az_[i] = 0;
+        shared.ax[i] = shared.ay[i] = shared.az[i] = 0;
     });
     std::atomic<std::uint64_t> pairs{0};
 
-    for_each_slab_parallel([&](std::size_t i) DEBRISFLOW_INLINE {
+    for_each_group_parallel([&](std::size_t i) DEBRISFLOW_INLINE {
+        const PairContext c = shared;
+        const Fields& fd = c.fd;
         std::uint64_t local_pairs = 0;
         const bool fluid_i = fd.kind[i] == Kind::Fluid;
-        const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], pi = fd.p[i], mui = mu[i];
-        const Real inv_rhoi = Real(1) / rhoi, mi = mass[i];
-        const Real sxx = txx_[i], syy = tyy_[i], szz = tzz_[i], sxy = txy_[i], sxz = txz_[i], syz = tyz_[i];
+        const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], pi = fd.p[i], mui = c.mu[i];
+        const Real inv_rhoi = Real(1) / rhoi, mi = c.mass[i];
+        const Real sxx = c.txx[i], syy = c.tyy[i], szz = c.tzz[i], sxy = c.txy[i], sxz = c.txz[i], syz = c.tyz[i];
         Real li[9];
-        for (int a = 0; a < 9; ++a) li[a] = L[a][i];
-        Real fx = 0, fy = 0, fz = 0;
-        search_.for_each_half_neighbour(i, fd.x, fd.y, fd.z, [&](std::size_t j, Real dx, Real dy, Real dz, Real r2) DEBRISFLOW_INLINE {
-            if (!fluid_i && fd.kind[j] != Kind::Fluid) return;  // wall-wall pairs do nothing
-            ++local_pairs;
-            const Real f = grad(std::sqrt(r2));
-            const Real rhoj = fd.rho[j];
-            const Real dux = vxi - fd.vx[j], duy = vyi - fd.vy[j], duz = vzi - fd.vz[j];
-            // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
-            Real scal = -(pi + fd.p[j]);
-            if (alpha_ch > 0) {
-                const Real dot = dux * dx + duy * dy + duz * dz;
-                if (dot < 0) scal += alpha_ch * dot / (r2 + eta2) * Real(2) * rhoi * rhoj / (rhoi + rhoj);
-            }
-            // + (tau_i + tau_j) . grad W
-            const Real txx = sxx + txx_[j], tyy = syy + tyy_[j], tzz = szz + tzz_[j];
-            const Real txy = sxy + txy_[j], txz = sxz + txz_[j], tyz = syz + tyz_[j];
-            Real px = scal * dx + txx * dx + txy * dy + txz * dz;
-            Real py = scal * dy + txy * dx + tyy * dy + tyz * dz;
-            Real pz = scal * dz + txz * dx + tyz * dy + tzz * dz;
-            if (stabilise) {
-                // Odd-even (checkerboard) correction of the two-step tensor viscous term
-                // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
-                // Laplacian of the part of u_ij that the averaged gradient does not explain,
-                //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij],
-                // with mu the rate-dependent viscosity. It vanishes for any linear velocity
-                // field, so consistency is unchanged, and is antisymmetric in i, j.
-                const Real hx = Real(0.5) * ((li[0] + L[0][j]) * dx + (li[1] + L[1][j]) * dy + (li[2] + L[2][j]) * dz);
-                const Real hy = Real(0.5) * ((li[3] + L[3][j]) * dx + (li[4] + L[4][j]) * dy + (li[5] + L[5][j]) * dz);
-                const Real hz = Real(0.5) * ((li[6] + L[6][j]) * dx + (li[7] + L[7][j]) * dy + (li[8] + L[8][j]) * dz);
-                const Real v = (mui + mu[j]) * r2 / (r2 + eta2);
-                px += v * (dux - hx);
-                py += v * (duy - hy);
-                pz += v * (duz - hz);
-            }
-            // pair force per unit m_i m_j: F/(rho_i rho_j) P; a_i += m_j (.), a_j -= m_i (.)
-            const Real c = f * inv_rhoi / rhoj;
-            const Real cj = c * mass[j], ci = c * mi;
-            fx += cj * px;
-            fy += cj * py;
-            fz += cj * pz;
-            ax_[j] -= ci * px;
-            ay_[j] -= ci * py;
-            az_[j] -= ci * pz;
+        for (int a = 0; a < 9; ++a) li[a] = c.L[a][i];
+        RealV fx = 0, fy = 0, fz = 0;
+        search_.for_each_half_range(i, fd.x, fd.y, fd.z, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
+            simd::for_each_block(begin, end, [&](const Block& b) DEBRISFLOW_INLINE {
+                const RealV dx = qx - b.load(fd.x), dy = qy - b.load(fd.y), dz = qz - b.load(fd.z);
+                const RealV r2 = dx * dx + dy * dy + dz * dz;
+                MaskV m = (r2 < c.s2) && b.valid;
+                if (!fluid_i) m = m && (b.load(fd.fluid) > Real(0));  // wall-wall pairs do nothing
+                if (stdx::none_of(m)) return;
+                local_pairs += static_cast<std::uint64_t>(stdx::popcount(m));
+                const RealV f = simd::select(m, c.grad(simd::sqrt(r2)));
+                const RealV rhoj = b.load(fd.rho);
+                const RealV dux = vxi - b.load(fd.vx), duy = vyi - b.load(fd.vy), duz = vzi - b.load(fd.vz);
+                // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
+                RealV scal = -(pi + b.load(fd.p));
+                if (c.alpha_ch > 0) {
+                    const RealV dot = dux * dx + duy * dy + duz * dz;
+                    stdx::where(dot < Real(0), scal) +=
+                        c.alpha_ch * dot / (r2 + c.eta2) * Real(2) * rhoi * rhoj / (rhoi + rhoj);
+                }
+                // + (tau_i + tau_j) . grad W
+                const RealV txx = sxx + b.load(c.txx), tyy = syy + b.load(c.tyy), tzz = szz + b.load(c.tzz);
+                const RealV txy = sxy + b.load(c.txy), txz = sxz + b.load(c.txz), tyz = syz + b.load(c.tyz);
+                RealV px = scal * dx + txx * dx + txy * dy + txz * dz;
+                RealV py = scal * dy + txy * dx + tyy * dy + tyz * dz;
+                RealV pz = scal * dz + txz * dx + tyz * dy + tzz * dz;
+                if (c.stabilise) {
+                    // Odd-even (checkerboard) correction of the two-step tensor viscous term
+                    // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
+                    // Laplacian of the part of u_ij that the averaged gradient does not explain,
+                    //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij],
+                    // with mu the rate-dependent viscosity. It vanishes for any linear velocity
+                    // field, so consistency is unchanged, and is antisymmetric in i, j.
+                    auto lsum = [&](int a) DEBRISFLOW_INLINE { return li[a] + b.load(c.L[a]); };
+                    const RealV hx = Real(0.5) * (lsum(0) * dx + lsum(1) * dy + lsum(2) * dz);
+                    const RealV hy = Real(0.5) * (lsum(3) * dx + lsum(4) * dy + lsum(5) * dz);
+                    const RealV hz = Real(0.5) * (lsum(6) * dx + lsum(7) * dy + lsum(8) * dz);
+                    const RealV v = (mui + b.load(c.mu)) * r2 / (r2 + c.eta2);
+                    px += v * (dux - hx);
+                    py += v * (duy - hy);
+                    pz += v * (duz - hz);
+                }
+                // pair force per unit m_i m_j: F/(rho_i rho_j) P; a_i += m_j (.), a_j -= m_i (.)
+                const RealV cf = f * inv_rhoi / rhoj;
+                const RealV cj = cf * b.load(c.mass), ci = cf * mi;
+                fx += cj * px;
+                fy += cj * py;
+                fz += cj * pz;
+                b.add_to(c.ax, -(ci * px));
+                b.add_to(c.ay, -(ci * py));
+                b.add_to(c.az, -(ci * pz));
+            });
         });
-        ax_[i] += fx;
-        ay_[i] += fy;
-        az_[i] += fz;
+        c.ax[i] += stdx::reduce(fx);
+        c.ay[i] += stdx::reduce(fy);
+        c.az[i] += stdx::reduce(fz);
         pairs += local_pairs;
     });
     interactions_ += pairs.load();
     const Real gx = static_cast<Real>(cfg_.gravity[0]), gy = static_cast<Real>(cfg_.gravity[1]),
                gz = static_cast<Real>(cfg_.gravity[2]);
+    const Kind* kind = ps_.kind.data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
-        if (fd.kind[i] != Kind::Fluid) return;
-        ax_[i] += gx;
-        ay_[i] += gy;
-        az_[i] += gz;
+        if (kind[i] != Kind::Fluid) return;
+        shared.ax[i] += gx;
+        shared.ay[i] += gy;
+        shared.az[i] += gz;
     });
 }
 
@@ -560,7 +675,7 @@ double Solver::bytes_per_particle() const {
     add(ps_.body);
     add(ps_.id);
     for (const auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_,
-                          &tzz_, &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_})
+                          &tzz_, &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
         add(*v);
     for (const auto& l : l_) add(l);
     add(active_);

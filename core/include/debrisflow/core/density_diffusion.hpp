@@ -25,7 +25,7 @@ namespace density_diffusion {
 /// The solver calls it in single precision inside the pair loop.
 template <class T>
 inline T hydrostatic_density_difference(T rho0, T s) {
-    return rho0 * s * (T(1.0 / 7.0) - T(3.0 / 49.0) * s);
+    return rho0 * s * (T(1) / T(7) - T(3) / T(49) * s);
 }
 
 }  // namespace density_diffusion

@@ -15,6 +15,7 @@
 // Periodic axes need at least 3 cells (length >= 3 support) so no image is visited twice.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -70,6 +71,18 @@ public:
     template <class F>
     void for_each_half_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const;
 
+    /// The half stencil as candidate ranges, for vectorised pair loops: calls
+    /// f(begin, end, qx, qy, qz) for every contiguous index range that can hold a half-stencil
+    /// partner j of i (in i's own row only j > i), with q the position of i shifted by the
+    /// periodic image of the range (so dx = qx - x[j]). Ranges are cut to the chord of the
+    /// support sphere; the caller still screens r^2 < support^2. Same pairs as
+    /// for_each_half_neighbour().
+    template <class F>
+    void for_each_half_range(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const {
+        const auto k = cell_coords(cell_of_[i]);
+        for_each_range(k[0], k[1], k[2], x[i], y[i], z[i], i, true, static_cast<Real>(support_), f);
+    }
+
     /// All j != i closer than `radius` (at most the cell size, see cell_size()).
     template <class F>
     void for_each_within(std::size_t i, double radius, const Real* x, const Real* y, const Real* z, const F& f) const {
@@ -100,9 +113,14 @@ private:
     struct Row {  // one contiguous index range with the periodic shift of its images
         std::uint32_t begin, end;
         Real sx, sy, sz;
+        int ky, kz;   // the row's cell coordinates (after the periodic wrap)
         bool centre;  // the row through the particle's own cell
     };
     template <class F> void for_each_row(int cx, int cy, int cz, bool half, const F& f) const;
+    Real gap_to_cell(Real v, int k, int a) const;
+    template <class F>
+    void for_each_range(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half, Real radius,
+                        const F& f) const;
     template <class F>
     void scan_rows(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half, const Real* x,
                    const Real* y, const Real* z, const F& f, Real radius = 0) const;
@@ -143,14 +161,52 @@ void NeighbourSearch::for_each_row(int cx, int cy, int cz, bool half, const F& f
             const std::uint32_t base = static_cast<std::uint32_t>((kz * ny + ky) * nx);
             const int x0 = cx - 1, x1 = cx + 1;
             const int lo = x0 < 0 ? 0 : x0, hi = x1 >= nx ? nx - 1 : x1;
-            f(Row{cell_start_[base + lo], cell_start_[base + hi + 1], 0, sy, sz, centre});
+            f(Row{cell_start_[base + lo], cell_start_[base + hi + 1], 0, sy, sz, ky, kz, centre});
             if (domain_.periodic[0]) {
                 const Real lx = static_cast<Real>(domain_.length(0));
-                if (x0 < 0) f(Row{cell_start_[base + nx - 1], cell_start_[base + nx], -lx, sy, sz, centre});
-                if (x1 >= nx) f(Row{cell_start_[base], cell_start_[base + 1], lx, sy, sz, centre});
+                if (x0 < 0) f(Row{cell_start_[base + nx - 1], cell_start_[base + nx], -lx, sy, sz, ky, kz, centre});
+                if (x1 >= nx) f(Row{cell_start_[base], cell_start_[base + 1], lx, sy, sz, ky, kz, centre});
             }
         }
     }
+}
+
+// Distance from v to the extent [lo, hi] of cell k along axis a, widened by the drift and a
+// rounding margin (points are binned in single precision); the edge cells of a non-periodic
+// axis also hold the points clamped into them, so they reach out.
+inline Real NeighbourSearch::gap_to_cell(Real v, int k, int a) const {
+    const double w = domain_.length(a) / nc_[a];
+    const bool open_lo = k == 0 && !domain_.periodic[a], open_hi = k == nc_[a] - 1 && !domain_.periodic[a];
+    const Real lo = static_cast<Real>(domain_.lo[a] + (k - 1e-3) * w) - drift_;
+    const Real hi = static_cast<Real>(domain_.lo[a] + (k + 1 + 1e-3) * w) + drift_;
+    if (v < lo && !open_lo) return lo - v;
+    if (v > hi && !open_hi) return v - hi;
+    return 0;
+}
+
+template <class F>
+void NeighbourSearch::for_each_range(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half,
+                                     Real radius, const F& f) const {
+    const Real r2 = radius * radius;
+    const Real* key = xkey_.data();
+    for_each_row(cx, cy, cz, half, [&](const Row& row) DEBRISFLOW_INLINE {
+        // Shifting the point by -shift equals shifting the candidates by +shift.
+        const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;
+        // Only the chord of the support sphere through the row's (y, z) cell can hold
+        // neighbours: |x_j - q_x| < sqrt(radius^2 - d^2), d the (y, z) distance to the cell
+        // (plus a rounding margin; the row is sorted by build-time x, hence the drift).
+        const Real gy = gap_to_cell(qy, row.ky, 1), gz = gap_to_cell(qz, row.kz, 2);
+        const Real c2 = r2 - gy * gy - gz * gz;
+        if (c2 <= 0) return;
+        const Real reach = std::sqrt(c2) + Real(1e-3) * radius + drift_;
+        std::uint32_t first = static_cast<std::uint32_t>(
+            std::lower_bound(key + row.begin, key + row.end, qx - reach) - key);
+        if (half && row.centre && first <= self) first = static_cast<std::uint32_t>(self + 1);  // pairs j > i
+        if (first >= row.end) return;
+        const std::uint32_t last = static_cast<std::uint32_t>(
+            std::upper_bound(key + first, key + row.end, qx + reach) - key);
+        if (first < last) f(first, last, qx, qy, qz);
+    });
 }
 
 template <class F>
@@ -164,18 +220,8 @@ void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real p
     constexpr std::uint32_t kChunk = 64;
     std::uint32_t hit[kChunk];
     Real hx[kChunk], hy[kChunk], hz[kChunk], hr2[kChunk];
-    const Real* key = xkey_.data();
-    const Real reach = rad + drift_;
-    for_each_row(cx, cy, cz, half, [&](const Row& row) DEBRISFLOW_INLINE {
-        // Shifting the point by -shift equals shifting the candidates by +shift.
-        const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;
-        // the row is sorted by its build-time x: keep [qx - reach, qx + reach]
-        std::uint32_t first = static_cast<std::uint32_t>(
-            std::lower_bound(key + row.begin, key + row.end, qx - reach) - key);
-        if (half && row.centre && first <= self) first = static_cast<std::uint32_t>(self + 1);  // pairs j > i
-        if (first >= row.end) return;
-        const std::uint32_t last = static_cast<std::uint32_t>(
-            std::upper_bound(key + first, key + row.end, qx + reach) - key);
+    for_each_range(cx, cy, cz, px, py, pz, self, half, rad,
+                   [&](std::uint32_t first, std::uint32_t last, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
         for (std::uint32_t j0 = first; j0 < last; j0 += kChunk) {
             const std::uint32_t j1 = j0 + kChunk < last ? j0 + kChunk : last;
             std::uint32_t n = 0;

@@ -109,6 +109,7 @@ private:
     // Read-only views of the fields the pair loops read.
     struct Fields {
         const Real *x, *y, *z, *vx, *vy, *vz, *rho, *p, *volume;
+        const Real* fluid;  // 1 for fluid, 0 for boundary particles (a lane mask in the pair loops)
         const Kind* kind;
     };
     Fields fields() const;
@@ -118,7 +119,8 @@ private:
     void resize_work_arrays();
     void update_pressure();
     void evaluate();
-    template <class Body> void for_each_slab_parallel(const Body& body) const;
+    void colour_groups();
+    template <class Body> void for_each_group_parallel(const Body& body) const;
     template <class Grad> void pass_strain_and_continuity(const Grad& grad);
     template <class Grad> void pass_momentum(const Grad& grad);
     double next_dt() const;
@@ -133,17 +135,17 @@ private:
     std::size_t n_fluid_ = 0;
     int body_count_ = 0;
 
-    std::vector<std::uint32_t> active_;  // fluid + boundary particles near fluid (sorted order)
+    std::vector<std::uint32_t> active_;  // fluid + boundary particles near fluid, by group (see solver.cpp)
     std::vector<std::uint8_t> near_fluid_;  // per particle: boundary near fluid (see sort_and_bin)
     std::vector<std::uint8_t> cell_flag_;   // per cell: fluid in or next to it
-    // ranges [begin, end) of active_ per z-slab, grouped by colour (see solver.cpp)
-    std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> slab_colours_;
+    // ranges [begin, end) of active_ per group of cell slabs, by colour (see solver.cpp)
+    std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> group_colours_;
     // work arrays (sorted order)
     std::vector<Real> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
     std::vector<Real> ax_, ay_, az_, drho_;
     std::vector<Real> txx_, tyy_, tzz_, txy_, txz_, tyz_;
     std::vector<Real> l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major
-    std::vector<Real> mu_, gd_, mu_dt_, vol_;
+    std::vector<Real> mu_, gd_, mu_dt_, vol_, fluid_;
     std::vector<std::array<double, 3>> body_force_;
 
     double time_ = 0.0;

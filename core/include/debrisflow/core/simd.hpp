@@ -1,0 +1,76 @@
+#pragma once
+// SIMD for the pair loops: std::experimental::simd (ISO/IEC TS 19570:2018, Parallelism TS v2;
+// libstdc++ >= 11). RealV holds as many Real lanes as the target's vector registers: 8 with
+// AVX2 (-march=x86-64-v3), 4 with SSE (x86-64-v2). The pair loops run over the contiguous
+// candidate ranges of NeighbourSearch::for_each_half_range() a block of lanes at a time, so
+// every load and store of the partner's fields is a plain vector access (no gather/scatter).
+#include <cstdint>
+#include <experimental/simd>
+
+#include "debrisflow/core/neighbour_search.hpp"  // DEBRISFLOW_INLINE
+#include "debrisflow/core/real.hpp"
+
+namespace debrisflow::simd {
+
+namespace stdx = std::experimental;
+using RealV = stdx::native_simd<Real>;
+using MaskV = RealV::mask_type;
+constexpr std::uint32_t kLanes = static_cast<std::uint32_t>(RealV::size());
+
+/// Square root per lane. GCC 12 warns -Wmaybe-uninitialized inside its own AVX-512 sqrt
+/// intrinsic (GCC bug 105593, _mm512_undefined_ps; fixed in GCC 13): silenced here only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+inline RealV sqrt(const RealV& x) { return stdx::sqrt(x); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+/// r with the lanes outside m set to zero (also clears NaN in those lanes).
+inline RealV select(const MaskV& m, const RealV& r) {
+    RealV out = 0;
+    stdx::where(m, out) = r;
+    return out;
+}
+
+/// Lanes [j0, j0 + n) of an index range, n <= kLanes. A whole block loads and stores plainly;
+/// the last, partial block of a range touches only its n lanes, so it never reads or writes
+/// an element past the range (another thread may own it). Lanes past n hold a copy of
+/// element j0, so whatever is computed in them stays finite; `valid` marks the real lanes.
+struct Block {
+    std::uint32_t j0, n;
+    MaskV valid;
+
+    Block(std::uint32_t j0_, std::uint32_t n_)
+        : j0(j0_), n(n_), valid(RealV([](auto l) { return static_cast<Real>(l); }) < static_cast<Real>(n_)) {}
+
+    RealV load(const Real* a) const {
+        if (n == kLanes) return RealV(a + j0, stdx::element_aligned);
+        RealV v(a[j0]);
+        stdx::where(valid, v).copy_from(a + j0, stdx::element_aligned);
+        return v;
+    }
+    /// a[j0 + l] += v[l] for the real lanes.
+    void add_to(Real* a, const RealV& v) const {
+        if (n == kLanes) {
+            RealV t(a + j0, stdx::element_aligned);
+            t += v;
+            t.copy_to(a + j0, stdx::element_aligned);
+            return;
+        }
+        RealV t = 0;
+        stdx::where(valid, t).copy_from(a + j0, stdx::element_aligned);
+        t += v;
+        stdx::where(valid, t).copy_to(a + j0, stdx::element_aligned);
+    }
+};
+
+/// Calls f(Block) over [begin, end) in blocks of kLanes.
+template <class F>
+DEBRISFLOW_INLINE inline void for_each_block(std::uint32_t begin, std::uint32_t end, const F& f) {
+    for (std::uint32_t j0 = begin; j0 < end; j0 += kLanes) f(Block(j0, end - j0 < kLanes ? end - j0 : kLanes));
+}
+
+}  // namespace debrisflow::simd
