@@ -1,5 +1,7 @@
 #include "debrisflow/core/neighbour_search.hpp"
 
+#include "debrisflow/core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -27,6 +29,11 @@ NeighbourSearch::NeighbourSearch(const Domain& domain, double support, double mi
     if (cells > 4.0e9) throw std::invalid_argument("domain: too many cells for the neighbour grid");
 }
 
+std::uint32_t NeighbourSearch::cell_index(Real x, Real y, Real z) const {
+    return static_cast<std::uint32_t>(
+        (static_cast<std::size_t>(cell_coord(z, 2)) * nc_[1] + cell_coord(y, 1)) * nc_[0] + cell_coord(x, 0));
+}
+
 int NeighbourSearch::cell_coord(double v, int a) const {
     int k = static_cast<int>(std::floor((v - domain_.lo[a]) * inv_cell_[a]));
     if (k < 0) k = 0;
@@ -37,28 +44,23 @@ int NeighbourSearch::cell_coord(double v, int a) const {
 std::vector<std::uint32_t> NeighbourSearch::sort_order(const Real* x, const Real* y, const Real* z, std::size_t n) {
     const std::size_t ncell = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
     cell_of_.resize(n);
-    std::vector<std::uint32_t> count(ncell + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t c = static_cast<std::uint32_t>(
-            (static_cast<std::size_t>(cell_coord(z[i], 2)) * nc_[1] + cell_coord(y[i], 1)) * nc_[0] +
-            cell_coord(x[i], 0));
-        cell_of_[i] = c;
-        ++count[c + 1];
-    }
-    for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
+    parallel_for(n, [&](std::size_t i) { cell_of_[i] = cell_index(x[i], y[i], z[i]); });
+    std::vector<std::uint32_t> start(ncell + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++start[cell_of_[i] + 1];
+    for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
     std::vector<std::uint32_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[count[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    // within each cell by x (ties by index, so the order is deterministic)
-    std::size_t b = 0;
-    while (b < n) {
-        std::size_t e = b + 1;
-        while (e < n && cell_of_[order[e]] == cell_of_[order[b]]) ++e;
-        if (e - b > 1)
-            std::sort(order.begin() + b, order.begin() + e, [&](std::uint32_t l, std::uint32_t r) {
-                return x[l] < x[r] || (x[l] == x[r] && l < r);
-            });
-        b = e;
+    {
+        std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) order[next[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     }
+    // within each cell by x (ties by index, so the order is deterministic)
+    parallel_blocks(ncell, 1024, [&](std::size_t c0, std::size_t c1) {
+        for (std::size_t c = c0; c < c1; ++c)
+            if (start[c + 1] - start[c] > 1)
+                std::sort(order.begin() + start[c], order.begin() + start[c + 1], [&](std::uint32_t l, std::uint32_t r) {
+                    return x[l] < x[r] || (x[l] == x[r] && l < r);
+                });
+    });
     return order;
 }
 
@@ -68,13 +70,11 @@ void NeighbourSearch::build(const Real* x, const Real* y, const Real* z, std::si
     cell_start_.assign(ncell + 1, 0);
     xkey_.assign(x, x + n);
     drift_ = 0;
+    parallel_for(n, [&](std::size_t i) { cell_of_[i] = cell_index(x[i], y[i], z[i]); });
     for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t c = static_cast<std::uint32_t>(
-            (static_cast<std::size_t>(cell_coord(z[i], 2)) * nc_[1] + cell_coord(y[i], 1)) * nc_[0] +
-            cell_coord(x[i], 0));
+        const std::uint32_t c = cell_of_[i];
         if (i > 0 && (c < cell_of_[i - 1] || (c == cell_of_[i - 1] && x[i] < x[i - 1])))
             throw std::logic_error("neighbour search: build() needs points sorted by sort_order()");
-        cell_of_[i] = c;
         ++cell_start_[c + 1];
     }
     for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];

@@ -1,5 +1,7 @@
 #include "debrisflow/core/particles.hpp"
 
+#include "debrisflow/core/parallel.hpp"
+
 namespace debrisflow {
 
 std::size_t ParticleSet::count(Kind k) const {
@@ -34,7 +36,7 @@ namespace {
 template <class T>
 void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
     tmp.resize(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
+    parallel_for(order.size(), [&](std::size_t i) { tmp[i] = v[order[i]]; });
     v.swap(tmp);
 }
 }  // namespace

@@ -14,7 +14,6 @@ namespace debrisflow {
 
 namespace {
 
-using simd::Block;
 using simd::MaskV;
 using simd::RealV;
 namespace stdx = simd::stdx;
@@ -316,11 +315,11 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         RealV dri = 0, li[9];
         for (auto& v : li) v = 0;
         search_.for_each_half_range(i, fd.x, fd.y, fd.z, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
-            simd::for_each_block(begin, end, [&](const Block& b) DEBRISFLOW_INLINE {
+            simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
                 const RealV dx = qx - b.load(fd.x), dy = qy - b.load(fd.y), dz = qz - b.load(fd.z);
                 const RealV r2 = dx * dx + dy * dy + dz * dz;
                 const RealV fluid_j = b.load(fd.fluid);  // 1 fluid, 0 boundary
-                MaskV m = (r2 < c.s2) && b.valid;
+                MaskV m = (r2 < c.s2) && b.valid();
                 if (!fluid_i) m = m && (fluid_j > Real(0));  // walls do not move: wall pairs add nothing
                 if (stdx::none_of(m)) return;
                 local_pairs += static_cast<std::uint64_t>(stdx::popcount(m));
@@ -424,10 +423,10 @@ void Solver::pass_momentum(const Grad& grad) {
         for (int a = 0; a < 9; ++a) li[a] = c.L[a][i];
         RealV fx = 0, fy = 0, fz = 0;
         search_.for_each_half_range(i, fd.x, fd.y, fd.z, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
-            simd::for_each_block(begin, end, [&](const Block& b) DEBRISFLOW_INLINE {
+            simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
                 const RealV dx = qx - b.load(fd.x), dy = qy - b.load(fd.y), dz = qz - b.load(fd.z);
                 const RealV r2 = dx * dx + dy * dy + dz * dz;
-                MaskV m = (r2 < c.s2) && b.valid;
+                MaskV m = (r2 < c.s2) && b.valid();
                 if (!fluid_i) m = m && (b.load(fd.fluid) > Real(0));  // wall-wall pairs do nothing
                 if (stdx::none_of(m)) return;
                 local_pairs += static_cast<std::uint64_t>(stdx::popcount(m));
@@ -566,9 +565,11 @@ void Solver::check_state() {
 void Solver::step() {
     sort_and_bin();
     const std::size_t n = ps_.size();
-    x0_ = ps_.x; y0_ = ps_.y; z0_ = ps_.z;
-    vx0_ = ps_.vx; vy0_ = ps_.vy; vz0_ = ps_.vz;
-    rho0_ = ps_.rho;
+    parallel_for(n, [&](std::size_t i) {
+        x0_[i] = ps_.x[i]; y0_[i] = ps_.y[i]; z0_[i] = ps_.z[i];
+        vx0_[i] = ps_.vx[i]; vy0_[i] = ps_.vy[i]; vz0_[i] = ps_.vz[i];
+        rho0_[i] = ps_.rho[i];
+    });
 
     // Forces at t^n give the step size and the predictor.
     evaluate();

@@ -103,6 +103,8 @@ public:
 
     /// Cell coordinate of a position along axis a (clamped into the grid).
     int cell_coord(double v, int a) const;
+    /// Cell index of a point (clamped into the grid).
+    std::uint32_t cell_index(Real x, Real y, Real z) const;
     /// (ix, iy, iz) of cell index c = ix + nx (iy + ny iz).
     std::array<int, 3> cell_coords(std::uint32_t c) const {
         const std::uint32_t nx = static_cast<std::uint32_t>(nc_[0]), ny = static_cast<std::uint32_t>(nc_[1]);

@@ -35,42 +35,46 @@ inline RealV select(const MaskV& m, const RealV& r) {
     return out;
 }
 
-/// Lanes [j0, j0 + n) of an index range, n <= kLanes. A whole block loads and stores plainly;
-/// the last, partial block of a range touches only its n lanes, so it never reads or writes
-/// an element past the range (another thread may own it). Lanes past n hold a copy of
-/// element j0, so whatever is computed in them stays finite; `valid` marks the real lanes.
-struct Block {
-    std::uint32_t j0, n;
-    MaskV valid;
-
-    Block(std::uint32_t j0_, std::uint32_t n_)
-        : j0(j0_), n(n_), valid(RealV([](auto l) { return static_cast<Real>(l); }) < static_cast<Real>(n_)) {}
-
-    RealV load(const Real* a) const {
-        if (n == kLanes) return RealV(a + j0, stdx::element_aligned);
-        RealV v(a[j0]);
-        stdx::where(valid, v).copy_from(a + j0, stdx::element_aligned);
-        return v;
-    }
-    /// a[j0 + l] += v[l] for the real lanes.
+/// The lanes [j0, j0 + kLanes) of an index range: plain vector loads and stores.
+struct FullBlock {
+    std::uint32_t j0;
+    static MaskV valid() { return MaskV(true); }
+    RealV load(const Real* a) const { return RealV(a + j0, stdx::element_aligned); }
+    /// a[j0 + l] += v[l]
     void add_to(Real* a, const RealV& v) const {
-        if (n == kLanes) {
-            RealV t(a + j0, stdx::element_aligned);
-            t += v;
-            t.copy_to(a + j0, stdx::element_aligned);
-            return;
-        }
-        RealV t = 0;
-        stdx::where(valid, t).copy_from(a + j0, stdx::element_aligned);
+        RealV t(a + j0, stdx::element_aligned);
         t += v;
-        stdx::where(valid, t).copy_to(a + j0, stdx::element_aligned);
+        t.copy_to(a + j0, stdx::element_aligned);
     }
 };
 
-/// Calls f(Block) over [begin, end) in blocks of kLanes.
+/// The last, partial block of a range: lanes [j0, j0 + n), n < kLanes. It touches only its n
+/// lanes (masked loads and stores), so it never reads or writes an element past the range
+/// (another thread may own it). Lanes past n hold a copy of element j0, so whatever is computed
+/// in them stays finite; valid() marks the real lanes.
+struct TailBlock {
+    std::uint32_t j0, n;
+    MaskV valid() const { return RealV([](auto l) { return static_cast<Real>(l); }) < static_cast<Real>(n); }
+    RealV load(const Real* a) const {
+        RealV v(a[j0]);
+        stdx::where(valid(), v).copy_from(a + j0, stdx::element_aligned);
+        return v;
+    }
+    void add_to(Real* a, const RealV& v) const {
+        const MaskV m = valid();
+        RealV t = 0;
+        stdx::where(m, t).copy_from(a + j0, stdx::element_aligned);
+        t += v;
+        stdx::where(m, t).copy_to(a + j0, stdx::element_aligned);
+    }
+};
+
+/// Calls f(block) over [begin, end): FullBlocks, then a TailBlock for the rest (f is generic).
 template <class F>
 DEBRISFLOW_INLINE inline void for_each_block(std::uint32_t begin, std::uint32_t end, const F& f) {
-    for (std::uint32_t j0 = begin; j0 < end; j0 += kLanes) f(Block(j0, end - j0 < kLanes ? end - j0 : kLanes));
+    std::uint32_t j0 = begin;
+    for (; j0 + kLanes <= end; j0 += kLanes) f(FullBlock{j0});
+    if (j0 < end) f(TailBlock{j0, end - j0});
 }
 
 }  // namespace debrisflow::simd
