@@ -11,3 +11,6 @@ add_library(debrisflow_core
 )
 target_include_directories(debrisflow_core PUBLIC include)
 target_link_libraries(debrisflow_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# errno is never read: without it the compiler may hoist, merge and vectorise the math calls of
+# the per-particle laws (sin/cos of the friction angle, the power term).
+target_compile_options(debrisflow_core PRIVATE -fno-math-errno)

@@ -79,36 +79,44 @@ void check_against_brute_force(const Domain& dom, double support, std::size_t n,
         pairs += brute.size();
         all_pairs[i] = brute;
     }
-    // the half stencil visits every unordered pair exactly once
-    std::map<std::pair<std::size_t, std::size_t>, int> seen;
-    for (std::size_t i = 0; i < n; ++i)
-        ns.for_each_half_neighbour(i, s.x.data(), s.y.data(), s.z.data(), [&](std::size_t j, Real, Real, Real, Real) {
-            ++seen[{std::min(i, j), std::max(i, j)}];
-        });
-    std::size_t expected = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j : all_pairs[i])
-            if (j > i) {
-                ++expected;
-                EXPECT_EQ((seen[{i, j}]), 1) << i << "," << j;
-            }
-    // the candidate ranges of the vectorised loops, screened, give the same pairs
-    std::map<std::pair<std::size_t, std::size_t>, int> ranged;
-    const Real s2 = static_cast<Real>(support * support);
-    for (std::size_t i = 0; i < n; ++i)
-        ns.for_each_half_range(i, s.x.data(), s.y.data(), s.z.data(),
-                               [&](std::uint32_t b, std::uint32_t e, Real qx, Real qy, Real qz) {
-            EXPECT_LT(b, e);
-            for (std::uint32_t j = b; j < e; ++j) {
-                const Real dx = qx - s.x[j], dy = qy - s.y[j], dz = qz - s.z[j];
-                if (dx * dx + dy * dy + dz * dz < s2) ++ranged[{std::min<std::size_t>(i, j), std::max<std::size_t>(i, j)}];
-            }
-        });
-    EXPECT_EQ(ranged, seen);
-    std::size_t visited = 0;
-    for (const auto& [k, v] : seen) visited += v;
-    // pairs within float rounding of the support radius were dropped from the oracle above
-    EXPECT_LE(visited - expected, expected / 1000 + 2);
+    // the half stencil visits every unordered pair exactly once, along either forward axis,
+    // and the partner lies in the particle's slab along that axis or the next one
+    for (int forward : {2, 1}) {
+        ns.set_forward_axis(forward);
+        const int nf = ns.cells_per_axis()[forward];
+        auto slab = [&](std::size_t p) { return ns.cell_coords(ns.cell_of_point(p))[forward]; };
+        std::map<std::pair<std::size_t, std::size_t>, int> seen;
+        for (std::size_t i = 0; i < n; ++i)
+            ns.for_each_half_neighbour(i, s.x.data(), s.y.data(), s.z.data(), [&](std::size_t j, Real, Real, Real, Real) {
+                ++seen[{std::min(i, j), std::max(i, j)}];
+                const int d = ((slab(j) - slab(i)) % nf + nf) % nf;
+                EXPECT_TRUE(d == 0 || d == 1) << "partner " << d << " slabs ahead along axis " << forward;
+            });
+        std::size_t expected = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j : all_pairs[i])
+                if (j > i) {
+                    ++expected;
+                    EXPECT_EQ((seen[{i, j}]), 1) << i << "," << j;
+                }
+        // the candidate ranges of the vectorised loops, screened, give the same pairs
+        std::map<std::pair<std::size_t, std::size_t>, int> ranged;
+        const Real s2 = static_cast<Real>(support * support);
+        for (std::size_t i = 0; i < n; ++i)
+            ns.for_each_half_range(i, s.x.data(), s.y.data(), s.z.data(),
+                                   [&](std::uint32_t b, std::uint32_t e, Real qx, Real qy, Real qz) {
+                EXPECT_LT(b, e);
+                for (std::uint32_t j = b; j < e; ++j) {
+                    const Real dx = qx - s.x[j], dy = qy - s.y[j], dz = qz - s.z[j];
+                    if (dx * dx + dy * dy + dz * dz < s2) ++ranged[{std::min<std::size_t>(i, j), std::max<std::size_t>(i, j)}];
+                }
+            });
+        EXPECT_EQ(ranged, seen);
+        std::size_t visited = 0;
+        for (const auto& [k, v] : seen) visited += v;
+        // pairs within float rounding of the support radius were dropped from the oracle above
+        EXPECT_LE(visited - expected, expected / 1000 + 2);
+    }
     EXPECT_GT(pairs, n * 5) << "cloud too sparse to test anything";
 }
 

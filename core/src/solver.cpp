@@ -182,15 +182,17 @@ Solver::Fields Solver::fields() const {
 }
 
 // Both passes visit every pair once (half stencil) and add its contribution to both
-// particles. Along any axis a pair partner lies in the cell slab of the particle or the next
-// one on either side. The active particles are therefore cut along one axis into groups of
-// whole slabs, each at least two slabs thick: groups of one colour (every other group) never
-// write to the same particle, so they run in parallel, the colours one after the other. Every
-// particle is written by at most one group of each colour, and the groups do not depend on
-// the thread count, so it receives its contributions in the same order whatever that is. The
-// axis is the one along which the active particles occupy the most slabs (a flow on terrain:
-// along the flow, not through its depth), and the groups hold about equal numbers of
-// particles, so the threads get even shares. (Blocks cut along two axes, tried, were no faster.)
+// particles. The active particles are cut along one axis into groups of whole cell slabs;
+// groups of one colour (every other group) never write to the same particle, so they run in
+// parallel, the colours one after the other. Along the half stencil's forward axis (y or z) a
+// pair partner lies in the particle's slab or the next one, so groups one slab thick suffice;
+// along x (rows run along x, it cannot be the forward axis) partners lie on either side and
+// groups are at least two slabs thick. Every particle is written by at most one group of each
+// colour, and the groups do not depend on the thread count, so it receives its contributions
+// in the same order whatever that is. The axis is the one along which the active particles
+// occupy the most slabs (a flow on terrain: along the flow, not through its depth), and the
+// groups hold about equal numbers of particles, so the threads get even shares. (Blocks cut
+// along two axes, tried, were no faster.)
 namespace {
 
 struct AxisGroups {
@@ -200,8 +202,10 @@ struct AxisGroups {
     int colour(std::uint32_t g) const { return odd_ring && g == count - 1 ? 2 : static_cast<int>(g % 2); }
 };
 
-// Consecutive slabs into about `aim` groups of equal particle counts, each at least 2 slabs thick.
-AxisGroups group_slabs(const std::vector<std::uint32_t>& per_slab, std::size_t aim, bool periodic) {
+// Consecutive slabs into about `aim` groups of equal particle counts, each at least min_thick
+// slabs thick.
+AxisGroups group_slabs(const std::vector<std::uint32_t>& per_slab, std::size_t aim, std::size_t min_thick,
+                       bool periodic) {
     AxisGroups out;
     const std::size_t ns = per_slab.size();
     std::size_t total = 0;
@@ -214,7 +218,7 @@ AxisGroups group_slabs(const std::vector<std::uint32_t>& per_slab, std::size_t a
         out.of_slab[s] = g;
         filled += per_slab[s];
         ++thick;
-        if (filled >= target && thick >= 2 && ns - 1 - s >= 2) {  // the rest still makes a group
+        if (filled >= target && thick >= min_thick && ns - 1 - s >= min_thick) {  // the rest makes a group
             ++g;
             filled = 0;
             thick = 0;
@@ -242,8 +246,9 @@ void Solver::colour_groups() {
     int axis = 2;  // ties: z, then y, then x
     for (int a = 1; a >= 0; --a)
         if (occupied[a] > occupied[axis]) axis = a;
-    constexpr std::size_t kGroups = 32;  // the aim; fewer where the axis has fewer slabs
-    const AxisGroups groups = group_slabs(per_slab[axis], kGroups, cfg_.domain.periodic[axis]);
+    constexpr std::size_t kGroups = 64;  // the aim; fewer where the axis has fewer slabs
+    search_.set_forward_axis(axis == 0 ? 2 : axis);
+    const AxisGroups groups = group_slabs(per_slab[axis], kGroups, axis == 0 ? 2 : 1, cfg_.domain.periodic[axis]);
     auto group_of = [&](std::uint32_t i) {
         return groups.of_slab[static_cast<std::size_t>(search_.cell_coords(search_.cell_of_point(i))[axis])];
     };

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "debrisflow/core/domain.hpp"
@@ -50,6 +51,13 @@ public:
         return cell_of_.size() * sizeof(std::uint32_t) + cell_start_.size() * sizeof(std::uint32_t) +
                xkey_.size() * sizeof(Real);
     }
+    /// The forward axis of the half stencil: 2 (z, the default) or 1 (y). Rows run along x, so
+    /// x cannot be one.
+    void set_forward_axis(int axis) {
+        if (axis != 1 && axis != 2) throw std::invalid_argument("neighbour search: forward axis must be y or z");
+        forward_ = axis;
+    }
+    int forward_axis() const { return forward_; }
     /// Points may have moved by up to `drift` since build() (e.g. the half step of a
     /// predictor-corrector); the x-window of each row is widened by it.
     void set_drift(double drift) { drift_ = static_cast<Real>(drift); }
@@ -66,8 +74,9 @@ public:
     void for_each_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const;
 
     /// Half stencil: over all i, every unordered pair {i, j} within the support is visited
-    /// exactly once (from the particle whose cell comes first, or the lower index in one row).
-    /// The neighbours j of i lie in the cell slabs (along z) of i and the next one.
+    /// exactly once (from the particle whose cell comes first along the forward axis, or the
+    /// lower index in one row). The neighbours j of i lie in the cell slab of i along the
+    /// forward axis or the next one (and along the other axes in i's slab or either next one).
     template <class F>
     void for_each_half_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const;
 
@@ -135,6 +144,7 @@ private:
     std::vector<std::uint32_t> cell_start_;
     std::vector<Real> xkey_;  // x at build(): rows are sorted by it
     Real drift_ = 0;
+    int forward_ = 2;
 };
 
 // ---- inline implementation ------------------------------------------------------------------
@@ -142,19 +152,20 @@ private:
 template <class F>
 void NeighbourSearch::for_each_row(int cx, int cy, int cz, bool half, const F& f) const {
     const int nx = nc_[0], ny = nc_[1], nz = nc_[2];
-    // half stencil: rows (dz, dy) = (0, 0), (0, +1), (+1, -1..+1)
-    for (int dz = half ? 0 : -1; dz <= 1; ++dz) {
-        int kz = cz + dz;
-        Real sz = 0;
-        if (kz < 0 || kz >= nz) {
-            if (!domain_.periodic[2]) continue;
-            sz = static_cast<Real>(kz < 0 ? -domain_.length(2) : domain_.length(2));
-            kz = (kz + nz) % nz;
-        }
-        for (int dy = (half && dz == 0) ? 0 : -1; dy <= 1; ++dy) {
+    // Rows run along x; the outer loop walks the half stencil's forward axis (z or y), the inner
+    // the other one. Half stencil: (outer, inner) = (0, 0), (0, +1), (+1, -1..+1).
+    const bool z_outer = forward_ == 2;
+    for (int d_out = half ? 0 : -1; d_out <= 1; ++d_out)
+        for (int d_in = (half && d_out == 0) ? 0 : -1; d_in <= 1; ++d_in) {
+            const int dz = z_outer ? d_out : d_in, dy = z_outer ? d_in : d_out;
             const bool centre = dz == 0 && dy == 0;
-            int ky = cy + dy;
-            Real sy = 0;
+            int kz = cz + dz, ky = cy + dy;
+            Real sz = 0, sy = 0;
+            if (kz < 0 || kz >= nz) {
+                if (!domain_.periodic[2]) continue;
+                sz = static_cast<Real>(kz < 0 ? -domain_.length(2) : domain_.length(2));
+                kz = (kz + nz) % nz;
+            }
             if (ky < 0 || ky >= ny) {
                 if (!domain_.periodic[1]) continue;
                 sy = static_cast<Real>(ky < 0 ? -domain_.length(1) : domain_.length(1));
@@ -170,7 +181,6 @@ void NeighbourSearch::for_each_row(int cx, int cy, int cz, bool half, const F& f
                 if (x1 >= nx) f(Row{cell_start_[base], cell_start_[base + 1], lx, sy, sz, ky, kz, centre});
             }
         }
-    }
 }
 
 // Distance from v to the extent [lo, hi] of cell k along axis a, widened by the drift and a
