@@ -53,13 +53,24 @@ std::vector<std::uint32_t> NeighbourSearch::sort_order(const Real* x, const Real
         std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
         for (std::size_t i = 0; i < n; ++i) order[next[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     }
-    // within each cell by x (ties by index, so the order is deterministic)
+    // within each cell by x (ties by index, so the order is deterministic). The points were
+    // sorted so at the last step and moved little: each cell arrives nearly sorted, which an
+    // insertion sort finishes in about linear time (large cells, as at the first step of a
+    // run, take std::sort).
+    auto before = [&](std::uint32_t l, std::uint32_t r) { return x[l] < x[r] || (x[l] == x[r] && l < r); };
     parallel_blocks(ncell, 1024, [&](std::size_t c0, std::size_t c1) {
-        for (std::size_t c = c0; c < c1; ++c)
-            if (start[c + 1] - start[c] > 1)
-                std::sort(order.begin() + start[c], order.begin() + start[c + 1], [&](std::uint32_t l, std::uint32_t r) {
-                    return x[l] < x[r] || (x[l] == x[r] && l < r);
-                });
+        for (std::size_t c = c0; c < c1; ++c) {
+            if (start[c + 1] - start[c] > 128) {
+                std::sort(order.begin() + start[c], order.begin() + start[c + 1], before);
+                continue;
+            }
+            for (std::uint32_t k = start[c] + 1; k < start[c + 1]; ++k) {
+                const std::uint32_t v = order[k];
+                std::uint32_t q = k;
+                for (; q > start[c] && before(v, order[q - 1]); --q) order[q] = order[q - 1];
+                order[q] = v;
+            }
+        }
     });
     return order;
 }

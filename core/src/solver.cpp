@@ -88,7 +88,7 @@ void Solver::resize_work_arrays() {
 void Solver::carry_outputs(const std::vector<std::uint32_t>& order) {
     std::vector<Real> tmp(order.size());
     for (auto* v : {&mu_, &gd_}) {
-        for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = (*v)[order[i]];
+        parallel_for(order.size(), [&](std::size_t i) { tmp[i] = (*v)[order[i]]; });
         v->swap(tmp);
         tmp.resize(order.size());
     }

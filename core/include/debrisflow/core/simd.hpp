@@ -1,7 +1,8 @@
 #pragma once
 // SIMD for the pair loops: std::experimental::simd (ISO/IEC TS 19570:2018, Parallelism TS v2;
-// libstdc++ >= 11). RealV holds as many Real lanes as the target's vector registers: 8 with
-// AVX2 (-march=x86-64-v3), 4 with SSE (x86-64-v2). The pair loops run over the contiguous
+// libstdc++ >= 11). RealV holds as many Real lanes as the target's vector registers: 16 with
+// AVX-512 (-march=x86-64-v4), 8 with AVX2 (x86-64-v3), 4 with SSE (x86-64-v2); CMake picks the
+// level of the building machine (docs/performance.md). The pair loops run over the contiguous
 // candidate ranges of NeighbourSearch::for_each_half_range() a block of lanes at a time, so
 // every load and store of the partner's fields is a plain vector access (no gather/scatter).
 #include <cstdint>
