@@ -13,24 +13,20 @@ endif()
 # for SIMD (core/include/debrisflow/core/simd.hpp) and take 16 float lanes with x86-64-v4
 # (AVX-512), 8 with v3 (AVX2, FMA), 4 with v2 (SSE4.2). The build is for the machine that builds
 # it, as in CI; to build for other machines set DEBRISFLOW_ARCH_FLAGS (e.g. -march=x86-64-v2).
+# Sets VAR if the building CPU has every one of the __builtin_cpu_supports features given.
+function(debrisflow_host_has var)
+  set(test "1")
+  foreach(feature IN LISTS ARGN)
+    string(APPEND test " && __builtin_cpu_supports(\"${feature}\")")
+  endforeach()
+  include(CheckCXXSourceRuns)
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return (${test}) ? 0 : 1; }" ${var})
+endfunction()
 if(NOT DEFINED DEBRISFLOW_ARCH_FLAGS)
   set(_level "-march=x86-64-v2")
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-    include(CheckCXXSourceRuns)
-    check_cxx_source_runs([=[
-      int main() {
-        __builtin_cpu_init();
-        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-               __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("f16c") &&
-               __builtin_cpu_supports("movbe") ? 0 : 1;
-      }]=] DEBRISFLOW_HOST_X86_64_V3)
-    check_cxx_source_runs([=[
-      int main() {
-        __builtin_cpu_init();
-        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-               __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-               __builtin_cpu_supports("avx512cd") ? 0 : 1;
-      }]=] DEBRISFLOW_HOST_X86_64_V4)
+    debrisflow_host_has(DEBRISFLOW_HOST_X86_64_V3 avx2 fma bmi2 f16c movbe)
+    debrisflow_host_has(DEBRISFLOW_HOST_X86_64_V4 avx512f avx512bw avx512dq avx512vl avx512cd)
     if(DEBRISFLOW_HOST_X86_64_V3)
       set(_level "-march=x86-64-v3")
       if(DEBRISFLOW_HOST_X86_64_V4)
