@@ -1,9 +1,11 @@
 // Kernel normalisation (integral of W = 1) and gradient properties, against exact values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "debrisflow/core/kernel.hpp"
+#include "debrisflow/core/kernel_gradient_simd.hpp"
 
 using namespace debrisflow;
 
@@ -50,6 +52,30 @@ TEST(Kernel, GradientMatchesFiniteDifference) {
             const double dwdr = (k.w(r + e) - k.w(r - e)) / (2 * e);
             EXPECT_NEAR(k.grad_factor(r) * r, dwdr, 1e-6 * std::abs(dwdr) + 1e-9) << kernel_name(t) << " q=" << q;
             EXPECT_LT(k.grad_factor(r), 0.0);
+        }
+    }
+}
+
+// The per-lane gradient factors of the pair loops against the kernels' own (double) ones, over
+// the whole support including r = 0 and both branches of the cubic spline. Single precision:
+// within 1e-6 of the kernel's largest |F| (at r = 0); near r = 2h, where F -> 0, 2 - q cancels
+// and only that absolute bound is meaningful.
+TEST(Kernel, SimdGradientFactorsMatchTheKernels) {
+    const double h = 0.05;
+    const simd::WendlandC2Gradient wendland(h);
+    const simd::CubicSplineGradient cubic(h);
+    const double scale_w = std::abs(Kernel{KernelType::WendlandC2, h}.grad_factor(0.0));
+    const double scale_c = std::abs(Kernel{KernelType::CubicSpline, h}.grad_factor(0.0));
+    for (double q0 = 0.0; q0 < 2.0; q0 += 0.1) {
+        // lanes q0, q0 + 0.01, ... (all below 2)
+        const simd::RealV r([&](auto l) { return static_cast<Real>(std::min(q0 + 0.01 * double(l), 1.999) * h); });
+        const simd::RealV gw = wendland(r), gc = cubic(r);
+        for (std::size_t l = 0; l < simd::RealV::size(); ++l) {
+            const double rl = double(r[l]);
+            const double ew = Kernel{KernelType::WendlandC2, h}.grad_factor(rl);
+            const double ec = Kernel{KernelType::CubicSpline, h}.grad_factor(rl);
+            EXPECT_NEAR(double(gw[l]), ew, 1e-6 * scale_w) << "Wendland r=" << rl;
+            EXPECT_NEAR(double(gc[l]), ec, 1e-6 * scale_c) << "cubic r=" << rl;
         }
     }
 }

@@ -7,6 +7,7 @@
 
 #include "debrisflow/core/equation_of_state_tait.hpp"
 #include "debrisflow/core/parallel.hpp"
+#include "debrisflow/core/kernel_gradient_simd.hpp"
 #include "debrisflow/core/simd.hpp"
 #include "debrisflow/core/strain_rate.hpp"
 
@@ -18,32 +19,8 @@ using simd::MaskV;
 using simd::RealV;
 namespace stdx = simd::stdx;
 
-// Gradient factors F(r) = (dW/dr)/r in single precision, a block of lanes at a time (lanes
-// beyond the support are masked by the caller).
-struct WendlandGrad {
-    Real inv_h, k;  // k = -105/(16 pi h^5)
-    explicit WendlandGrad(double h)
-        : inv_h(static_cast<Real>(1.0 / h)), k(static_cast<Real>(-105.0 / (16.0 * M_PI * std::pow(h, 5)))) {}
-    RealV operator()(const RealV& r) const {
-        const RealV a = Real(1) - Real(0.5) * r * inv_h;
-        return k * a * a * a;
-    }
-};
-// cubic_spline::grad_factor() per lane: for q < 1 the factor (-3 q + 9/4 q^2)/(q h) is written
-// as (-3 + 9/4 q)/h, which is also its limit at q = 0.
-struct CubicGrad {
-    Real inv_h, s;  // s = 1/(pi h^5)
-    explicit CubicGrad(double h)
-        : inv_h(static_cast<Real>(1.0 / h)), s(static_cast<Real>(1.0 / (M_PI * std::pow(h, 5)))) {}
-    RealV operator()(const RealV& r) const {
-        const RealV q = r * inv_h;
-        const RealV a = Real(2) - q;
-        RealV g = Real(-0.75) * s * a * a / q;
-        stdx::where(q < Real(1), g) = s * (Real(-3) + Real(2.25) * q);
-        stdx::where(q >= Real(2), g) = Real(0);
-        return g;
-    }
-};
+using WendlandGrad = simd::WendlandC2Gradient;
+using CubicGrad = simd::CubicSplineGradient;
 
 // Boundary particles within this distance of a fluid particle at the start of a step are
 // active: the support plus the largest predictor drift, 0.5 dt |v| <= 0.5 cfl h (the acoustic
