@@ -1,7 +1,5 @@
 #include "debrisflow/core/particles.hpp"
 
-#include "debrisflow/core/parallel.hpp"
-
 namespace debrisflow {
 
 std::size_t ParticleSet::count(Kind k) const {
@@ -32,24 +30,16 @@ void ParticleSet::add(double px, double py, double pz, double mass_, double rho_
     body.push_back(body_);
 }
 
-namespace {
-template <class T>
-void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
-    tmp.resize(order.size());
-    parallel_for(order.size(), [&](std::size_t i) { tmp[i] = v[order[i]]; });
-    v.swap(tmp);
-}
-}  // namespace
 
 void ParticleSet::permute(const std::vector<std::uint32_t>& order) {
     std::vector<Real> tr;
-    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &rho, &p, &mass}) permute_one(*v, order, tr);
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &rho, &p, &mass}) permute_array(*v, order, tr);
     std::vector<Kind> tk;
-    permute_one(kind, order, tk);
+    permute_array(kind, order, tk);
     std::vector<std::uint16_t> tb;
-    permute_one(body, order, tb);
+    permute_array(body, order, tb);
     std::vector<std::uint32_t> ti;
-    permute_one(id, order, ti);
+    permute_array(id, order, ti);
 }
 
 double ParticleSet::total_mass() const {

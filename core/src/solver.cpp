@@ -19,9 +19,6 @@ using simd::MaskV;
 using simd::RealV;
 namespace stdx = simd::stdx;
 
-using WendlandGrad = simd::WendlandC2Gradient;
-using CubicGrad = simd::CubicSplineGradient;
-
 // Boundary particles within this distance of a fluid particle at the start of a step are
 // active: the support plus the largest predictor drift, 0.5 dt |v| <= 0.5 cfl h (the acoustic
 // limit dt <= cfl h / (Cs + |v|) bounds it whatever the speed).
@@ -63,12 +60,8 @@ void Solver::resize_work_arrays() {
 // mu_ and gd_ are outputs of the last evaluation: they follow the particles through a
 // reordering (new[i] = old[order[i]]).
 void Solver::carry_outputs(const std::vector<std::uint32_t>& order) {
-    std::vector<Real> tmp(order.size());
-    for (auto* v : {&mu_, &gd_}) {
-        parallel_for(order.size(), [&](std::size_t i) { tmp[i] = (*v)[order[i]]; });
-        v->swap(tmp);
-        tmp.resize(order.size());
-    }
+    std::vector<Real> scratch;
+    for (auto* v : {&mu_, &gd_}) permute_array(*v, order, scratch);
 }
 
 // Open boundaries: fluid particles outside the domain along a non-periodic axis leave the run.
@@ -476,11 +469,11 @@ void Solver::pass_momentum(const Grad& grad) {
 void Solver::evaluate() {
     parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
     if (kernel_.type == KernelType::WendlandC2) {
-        const WendlandGrad g(kernel_.h);
+        const simd::WendlandC2Gradient g(kernel_.h);
         pass_strain_and_continuity(g);
         pass_momentum(g);
     } else {
-        const CubicGrad g(kernel_.h);
+        const simd::CubicSplineGradient g(kernel_.h);
         pass_strain_and_continuity(g);
         pass_momentum(g);
     }

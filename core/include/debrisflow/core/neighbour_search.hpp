@@ -22,14 +22,9 @@
 #include <vector>
 
 #include "debrisflow/core/domain.hpp"
+#include "debrisflow/core/force_inline.hpp"
 #include "debrisflow/core/real.hpp"
 
-// Pair functors run once per neighbour pair: they must be inlined into the scan loop.
-#if defined(__GNUC__)
-#define DEBRISFLOW_INLINE __attribute__((always_inline))
-#else
-#define DEBRISFLOW_INLINE
-#endif
 
 namespace debrisflow {
 
@@ -57,7 +52,6 @@ public:
         if (axis != 1 && axis != 2) throw std::invalid_argument("neighbour search: forward axis must be y or z");
         forward_ = axis;
     }
-    int forward_axis() const { return forward_; }
     /// Points may have moved by up to `drift` since build() (e.g. the half step of a
     /// predictor-corrector); the x-window of each row is widened by it.
     void set_drift(double drift) { drift_ = static_cast<Real>(drift); }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "debrisflow/core/parallel.hpp"
+
 #include "debrisflow/core/real.hpp"
 
 namespace debrisflow {
@@ -31,5 +33,13 @@ struct ParticleSet {
     void permute(const std::vector<std::uint32_t>& order);
     double total_mass() const;
 };
+
+/// Reorders one array: v_new[i] = v[order[i]], in parallel; `scratch` is reused storage.
+template <class T>
+void permute_array(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+    scratch.resize(order.size());
+    parallel_for(order.size(), [&](std::size_t i) { scratch[i] = v[order[i]]; });
+    v.swap(scratch);
+}
 
 }  // namespace debrisflow

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <experimental/simd>
 
-#include "debrisflow/core/neighbour_search.hpp"  // DEBRISFLOW_INLINE
+#include "debrisflow/core/force_inline.hpp"
 #include "debrisflow/core/real.hpp"
 
 namespace debrisflow::simd {
