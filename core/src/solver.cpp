@@ -19,6 +19,27 @@ using simd::MaskV;
 using simd::RealV;
 namespace stdx = simd::stdx;
 
+// One block of candidates, screened: the offsets x_i - x_j, r^2, the partner's fluid flag and
+// the lanes that make a pair (inside the support; for a wall particle, fluid partners only:
+// walls do not move, wall-wall pairs add nothing).
+struct BlockPairs {
+    RealV dx, dy, dz, r2, fluid_j;
+    MaskV m;
+};
+template <class Block>
+DEBRISFLOW_INLINE inline BlockPairs screen_block(const Block& b, Real qx, Real qy, Real qz, bool fluid_i, Real s2,
+                                                 const Real* x, const Real* y, const Real* z, const Real* fluid) {
+    BlockPairs p;
+    p.dx = qx - b.load(x);
+    p.dy = qy - b.load(y);
+    p.dz = qz - b.load(z);
+    p.r2 = p.dx * p.dx + p.dy * p.dy + p.dz * p.dz;
+    p.fluid_j = b.load(fluid);  // 1 fluid, 0 boundary
+    p.m = (p.r2 < s2) && b.valid();
+    if (!fluid_i) p.m = p.m && (p.fluid_j > Real(0));
+    return p;
+}
+
 // Boundary particles within this distance of a fluid particle at the start of a step are
 // active: the support plus the largest predictor drift, 0.5 dt |v| <= 0.5 cfl h (the acoustic
 // limit dt <= cfl h / (Cs + |v|) bounds it whatever the speed).
@@ -291,14 +312,11 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         for (auto& v : li) v = 0;
         search_.for_each_half_range(i, fd.x, fd.y, fd.z, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
             simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
-                const RealV dx = qx - b.load(fd.x), dy = qy - b.load(fd.y), dz = qz - b.load(fd.z);
-                const RealV r2 = dx * dx + dy * dy + dz * dz;
-                const RealV fluid_j = b.load(fd.fluid);  // 1 fluid, 0 boundary
-                MaskV m = (r2 < c.s2) && b.valid();
-                if (!fluid_i) m = m && (fluid_j > Real(0));  // walls do not move: wall pairs add nothing
-                if (stdx::none_of(m)) return;
-                local_pairs += static_cast<std::uint64_t>(stdx::popcount(m));
-                const RealV f = simd::select(m, c.grad(simd::sqrt(r2)));
+                const BlockPairs p = screen_block(b, qx, qy, qz, fluid_i, c.s2, fd.x, fd.y, fd.z, fd.fluid);
+                if (stdx::none_of(p.m)) return;
+                local_pairs += static_cast<std::uint64_t>(stdx::popcount(p.m));
+                const RealV &dx = p.dx, &dy = p.dy, &dz = p.dz, &r2 = p.r2, &fluid_j = p.fluid_j;
+                const RealV f = simd::select(p.m, c.grad(simd::sqrt(r2)));
                 const RealV volj = b.load(fd.volume), rhoj = b.load(fd.rho);
                 const RealV dux = vxi - b.load(fd.vx), duy = vyi - b.load(fd.vy), duz = vzi - b.load(fd.vz);
                 const RealV fdot = f * (dux * dx + duy * dy + duz * dz);  // (u_i - u_j) . grad_i W
@@ -399,13 +417,11 @@ void Solver::pass_momentum(const Grad& grad) {
         RealV fx = 0, fy = 0, fz = 0;
         search_.for_each_half_range(i, fd.x, fd.y, fd.z, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
             simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
-                const RealV dx = qx - b.load(fd.x), dy = qy - b.load(fd.y), dz = qz - b.load(fd.z);
-                const RealV r2 = dx * dx + dy * dy + dz * dz;
-                MaskV m = (r2 < c.s2) && b.valid();
-                if (!fluid_i) m = m && (b.load(fd.fluid) > Real(0));  // wall-wall pairs do nothing
-                if (stdx::none_of(m)) return;
-                local_pairs += static_cast<std::uint64_t>(stdx::popcount(m));
-                const RealV f = simd::select(m, c.grad(simd::sqrt(r2)));
+                const BlockPairs p = screen_block(b, qx, qy, qz, fluid_i, c.s2, fd.x, fd.y, fd.z, fd.fluid);
+                if (stdx::none_of(p.m)) return;
+                local_pairs += static_cast<std::uint64_t>(stdx::popcount(p.m));
+                const RealV &dx = p.dx, &dy = p.dy, &dz = p.dz, &r2 = p.r2;
+                const RealV f = simd::select(p.m, c.grad(simd::sqrt(r2)));
                 const RealV rhoj = b.load(fd.rho);
                 const RealV dux = vxi - b.load(fd.vx), duy = vyi - b.load(fd.vy), duz = vzi - b.load(fd.vz);
                 // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
