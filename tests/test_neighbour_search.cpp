@@ -38,9 +38,10 @@ double image(double d, const Domain& dom, int a) {
 }
 
 // `spread`: the box the points are drawn from when it differs from the search domain (points
-// outside a non-periodic domain are binned into its edge cells).
-void check_against_brute_force(const Domain& dom, double support, std::size_t n, unsigned seed,
-                               const Domain* spread = nullptr) {
+// outside a non-periodic domain are binned into its edge cells). Returns the x slices per cell
+// the search used.
+int check_against_brute_force(const Domain& dom, double support, std::size_t n, unsigned seed,
+                              const Domain* spread = nullptr) {
     Cloud c = random_cloud(n, spread ? *spread : dom, seed);
     NeighbourSearch ns(dom, support);
     const auto order = ns.sort_order(c.x.data(), c.y.data(), c.z.data(), n);
@@ -118,6 +119,7 @@ void check_against_brute_force(const Domain& dom, double support, std::size_t n,
         EXPECT_LE(visited - expected, expected / 1000 + 2);
     }
     EXPECT_GT(pairs, n * 5) << "cloud too sparse to test anything";
+    return ns.x_bins();
 }
 
 }  // namespace
@@ -126,7 +128,17 @@ TEST(NeighbourSearch, EqualsBruteForceWithoutPeriodicity) {
     Domain d;
     d.lo = {-0.3, 0.1, 0.0};
     d.hi = {0.5, 0.6, 0.35};
-    check_against_brute_force(d, 0.07, 3000, 1);
+    EXPECT_GT(check_against_brute_force(d, 0.07, 3000, 1), 8);  // rows cut into x slices
+}
+
+// A cloud in a corner of a large grid: one x slice per cell (the sparse-grid setting).
+TEST(NeighbourSearch, EqualsBruteForceInASparseGrid) {
+    Domain d;
+    d.lo = {0.0, 0.0, 0.0};
+    d.hi = {2.0, 2.0, 1.0};
+    Domain corner = d;
+    corner.hi = {0.25, 0.25, 0.25};
+    EXPECT_EQ(check_against_brute_force(d, 0.07, 1500, 3, &corner), 1);
 }
 
 TEST(NeighbourSearch, EqualsBruteForceWithPointsOutsideTheDomain) {
@@ -136,7 +148,7 @@ TEST(NeighbourSearch, EqualsBruteForceWithPointsOutsideTheDomain) {
     Domain wide = d;
     wide.lo = {-0.1, -0.12, -0.05};
     wide.hi = {0.5, 0.42, 0.33};
-    check_against_brute_force(d, 0.07, 3000, 7, &wide);
+    EXPECT_GT(check_against_brute_force(d, 0.07, 3000, 7, &wide), 8);
 }
 
 TEST(NeighbourSearch, EqualsBruteForceWithPeriodicAxes) {
@@ -145,7 +157,7 @@ TEST(NeighbourSearch, EqualsBruteForceWithPeriodicAxes) {
         d.lo = {0.0, 0.0, 0.0};
         d.hi = {0.4, 0.3, 0.25};
         for (int a = 0; a < 3; ++a) d.periodic[a] = (mask >> a) & 1;
-        check_against_brute_force(d, 0.08, 1500, 10 + mask);
+        EXPECT_EQ(check_against_brute_force(d, 0.08, 1500, 10 + mask), 16);
     }
 }
 

@@ -41,54 +41,47 @@ int NeighbourSearch::cell_coord(double v, int a) const {
     return k;
 }
 
-std::vector<std::uint32_t> NeighbourSearch::sort_order(const Real* x, const Real* y, const Real* z, std::size_t n) {
-    const std::size_t ncell = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
-    cell_of_.resize(n);
-    parallel_for(n, [&](std::size_t i) { cell_of_[i] = cell_index(x[i], y[i], z[i]); });
-    std::vector<std::uint32_t> start(ncell + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++start[cell_of_[i] + 1];
-    for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
-    std::vector<std::uint32_t> order(n);
-    {
-        std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-        for (std::size_t i = 0; i < n; ++i) order[next[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    }
-    // within each cell by x (ties by index, so the order is deterministic). The points were
-    // sorted so at the last step and moved little: each cell arrives nearly sorted, which an
-    // insertion sort finishes in about linear time (large cells, as at the first step of a
-    // run, take std::sort).
-    auto before = [&](std::uint32_t l, std::uint32_t r) { return x[l] < x[r] || (x[l] == x[r] && l < r); };
-    parallel_blocks(ncell, 1024, [&](std::size_t c0, std::size_t c1) {
-        for (std::size_t c = c0; c < c1; ++c) {
-            if (start[c + 1] - start[c] > 128) {
-                std::sort(order.begin() + start[c], order.begin() + start[c + 1], before);
-                continue;
-            }
-            for (std::uint32_t k = start[c] + 1; k < start[c + 1]; ++k) {
-                const std::uint32_t v = order[k];
-                std::uint32_t q = k;
-                for (; q > start[c] && before(v, order[q - 1]); --q) order[q] = order[q - 1];
-                order[q] = v;
-            }
-        }
+void NeighbourSearch::compute_keys(const Real* x, const Real* y, const Real* z, std::size_t n) {
+    nbin_ = x_bins_for(n, cell_count());
+    x_lo_ = static_cast<Real>(domain_.lo[0]);
+    slice_inv_ = static_cast<Real>(inv_cell_[0] * nbin_);
+    key_of_.resize(n);
+    const std::uint32_t nx = static_cast<std::uint32_t>(nc_[0]);
+    parallel_for(n, [&](std::size_t i) {
+        const std::uint32_t c = cell_index(x[i], y[i], z[i]);
+        key_of_[i] = key_of(c, static_cast<int>(c % nx), x[i]);
     });
+}
+
+// Keys: cell, then x slice in the cell. A stable counting sort over them is deterministic;
+// inside a slice the points keep their previous order.
+std::vector<std::uint32_t> NeighbourSearch::sort_order(const Real* x, const Real* y, const Real* z, std::size_t n) {
+    compute_keys(x, y, z, n);
+    const std::size_t nkey = cell_count() * static_cast<std::size_t>(nbin_);
+    std::vector<std::uint32_t> start(nkey + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++start[key_of_[i] + 1];
+    for (std::size_t k = 0; k < nkey; ++k) start[k + 1] += start[k];
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[start[key_of_[i]]++] = static_cast<std::uint32_t>(i);
     return order;
 }
 
 void NeighbourSearch::build(const Real* x, const Real* y, const Real* z, std::size_t n) {
-    const std::size_t ncell = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
-    cell_of_.resize(n);
-    cell_start_.assign(ncell + 1, 0);
-    xkey_.assign(x, x + n);
     drift_ = 0;
-    parallel_for(n, [&](std::size_t i) { cell_of_[i] = cell_index(x[i], y[i], z[i]); });
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t c = cell_of_[i];
-        if (i > 0 && (c < cell_of_[i - 1] || (c == cell_of_[i - 1] && x[i] < x[i - 1])))
-            throw std::logic_error("neighbour search: build() needs points sorted by sort_order()");
-        ++cell_start_[c + 1];
-    }
-    for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+    compute_keys(x, y, z, n);
+    const std::size_t nkey = cell_count() * static_cast<std::size_t>(nbin_);
+    key_start_.resize(nkey + 1);
+    // key_start_[k] = the first point with key >= k: point i starts the keys after its
+    // predecessor's up to its own.
+    bool sorted = true;
+    for (std::size_t i = 1; i < n; ++i) sorted = sorted && key_of_[i - 1] <= key_of_[i];
+    if (!sorted) throw std::logic_error("neighbour search: build() needs points sorted by sort_order()");
+    parallel_for(n, [&](std::size_t i) {
+        const std::size_t k0 = i == 0 ? 0 : std::size_t(key_of_[i - 1]) + 1;
+        for (std::size_t k = k0; k <= key_of_[i]; ++k) key_start_[k] = static_cast<std::uint32_t>(i);
+    });
+    for (std::size_t k = n == 0 ? 0 : std::size_t(key_of_[n - 1]) + 1; k <= nkey; ++k)
+        key_start_[k] = static_cast<std::uint32_t>(n);
 }
 
 }  // namespace debrisflow

@@ -7,8 +7,8 @@
 //   1. order = search.sort_order(x, y, z, n);  the caller permutes all its arrays by `order`
 //      (cell-ordered storage: particles of one cell, and of consecutive cells along x, are
 //      contiguous, so each of the 9 (y,z) rows of the stencil is one contiguous index range;
-//      inside a cell they are sorted by x, so a row is sorted by x and only the part of it
-//      within the support along x is scanned);
+//      inside a cell they are ordered by x bin (each cell is cut into x_bins() slices along x),
+//      so the part of a row within the support along x is found by two table lookups);
 //   2. search.build(x, y, z, n) on the sorted arrays;
 //   3. search.for_each_neighbour(i, x, y, z, f) calls f(j, dx, dy, dz, r2) for every j != i with
 //      r2 = |x_i - x_j|^2 < support^2, where (dx, dy, dz) = x_i - x_j with the periodic image.
@@ -40,11 +40,21 @@ public:
     /// Builds the cell index of points already sorted by sort_order().
     void build(const Real* x, const Real* y, const Real* z, std::size_t n);
 
+    /// Slices per cell along x for n points in ncell cells: about one slice per particle row
+    /// when the grid is dense (at most 16, a slice then narrower than a particle spacing at the
+    /// usual h/dp), fewer in sparse grids so the slice table stays within 2 entries per point.
+    static int x_bins_for(std::size_t n, std::size_t ncell) {
+        if (ncell == 0) return 1;
+        const std::size_t most = std::max<std::size_t>(1, (UINT32_MAX - 1) / ncell);  // keys are 32-bit
+        return static_cast<int>(std::clamp<std::size_t>(2 * n / ncell, 1, std::min<std::size_t>(16, most)));
+    }
+    /// Slices per cell along x of the last sort_order()/build().
+    int x_bins() const { return nbin_; }
+
     double support() const { return support_; }
     /// Memory held by the index [bytes].
     std::size_t bytes() const {
-        return cell_of_.size() * sizeof(std::uint32_t) + cell_start_.size() * sizeof(std::uint32_t) +
-               xkey_.size() * sizeof(Real);
+        return key_of_.size() * sizeof(std::uint32_t) + key_start_.size() * sizeof(std::uint32_t);
     }
     /// The forward axis of the half stencil: 2 (z, the default) or 1 (y). Rows run along x, so
     /// x cannot be one.
@@ -55,12 +65,12 @@ public:
     /// Points may have moved by up to `drift` since build() (e.g. the half step of a
     /// predictor-corrector); the x-window of each row is widened by it.
     void set_drift(double drift) { drift_ = static_cast<Real>(drift); }
-    std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
-    std::uint32_t cell_of_point(std::size_t i) const { return cell_of_[i]; }
+    std::size_t cell_count() const { return static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2]; }
+    std::uint32_t cell_of_point(std::size_t i) const { return key_of_[i] / static_cast<std::uint32_t>(nbin_); }
     std::array<int, 3> cells_per_axis() const { return nc_; }
     /// Index range [begin, end) of the points in cell c (after build()).
-    std::uint32_t cell_begin(std::uint32_t c) const { return cell_start_[c]; }
-    std::uint32_t cell_end(std::uint32_t c) const { return cell_start_[c + 1]; }
+    std::uint32_t cell_begin(std::uint32_t c) const { return key_start_[std::size_t(c) * nbin_]; }
+    std::uint32_t cell_end(std::uint32_t c) const { return key_start_[std::size_t(c + 1) * nbin_]; }
     /// The (up to 27) cells around cell c, periodic images resolved; calls f(cell).
     template <class F> void for_each_adjacent_cell(std::uint32_t c, const F& f) const;
 
@@ -82,14 +92,14 @@ public:
     /// for_each_half_neighbour().
     template <class F>
     void for_each_half_range(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const {
-        const auto k = cell_coords(cell_of_[i]);
+        const auto k = cell_coords(cell_of_point(i));
         for_each_range(k[0], k[1], k[2], x[i], y[i], z[i], i, true, static_cast<Real>(support_), f);
     }
 
     /// All j != i closer than `radius` (at most the cell size, see cell_size()).
     template <class F>
     void for_each_within(std::size_t i, double radius, const Real* x, const Real* y, const Real* z, const F& f) const {
-        const auto k = cell_coords(cell_of_[i]);
+        const auto k = cell_coords(cell_of_point(i));
         scan_rows(k[0], k[1], k[2], x[i], y[i], z[i], i, false, x, y, z, f, static_cast<Real>(radius));
     }
     /// Smallest cell edge [m].
@@ -115,12 +125,25 @@ public:
     }
 
 private:
-    struct Row {  // one contiguous index range with the periodic shift of its images
-        std::uint32_t begin, end;
-        Real sx, sy, sz;
-        int ky, kz;   // the row's cell coordinates (after the periodic wrap)
-        bool centre;  // the row through the particle's own cell
+    struct Row {  // cells x0..x1 of one (y, z) row: one contiguous index range
+        std::uint32_t base;  // cell index of x = 0 in the row
+        int x0, x1;
+        Real sx, sy, sz;     // the periodic shift of the row's images
+        int ky, kz;          // the row's cell coordinates (after the periodic wrap)
+        bool centre;         // the row through the particle's own cell
     };
+    /// Sort key of a point in cell c (c = cx + nx (cy + ny cz)): c nbin + its x slice in the cell.
+    std::uint32_t key_of(std::uint32_t c, int cx, Real x) const {
+        const int s = x_slice(x) - cx * nbin_;
+        return c * static_cast<std::uint32_t>(nbin_) + static_cast<std::uint32_t>(s < 0 ? 0 : s >= nbin_ ? nbin_ - 1 : s);
+    }
+    /// Global x slice of a coordinate (slices of all cells along x in a row, from domain lo).
+    int x_slice(Real x) const {
+        const Real t = (x - x_lo_) * slice_inv_;
+        return t <= Real(-1) ? -1 : t >= Real(1 << 30) ? (1 << 30) : static_cast<int>(std::floor(t));
+    }
+    /// Slices for n points, and the key of every point.
+    void compute_keys(const Real* x, const Real* y, const Real* z, std::size_t n);
     template <class F> void for_each_row(int cx, int cy, int cz, bool half, const F& f) const;
     Real gap_to_cell(Real v, int k, int a) const;
     template <class F>
@@ -134,9 +157,10 @@ private:
     double support_;
     std::array<int, 3> nc_{};
     std::array<double, 3> inv_cell_{};
-    std::vector<std::uint32_t> cell_of_;
-    std::vector<std::uint32_t> cell_start_;
-    std::vector<Real> xkey_;  // x at build(): rows are sorted by it
+    std::vector<std::uint32_t> key_of_;    // sort key of each point (cell and x slice)
+    std::vector<std::uint32_t> key_start_; // first point of each key; cell c starts at key c nbin
+    int nbin_ = 1;                          // x slices per cell
+    Real x_lo_ = 0, slice_inv_ = 1;         // slices along x: (x - x_lo) slice_inv
     Real drift_ = 0;
     int forward_ = 2;
 };
@@ -168,11 +192,11 @@ void NeighbourSearch::for_each_row(int cx, int cy, int cz, bool half, const F& f
             const std::uint32_t base = static_cast<std::uint32_t>((kz * ny + ky) * nx);
             const int x0 = cx - 1, x1 = cx + 1;
             const int lo = x0 < 0 ? 0 : x0, hi = x1 >= nx ? nx - 1 : x1;
-            f(Row{cell_start_[base + lo], cell_start_[base + hi + 1], 0, sy, sz, ky, kz, centre});
+            f(Row{base, lo, hi, 0, sy, sz, ky, kz, centre});
             if (domain_.periodic[0]) {
                 const Real lx = static_cast<Real>(domain_.length(0));
-                if (x0 < 0) f(Row{cell_start_[base + nx - 1], cell_start_[base + nx], -lx, sy, sz, ky, kz, centre});
-                if (x1 >= nx) f(Row{cell_start_[base], cell_start_[base + 1], lx, sy, sz, ky, kz, centre});
+                if (x0 < 0) f(Row{base, nx - 1, nx - 1, -lx, sy, sz, ky, kz, centre});
+                if (x1 >= nx) f(Row{base, 0, 0, lx, sy, sz, ky, kz, centre});
             }
         }
 }
@@ -194,23 +218,24 @@ template <class F>
 void NeighbourSearch::for_each_range(int cx, int cy, int cz, Real px, Real py, Real pz, std::size_t self, bool half,
                                      Real radius, const F& f) const {
     const Real r2 = radius * radius;
-    const Real* key = xkey_.data();
+    const std::uint32_t* start = key_start_.data();
+    const std::uint32_t nbin = static_cast<std::uint32_t>(nbin_);
     for_each_row(cx, cy, cz, half, [&](const Row& row) DEBRISFLOW_INLINE {
         // Shifting the point by -shift equals shifting the candidates by +shift.
         const Real qx = px - row.sx, qy = py - row.sy, qz = pz - row.sz;
         // Only the chord of the support sphere through the row's (y, z) cell can hold
         // neighbours: |x_j - q_x| < sqrt(radius^2 - d^2), d the (y, z) distance to the cell
-        // (plus a rounding margin; the row is sorted by build-time x, hence the drift).
+        // (plus a rounding margin; points are binned at their build-time x, hence the drift).
+        // The range is the x slices the chord touches.
         const Real gy = gap_to_cell(qy, row.ky, 1), gz = gap_to_cell(qz, row.kz, 2);
         const Real c2 = r2 - gy * gy - gz * gz;
         if (c2 <= 0) return;
         const Real reach = std::sqrt(c2) + Real(1e-3) * radius + drift_;
-        std::uint32_t first = static_cast<std::uint32_t>(
-            std::lower_bound(key + row.begin, key + row.end, qx - reach) - key);
+        const int s_lo = row.x0 * nbin_, s_hi = (row.x1 + 1) * nbin_ - 1;
+        const int s0 = std::clamp(x_slice(qx - reach), s_lo, s_hi), s1 = std::clamp(x_slice(qx + reach), s_lo, s_hi);
+        std::uint32_t first = start[row.base * nbin + static_cast<std::uint32_t>(s0)];
+        const std::uint32_t last = start[row.base * nbin + static_cast<std::uint32_t>(s1) + 1];
         if (half && row.centre && first <= self) first = static_cast<std::uint32_t>(self + 1);  // pairs j > i
-        if (first >= row.end) return;
-        const std::uint32_t last = static_cast<std::uint32_t>(
-            std::upper_bound(key + first, key + row.end, qx + reach) - key);
         if (first < last) f(first, last, qx, qy, qz);
     });
 }
@@ -249,14 +274,14 @@ void NeighbourSearch::scan_rows(int cx, int cy, int cz, Real px, Real py, Real p
 template <class F>
 void NeighbourSearch::for_each_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z,
                                          const F& f) const {
-    const auto k = cell_coords(cell_of_[i]);
+    const auto k = cell_coords(cell_of_point(i));
     scan_rows(k[0], k[1], k[2], x[i], y[i], z[i], i, false, x, y, z, f);
 }
 
 template <class F>
 void NeighbourSearch::for_each_half_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z,
                                               const F& f) const {
-    const auto k = cell_coords(cell_of_[i]);
+    const auto k = cell_coords(cell_of_point(i));
     scan_rows(k[0], k[1], k[2], x[i], y[i], z[i], i, true, x, y, z, f);
 }
 
