@@ -128,7 +128,7 @@ TEST(NeighbourSearch, EqualsBruteForceWithoutPeriodicity) {
     Domain d;
     d.lo = {-0.3, 0.1, 0.0};
     d.hi = {0.5, 0.6, 0.35};
-    EXPECT_GT(check_against_brute_force(d, 0.07, 3000, 1), 8);  // rows cut into x slices
+    EXPECT_GE(check_against_brute_force(d, 0.07, 3000, 1), 4);  // rows cut into x slices
 }
 
 // A cloud in a corner of a large grid: one x slice per cell (the sparse-grid setting).
@@ -148,7 +148,7 @@ TEST(NeighbourSearch, EqualsBruteForceWithPointsOutsideTheDomain) {
     Domain wide = d;
     wide.lo = {-0.1, -0.12, -0.05};
     wide.hi = {0.5, 0.42, 0.33};
-    EXPECT_GT(check_against_brute_force(d, 0.07, 3000, 7, &wide), 8);
+    EXPECT_GE(check_against_brute_force(d, 0.07, 3000, 7, &wide), 4);
 }
 
 TEST(NeighbourSearch, EqualsBruteForceWithPeriodicAxes) {

@@ -40,13 +40,14 @@ public:
     /// Builds the cell index of points already sorted by sort_order().
     void build(const Real* x, const Real* y, const Real* z, std::size_t n);
 
-    /// Slices per cell along x for n points in ncell cells: about one slice per particle row
-    /// when the grid is dense (at most 16, a slice then narrower than a particle spacing at the
-    /// usual h/dp), fewer in sparse grids so the slice table stays within 2 entries per point.
+    /// Slices per cell along x for n points in ncell cells: the mean number of points per cell,
+    /// from 1 to 16, so the slice table holds at most one entry per point (with a fluid filling
+    /// the grid, a slice is about half a particle spacing wide at h = 1.73 dp; a candidate range
+    /// then overshoots the chord by about a quarter spacing at each end).
     static int x_bins_for(std::size_t n, std::size_t ncell) {
         if (ncell == 0) return 1;
         const std::size_t most = std::max<std::size_t>(1, (UINT32_MAX - 1) / ncell);  // keys are 32-bit
-        return static_cast<int>(std::clamp<std::size_t>(2 * n / ncell, 1, std::min<std::size_t>(16, most)));
+        return static_cast<int>(std::clamp<std::size_t>(n / ncell, 1, std::min<std::size_t>(16, most)));
     }
     /// Slices per cell along x of the last sort_order()/build().
     int x_bins() const { return nbin_; }
