@@ -72,10 +72,11 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
 
 void Solver::resize_work_arrays() {
     const std::size_t n = ps_.size();
-    for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_, &tzz_,
-                    &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
+    for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &sxx_, &syy_, &szz_,
+                    &sxy_, &sxz_, &syz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
         v->resize(n, 0);
     for (auto& l : l_) l.resize(n, 0);
+    scans_.resize(n, 0);
 }
 
 // mu_ and gd_ are outputs of the last evaluation: they follow the particles through a
@@ -275,7 +276,7 @@ void Solver::for_each_group_parallel(const Body& body) const {
 // Pass 1: continuity (with density diffusion) and the velocity gradient -> tau, for every
 // active particle.
 template <class Grad>
-void Solver::pass_strain_and_continuity(const Grad& grad) {
+void Solver::pass_strain_and_continuity(const Grad& grad, bool start_of_step) {
     const double h = kernel_.h;
     const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
     // Fourtakas hydrostatic correction: s = rho0 g.(x_j - x_i)/B = -(g rho0/B).(x_i - x_j).
@@ -285,15 +286,18 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         Real* drho;
         Real* L[9];
         Grad grad;
-        Real s2, eta2, diff_coef, gx, gy, gz, rho_ref;
+        std::uint8_t* scans;
+        Real s2, reach2, eta2, diff_coef, gx, gy, gz, rho_ref;
         DensityDiffusion diffusion;
-    } shared{fields(), drho_.data(), {}, grad,
+        bool mark_scans;
+    } shared{fields(), drho_.data(), {}, grad, scans_.data(),
              static_cast<Real>(4.0 * h * h),  // support^2
+             static_cast<Real>(active_reach(cfg_) * active_reach(cfg_)),
              static_cast<Real>(0.01 * h * h),
              static_cast<Real>(2.0 * cfg_.numerics.delta * h * cfg_.sound_speed),
              static_cast<Real>(cfg_.gravity[0] * gb), static_cast<Real>(cfg_.gravity[1] * gb),
              static_cast<Real>(cfg_.gravity[2] * gb), static_cast<Real>(cfg_.rho0),
-             cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None};
+             cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None, start_of_step};
     for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
@@ -307,12 +311,16 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         const Fields& fd = c.fd;
         std::uint64_t local_pairs = 0;
         const bool fluid_i = fd.kind[i] == Kind::Fluid;
+        if (!fluid_i && !c.mark_scans && !c.scans[i]) return;  // no fluid within reach (see scans_)
         const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], voli = fd.volume[i];
         RealV dri = 0, li[9];
         for (auto& v : li) v = 0;
+        bool fluid_in_reach = false;
         search_.for_each_half_range(i, fd.x, fd.y, fd.z, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
             simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
                 const BlockPairs p = screen_block(b, qx, qy, qz, fluid_i, c.s2, fd.x, fd.y, fd.z, fd.fluid);
+                if (c.mark_scans && !fluid_i && !fluid_in_reach)
+                    fluid_in_reach = stdx::any_of((p.r2 < c.reach2) && (p.fluid_j > Real(0)) && b.valid());
                 if (stdx::none_of(p.m)) return;
                 local_pairs += static_cast<std::uint64_t>(stdx::popcount(p.m));
                 const RealV &dx = p.dx, &dy = p.dy, &dz = p.dz, &r2 = p.r2, &fluid_j = p.fluid_j;
@@ -349,6 +357,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
                     }
             });
         });
+        if (c.mark_scans) c.scans[i] = fluid_i || fluid_in_reach;
         c.drho[i] += stdx::reduce(dri);
         for (int a = 0; a < 9; ++a) c.L[a][i] += stdx::reduce(li[a]);
         pairs += local_pairs;
@@ -361,7 +370,10 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
         double Li[9];
-        for (int a = 0; a < 9; ++a) Li[a] = shared.L[a][i];
+        for (int a = 0; a < 9; ++a) {
+            Li[a] = shared.L[a][i];
+            shared.L[a][i] = static_cast<Real>(0.5 * Li[a]);  // pass 2 uses L/2 (see there)
+        }
         const SymTensor d = deviatoric_strain_rate(Li);
         const double gd = strain_rate_magnitude(d);
         const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
@@ -369,30 +381,36 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         mu_[i] = static_cast<Real>(mu);
         mu_dt_[i] = static_cast<Real>(rate_limited ? std::min(mu, rate_dependent_viscosity(gd, rheo)) : mu);
         gd_[i] = static_cast<Real>(gd);
-        txx_[i] = two_mu * d.xx; tyy_[i] = two_mu * d.yy; tzz_[i] = two_mu * d.zz;
-        txy_[i] = two_mu * d.xy; txz_[i] = two_mu * d.xz; tyz_[i] = two_mu * d.yz;
+        // the stress sigma = tau - p I that the momentum pass uses
+        const Real p = ps_.p[i];
+        sxx_[i] = two_mu * d.xx - p; syy_[i] = two_mu * d.yy - p; szz_[i] = two_mu * d.zz - p;
+        sxy_[i] = two_mu * d.xy; sxz_[i] = two_mu * d.xz; syz_[i] = two_mu * d.yz;
     });
 }
 
 // Pass 2: momentum. Fluid particles get their acceleration (with gravity); active boundary
 // particles get the force of the fluid on them divided by their mass (the pair forces are
 // equal and opposite, so summing m a over a body gives the fluid's force on it).
+// The pair force on i per unit mass is m_j F/(rho_i rho_j) P_ij = V_j F P_ij / rho_i: the loop
+// sums V_j F P_ij for both partners (no division per pair) and each particle's sum is divided by
+// its own density afterwards.
 template <class Grad>
 void Solver::pass_momentum(const Grad& grad) {
     const double h = kernel_.h;
     struct PairContext {
         Fields fd;
-        const Real *mu, *mass, *txx, *tyy, *tzz, *txy, *txz, *tyz;
+        const Real *mu, *sxx, *syy, *szz, *sxy, *sxz, *syz;
         const Real* L[9];
         Real *ax, *ay, *az;
+        const std::uint8_t* scans;
         Grad grad;
         Real s2, eta2, alpha_ch;
         bool stabilise;
     } shared{fields(),
              // The odd-even correction uses the rate-dependent viscosity only: the yield part of
              // mu_eff stands for a bounded stress and must not become a viscous Laplacian.
-             mu_dt_.data(), ps_.mass.data(), txx_.data(), tyy_.data(), tzz_.data(), txy_.data(), txz_.data(),
-             tyz_.data(), {}, ax_.data(), ay_.data(), az_.data(), grad,
+             mu_dt_.data(), sxx_.data(), syy_.data(), szz_.data(), sxy_.data(), sxz_.data(),
+             syz_.data(), {}, ax_.data(), ay_.data(), az_.data(), scans_.data(), grad,
              static_cast<Real>(4.0 * h * h),  // support^2
              static_cast<Real>(0.01 * h * h),
              static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h),
@@ -409,9 +427,10 @@ void Solver::pass_momentum(const Grad& grad) {
         const Fields& fd = c.fd;
         std::uint64_t local_pairs = 0;
         const bool fluid_i = fd.kind[i] == Kind::Fluid;
-        const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], pi = fd.p[i], mui = c.mu[i];
-        const Real inv_rhoi = Real(1) / rhoi, mi = c.mass[i];
-        const Real sxx = c.txx[i], syy = c.tyy[i], szz = c.tzz[i], sxy = c.txy[i], sxz = c.txz[i], syz = c.tyz[i];
+        if (!fluid_i && !c.scans[i]) return;  // no fluid within reach (see scans_)
+        const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], mui = c.mu[i];
+        const Real voli = fd.volume[i];
+        const Real sxx = c.sxx[i], syy = c.syy[i], szz = c.szz[i], sxy = c.sxy[i], sxz = c.sxz[i], syz = c.syz[i];
         Real li[9];
         for (int a = 0; a < 9; ++a) li[a] = c.L[a][i];
         RealV fx = 0, fy = 0, fz = 0;
@@ -422,40 +441,42 @@ void Solver::pass_momentum(const Grad& grad) {
                 local_pairs += static_cast<std::uint64_t>(stdx::popcount(p.m));
                 const RealV &dx = p.dx, &dy = p.dy, &dz = p.dz, &r2 = p.r2;
                 const RealV f = simd::select(p.m, c.grad(simd::sqrt(r2)));
-                const RealV rhoj = b.load(fd.rho);
                 const RealV dux = vxi - b.load(fd.vx), duy = vyi - b.load(fd.vy), duz = vzi - b.load(fd.vz);
-                // -(p_i + p_j) grad W and the artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
-                RealV scal = -(pi + b.load(fd.p));
-                if (c.alpha_ch > 0) {
-                    const RealV dot = dux * dx + duy * dy + duz * dz;
-                    stdx::where(dot < Real(0), scal) +=
+                // (sigma_i + sigma_j) . grad W, sigma = tau - p I: the symmetric pressure term
+                // -(p_i + p_j) grad W and the shear stress (tau_i + tau_j) . grad W
+                RealV txx = sxx + b.load(c.sxx), tyy = syy + b.load(c.syy), tzz = szz + b.load(c.szz);
+                const RealV txy = sxy + b.load(c.sxy), txz = sxz + b.load(c.sxz), tyz = syz + b.load(c.syz);
+                if (c.alpha_ch > 0) {  // artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
+                    const RealV dot = dux * dx + duy * dy + duz * dz, rhoj = b.load(fd.rho);
+                    RealV av = 0;
+                    stdx::where(dot < Real(0), av) =
                         c.alpha_ch * dot / (r2 + c.eta2) * Real(2) * rhoi * rhoj / (rhoi + rhoj);
+                    txx += av;
+                    tyy += av;
+                    tzz += av;
                 }
-                // + (tau_i + tau_j) . grad W
-                const RealV txx = sxx + b.load(c.txx), tyy = syy + b.load(c.tyy), tzz = szz + b.load(c.tzz);
-                const RealV txy = sxy + b.load(c.txy), txz = sxz + b.load(c.txz), tyz = syz + b.load(c.tyz);
-                RealV px = scal * dx + txx * dx + txy * dy + txz * dz;
-                RealV py = scal * dy + txy * dx + tyy * dy + tyz * dz;
-                RealV pz = scal * dz + txz * dx + tyz * dy + tzz * dz;
+                RealV px = txx * dx + txy * dy + txz * dz;
+                RealV py = txy * dx + tyy * dy + tyz * dz;
+                RealV pz = txz * dx + tyz * dy + tzz * dz;
                 if (c.stabilise) {
                     // Odd-even (checkerboard) correction of the two-step tensor viscous term
                     // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
                     // Laplacian of the part of u_ij that the averaged gradient does not explain,
                     //   (mu_i + mu_j) m_j/(rho_i rho_j) F r^2/(r^2 + eta^2) [u_ij - (L_i + L_j)/2 x_ij],
                     // with mu the rate-dependent viscosity. It vanishes for any linear velocity
-                    // field, so consistency is unchanged, and is antisymmetric in i, j.
+                    // field, so consistency is unchanged, and is antisymmetric in i, j. The
+                    // arrays hold L/2 by now (written so after the strain-rate pass).
                     auto lsum = [&](int a) DEBRISFLOW_INLINE { return li[a] + b.load(c.L[a]); };
-                    const RealV hx = Real(0.5) * (lsum(0) * dx + lsum(1) * dy + lsum(2) * dz);
-                    const RealV hy = Real(0.5) * (lsum(3) * dx + lsum(4) * dy + lsum(5) * dz);
-                    const RealV hz = Real(0.5) * (lsum(6) * dx + lsum(7) * dy + lsum(8) * dz);
+                    const RealV hx = lsum(0) * dx + lsum(1) * dy + lsum(2) * dz;
+                    const RealV hy = lsum(3) * dx + lsum(4) * dy + lsum(5) * dz;
+                    const RealV hz = lsum(6) * dx + lsum(7) * dy + lsum(8) * dz;
                     const RealV v = (mui + b.load(c.mu)) * r2 / (r2 + c.eta2);
                     px += v * (dux - hx);
                     py += v * (duy - hy);
                     pz += v * (duz - hz);
                 }
-                // pair force per unit m_i m_j: F/(rho_i rho_j) P; a_i += m_j (.), a_j -= m_i (.)
-                const RealV cf = f * inv_rhoi / rhoj;
-                const RealV cj = cf * b.load(c.mass), ci = cf * mi;
+                // rho_i a_i += V_j F P, rho_j a_j -= V_i F P
+                const RealV cj = f * b.load(fd.volume), ci = f * voli;
                 fx += cj * px;
                 fy += cj * py;
                 fz += cj * pz;
@@ -473,8 +494,13 @@ void Solver::pass_momentum(const Grad& grad) {
     const Real gx = static_cast<Real>(cfg_.gravity[0]), gy = static_cast<Real>(cfg_.gravity[1]),
                gz = static_cast<Real>(cfg_.gravity[2]);
     const Kind* kind = ps_.kind.data();
+    const Real* rho = ps_.rho.data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
+        const Real s = Real(1) / rho[i];
+        shared.ax[i] *= s;
+        shared.ay[i] *= s;
+        shared.az[i] *= s;
         if (kind[i] != Kind::Fluid) return;
         shared.ax[i] += gx;
         shared.ay[i] += gy;
@@ -482,15 +508,15 @@ void Solver::pass_momentum(const Grad& grad) {
     });
 }
 
-void Solver::evaluate() {
+void Solver::evaluate(bool start_of_step) {
     parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
     if (kernel_.type == KernelType::WendlandC2) {
         const simd::WendlandC2Gradient g(kernel_.h);
-        pass_strain_and_continuity(g);
+        pass_strain_and_continuity(g, start_of_step);
         pass_momentum(g);
     } else {
         const simd::CubicSplineGradient g(kernel_.h);
-        pass_strain_and_continuity(g);
+        pass_strain_and_continuity(g, start_of_step);
         pass_momentum(g);
     }
 }
@@ -563,7 +589,7 @@ void Solver::step() {
     });
 
     // Forces at t^n give the step size and the predictor.
-    evaluate();
+    evaluate(true);
     dt_ = next_dt();
     if (!(dt_ >= cfg_.numerics.dt_min)) {
         std::ostringstream msg;
@@ -596,7 +622,7 @@ void Solver::step() {
     }));
 
     // Forces at t^{n+1/2} for the corrector.
-    evaluate();
+    evaluate(false);
     const Real fdt = static_cast<Real>(dt_);
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
@@ -666,12 +692,13 @@ double Solver::bytes_per_particle() const {
     add(ps_.kind);
     add(ps_.body);
     add(ps_.id);
-    for (const auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &txx_, &tyy_,
-                          &tzz_, &txy_, &txz_, &tyz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
+    for (const auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &sxx_, &syy_,
+                          &szz_, &sxy_, &sxz_, &syz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
         add(*v);
     for (const auto& l : l_) add(l);
     add(active_);
     add(near_fluid_);
+    add(scans_);
     add(cell_flag_);
     bytes += search_.bytes();
     bytes += ps_.size() * sizeof(std::uint32_t);  // the sort permutation built each step

@@ -118,10 +118,11 @@ private:
     void carry_outputs(const std::vector<std::uint32_t>& order);
     void resize_work_arrays();
     void update_pressure();
-    void evaluate();
+    /// Forces at the current state; start_of_step: the first evaluation after sort_and_bin().
+    void evaluate(bool start_of_step);
     void colour_groups();
     template <class Body> void for_each_group_parallel(const Body& body) const;
-    template <class Grad> void pass_strain_and_continuity(const Grad& grad);
+    template <class Grad> void pass_strain_and_continuity(const Grad& grad, bool start_of_step);
     template <class Grad> void pass_momentum(const Grad& grad);
     double next_dt() const;
     void check_state();
@@ -137,14 +138,20 @@ private:
 
     std::vector<std::uint32_t> active_;  // fluid + boundary particles near fluid, by group (see solver.cpp)
     std::vector<std::uint8_t> near_fluid_;  // per particle: boundary near fluid (see sort_and_bin)
+    // Per particle: 1 if its own half-stencil scans can find a pair this step. Fluid: always. A
+    // boundary particle: if its scan in the first evaluation of the step found a fluid particle
+    // within active_reach() (the support plus the largest drift of the step's predictor; walls do
+    // not move), so in the later passes of the step it can have no pair of its own otherwise.
+    // 43% of the active wall particles of the benchmark have none.
+    std::vector<std::uint8_t> scans_;
     std::vector<std::uint8_t> cell_flag_;   // per cell: fluid in or next to it
     // ranges [begin, end) of active_ per group of cell slabs, by colour (see solver.cpp)
     std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> group_colours_;
     // work arrays (sorted order)
     std::vector<Real> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
     std::vector<Real> ax_, ay_, az_, drho_;
-    std::vector<Real> txx_, tyy_, tzz_, txy_, txz_, tyz_;
-    std::vector<Real> l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major
+    std::vector<Real> sxx_, syy_, szz_, sxy_, sxz_, syz_;  // stress tau - p I (momentum pass)
+    std::vector<Real> l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major (halved after the rheology)
     std::vector<Real> mu_, gd_, mu_dt_, vol_, fluid_;
     std::vector<std::array<double, 3>> body_force_;
 
