@@ -128,7 +128,7 @@ TEST(NeighbourSearch, EqualsBruteForceWithoutPeriodicity) {
     Domain d;
     d.lo = {-0.3, 0.1, 0.0};
     d.hi = {0.5, 0.6, 0.35};
-    EXPECT_GE(check_against_brute_force(d, 0.07, 3000, 1), 4);  // rows cut into x slices
+    EXPECT_EQ(check_against_brute_force(d, 0.07, 3000, 1), 8);  // 11 x 7 x 4 cells: 9.7 points per cell  // rows cut into x slices
 }
 
 // A cloud in a corner of a large grid: one x slice per cell (the sparse-grid setting).

@@ -109,3 +109,28 @@ TEST(Rheology, NamesSelectLaws) {
     EXPECT_EQ(rheology_name(Rheology::HBP), "hbp");
     EXPECT_THROW(rheology_from_name("HBP2"), std::invalid_argument);
 }
+
+// The solver's per-particle evaluator gives what the pure functions give, for every law
+// (field-case and sand-flume parameters, rest, tension and high strain rates).
+TEST(Rheology, EvaluatorMatchesThePureFunctions) {
+    const RheologyParams laws[] = {
+        params(Rheology::Newtonian, 1e-3, 1.0, 0.0, 0.0),
+        params(Rheology::Bingham, 1.0, 1.0, 20.0, 0.0),
+        params(Rheology::HerschelBulkley, 3.0, 0.5, 10.0, 0.0),
+        params(Rheology::HBP, 97.0, 1.05, 360.0, 0.15),
+        params(Rheology::ModifiedHBP, 0.02, 1.05, 0.0, 100.0, 35.0, 0.0),
+        params(Rheology::ModifiedHBP, 97.0, 1.05, 0.0, 0.15, 20.0, 4000.0),
+    };
+    const double mu_max = 1e4;
+    for (const auto& prm : laws) {
+        const ViscosityEvaluator eval(prm, mu_max);
+        for (double gd : {0.0, 1e-9, 1e-3, 0.5, 7.0, 300.0})
+            for (double p : {-2000.0, 0.0, 150.0, 4.0e4}) {
+                const auto v = eval(gd, p);
+                const double mu = mu_eff_capped(gd, p, prm, mu_max), rate = rate_dependent_viscosity(gd, prm);
+                EXPECT_NEAR(v.mu_eff, mu, 1e-12 * mu) << rheology_name(prm.law) << " gd " << gd << " p " << p;
+                if (std::isinf(rate)) EXPECT_TRUE(std::isinf(v.rate_dependent));
+                else EXPECT_NEAR(v.rate_dependent, rate, 1e-12 * rate) << rheology_name(prm.law) << " gd " << gd;
+            }
+    }
+}

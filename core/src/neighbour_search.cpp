@@ -43,6 +43,7 @@ int NeighbourSearch::cell_coord(double v, int a) const {
 
 void NeighbourSearch::compute_keys(const Real* x, const Real* y, const Real* z, std::size_t n) {
     nbin_ = x_bins_for(n, cell_count());
+    for (nbin_log2_ = 0; (1 << nbin_log2_) < nbin_; ++nbin_log2_) {}
     x_lo_ = static_cast<Real>(domain_.lo[0]);
     slice_inv_ = static_cast<Real>(inv_cell_[0] * nbin_);
     key_of_.resize(n);

@@ -32,14 +32,15 @@ void ParticleSet::add(double px, double py, double pz, double mass_, double rho_
 
 
 void ParticleSet::permute(const std::vector<std::uint32_t>& order) {
-    std::vector<Real> tr;
-    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &rho, &p, &mass}) permute_array(*v, order, tr);
-    std::vector<Kind> tk;
-    permute_array(kind, order, tk);
-    std::vector<std::uint16_t> tb;
-    permute_array(body, order, tb);
-    std::vector<std::uint32_t> ti;
-    permute_array(id, order, ti);
+    PermuteScratch scratch;
+    permute(order, scratch);
+}
+
+void ParticleSet::permute(const std::vector<std::uint32_t>& order, PermuteScratch& s) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &rho, &p, &mass}) permute_array(*v, order, s.real);
+    permute_array(kind, order, s.kind);
+    permute_array(body, order, s.body);
+    permute_array(id, order, s.id);
 }
 
 double ParticleSet::total_mass() const {

@@ -82,8 +82,7 @@ void Solver::resize_work_arrays() {
 // mu_ and gd_ are outputs of the last evaluation: they follow the particles through a
 // reordering (new[i] = old[order[i]]).
 void Solver::carry_outputs(const std::vector<std::uint32_t>& order) {
-    std::vector<Real> scratch;
-    for (auto* v : {&mu_, &gd_}) permute_array(*v, order, scratch);
+    for (auto* v : {&mu_, &gd_}) permute_array(*v, order, permute_scratch_.real);
 }
 
 // Open boundaries: fluid particles outside the domain along a non-periodic axis leave the run.
@@ -114,7 +113,7 @@ void Solver::remove_outflow() {
 void Solver::sort_and_bin() {
     remove_outflow();
     const auto order = search_.sort_order(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
-    ps_.permute(order);
+    ps_.permute(order, permute_scratch_);
     search_.build(ps_.x.data(), ps_.y.data(), ps_.z.data(), ps_.size());
 
     // Active set: every fluid particle and the boundary particles near one. Candidates are the
@@ -224,13 +223,30 @@ AxisGroups group_slabs(const std::vector<std::uint32_t>& per_slab, std::size_t a
 }  // namespace
 
 void Solver::colour_groups() {
+    // active_ is in storage order, so the active particles of each cell are one segment of it
+    // (cells are contiguous in storage): count them per cell, then per slab along each axis.
     const auto nc = search_.cells_per_axis();
+    const std::size_t ncell = search_.cell_count();
+    std::vector<std::uint32_t> seg(ncell + 1, 0);  // active_[seg[c], seg[c+1]) lies in cell c
+    {
+        std::size_t k = 0;
+        for (std::uint32_t c = 0; c < ncell; ++c) {
+            const std::uint32_t end = search_.cell_end(c);
+            while (k < active_.size() && active_[k] < end) ++k;
+            seg[c + 1] = static_cast<std::uint32_t>(k);
+        }
+    }
     std::array<std::vector<std::uint32_t>, 3> per_slab;
     for (int a = 0; a < 3; ++a) per_slab[a].assign(static_cast<std::size_t>(nc[a]), 0);
-    for (std::uint32_t i : active_) {
-        const auto k = search_.cell_coords(search_.cell_of_point(i));
-        for (int a = 0; a < 3; ++a) ++per_slab[a][static_cast<std::size_t>(k[a])];
-    }
+    auto for_each_cell = [&](const auto& f) {  // f(cell, {ix, iy, iz})
+        std::uint32_t c = 0;
+        for (int iz = 0; iz < nc[2]; ++iz)
+            for (int iy = 0; iy < nc[1]; ++iy)
+                for (int ix = 0; ix < nc[0]; ++ix, ++c) f(c, std::array<int, 3>{ix, iy, iz});
+    };
+    for_each_cell([&](std::uint32_t c, const std::array<int, 3>& k) {
+        for (int a = 0; a < 3; ++a) per_slab[a][static_cast<std::size_t>(k[a])] += seg[c + 1] - seg[c];
+    });
     std::array<std::size_t, 3> occupied{};
     for (int a = 0; a < 3; ++a)
         occupied[a] = static_cast<std::size_t>(
@@ -241,17 +257,19 @@ void Solver::colour_groups() {
     constexpr std::size_t kGroups = 64;  // the aim; fewer where the axis has fewer slabs
     search_.set_forward_axis(axis == 0 ? 2 : axis);
     const AxisGroups groups = group_slabs(per_slab[axis], kGroups, axis == 0 ? 2 : 1, cfg_.domain.periodic[axis]);
-    auto group_of = [&](std::uint32_t i) {
-        return groups.of_slab[static_cast<std::size_t>(search_.cell_coords(search_.cell_of_point(i))[axis])];
-    };
-    // stable counting sort of the active list by group (storage order within a group)
+    // stable counting sort of the active list by group, a cell segment at a time (storage
+    // order within a group)
     std::vector<std::size_t> start(groups.count + 1, 0);
-    for (std::uint32_t i : active_) ++start[group_of(i) + 1];
+    for (int a = 0; a < nc[axis]; ++a) start[groups.of_slab[static_cast<std::size_t>(a)] + 1] += per_slab[axis][static_cast<std::size_t>(a)];
     for (std::uint32_t q = 0; q < groups.count; ++q) start[q + 1] += start[q];
     std::vector<std::uint32_t> grouped(active_.size());
     {
         std::vector<std::size_t> next(start.begin(), start.end() - 1);
-        for (std::uint32_t i : active_) grouped[next[group_of(i)]++] = i;
+        for_each_cell([&](std::uint32_t c, const std::array<int, 3>& k) {
+            std::size_t& at = next[groups.of_slab[static_cast<std::size_t>(k[axis])]];
+            std::copy(active_.begin() + seg[c], active_.begin() + seg[c + 1], grouped.begin() + static_cast<std::ptrdiff_t>(at));
+            at += seg[c + 1] - seg[c];
+        });
     }
     active_.swap(grouped);
     for (auto& c : group_colours_) c.clear();
@@ -364,8 +382,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad, bool start_of_step) {
     });
     interactions_ += pairs.load();
 
-    const RheologyParams& rheo = cfg_.rheology;
-    const double mu_max = cfg_.numerics.mu_max;
+    const ViscosityEvaluator viscosity(cfg_.rheology, cfg_.numerics.mu_max);
     const bool rate_limited = cfg_.numerics.viscous_limit == ViscousLimit::RateDependent;
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
@@ -376,10 +393,11 @@ void Solver::pass_strain_and_continuity(const Grad& grad, bool start_of_step) {
         }
         const SymTensor d = deviatoric_strain_rate(Li);
         const double gd = strain_rate_magnitude(d);
-        const double mu = mu_eff_capped(gd, ps_.p[i], rheo, mu_max);
+        const ViscosityEvaluator::Result v = viscosity(gd, ps_.p[i]);
+        const double mu = v.mu_eff;
         const Real two_mu = static_cast<Real>(2.0 * mu);
         mu_[i] = static_cast<Real>(mu);
-        mu_dt_[i] = static_cast<Real>(rate_limited ? std::min(mu, rate_dependent_viscosity(gd, rheo)) : mu);
+        mu_dt_[i] = static_cast<Real>(rate_limited ? std::min(mu, v.rate_dependent) : mu);
         gd_[i] = static_cast<Real>(gd);
         // the stress sigma = tau - p I that the momentum pass uses
         const Real p = ps_.p[i];
@@ -700,6 +718,7 @@ double Solver::bytes_per_particle() const {
     add(near_fluid_);
     add(scans_);
     add(cell_flag_);
+    bytes += permute_scratch_.bytes();
     bytes += search_.bytes();
     bytes += ps_.size() * sizeof(std::uint32_t);  // the sort permutation built each step
     return double(bytes) / double(std::max<std::size_t>(1, ps_.size()));

@@ -40,14 +40,18 @@ public:
     /// Builds the cell index of points already sorted by sort_order().
     void build(const Real* x, const Real* y, const Real* z, std::size_t n);
 
-    /// Slices per cell along x for n points in ncell cells: the mean number of points per cell,
-    /// from 1 to 16, so the slice table holds at most one entry per point (with a fluid filling
+    /// Slices per cell along x for n points in ncell cells: the mean number of points per cell
+    /// rounded down to a power of two, from 1 to 16, so the slice table holds at most one entry
+    /// per point (and a key's cell is a shift away) (with a fluid filling
     /// the grid, a slice is about half a particle spacing wide at h = 1.73 dp; a candidate range
     /// then overshoots the chord by about a quarter spacing at each end).
     static int x_bins_for(std::size_t n, std::size_t ncell) {
         if (ncell == 0) return 1;
         const std::size_t most = std::max<std::size_t>(1, (UINT32_MAX - 1) / ncell);  // keys are 32-bit
-        return static_cast<int>(std::clamp<std::size_t>(n / ncell, 1, std::min<std::size_t>(16, most)));
+        const std::size_t want = std::clamp<std::size_t>(n / ncell, 1, std::min<std::size_t>(16, most));
+        int b = 1;
+        while (2 * static_cast<std::size_t>(b) <= want) b *= 2;
+        return b;
     }
     /// Slices per cell along x of the last sort_order()/build().
     int x_bins() const { return nbin_; }
@@ -67,7 +71,7 @@ public:
     /// predictor-corrector); the x-window of each row is widened by it.
     void set_drift(double drift) { drift_ = static_cast<Real>(drift); }
     std::size_t cell_count() const { return static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2]; }
-    std::uint32_t cell_of_point(std::size_t i) const { return key_of_[i] / static_cast<std::uint32_t>(nbin_); }
+    std::uint32_t cell_of_point(std::size_t i) const { return key_of_[i] >> nbin_log2_; }
     std::array<int, 3> cells_per_axis() const { return nc_; }
     /// Index range [begin, end) of the points in cell c (after build()).
     std::uint32_t cell_begin(std::uint32_t c) const { return key_start_[std::size_t(c) * nbin_]; }
@@ -160,7 +164,8 @@ private:
     std::array<double, 3> inv_cell_{};
     std::vector<std::uint32_t> key_of_;    // sort key of each point (cell and x slice)
     std::vector<std::uint32_t> key_start_; // first point of each key; cell c starts at key c nbin
-    int nbin_ = 1;                          // x slices per cell
+    int nbin_ = 1;                          // x slices per cell (a power of two)
+    int nbin_log2_ = 0;
     Real x_lo_ = 0, slice_inv_ = 1;         // slices along x: (x - x_lo) slice_inv
     Real drift_ = 0;
     int forward_ = 2;

@@ -14,6 +14,19 @@ namespace debrisflow {
 
 enum class Kind : std::uint8_t { Fluid = 0, Boundary = 1 };
 
+/// Reused storage for ParticleSet::permute() (kept by a caller that permutes every step, so no
+/// array is allocated, zero-filled and freed each time).
+struct PermuteScratch {
+    std::vector<Real> real;
+    std::vector<Kind> kind;
+    std::vector<std::uint16_t> body;
+    std::vector<std::uint32_t> id;
+    std::size_t bytes() const {
+        return real.size() * sizeof(Real) + kind.size() * sizeof(Kind) + body.size() * sizeof(std::uint16_t) +
+               id.size() * sizeof(std::uint32_t);
+    }
+};
+
 struct ParticleSet {
     std::vector<Real> x, y, z;     // position [m]
     std::vector<Real> vx, vy, vz;  // velocity [m/s]
@@ -31,6 +44,7 @@ struct ParticleSet {
     void add(double px, double py, double pz, double mass_, double rho_, Kind k, std::uint16_t body_);
     /// Reorders every array: new[i] = old[order[i]] (a shorter order drops the particles it omits).
     void permute(const std::vector<std::uint32_t>& order);
+    void permute(const std::vector<std::uint32_t>& order, PermuteScratch& scratch);
     double total_mass() const;
 };
 

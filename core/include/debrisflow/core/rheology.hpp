@@ -2,6 +2,7 @@
 // The rheology family, selected by name. Each law is a pure function in its own header
 // (rheology_<law>.hpp); this header dispatches and applies the viscosity cap mu_max.
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "debrisflow/core/rheology_bingham.hpp"
@@ -48,5 +49,30 @@ inline double rate_dependent_viscosity(double gd, const RheologyParams& prm) {
 inline double mu_eff_capped(double gd, double p, const RheologyParams& prm, double mu_max) {
     return std::min(mu_eff(gd, p, prm), mu_max);
 }
+
+/// What the solver evaluates for every particle: mu_eff_capped() and
+/// rate_dependent_viscosity() together, for one parameter set. The modified law's sin(phi) and
+/// c cos(phi) are computed once, and the power term once for both results. Same values as the
+/// two functions (tested).
+class ViscosityEvaluator {
+public:
+    struct Result {
+        double mu_eff;          // capped at mu_max
+        double rate_dependent;  // the rate-dependent part (not capped)
+    };
+    ViscosityEvaluator(const RheologyParams& prm, double mu_max)
+        : prm_(prm), mu_max_(mu_max), sin_phi_(std::sin(prm.phi)), c_cos_phi_(prm.c * std::cos(prm.phi)) {}
+    Result operator()(double gd, double p) const {
+        if (prm_.law != Rheology::ModifiedHBP && prm_.law != Rheology::HBP)
+            return {mu_eff_capped(gd, p, prm_, mu_max_), rate_dependent_viscosity(gd, prm_)};
+        const double rate = hbp::power_term(gd, prm_);
+        const double tau_y = prm_.law == Rheology::HBP ? prm_.tau_y : modified_hbp::yield_stress(p, sin_phi_, c_cos_phi_);
+        return {std::min(rate + hbp::yield_term(gd, tau_y, prm_.m), mu_max_), rate};
+    }
+
+private:
+    RheologyParams prm_;
+    double mu_max_, sin_phi_, c_cos_phi_;
+};
 
 }  // namespace debrisflow

@@ -27,8 +27,11 @@ inline double power_term(double gd, const RheologyParams& prm) {
     return prm.mu * std::pow(gd, prm.n - 1.0);
 }
 
+/// The regularised yield part tau_y (1 - exp(-m gd)) / gd.
+inline double yield_term(double gd, double tau_y, double m) { return tau_y * papanastasiou_factor(gd, m); }
+
 inline double mu_eff_with_yield(double gd, double tau_y, const RheologyParams& prm) {
-    return power_term(gd, prm) + tau_y * papanastasiou_factor(gd, prm.m);
+    return power_term(gd, prm) + yield_term(gd, tau_y, prm.m);
 }
 
 inline double mu_eff(double gd, double /*p*/, const RheologyParams& prm) {

@@ -14,9 +14,14 @@
 
 namespace debrisflow::modified_hbp {
 
-/// Mohr-Coulomb yield stress of the modified law; tension (p < 0) carries no friction.
+/// Mohr-Coulomb yield stress of the modified law, tau_y = p+ sin(phi) + c cos(phi), from
+/// sin(phi) and c cos(phi) (computed once per parameter set); tension (p < 0) carries no friction.
+inline double yield_stress(double p, double sin_phi, double c_cos_phi) {
+    return std::max(0.0, p) * sin_phi + c_cos_phi;
+}
+
 inline double yield_stress(double p, const RheologyParams& prm) {
-    return std::max(0.0, p) * std::sin(prm.phi) + prm.c * std::cos(prm.phi);
+    return yield_stress(p, std::sin(prm.phi), prm.c * std::cos(prm.phi));
 }
 
 inline double mu_eff(double gd, double p, const RheologyParams& prm) {

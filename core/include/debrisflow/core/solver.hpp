@@ -144,6 +144,7 @@ private:
     // not move), so in the later passes of the step it can have no pair of its own otherwise.
     // 43% of the active wall particles of the benchmark have none.
     std::vector<std::uint8_t> scans_;
+    PermuteScratch permute_scratch_;  // storage reused by the per-step reordering
     std::vector<std::uint8_t> cell_flag_;   // per cell: fluid in or next to it
     // ranges [begin, end) of active_ per group of cell slabs, by colour (see solver.cpp)
     std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> group_colours_;
