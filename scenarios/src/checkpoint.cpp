@@ -16,8 +16,8 @@ template <class T>
 void put(std::ofstream& o, const T& v) {
     o.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
-template <class T>
-void put_vec(std::ofstream& o, const std::vector<T>& v) {
+template <class T, class A>
+void put_vec(std::ofstream& o, const std::vector<T, A>& v) {
     put<std::uint64_t>(o, v.size());
     o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
 }
@@ -27,8 +27,8 @@ T get(std::ifstream& in, const std::string& path) {
     if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) throw std::runtime_error(path + ": truncated checkpoint");
     return v;
 }
-template <class T>
-void get_vec(std::ifstream& in, std::vector<T>& v, const std::string& path) {
+template <class T, class A>
+void get_vec(std::ifstream& in, std::vector<T, A>& v, const std::string& path) {
     const auto n = get<std::uint64_t>(in, path);
     if (n > (1ull << 34)) throw std::runtime_error(path + ": corrupt checkpoint");
     v.resize(n);

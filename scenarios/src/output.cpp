@@ -54,8 +54,8 @@ void AtomicTextFile::commit() {
     done_ = true;
 }
 
-void write_particles_vtp(const std::string& path, const ParticleSet& ps, const std::vector<Real>& mu_eff,
-                         const std::vector<Real>& strain_rate) {
+void write_particles_vtp(const std::string& path, const ParticleSet& ps, const RealArray& mu_eff,
+                         const RealArray& strain_rate) {
     const vtkIdType n = static_cast<vtkIdType>(ps.size());
     vtkNew<vtkPoints> points;
     points->SetDataTypeToFloat();

@@ -9,6 +9,7 @@
 #include "debrisflow/core/parallel.hpp"
 
 #include "debrisflow/core/real.hpp"
+#include "debrisflow/core/real_array.hpp"
 
 namespace debrisflow {
 
@@ -17,7 +18,7 @@ enum class Kind : std::uint8_t { Fluid = 0, Boundary = 1 };
 /// Reused storage for ParticleSet::permute() (kept by a caller that permutes every step, so no
 /// array is allocated, zero-filled and freed each time).
 struct PermuteScratch {
-    std::vector<Real> real;
+    RealArray real;
     std::vector<Kind> kind;
     std::vector<std::uint16_t> body;
     std::vector<std::uint32_t> id;
@@ -28,11 +29,11 @@ struct PermuteScratch {
 };
 
 struct ParticleSet {
-    std::vector<Real> x, y, z;     // position [m]
-    std::vector<Real> vx, vy, vz;  // velocity [m/s]
-    std::vector<Real> rho;         // density [kg/m3]
-    std::vector<Real> p;           // pressure [Pa] (from the equation of state)
-    std::vector<Real> mass;        // [kg]
+    RealArray x, y, z;     // position [m]
+    RealArray vx, vy, vz;  // velocity [m/s]
+    RealArray rho;         // density [kg/m3]
+    RealArray p;           // pressure [Pa] (from the equation of state)
+    RealArray mass;        // [kg]
     std::vector<Kind> kind;
     std::vector<std::uint16_t> body;  // boundary body index (0 for fluid)
     std::vector<std::uint32_t> id;
@@ -49,8 +50,8 @@ struct ParticleSet {
 };
 
 /// Reorders one array: v_new[i] = v[order[i]], in parallel; `scratch` is reused storage.
-template <class T>
-void permute_array(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+template <class Array>
+void permute_array(Array& v, const std::vector<std::uint32_t>& order, Array& scratch) {
     scratch.resize(order.size());
     parallel_for(order.size(), [&](std::size_t i) { scratch[i] = v[order[i]]; });
     v.swap(scratch);

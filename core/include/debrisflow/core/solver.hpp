@@ -86,8 +86,8 @@ public:
     const SolverConfig& config() const { return cfg_; }
     const ParticleSet& particles() const { return ps_; }
     /// Per particle (current order): apparent viscosity and strain-rate magnitude of the last evaluation.
-    const std::vector<Real>& mu_eff() const { return mu_; }
-    const std::vector<Real>& strain_rate() const { return gd_; }
+    const RealArray& mu_eff() const { return mu_; }
+    const RealArray& strain_rate() const { return gd_; }
     /// Force of the fluid on each body (pressure + shear), from the last step's corrector [N].
     const std::vector<std::array<double, 3>>& body_forces() const { return body_force_; }
     Diagnostics diagnostics() const;
@@ -149,11 +149,11 @@ private:
     // ranges [begin, end) of active_ per group of cell slabs, by colour (see solver.cpp)
     std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> group_colours_;
     // work arrays (sorted order)
-    std::vector<Real> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
-    std::vector<Real> ax_, ay_, az_, drho_;
-    std::vector<Real> sxx_, syy_, szz_, sxy_, sxz_, syz_;  // stress tau - p I (momentum pass)
-    std::vector<Real> l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major (halved after the rheology)
-    std::vector<Real> mu_, gd_, mu_dt_, vol_, fluid_;
+    RealArray x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
+    RealArray ax_, ay_, az_, drho_;
+    RealArray sxx_, syy_, szz_, sxy_, sxz_, syz_;  // stress tau - p I (momentum pass)
+    RealArray l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major (halved after the rheology)
+    RealArray mu_, gd_, mu_dt_, vol_, fluid_;
     std::vector<std::array<double, 3>> body_force_;
 
     double time_ = 0.0;

@@ -33,8 +33,8 @@ private:
 
 /// Particle snapshot as VTK XML PolyData (.vtp, binary, zlib-compressed), written with the VTK
 /// library; point data: velocity, density, pressure, mu_eff, strain_rate, kind, body, id.
-void write_particles_vtp(const std::string& path, const ParticleSet& ps, const std::vector<Real>& mu_eff,
-                         const std::vector<Real>& strain_rate);
+void write_particles_vtp(const std::string& path, const ParticleSet& ps, const RealArray& mu_eff,
+                         const RealArray& strain_rate);
 
 /// ParaView collection file listing (time, relative file) pairs.
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
