@@ -7,7 +7,7 @@
 //   1. order = search.sort_order(x, y, z, n);  the caller permutes all its arrays by `order`
 //      (cell-ordered storage: particles of one cell, and of consecutive cells along x, are
 //      contiguous, so each of the 9 (y,z) rows of the stencil is one contiguous index range;
-//      inside a cell they are ordered by x bin (each cell is cut into x_bins() slices along x),
+//      inside a cell they are ordered by x slice (each cell is cut into x_bins() slices along x),
 //      so the part of a row within the support along x is found by two table lookups);
 //   2. search.build(x, y, z, n) on the sorted arrays;
 //   3. search.for_each_neighbour(i, x, y, z, f) calls f(j, dx, dy, dz, r2) for every j != i with
@@ -42,9 +42,9 @@ public:
 
     /// Slices per cell along x for n points in ncell cells: the mean number of points per cell
     /// rounded down to a power of two, from 1 to 16, so the slice table holds at most one entry
-    /// per point (and a key's cell is a shift away) (with a fluid filling
-    /// the grid, a slice is about half a particle spacing wide at h = 1.73 dp; a candidate range
-    /// then overshoots the chord by about a quarter spacing at each end).
+    /// per point and a key's cell is a shift away. With a fluid filling the grid at h = 1.73 dp a
+    /// slice is about half a particle spacing wide, so a candidate range overshoots the chord by
+    /// about a quarter spacing at each end.
     static int x_bins_for(std::size_t n, std::size_t ncell) {
         if (ncell == 0) return 1;
         const std::size_t most = std::max<std::size_t>(1, (UINT32_MAX - 1) / ncell);  // keys are 32-bit
