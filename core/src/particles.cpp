@@ -30,7 +30,6 @@ void ParticleSet::add(double px, double py, double pz, double mass_, double rho_
     body.push_back(body_);
 }
 
-
 void ParticleSet::permute(const std::vector<std::uint32_t>& order) {
     PermuteScratch scratch;
     permute(order, scratch);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "debrisflow/core/equation_of_state_tait.hpp"
 #include "debrisflow/core/parallel.hpp"
@@ -70,12 +71,19 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     update_pressure();
 }
 
+template <class Self>
+auto Solver::work_arrays(Self& s) {
+    using Array = std::conditional_t<std::is_const_v<Self>, const RealArray, RealArray>;
+    std::vector<Array*> v{&s.x0_,  &s.y0_,  &s.z0_,  &s.vx0_, &s.vy0_, &s.vz0_, &s.rho0_, &s.ax_,
+                          &s.ay_,  &s.az_,  &s.drho_, &s.sxx_, &s.syy_, &s.szz_, &s.sxy_,  &s.sxz_,
+                          &s.syz_, &s.mu_,  &s.gd_,  &s.mu_dt_, &s.vol_, &s.fluid_};
+    for (auto& l : s.l_) v.push_back(&l);
+    return v;
+}
+
 void Solver::resize_work_arrays() {
     const std::size_t n = ps_.size();
-    for (auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &sxx_, &syy_, &szz_,
-                    &sxy_, &sxz_, &syz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
-        v->resize(n, 0);
-    for (auto& l : l_) l.resize(n, 0);
+    for (RealArray* v : work_arrays(*this)) v->resize(n, 0);
     scans_.resize(n, 0);
 }
 
@@ -169,7 +177,7 @@ void Solver::update_pressure() {
 
 Solver::Fields Solver::fields() const {
     return {ps_.x.data(),  ps_.y.data(),   ps_.z.data(), ps_.vx.data(), ps_.vy.data(), ps_.vz.data(),
-            ps_.rho.data(), ps_.p.data(), vol_.data(),  fluid_.data(), ps_.kind.data()};
+            ps_.rho.data(), vol_.data(),  fluid_.data(), ps_.kind.data()};
 }
 
 // Both passes visit every pair once (half stencil) and add its contribution to both
@@ -462,20 +470,20 @@ void Solver::pass_momentum(const Grad& grad) {
                 const RealV dux = vxi - b.load(fd.vx), duy = vyi - b.load(fd.vy), duz = vzi - b.load(fd.vz);
                 // (sigma_i + sigma_j) . grad W, sigma = tau - p I: the symmetric pressure term
                 // -(p_i + p_j) grad W and the shear stress (tau_i + tau_j) . grad W
-                RealV txx = sxx + b.load(c.sxx), tyy = syy + b.load(c.syy), tzz = szz + b.load(c.szz);
-                const RealV txy = sxy + b.load(c.sxy), txz = sxz + b.load(c.sxz), tyz = syz + b.load(c.syz);
+                RealV sum_xx = sxx + b.load(c.sxx), sum_yy = syy + b.load(c.syy), sum_zz = szz + b.load(c.szz);
+                const RealV sum_xy = sxy + b.load(c.sxy), sum_xz = sxz + b.load(c.sxz), sum_yz = syz + b.load(c.syz);
                 if (c.alpha_ch > 0) {  // artificial viscosity (Monaghan 1992, ARAA 30:543, eq. 4.1)
                     const RealV dot = dux * dx + duy * dy + duz * dz, rhoj = b.load(fd.rho);
                     RealV av = 0;
                     stdx::where(dot < Real(0), av) =
                         c.alpha_ch * dot / (r2 + c.eta2) * Real(2) * rhoi * rhoj / (rhoi + rhoj);
-                    txx += av;
-                    tyy += av;
-                    tzz += av;
+                    sum_xx += av;
+                    sum_yy += av;
+                    sum_zz += av;
                 }
-                RealV px = txx * dx + txy * dy + txz * dz;
-                RealV py = txy * dx + tyy * dy + tyz * dz;
-                RealV pz = txz * dx + tyz * dy + tzz * dz;
+                RealV px = sum_xx * dx + sum_xy * dy + sum_xz * dz;
+                RealV py = sum_xy * dx + sum_yy * dy + sum_yz * dz;
+                RealV pz = sum_xz * dx + sum_yz * dy + sum_zz * dz;
                 if (c.stabilise) {
                     // Odd-even (checkerboard) correction of the two-step tensor viscous term
                     // (Rhie & Chow 1983 idea, applied to SPH): the Morris et al. (1997) pair
@@ -710,10 +718,7 @@ double Solver::bytes_per_particle() const {
     add(ps_.kind);
     add(ps_.body);
     add(ps_.id);
-    for (const auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &sxx_, &syy_,
-                          &szz_, &sxy_, &sxz_, &syz_, &mu_, &gd_, &mu_dt_, &vol_, &fluid_})
-        add(*v);
-    for (const auto& l : l_) add(l);
+    for (const RealArray* v : work_arrays(*this)) add(*v);
     add(active_);
     add(near_fluid_);
     add(scans_);

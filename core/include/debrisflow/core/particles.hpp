@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "debrisflow/core/parallel.hpp"
-
 #include "debrisflow/core/real.hpp"
 #include "debrisflow/core/real_array.hpp"
 

@@ -108,7 +108,7 @@ public:
 private:
     // Read-only views of the fields the pair loops read.
     struct Fields {
-        const Real *x, *y, *z, *vx, *vy, *vz, *rho, *p, *volume;
+        const Real *x, *y, *z, *vx, *vy, *vz, *rho, *volume;
         const Real* fluid;  // 1 for fluid, 0 for boundary particles (a lane mask in the pair loops)
         const Kind* kind;
     };
@@ -117,6 +117,9 @@ private:
     void remove_outflow();
     void carry_outputs(const std::vector<std::uint32_t>& order);
     void resize_work_arrays();
+    /// The per-particle Real work arrays of self (const or not): one list for resizing and for
+    /// bytes_per_particle().
+    template <class Self> static auto work_arrays(Self& self);
     void update_pressure();
     /// Forces at the current state; start_of_step: the first evaluation after sort_and_bin().
     void evaluate(bool start_of_step);
