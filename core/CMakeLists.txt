@@ -1,6 +1,7 @@
 # The SPH engine: Eigen and OpenMP only.
 add_library(debrisflow_core
   src/density_diffusion.cpp
+  src/hydrostatic_start.cpp
   src/kernel.cpp
   src/neighbour_search.cpp
   src/parallel.cpp

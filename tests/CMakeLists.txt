@@ -20,6 +20,7 @@ debrisflow_test(test_neighbour_search unit-core LIBS debrisflow_core SOURCES tes
 debrisflow_test(test_rheology unit-core LIBS debrisflow_core SOURCES test_rheology.cpp)
 debrisflow_test(test_particle_arrays unit-core LIBS debrisflow_core SOURCES test_particle_arrays.cpp)
 debrisflow_test(test_passes unit-core LIBS debrisflow_core SOURCES test_passes.cpp)
+debrisflow_test(test_hydrostatic_start unit-core LIBS debrisflow_core SOURCES test_hydrostatic_start.cpp)
 # terrain, structures
 debrisflow_test(test_terrain unit LIBS debrisflow_terrain GDAL::GDAL SOURCES test_terrain.cpp)
 debrisflow_test(test_structures unit LIBS debrisflow_structures SOURCES test_structures.cpp)

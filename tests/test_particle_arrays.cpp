@@ -47,7 +47,7 @@ TEST(ParticleArrays, LargeAndSmallArraysBehaveAsVectors) {
 TEST(ParticleBuilder, LatticeFillsBoxesWithoutOverlapAndTankCoversCorners) {
     ParticleBuilder b(0.1, 1000.0);
     const std::size_t walls = b.add_tank(Box{{0, 0, 0}, {1, 1, 1}}, 2, {true, true, true, true, true, false}, 0);
-    const std::size_t fluid = b.add_fluid(Box{{-0.2, -0.2, -0.2}, {1.0, 1.0, 0.5}}, {0, 0, 0}, false, {0, 0, -9.81}, 10);
+    const std::size_t fluid = b.add_fluid(Box{{-0.2, -0.2, -0.2}, {1.0, 1.0, 0.5}}, {0, 0, 0});
     // tank: 2 layers around a 10 x 10 x 10 box, open top: (14 x 14 - 10 x 10) x 10 sides + 14 x 14 x 2 floor
     EXPECT_EQ(walls, (14u * 14u - 100u) * 10u + 14u * 14u * 2u);
     // fluid box overlaps the walls: only the free lattice points inside the tank are filled

@@ -173,7 +173,7 @@ Cloud random_cloud(unsigned seed, bool periodic_x) {
     ParticleBuilder b(dp, cfg.rho0);
     b.add_tank(Box{{0, 0, 0}, {0.12, 0.1, 0.2}}, 4, {!periodic_x, !periodic_x, true, true, true, false}, 0);
     b.add_boundary(Box{{0.05, 0.04, 0.0}, {0.07, 0.06, 0.03}}, 1);
-    b.add_fluid(Box{{0, 0, 0}, {0.12, 0.1, 0.08}}, {0, 0, 0}, false, cfg.gravity, cfg.sound_speed);
+    b.add_fluid(Box{{0, 0, 0}, {0.12, 0.1, 0.08}}, {0, 0, 0});
     c.ps = b.take();
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "debrisflow/core/equation_of_state_tait.hpp"
 
 namespace debrisflow {
 
@@ -57,29 +56,12 @@ std::size_t ParticleBuilder::add_tank(const Box& inner, int layers, const std::a
     return added;
 }
 
-std::size_t ParticleBuilder::add_fluid(const Box& box, const std::array<double, 3>& velocity, bool hydrostatic,
-                                       const std::array<double, 3>& gravity, double cs) {
+std::size_t ParticleBuilder::add_fluid(const Box& box, const std::array<double, 3>& velocity) {
     const double m = rho0_ * dp_ * dp_ * dp_;
-    const double g = std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] + gravity[2] * gravity[2]);
-    // Height along -g of the highest corner of the box: the free surface of a resting fluid.
-    double top = -1e300;
-    for (int c = 0; c < 8; ++c) {
-        double hgt = 0.0;
-        for (int a = 0; a < 3; ++a) hgt -= gravity[a] / (g > 0 ? g : 1.0) * ((c >> a) & 1 ? box.hi[a] : box.lo[a]);
-        top = std::max(top, hgt);
-    }
-    const tait::Params eos{rho0_, cs};
     std::size_t added = 0;
     for_lattice(box, [&](long long i, long long j, long long k) {
         if (!claim(i, j, k)) return;
-        const double p[3] = {(i + 0.5) * dp_, (j + 0.5) * dp_, (k + 0.5) * dp_};
-        double rho = rho0_;
-        if (hydrostatic && g > 0) {
-            double hgt = 0.0;
-            for (int a = 0; a < 3; ++a) hgt -= gravity[a] / g * p[a];
-            rho = tait::density(rho0_ * g * (top - hgt), eos);
-        }
-        ps_.add(p[0], p[1], p[2], m, rho, Kind::Fluid, 0);
+        ps_.add((i + 0.5) * dp_, (j + 0.5) * dp_, (k + 0.5) * dp_, m, rho0_, Kind::Fluid, 0);
         const std::size_t n = ps_.size() - 1;
         ps_.vx[n] = static_cast<Real>(velocity[0]);
         ps_.vy[n] = static_cast<Real>(velocity[1]);

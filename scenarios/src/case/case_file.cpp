@@ -1,7 +1,8 @@
 #include "debrisflow/scenarios/case_file.hpp"
 
-#include "debrisflow/core/equation_of_state_tait.hpp"
+#include "debrisflow/core/hydrostatic_start.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -321,43 +322,6 @@ CaseDefinition load_case(const std::string& path, const std::vector<std::string>
     return parse_case(ss.str(), path, overrides, without);
 }
 
-namespace {
-
-// Dynamic boundary particles under and beside a fluid at rest must already carry its pressure,
-// or the fluid first falls onto them and rings: each wall particle within one kernel support of
-// a hydrostatic fluid block (across gravity) gets rho0 g (block top - its height) through the EoS.
-void initialise_wall_pressure(ParticleSet& ps, const CaseDefinition& c) {
-    const SolverConfig& cfg = c.solver;
-    const double g = std::sqrt(cfg.gravity[0] * cfg.gravity[0] + cfg.gravity[1] * cfg.gravity[1] +
-                               cfg.gravity[2] * cfg.gravity[2]);
-    if (g <= 0.0) return;
-    const double up[3] = {-cfg.gravity[0] / g, -cfg.gravity[1] / g, -cfg.gravity[2] / g};
-    const double reach = 2.0 * cfg.h();
-    const tait::Params eos{cfg.rho0, cfg.sound_speed};
-    for (const auto& f : c.fluids) {
-        if (!f.hydrostatic) continue;
-        double top = -1e300;
-        for (int k = 0; k < 8; ++k) {
-            double hh = 0.0;
-            for (int a = 0; a < 3; ++a) hh += up[a] * ((k >> a) & 1 ? f.box.hi[a] : f.box.lo[a]);
-            top = std::max(top, hh);
-        }
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps.kind[i] != Kind::Boundary) continue;
-            const double x[3] = {ps.x[i], ps.y[i], ps.z[i]};
-            bool near = true;
-            for (int a = 0; a < 3 && near; ++a) near = x[a] > f.box.lo[a] - reach && x[a] < f.box.hi[a] + reach;
-            if (!near) continue;
-            const double height = up[0] * x[0] + up[1] * x[1] + up[2] * x[2];
-            const double depth = top - height;
-            if (depth <= 0.0) continue;
-            ps.rho[i] = std::max(ps.rho[i], static_cast<Real>(tait::density(cfg.rho0 * g * depth, eos)));
-        }
-    }
-}
-
-}  // namespace
-
 ParticleSet build_particles(const CaseDefinition& c) {
     const SolverConfig& cfg = c.solver;
     if (c.terrain) {
@@ -372,9 +336,20 @@ ParticleSet build_particles(const CaseDefinition& c) {
         if (w.type == WallBlock::Type::Tank) b.add_tank(w.box, w.layers, w.sides, body);
         else b.add_boundary(w.box, body);
     }
-    for (const auto& f : c.fluids) b.add_fluid(f.box, f.velocity, f.hydrostatic, cfg.gravity, cfg.sound_speed);
+    std::vector<char> hydrostatic;
+    for (const auto& f : c.fluids) {
+        const std::size_t before = b.particles().size();
+        b.add_fluid(f.box, f.velocity);
+        hydrostatic.resize(before, 0);
+        hydrostatic.resize(b.particles().size(), f.hydrostatic ? 1 : 0);
+    }
     ParticleSet ps = b.take();
-    initialise_wall_pressure(ps, c);
+    hydrostatic.resize(ps.size(), 0);
+    // Dynamic boundary particles under and beside a fluid at rest must already carry its
+    // pressure, or the fluid first falls onto them and rings: those within one kernel support.
+    if (std::find(hydrostatic.begin(), hydrostatic.end(), 1) != hydrostatic.end())
+        set_hydrostatic_start(ps, hydrostatic,
+                              HydrostaticStart{cfg.gravity, cfg.domain, cfg.dp, cfg.rho0, cfg.sound_speed, 2.0 * cfg.h()});
     const Domain& d = cfg.domain;
     for (std::size_t i = 0; i < ps.size(); ++i) {
         const double p[3] = {ps.x[i], ps.y[i], ps.z[i]};

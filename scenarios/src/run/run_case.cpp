@@ -266,6 +266,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         write_pvd((fs::path(opt.out_dir) / kSnapshotCollection).string(), pvd, kStaticSnapshot);
     };
 
+    // Again right before the loop, whatever the set-up's libraries (GDAL, VTK, HDF5) did to the
+    // threads: the loop needs their denormal flush (parallel.cpp).
+    set_thread_count(opt.threads);
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     if (!resuming) {

@@ -23,10 +23,9 @@ public:
     /// Boundary layers around an open-topped tank: the lattice points within `layers` dp
     /// outside `inner` on the faces listed in sides ("-x", "+x", "-y", "+y", "-z", "+z").
     std::size_t add_tank(const Box& inner, int layers, const std::array<bool, 6>& sides, std::uint16_t body);
-    /// Fluid particles at rest or with a velocity; with hydrostatic = true the density follows
-    /// p = rho0 |g| depth below the box's top (along -g) through the Tait EoS of sound speed cs.
-    std::size_t add_fluid(const Box& box, const std::array<double, 3>& velocity, bool hydrostatic,
-                          const std::array<double, 3>& gravity, double cs);
+    /// Fluid particles at density rho0, at rest or with a velocity (a hydrostatic start over all
+    /// fluid together: set_hydrostatic_start, hydrostatic_start.hpp).
+    std::size_t add_fluid(const Box& box, const std::array<double, 3>& velocity);
 
     ParticleSet& particles() { return ps_; }
     ParticleSet take() { return std::move(ps_); }
