@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The main job on the bundled sample: the dam-layout matrix G0..G7 (every subset of three
 # candidate check dams, with the platform and the basin) on the synthetic torrent catchment,
-# at a coarse resolution (dp = 2 m, 30 s of flow) that finishes in about 10 minutes on 2 cores.
-# It ends with the path of the matrix report. A finer run: DP=1 END=60 bash scripts/demo.sh
+# at a coarse resolution (dp = 2 m). Every group runs until its debris is at rest (the samples'
+# stop_at_rest; END caps the simulated time, 300 s), about 60-70 s of flow at dp = 2 m.
+# It ends with the path of the matrix report. A finer run: DP=1 bash scripts/demo.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 DP="${DP:-2.0}"
-END="${END:-30.0}"
+END="${END:-300.0}"
 JOBS="${JOBS:-2}"
 out="out/demo_G0-G7_dp${DP}"
 ./build/app/debrisflow matrix data-samples/catchment/dams_G0-G7.toml --out "$out" --jobs "$JOBS" \

@@ -1,0 +1,160 @@
+// Friction on terrain: a cohesionless modified-HBP layer released on a planar slope DEM
+// through the whole terrain pipeline (DEM -> columns -> terrain particles -> release).
+//
+// Reference (depth-averaged, docs/analytic.md §slope): with the Mohr-Coulomb yield of the law,
+// tau_y = p+ sin(phi), the basal shear stress of a layer at rest is rho g H sin(theta) and its
+// basal pressure rho g H cos(theta), so a layer holds while tan(theta) < sin(phi). Above, with
+// the base yielded (m |gd| >> 1) and the viscous part negligible, the basal resistance of the
+// whole layer is sin(phi) times its weight normal to the slope whatever its shape, and the
+// centre of mass accelerates along the slope at
+//     a = g (sin(theta) - cos(theta) sin(phi)).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.hpp"
+
+using namespace debrisflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+struct SlopeRun {
+    double theta_deg, phi_deg, dp;
+    int layers;      // release depth in particles (vertical)
+    double length;   // of the release along the slope [m]
+    double end_time;
+};
+
+struct SlopeResult {
+    std::vector<double> t, u;  // centre-of-mass velocity along the slope [m/s]
+    std::vector<double> umax;  // largest particle speed
+    std::vector<double> p_ratio;  // normal force on the terrain / weight normal to the slope
+    std::vector<double> mu_eff;   // tangential / normal force on the terrain
+    int fluid = 0;
+};
+
+// A plane falling along +x at theta, (length + 24 m) x 8 m, in EPSG:32633 (an ASCII grid, 0.25 m
+// cells); the layer released over length x 4 m, 4 m below the top edge; sand-flume-like material
+// (rho 2000, mu 0.02 Pa s, n 1.05, m 100 s, c 0): the viscous part is negligible.
+std::string write_slope_case(const std::string& dir, const SlopeRun& r) {
+    const double cell = 0.25, x0 = 500000.0, y0 = 4000000.0, rl = r.length, rw = 4.0;
+    const double L = rl + 24.0, W = rw + 4.0;
+    const int nx = static_cast<int>(L / cell) + 1, ny = static_cast<int>(W / cell) + 1;
+    {
+        std::ofstream o(dir + "/plane.asc");
+        o.precision(10);
+        o << "ncols " << nx << "\nnrows " << ny << "\nxllcorner " << x0 - 0.5 * cell << "\nyllcorner " << y0 - 0.5 * cell
+          << "\ncellsize " << cell << "\n";
+        for (int j = 0; j < ny; ++j) {
+            for (int i = 0; i < nx; ++i) o << 1000.0 - i * cell * std::tan(r.theta_deg * kDeg) << ' ';
+            o << '\n';
+        }
+    }
+    std::ostringstream c;
+    c.precision(10);
+    c << "[case]\nname = \"slope\"\n[terrain]\ndem = \"plane.asc\"\ncrs = \"EPSG:32633\"\naoi = [" << x0 + 0.5 << ", " << y0 + 0.5
+      << ", " << x0 + L - 0.5 << ", " << y0 + W - 0.5 << "]\nheadroom = 10.0\n"
+      << "[release]\npolygon = [[" << x0 + 4 << ", " << y0 + 2 << "], [" << x0 + 4 + rl << ", " << y0 + 2 << "], [" << x0 + 4 + rl
+      << ", " << y0 + 2 + rw << "], [" << x0 + 4 << ", " << y0 + 2 + rw << "]]\ndepth = " << r.layers * r.dp << "\n"
+      << "[material]\nrho0 = 2000.0\nrheology = \"modified_hbp\"\nmu = 0.02"
+      << "\nn = 1.05\nm = 100.0\nphi_deg = " << r.phi_deg << "\nc = 0.0\n"
+      << "[numerics]\ndp = " << r.dp << "\n[output]\nend_time = " << r.end_time << "\n";
+    std::ofstream(dir + "/slope.toml") << c.str();
+    return dir + "/slope.toml";
+}
+
+SlopeResult run_slope(const SlopeRun& r) {
+    const fs::path dir = fs::temp_directory_path() / ("debrisflow_slope_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const CaseDefinition c = load_case(write_slope_case(dir.string(), r));
+    auto s = test::make_solver(c);
+    const double th = r.theta_deg * kDeg;
+    SlopeResult out;
+    double next = 0.0;
+    const double every = 0.05;
+    while (s->time() < r.end_time) {
+        s->step();
+        if (s->time() + 1e-9 < next) continue;
+        next += every;
+        const auto& ps = s->particles();
+        double m = 0, mu = 0, umax = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Fluid) continue;
+            m += ps.mass[i];
+            mu += ps.mass[i] * (ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th));
+            umax = std::max(umax, std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]));
+        }
+        out.t.push_back(s->time());
+        out.u.push_back(mu / m);
+        out.umax.push_back(umax);
+        // force of the fluid on the terrain (body 0): its normal part against the layer's weight
+        // normal to the slope, its tangential part against the normal part
+        const auto& f = s->body_forces()[0];
+        const double fn = -(f[0] * std::sin(th) + f[2] * std::cos(th)), ft = f[0] * std::cos(th) - f[2] * std::sin(th);
+        out.p_ratio.push_back(fn / (m * 9.81 * std::cos(th)));
+        out.mu_eff.push_back(ft / fn);
+        out.fluid = static_cast<int>(ps.count(Kind::Fluid));
+    }
+    fs::remove_all(dir);
+    return out;
+}
+
+// Least-squares slope of u(t) over [t0, t1].
+double fitted_acceleration(const SlopeResult& r, double t0, double t1) {
+    double n = 0, st = 0, su = 0, stt = 0, stu = 0;
+    for (std::size_t k = 0; k < r.t.size(); ++k) {
+        if (r.t[k] < t0 || r.t[k] > t1) continue;
+        n += 1; st += r.t[k]; su += r.u[k]; stt += r.t[k] * r.t[k]; stu += r.t[k] * r.u[k];
+    }
+    return (n * stu - st * su) / (n * stt - st * st);
+}
+
+}  // namespace
+
+TEST(SlopeFriction, AboveTheThresholdTheCentreOfMassAcceleratesAtTheCoulombRate) {
+    // phi = 20 deg: the threshold is atan(sin 20 deg) = 18.9 deg. A release 20 m long, so that the
+    // middle of the layer shears as on an infinite slope; dp = 0.2 m; the acceleration fitted
+    // over t = 0.2-1.0 s (after the start's settling).
+    const double g = 9.81, phi = 20.0;
+    int failures = 0;
+    for (double theta : {25.0, 30.0})
+        for (int layers : {3, 6, 12}) {
+            const SlopeResult res = run_slope({theta, phi, 0.2, layers, 20.0, 1.0});
+            const double a_ref = g * (std::sin(theta * kDeg) - std::cos(theta * kDeg) * std::sin(phi * kDeg));
+            const double a = fitted_acceleration(res, 0.2, 1.0);
+            double tn = 0;  // mean basal friction coefficient over the window
+            int n = 0;
+            for (std::size_t k = 0; k < res.t.size(); ++k)
+                if (res.t[k] >= 0.2) { tn += res.mu_eff[k]; ++n; }
+            std::printf("slope %.0f deg, %2d layers: a_cm %.3f m/s2 against %.3f (%+.0f%%; frictionless %.3f), "
+                        "basal T/N %.3f against sin(phi) %.3f\n",
+                        theta, layers, a, a_ref, 100 * (a / a_ref - 1), g * std::sin(theta * kDeg), tn / n, std::sin(phi * kDeg));
+            EXPECT_NEAR(a, a_ref, 0.1 * a_ref) << theta << " deg, " << layers << " layers";
+            failures += std::abs(a - a_ref) > 0.1 * a_ref;
+        }
+    std::printf("%d of 6 outside 10%%\n", failures);
+}
+
+TEST(SlopeFriction, BelowTheThresholdTheLayerComesToRest) {
+    // 10 deg with phi = 20 deg (threshold 18.9 deg): after the release's own slump the layer
+    // must stop: every particle below 1 mm/s by t = 4 s and no faster at 5 s.
+    for (int layers : {3, 6, 12}) {
+        const SlopeResult res = run_slope({10.0, 20.0, 0.2, layers, 8.0, 5.0});
+        auto umax_at = [&](double t) {
+            std::size_t k = 0;
+            while (k + 1 < res.t.size() && res.t[k] < t) ++k;
+            return res.umax[k];
+        };
+        const double u4 = umax_at(4.0), u5 = umax_at(5.0);
+        std::printf("slope 10 deg, %2d layers: largest speed %.2e m/s at 4 s, %.2e m/s at 5 s\n", layers, u4, u5);
+        EXPECT_LT(u4, 1e-3) << layers << " layers";
+        EXPECT_LE(u5, u4 * 1.05 + 1e-5) << layers << " layers";
+    }
+}
