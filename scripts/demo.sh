@@ -2,7 +2,7 @@
 # The main job on the bundled sample: the dam-layout matrix G0..G7 (every subset of three
 # candidate check dams, with the platform and the basin) on the synthetic torrent catchment,
 # at a coarse resolution (dp = 2 m). Every group runs until its debris is at rest (the samples'
-# stop_at_rest; END caps the simulated time, 300 s), about 60-70 s of flow at dp = 2 m.
+# stop_at_rest; END caps the simulated time, 300 s), 45-62 s of flow at dp = 2 m.
 # It ends with the path of the matrix report. A finer run: DP=1 bash scripts/demo.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -16,6 +16,22 @@
 using namespace debrisflow;
 namespace fs = std::filesystem;
 
+namespace {
+// Two checkpoints of the same run hold the same state, bit for bit (a resumed run continues
+// exactly): step, time and every particle's id, position, velocity and density.
+void expect_same_state(const Checkpoint& a, const Checkpoint& b) {
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.time, b.time);
+    ASSERT_EQ(a.particles.size(), b.particles.size());
+    for (std::size_t i = 0; i < a.particles.size(); ++i) {
+        ASSERT_EQ(a.particles.id[i], b.particles.id[i]);
+        ASSERT_EQ(a.particles.x[i], b.particles.x[i]);
+        ASSERT_EQ(a.particles.vz[i], b.particles.vz[i]);
+        ASSERT_EQ(a.particles.rho[i], b.particles.rho[i]);
+    }
+}
+}  // namespace
+
 TEST(Outputs, RunWritesSnapshotsSeriesAndSummary) {
     CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
     c.output.end_time = 0.01;
@@ -73,15 +89,7 @@ TEST(Outputs, InterruptedRunResumesToTheSameResult) {
     const RunResult second = run_case(c, test::quiet(parts, true));
     ASSERT_TRUE(second.ok) << second.error;
     const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
-    EXPECT_EQ(a.steps, b.steps);
-    EXPECT_EQ(a.time, b.time);
-    ASSERT_EQ(a.particles.size(), b.particles.size());
-    for (std::size_t i = 0; i < a.particles.size(); ++i) {
-        ASSERT_EQ(a.particles.id[i], b.particles.id[i]);
-        ASSERT_EQ(a.particles.x[i], b.particles.x[i]);  // bit-identical continuation
-        ASSERT_EQ(a.particles.vz[i], b.particles.vz[i]);
-        ASSERT_EQ(a.particles.rho[i], b.particles.rho[i]);
-    }
+    expect_same_state(a, b);
     auto lines = [](const std::string& f) {
         std::ifstream in(f);
         std::string l;
@@ -114,16 +122,8 @@ TEST(Outputs, TerrainRunResumesBitIdenticallyAfterInterruptions) {
     const RunResult last = run_case(c, test::quiet(parts, true));
     ASSERT_TRUE(last.ok) << last.error;
     const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
-    EXPECT_EQ(a.steps, b.steps);
-    EXPECT_EQ(a.time, b.time);
-    ASSERT_EQ(a.particles.size(), b.particles.size());
     ASSERT_GT(a.particles.size(), 100u);
-    for (std::size_t i = 0; i < a.particles.size(); ++i) {
-        ASSERT_EQ(a.particles.id[i], b.particles.id[i]);
-        ASSERT_EQ(a.particles.x[i], b.particles.x[i]);
-        ASSERT_EQ(a.particles.vz[i], b.particles.vz[i]);
-        ASSERT_EQ(a.particles.rho[i], b.particles.rho[i]);
-    }
+    expect_same_state(a, b);
     ASSERT_FALSE(a.boundary_density.empty());
     EXPECT_EQ(a.boundary_density, b.boundary_density);
     EXPECT_EQ(a.boundary_selection.ids, b.boundary_selection.ids);
