@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unordered_set>
 
 #include "test_support.hpp"
 
@@ -30,10 +31,13 @@ struct SlopeRun {
     int layers;      // release depth in particles (vertical)
     double length;   // of the release along the slope [m]
     double end_time;
+    double width = 4.0;  // of the release across the slope [m]
 };
 
 struct SlopeResult {
     std::vector<double> t, u;  // centre-of-mass velocity along the slope [m/s]
+    std::vector<double> u_mid;  // mean velocity along the slope of the particles in the middle of
+                                // the layer at t = 0.2 s (the middle fifth along, two fifths across)
     std::vector<double> umax;  // largest particle speed
     std::vector<double> p_ratio;  // normal force on the terrain / weight normal to the slope
     std::vector<double> mu_eff;   // tangential / normal force on the terrain
@@ -44,7 +48,7 @@ struct SlopeResult {
 // cells); the layer released over length x 4 m, 4 m below the top edge; sand-flume-like material
 // (rho 2000, mu 0.02 Pa s, n 1.05, m 100 s, c 0): the viscous part is negligible.
 std::string write_slope_case(const std::string& dir, const SlopeRun& r) {
-    const double cell = 0.25, x0 = 500000.0, y0 = 4000000.0, rl = r.length, rw = 4.0;
+    const double cell = 0.25, x0 = 500000.0, y0 = 4000000.0, rl = r.length, rw = r.width;
     const double L = rl + 24.0, W = rw + 4.0;
     const int nx = static_cast<int>(L / cell) + 1, ny = static_cast<int>(W / cell) + 1;
     {
@@ -79,6 +83,7 @@ SlopeResult run_slope(const SlopeRun& r) {
     SlopeResult out;
     double next = 0.0;
     const double every = 0.05;
+    std::unordered_set<std::uint32_t> middle;
     while (s->time() < r.end_time) {
         s->step();
         if (s->time() + 1e-9 < next) continue;
@@ -91,8 +96,28 @@ SlopeResult run_slope(const SlopeRun& r) {
             mu += ps.mass[i] * (ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th));
             umax = std::max(umax, std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]));
         }
+        if (middle.empty() && s->time() >= 0.2) {
+            double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
+            for (std::size_t i = 0; i < ps.size(); ++i)
+                if (ps.kind[i] == Kind::Fluid) {
+                    xlo = std::min(xlo, double(ps.x[i])); xhi = std::max(xhi, double(ps.x[i]));
+                    ylo = std::min(ylo, double(ps.y[i])); yhi = std::max(yhi, double(ps.y[i]));
+                }
+            for (std::size_t i = 0; i < ps.size(); ++i) {
+                const double fx = (ps.x[i] - xlo) / (xhi - xlo), fy = (ps.y[i] - ylo) / (yhi - ylo);
+                if (ps.kind[i] == Kind::Fluid && fx > 0.4 && fx < 0.6 && fy > 0.3 && fy < 0.7) middle.insert(ps.id[i]);
+            }
+        }
+        double um = 0;
+        int nm = 0;
+        for (std::size_t i = 0; i < ps.size() && !middle.empty(); ++i)
+            if (ps.kind[i] == Kind::Fluid && middle.count(ps.id[i])) {
+                um += ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th);
+                ++nm;
+            }
         out.t.push_back(s->time());
         out.u.push_back(mu / m);
+        out.u_mid.push_back(nm ? um / nm : 0.0);
         out.umax.push_back(umax);
         // force of the fluid on the terrain (body 0): its normal part against the layer's weight
         // normal to the slope, its tangential part against the normal part
@@ -107,54 +132,61 @@ SlopeResult run_slope(const SlopeRun& r) {
 }
 
 // Least-squares slope of u(t) over [t0, t1].
-double fitted_acceleration(const SlopeResult& r, double t0, double t1) {
+double fitted_acceleration(const std::vector<double>& t, const std::vector<double>& u, double t0, double t1) {
     double n = 0, st = 0, su = 0, stt = 0, stu = 0;
-    for (std::size_t k = 0; k < r.t.size(); ++k) {
-        if (r.t[k] < t0 || r.t[k] > t1) continue;
-        n += 1; st += r.t[k]; su += r.u[k]; stt += r.t[k] * r.t[k]; stu += r.t[k] * r.u[k];
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        if (t[k] < t0 || t[k] > t1) continue;
+        n += 1; st += t[k]; su += u[k]; stt += t[k] * t[k]; stu += t[k] * u[k];
     }
     return (n * stu - st * su) / (n * stt - st * st);
 }
 
 }  // namespace
 
-TEST(SlopeFriction, AboveTheThresholdTheCentreOfMassAcceleratesAtTheCoulombRate) {
-    // phi = 20 deg: the threshold is atan(sin 20 deg) = 18.9 deg. A release 20 m long, so that the
-    // middle of the layer shears as on an infinite slope; dp = 0.2 m; the acceleration fitted
-    // over t = 0.2-1.0 s (after the start's settling).
+TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
+    // phi = 20 deg: the threshold is atan(sin 20 deg) = 18.9 deg. The release is 20 m x 16 m, wide
+    // and long against its depth (0.6-2.4 m), so that its middle shears as on an infinite slope;
+    // dp = 0.2 m. The reference is for that middle: the particles there at t = 0.2 s, their mean
+    // velocity fitted over 0.25-1.0 s. The whole layer's centre of mass is printed beside it: its
+    // edges spread and slump, and where the bed is not in simple shear the law's yield |tau| =
+    // p sin(phi) gives a bed friction below sin(phi) (docs/analytic.md 7.2).
     const double g = 9.81, phi = 20.0;
     int failures = 0;
     for (double theta : {25.0, 30.0})
         for (int layers : {3, 6, 12}) {
-            const SlopeResult res = run_slope({theta, phi, 0.2, layers, 20.0, 1.0});
+            const SlopeResult res = run_slope({theta, phi, 0.2, layers, 20.0, 1.0, 16.0});
             const double a_ref = g * (std::sin(theta * kDeg) - std::cos(theta * kDeg) * std::sin(phi * kDeg));
-            const double a = fitted_acceleration(res, 0.2, 1.0);
-            double tn = 0;  // mean basal friction coefficient over the window
+            const double a_mid = fitted_acceleration(res.t, res.u_mid, 0.25, 1.0);
+            const double a_cm = fitted_acceleration(res.t, res.u, 0.25, 1.0);
+            double tn = 0;  // mean bed friction coefficient of the whole layer over the window
             int n = 0;
             for (std::size_t k = 0; k < res.t.size(); ++k)
-                if (res.t[k] >= 0.2) { tn += res.mu_eff[k]; ++n; }
-            std::printf("slope %.0f deg, %2d layers: a_cm %.3f m/s2 against %.3f (%+.0f%%; frictionless %.3f), "
-                        "basal T/N %.3f against sin(phi) %.3f\n",
-                        theta, layers, a, a_ref, 100 * (a / a_ref - 1), g * std::sin(theta * kDeg), tn / n, std::sin(phi * kDeg));
-            EXPECT_NEAR(a, a_ref, 0.1 * a_ref) << theta << " deg, " << layers << " layers";
-            failures += std::abs(a - a_ref) > 0.1 * a_ref;
+                if (res.t[k] >= 0.25) { tn += res.mu_eff[k]; ++n; }
+            std::printf("slope %.0f deg, %2d layers: middle %.3f m/s2 against %.3f (%+.1f%%); whole layer %.3f (%+.0f%%), "
+                        "bed T/N %.3f against sin(phi) %.3f; frictionless %.3f\n",
+                        theta, layers, a_mid, a_ref, 100 * (a_mid / a_ref - 1), a_cm, 100 * (a_cm / a_ref - 1), tn / n,
+                        std::sin(phi * kDeg), g * std::sin(theta * kDeg));
+            EXPECT_NEAR(a_mid, a_ref, 0.1 * a_ref) << theta << " deg, " << layers << " layers";
+            failures += std::abs(a_mid - a_ref) > 0.1 * a_ref;
         }
     std::printf("%d of 6 outside 10%%\n", failures);
 }
 
 TEST(SlopeFriction, BelowTheThresholdTheLayerComesToRest) {
-    // 10 deg with phi = 20 deg (threshold 18.9 deg): after the release's own slump the layer
-    // must stop: every particle below 1 mm/s by t = 4 s and no faster at 5 s.
+    // 10 deg with phi = 20 deg (threshold 18.9 deg), a release 8 m x 16 m: after the release's
+    // own slump the layer must stop: every particle below 1 mm/s by t = 4 s and no faster at 5 s.
     for (int layers : {3, 6, 12}) {
-        const SlopeResult res = run_slope({10.0, 20.0, 0.2, layers, 8.0, 5.0});
+        const SlopeResult res = run_slope({10.0, 20.0, 0.2, layers, 8.0, 5.0, 16.0});
         auto umax_at = [&](double t) {
             std::size_t k = 0;
             while (k + 1 < res.t.size() && res.t[k] < t) ++k;
             return res.umax[k];
         };
         const double u4 = umax_at(4.0), u5 = umax_at(5.0);
-        std::printf("slope 10 deg, %2d layers: largest speed %.2e m/s at 4 s, %.2e m/s at 5 s\n", layers, u4, u5);
+        std::printf("slope 10 deg, %2d layers: largest speed %.2e m/s at 4 s, %.2e m/s at 5 s; centre of mass %.2e m/s at 5 s\n",
+                    layers, u4, u5, res.u.back());
         EXPECT_LT(u4, 1e-3) << layers << " layers";
         EXPECT_LE(u5, u4 * 1.05 + 1e-5) << layers << " layers";
     }
 }
+

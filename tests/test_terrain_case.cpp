@@ -70,6 +70,24 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
            "does not touch the DEM");
 }
 
+// A release fewer than 4 particles deep is named in a warning (check, run and summary.json):
+// 3 m at dp = 2 m is 1.5 particles; 8 m is 4.
+TEST(TerrainCase, AShallowReleaseWarnsThatItsFiguresAreNotResolved) {
+    const std::string terrain = "[terrain]\ndem = \"catchment.tif\"\naoi = [600000, 5100110, 600300, 5100190]\n";
+    auto warnings = [&](double depth) {
+        const CaseDefinition c = parse_case(terrain + "[release]\nfile = \"release.geojson\"\ndepth = " + std::to_string(depth) +
+                                                "\n" + kBase,
+                                            test::sample("catchment/inline.toml"));
+        std::string all;
+        for (const auto& w : c.terrain->warnings) all += w + "\n";
+        return all;
+    };
+    const std::string shallow = warnings(3.0);
+    EXPECT_NE(shallow.find("the release is 1.5 particles deep"), std::string::npos) << shallow;
+    EXPECT_NE(shallow.find("use dp <= 0.75 m"), std::string::npos) << shallow;
+    EXPECT_EQ(warnings(8.0).find("particles deep"), std::string::npos);
+}
+
 TEST(Dem, JacksboroReleaseExampleBuilds) {
     // the sample case on the real geographic DEM: reprojected, particles made, volume kept
     const CaseDefinition c = test::load_sample("jacksboro/release_example.toml");

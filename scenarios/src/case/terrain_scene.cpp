@@ -1,12 +1,17 @@
 #include "terrain_scene.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "debrisflow/structures/footprint.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
 
 namespace debrisflow {
+
+// Release particles per column below which a run warns that its figures are not resolved.
+constexpr double kMinReleaseLayers = 4.0;
 
 namespace {
 
@@ -250,6 +255,18 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             }
         }
         scene->plan = plan_release(scene->columns, scene->release, blocked);
+        // A flow fewer than 4 particles deep has no resolved bed friction nor deposit depth
+        // (docs/verification.md: the slope study and the convergence study).
+        const double layers = static_cast<double>(scene->plan.particles) / std::max<std::size_t>(1, scene->plan.columns);
+        if (layers < kMinReleaseLayers) {
+            std::ostringstream w;
+            w.precision(3);
+            w << "the release is " << layers << " particles deep on average (numerics.dp = " << dp
+              << " m): at fewer than " << kMinReleaseLayers << " the bed friction, the deposit depths, the inundated area and "
+                 "the loads are not resolved (docs/verification.md); use dp <= "
+              << scene->plan.realised_volume_m3 / std::max(1e-300, scene->plan.area_m2) / kMinReleaseLayers << " m";
+            scene->warnings.push_back(w.str());
+        }
         for (std::size_t i = 0; i < ps.size(); ++i) {
             zlo = std::min(zlo, static_cast<double>(ps.z[i]));
             zhi = std::max(zhi, static_cast<double>(ps.z[i]));
