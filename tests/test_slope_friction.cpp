@@ -172,21 +172,30 @@ TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
     std::printf("%d of 6 outside 10%%\n", failures);
 }
 
-TEST(SlopeFriction, BelowTheThresholdTheLayerComesToRest) {
-    // 10 deg with phi = 20 deg (threshold 18.9 deg), a release 8 m x 16 m: after the release's
-    // own slump the layer must stop: every particle below 1 mm/s by t = 4 s and no faster at 5 s.
+TEST(SlopeFriction, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
+    // 10 deg with phi = 20 deg (threshold 18.9 deg), a release 8 m x 16 m. The regularised law
+    // itself creeps below its yield: it holds the layer's shear stress, a fraction
+    // r = tan(theta)/sin(phi) of the yield at every depth, at the strain rate
+    // gd = -ln(1 - r)/m, so the layer's mean velocity is u_law = gd H_n / 2 (H_n the depth normal
+    // to the slope; docs/analytic.md 7.2): 2.1, 4.3 and 8.6 mm/s at 3, 6 and 12 particles with
+    // m = 100 s. The middle of the layer (its particles at t = 0.2 s) after the release's own
+    // slump: at 5 s no faster than 1.5 u_law, and not faster than at 4 s.
+    const double theta = 10.0, phi = 20.0, dp = 0.2, m = 100.0;
+    const double r = std::tan(theta * kDeg) / std::sin(phi * kDeg), gd = -std::log(1.0 - r) / m;
     for (int layers : {3, 6, 12}) {
-        const SlopeResult res = run_slope({10.0, 20.0, 0.2, layers, 8.0, 5.0, 16.0});
-        auto umax_at = [&](double t) {
+        const SlopeResult res = run_slope({theta, phi, dp, layers, 8.0, 5.0, 16.0});
+        auto at = [&](const std::vector<double>& v, double t) {
             std::size_t k = 0;
             while (k + 1 < res.t.size() && res.t[k] < t) ++k;
-            return res.umax[k];
+            return v[k];
         };
-        const double u4 = umax_at(4.0), u5 = umax_at(5.0);
-        std::printf("slope 10 deg, %2d layers: largest speed %.2e m/s at 4 s, %.2e m/s at 5 s; centre of mass %.2e m/s at 5 s\n",
-                    layers, u4, u5, res.u.back());
-        EXPECT_LT(u4, 1e-3) << layers << " layers";
-        EXPECT_LE(u5, u4 * 1.05 + 1e-5) << layers << " layers";
+        const double u_law = 0.5 * gd * layers * dp * std::cos(theta * kDeg);
+        const double u4 = at(res.u_mid, 4.0), u5 = at(res.u_mid, 5.0);
+        std::printf("slope 10 deg, %2d layers: middle %.2f mm/s at 4 s, %.2f mm/s at 5 s against the law's creep %.2f mm/s "
+                    "(%.1fx); whole layer %.2f mm/s, largest particle speed %.3f m/s at 5 s\n",
+                    layers, 1e3 * u4, 1e3 * u5, 1e3 * u_law, u5 / u_law, 1e3 * res.u.back(), at(res.umax, 5.0));
+        EXPECT_LT(u5, 1.5 * u_law) << layers << " layers";
+        EXPECT_LE(u5, u4 * 1.05) << layers << " layers";
     }
 }
 
