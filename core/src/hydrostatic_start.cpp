@@ -23,7 +23,6 @@ namespace {
 struct Column {
     std::vector<double> heights;
     double bottom() const { return heights.front(); }
-    double top() const { return heights.back(); }
     // Fluid depth above height y: each particle stands for dp of fluid centred on its height.
     double overburden(double y, double dp) const {
         const double half = 0.5 * dp, eps = 1e-6 * dp;

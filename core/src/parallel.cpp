@@ -19,15 +19,21 @@ void flush_denormals_to_zero() {
 }
 }  // namespace
 
+void flush_denormals_on_every_thread() {
+#ifdef _OPENMP
+#pragma omp parallel
+    flush_denormals_to_zero();
+#endif
+    flush_denormals_to_zero();
+}
+
 void set_thread_count(int threads) {
 #ifdef _OPENMP
     if (threads > 0) omp_set_num_threads(threads);
-#pragma omp parallel
-    flush_denormals_to_zero();
 #else
     (void)threads;
 #endif
-    flush_denormals_to_zero();
+    flush_denormals_on_every_thread();
 }
 
 int thread_count() {

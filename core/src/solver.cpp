@@ -298,16 +298,20 @@ void Solver::colour_groups() {
     std::vector<std::size_t> start(groups.count + 1, 0);
     for (int a = 0; a < nc[axis]; ++a) start[groups.of_slab[static_cast<std::size_t>(a)] + 1] += per_slab_[axis][static_cast<std::size_t>(a)];
     for (std::uint32_t q = 0; q < groups.count; ++q) start[q + 1] += start[q];
-    {
-        std::vector<std::size_t> next(start.begin(), start.end() - 1);
-        for_each_cell([&](const std::array<int, 3>& k, std::uint32_t b, std::uint32_t e) {
-            std::size_t& at = next[groups.of_slab[static_cast<std::size_t>(k[axis])]];
-            for (std::uint32_t i = b; i < e; ++i) active_[at++] = i;
-        });
-    }
+    // (for_each_cell visits the fluid's grid first: when it reaches the copies, next[q] is where
+    // group q's fluid ends)
+    std::vector<std::size_t> next(start.begin(), start.end() - 1), fluid_end;
+    for_each_cell([&](const std::array<int, 3>& k, std::uint32_t b, std::uint32_t e) {
+        if (b >= n_fluid_ && fluid_end.empty()) fluid_end = next;
+        std::size_t& at = next[groups.of_slab[static_cast<std::size_t>(k[axis])]];
+        for (std::uint32_t i = b; i < e; ++i) active_[at++] = i;
+    });
+    if (fluid_end.empty()) fluid_end = next;
+    // The pair loops visit each group's fluid only: a boundary copy never scans (see
+    // for_each_pair_range()), its pairs are its fluid partners'.
     for (auto& c : group_colours_) c.clear();
     for (std::uint32_t q = 0; q < groups.count; ++q)
-        if (start[q] < start[q + 1]) group_colours_[static_cast<std::size_t>(groups.colour(q))].emplace_back(start[q], start[q + 1]);
+        if (start[q] < fluid_end[q]) group_colours_[static_cast<std::size_t>(groups.colour(q))].emplace_back(start[q], fluid_end[q]);
 }
 
 // body(i, cache): the RowCache holds the stencil rows of the cell last visited by this thread
@@ -322,16 +326,15 @@ void Solver::for_each_group_parallel(const Body& body) const {
         });
 }
 
-// Every pair with a fluid particle, once (boundary-boundary pairs are never visited: walls do not
-// move): fluid i visits the fluid partners of its half stencil in search_ (centre row: j > i) and
-// the boundary partners of its half stencil in wall_search_ with the whole centre row; boundary
-// copy i visits the fluid partners of its half stencil in search_ without the centre row. Each
-// scan meets one kind of partner only. range(begin, end, qx, qy, qz) gets absolute indices.
+// The pairs of fluid particle i: its fluid partners in its half stencil of search_ (centre row:
+// j > i) and its boundary partners in its whole stencil of wall_search_. Over all fluid
+// particles every pair with a fluid particle comes once; boundary copies never scan
+// (boundary-boundary pairs add nothing: walls do not move). Each range holds one kind of
+// partner only. range(begin, end, qx, qy, qz) gets absolute indices.
 template <class Range>
 void Solver::for_each_pair_range(std::size_t i, PairCaches& cache, const Range& range) const {
     const Real *x = ps_.x.data(), *y = ps_.y.data(), *z = ps_.z.data();
     const auto nf = static_cast<std::uint32_t>(n_fluid_);
-    if (i >= n_fluid_) return;
     search_.for_each_half_range(i, x, y, z, cache.fluid, range);
     wall_search_.for_each_range_at(search_.cell_coords(search_.cell_of_point(i)), x[i], y[i], z[i], cache.walls,
                                    [&](std::uint32_t b, std::uint32_t e, Real qx, Real qy, Real qz)
@@ -377,7 +380,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         const PairContext c = shared;
         const Fields& fd = c.fd;
         std::uint64_t local_pairs = 0;
-        const bool fluid_i = fd.kind[i] == Kind::Fluid;
+        constexpr bool fluid_i = true;  // only fluid particles scan (for_each_pair_range)
         const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], voli = fd.volume[i];
         RealV dri = 0, li[9];
         for (auto& v : li) v = 0;
@@ -655,6 +658,10 @@ void Solver::check_state() {
 }
 
 void Solver::step() {
+    // Fluid at rest carries velocities and accelerations near zero: denormals would slow every
+    // operation on them ~100x. Every thread flushes them, whoever created it and whatever a
+    // library did to its control word since.
+    flush_denormals_on_every_thread();
     sort_and_bin();
     const std::size_t n = ps_.size();
     parallel_for(n, [&](std::size_t i) {
@@ -755,8 +762,7 @@ void Solver::step() {
 
 Diagnostics Solver::diagnostics() const {
     Diagnostics d;
-    for (std::size_t i = 0; i < ps_.size(); ++i) {
-        if (ps_.kind[i] != Kind::Fluid) continue;
+    for (std::size_t i = 0; i < n_fluid_; ++i) {  // the fluid is [0, n_fluid_)
         const double m = ps_.mass[i];
         const double u2 = double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] + double(ps_.vz[i]) * ps_.vz[i];
         d.fluid_mass += m;

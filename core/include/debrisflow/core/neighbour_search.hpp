@@ -114,10 +114,9 @@ public:
         Row row[9];
         int n = 0;
     };
-    /// What the half stencil takes of the row through the particle's own cell: the points after
-    /// it in storage (pairs within one index), all of them, or none (pairs between two indexes
-    /// over the same lattice: one visits the other's centre row, the other leaves it out).
-    enum class Centre : std::uint8_t { After, All, None };
+    /// What a scan takes of the row through the particle's own cell: the points after it in
+    /// storage (the half stencil: each pair within one index once) or all of them.
+    enum class Centre : std::uint8_t { After, All };
 
     template <class F>
     void for_each_neighbour(std::size_t i, const Real* x, const Real* y, const Real* z, const F& f) const {
@@ -144,17 +143,6 @@ public:
     template <class F>
     void for_each_half_range(std::size_t i, const Real* x, const Real* y, const Real* z, RowCache& cache, const F& f) const {
         for_each_range(rows_for_point(i, true, cache), x[i], y[i], z[i], i, Centre::After, static_cast<Real>(support_), f);
-    }
-    /// The half stencil of a point of another index over the same lattice (same domain and cell
-    /// size), binned in lattice cell `cell`: the candidate ranges of this index's points around
-    /// (px, py, pz), with the centre row whole or left out. Two indexes A and B visit each pair of
-    /// an A and a B point once when A's points take B's centre rows (Centre::All) and B's points
-    /// leave A's out (Centre::None).
-    template <class F>
-    void for_each_half_range_at(const std::array<int, 3>& cell, Real px, Real py, Real pz, Centre centre, RowCache& cache,
-                                const F& f) const {
-        for_each_range(rows_at(cell, true, cache), px, py, pz, static_cast<std::size_t>(-1), centre,
-                       static_cast<Real>(support_), f);
     }
     /// The whole stencil of a point of another index binned in lattice cell `cell`: the
     /// candidate ranges of this index's points within the support of (px, py, pz).
@@ -287,7 +275,6 @@ void NeighbourSearch::for_each_range(const RowCache& rows, Real px, Real py, Rea
     const std::uint32_t nbin = static_cast<std::uint32_t>(nbin_);
     for (int r = 0; r < rows.n; ++r) {
         const Row& row = rows.row[r];
-        if (row.centre && centre == Centre::None) continue;
         // Shifting the point by -shift equals shifting the candidates by +shift.
         const Real qy = py - row.sy, qz = pz - row.sz;
         // Only the chord of the support sphere through the row's (y, z) cell can hold

@@ -9,8 +9,11 @@
 
 namespace debrisflow {
 
-/// Threads used by parallel_for (0 = OpenMP default).
+/// Threads used by parallel_for (0 = OpenMP default); also flushes denormals on every thread.
 void set_thread_count(int threads);
+/// Sets flush-to-zero and denormals-are-zero on every thread of the parallel loops (the solver
+/// does at every step).
+void flush_denormals_on_every_thread();
 int thread_count();
 
 /// Calls body(i) for i in [0, n) in parallel.

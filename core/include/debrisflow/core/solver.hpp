@@ -166,8 +166,8 @@ private:
     void colour_groups();
     template <class Body> void for_each_group_parallel(const Body& body) const;
     template <class Grad> void pass_strain_and_continuity(const Grad& grad);
-    struct PairCaches {  // stencil rows per thread: fluid in search_, walls in wall_search_, fluid from a wall
-        NeighbourSearch::RowCache fluid, walls, from_wall;
+    struct PairCaches {  // stencil rows per thread: the fluid's in search_, the copies' in wall_search_
+        NeighbourSearch::RowCache fluid, walls;
     };
     template <class Range> void for_each_pair_range(std::size_t i, PairCaches& cache, const Range& range) const;
     template <class Grad> void pass_momentum(const Grad& grad);
