@@ -26,6 +26,7 @@ debrisflow_test(test_terrain unit LIBS debrisflow_terrain GDAL::GDAL SOURCES tes
 debrisflow_test(test_structures unit LIBS debrisflow_structures SOURCES test_structures.cpp)
 # scenarios (case files, runs) and reporting
 debrisflow_test(test_case_file unit LIBS debrisflow_scenarios SOURCES test_case_file.cpp)
+debrisflow_test(test_run_watch unit LIBS debrisflow_scenarios SOURCES test_run_watch.cpp)
 debrisflow_test(test_terrain_case unit LIBS debrisflow_scenarios SOURCES test_terrain_case.cpp)
 debrisflow_test(test_outputs unit LIBS debrisflow_scenarios SOURCES test_outputs.cpp)
 debrisflow_test(test_dam_break verification LIBS debrisflow_scenarios SOURCES test_dam_break.cpp)

@@ -1,6 +1,7 @@
 // Case-file validation: every bad input names the file, the key and what is expected.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "debrisflow/scenarios/case_file.hpp"
@@ -130,4 +131,31 @@ TEST(CaseFile, OverridesAreAppliedAndValidated) {
     EXPECT_NE(err("numerics.dpp=0.01").find("unknown key 'numerics.dpp'"), std::string::npos);
     EXPECT_NE(err("dp=0.01").find("expected table.key=value"), std::string::npos);
     EXPECT_NE(err("nosuch.dp=0.01").find("no table [nosuch]"), std::string::npos);
+}
+
+// The sound speed from the expected flow speed: Cs = beta u_max (beta 10 unless given), against
+// the default beta sqrt(g h_max) (h_max = the 0.1 m fluid box: 10 sqrt(0.981) = 9.90 m/s); the
+// rest rule's keys; contradictory keys are refused by name.
+TEST(CaseFile, SoundSpeedFromTheFlowSpeedAndTheRestRule) {
+    EXPECT_NEAR(parse_case(kGood, "good.toml").solver.sound_speed, 10.0 * std::sqrt(9.81 * 0.1), 1e-9);
+    EXPECT_NEAR(parse_case(kGood + "[sound]\nu_max = 15.0\n", "good.toml").solver.sound_speed, 150.0, 1e-9);
+    EXPECT_NEAR(parse_case(kGood + "[sound]\nu_max = 5.0\nbeta = 20.0\n", "good.toml").solver.sound_speed, 100.0, 1e-9);
+    EXPECT_NE(error_of(kGood + "[sound]\nspeed = 50.0\nu_max = 5.0\n").find("key 'sound.u_max'"), std::string::npos);
+    EXPECT_NE(error_of(kGood + "[sound]\nh_max = 1.0\nu_max = 5.0\n").find("key 'sound.u_max'"), std::string::npos);
+    const std::string with_rest = R"(
+[output]
+end_time = 1.0
+stop_at_rest = true
+rest_ke_fraction = 0.0
+rest_speed = 0.01
+rest_duration = 0.5
+)";
+    std::string text = kGood.substr(0, kGood.find("[output]")) + with_rest;
+    const RestRule r = parse_case(text, "good.toml").output.rest;
+    EXPECT_TRUE(r.stop);
+    EXPECT_EQ(r.ke_fraction, 0.0);
+    EXPECT_NEAR(r.speed, 0.01, 1e-12);
+    EXPECT_NEAR(r.duration_s, 0.5, 1e-12);
+    text.replace(text.find("rest_speed = 0.01"), 17, "rest_speed = 0.0");
+    EXPECT_NE(error_of(text).find("key 'output.rest_ke_fraction'"), std::string::npos) << error_of(text);
 }

@@ -132,6 +132,48 @@ TEST(Outputs, TerrainRunResumesBitIdenticallyAfterInterruptions) {
               read_run_summary(parts + "/summary.json").sections.at(0).volume_m3);
 }
 
+// A run with stop_at_rest ends once the debris is at rest for rest_duration, says so in the
+// summary (end_reason, at_rest, rest_since_s) and leaves its checkpoint there; without it the
+// run goes on to end_time and still says whether the debris was at rest. The fluid of the
+// hydrostatic tank at rest moves at mm/s: at rest against 1 m/s, moving against 1e-9 m/s.
+TEST(Outputs, ARunEndsWhenTheDebrisIsAtRest) {
+    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
+    c.output.end_time = 0.2;
+    c.output.snapshots = false;
+    c.output.rest.ke_fraction = 0.0;
+    c.output.rest.speed = 1.0;
+    c.output.rest.duration_s = 0.02;
+    c.output.rest.stop = true;
+    const std::string out = (fs::temp_directory_path() / "debrisflow_at_rest").string();
+    fs::remove_all(out);
+    const RunResult r = run_case(c, test::quiet(out));
+    ASSERT_TRUE(r.ok) << r.error;
+    const RunSummary s = read_run_summary(out + "/summary.json");
+    EXPECT_EQ(s.end_reason, "at_rest");
+    EXPECT_TRUE(s.at_rest);
+    ASSERT_TRUE(s.rest_since_s.has_value());
+    EXPECT_GE(r.time - *s.rest_since_s, 0.02);
+    EXPECT_LT(r.time, 0.05);  // ended long before end_time
+    EXPECT_NEAR(read_checkpoint(out + "/checkpoint.bin").time, r.time, 1e-12);
+
+    c.output.rest.stop = false;
+    fs::remove_all(out);
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const RunSummary on = read_run_summary(out + "/summary.json");
+    EXPECT_EQ(on.end_reason, "end_time");
+    EXPECT_TRUE(on.at_rest);
+    EXPECT_GE(on.simulated_time_s, 0.2 - 1e-9);
+
+    c.output.rest.speed = 1e-9;
+    fs::remove_all(out);
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const RunSummary moving = read_run_summary(out + "/summary.json");
+    EXPECT_EQ(moving.end_reason, "end_time");
+    EXPECT_FALSE(moving.at_rest);
+    EXPECT_FALSE(moving.rest_since_s.has_value());
+    fs::remove_all(out);
+}
+
 // The particle fields are listed once (ParticleSet::for_each_field): a field added to the set
 // is reserved, appended, permuted, counted, stepped through the solver, checkpointed and
 // written to the snapshot like the built-in ones.

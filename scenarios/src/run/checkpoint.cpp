@@ -11,7 +11,7 @@ namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '7'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '8'};
 
 template <class T>
 void put(std::ofstream& o, const T& v) {

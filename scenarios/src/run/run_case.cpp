@@ -197,7 +197,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         }
     }
 
-    RunWatch watch(c.output.rest);
+    RunWatch watch(c.output.rest, c.solver.sound_speed);
     if (resuming) {
         try {
             watch.load(start.watch);
@@ -266,9 +266,6 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         write_pvd((fs::path(opt.out_dir) / kSnapshotCollection).string(), pvd, kStaticSnapshot);
     };
 
-    // Again right before the loop, whatever the set-up's libraries (GDAL, VTK, HDF5) did to the
-    // threads: the loop needs their denormal flush (parallel.cpp).
-    set_thread_count(opt.threads);
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     if (!resuming) {
@@ -284,7 +281,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             monitors.after_step(solver);
             {
                 const Diagnostics d = solver.diagnostics();
-                watch.after_step(solver.time(), d.kinetic_energy, d.max_speed, solver.mach(), solver.density_deviation());
+                watch.after_step(solver.time(), d.kinetic_energy, d.max_speed, solver.density_deviation());
             }
             if (monitors.due(solver.time())) monitors.sample(solver);
             if (solver.step_count() % static_cast<std::size_t>(c.output.series_every_steps) == 0) write_row();
@@ -379,7 +376,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() ? "at_rest" : "end_time");
     sum.max_mach = watch.max_mach();
     sum.max_density_deviation = watch.max_density_deviation();
-    for (const auto& w : watch.warnings(c.solver.sound_speed)) {
+    for (const auto& w : watch.warnings()) {
         sum.warnings.push_back(w);
         if (opt.progress) std::cerr << "warning: " << w << "\n";
     }

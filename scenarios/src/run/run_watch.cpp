@@ -6,8 +6,7 @@
 
 namespace debrisflow {
 
-void RunWatch::after_step(double t, double ke, double max_speed, double mach, double dev) {
-    max_mach_ = std::max(max_mach_, mach);
+void RunWatch::after_step(double t, double ke, double max_speed, double dev) {
     max_density_deviation_ = std::max(max_density_deviation_, dev);
     max_speed_ = std::max(max_speed_, max_speed);
     peak_ke_ = std::max(peak_ke_, ke);
@@ -18,12 +17,12 @@ void RunWatch::after_step(double t, double ke, double max_speed, double mach, do
     last_t_ = t;
 }
 
-std::vector<std::string> RunWatch::warnings(double cs) const {
+std::vector<std::string> RunWatch::warnings() const {
     std::vector<std::string> w;
-    if (max_mach_ > kMachWarning) {
+    if (max_mach() > kMachWarning) {
         std::ostringstream s;
         s.precision(3);
-        s << "the largest Mach number was " << max_mach_ << " (|u|max " << max_speed_ << " m/s against Cs = " << cs
+        s << "the largest Mach number was " << max_mach() << " (|u|max " << max_speed_ << " m/s against Cs = " << cs_
           << " m/s): weakly compressible SPH assumes Mach <= 0.1 (density errors go as Mach^2), so pressures, loads "
              "and speeds are not to be trusted; raise the sound speed ([sound] u_max, Cs = 10 u_max)";
         w.push_back(s.str());
@@ -39,17 +38,16 @@ std::vector<std::string> RunWatch::warnings(double cs) const {
 }
 
 std::vector<double> RunWatch::save() const {
-    return {max_mach_, max_density_deviation_, max_speed_, peak_ke_, rest_since_, last_t_};
+    return {max_speed_, max_density_deviation_, peak_ke_, rest_since_, last_t_};
 }
 
 void RunWatch::load(const std::vector<double>& v) {
-    if (v.size() != 6) throw std::runtime_error("the checkpoint's run-watch state has " + std::to_string(v.size()) + " values, expected 6");
-    max_mach_ = v[0];
+    if (v.size() != 5) throw std::runtime_error("the checkpoint's run-watch state has " + std::to_string(v.size()) + " values, expected 5");
+    max_speed_ = v[0];
     max_density_deviation_ = v[1];
-    max_speed_ = v[2];
-    peak_ke_ = v[3];
-    rest_since_ = v[4];
-    last_t_ = v[5];
+    peak_ke_ = v[2];
+    rest_since_ = v[3];
+    last_t_ = v[4];
 }
 
 }  // namespace debrisflow

@@ -22,18 +22,18 @@ inline constexpr double kDensityDeviationWarning = 0.03;
 
 class RunWatch {
 public:
-    explicit RunWatch(RestRule rule = {}) : rule_(rule) {}
-    /// After every step: t [s], kinetic energy [J], largest speed [m/s], Mach, density deviation.
-    void after_step(double t, double kinetic_energy, double max_speed, double mach, double density_deviation);
+    RunWatch(RestRule rule, double sound_speed) : rule_(rule), cs_(sound_speed) {}
+    /// After every step: t [s], kinetic energy [J], largest particle speed [m/s], largest
+    /// density deviation |rho/rho0 - 1|.
+    void after_step(double t, double kinetic_energy, double max_speed, double density_deviation);
     bool at_rest() const { return rest_since_ >= 0 && last_t_ - rest_since_ >= rule_.duration_s; }
     /// When the rest began [s], or a negative value.
     double rest_since() const { return rest_since_; }
     bool should_stop() const { return rule_.stop && at_rest(); }
-    double max_mach() const { return max_mach_; }
+    double max_mach() const { return max_speed_ / cs_; }
     double max_density_deviation() const { return max_density_deviation_; }
-    double peak_kinetic_energy() const { return peak_ke_; }
     /// The warnings the figures call for (Mach above 0.3, density deviation above 3%).
-    std::vector<std::string> warnings(double sound_speed) const;
+    std::vector<std::string> warnings() const;
 
     /// The state, for checkpoints.
     std::vector<double> save() const;
@@ -41,7 +41,8 @@ public:
 
 private:
     RestRule rule_;
-    double max_mach_ = 0, max_density_deviation_ = 0, max_speed_ = 0, peak_ke_ = 0;
+    double cs_;
+    double max_speed_ = 0, max_density_deviation_ = 0, peak_ke_ = 0;
     double rest_since_ = -1, last_t_ = 0;
 };
 
