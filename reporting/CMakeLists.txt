@@ -9,6 +9,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(debrisflow_reporting
   src/monitors/flow_maps.cpp
+  src/monitors/design_loads.cpp
   src/monitors/hydrograph.cpp
   src/monitors/monitors.cpp
   src/files/atomic_file.cpp

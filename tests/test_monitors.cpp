@@ -2,6 +2,7 @@
 // depth and inundation from particles, hydrograph figures, the GeoTIFFs and run.h5.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "debrisflow/reporting/design_loads.hpp"
 #include "debrisflow/reporting/flow_maps.hpp"
 #include "debrisflow/reporting/hydrograph.hpp"
 #include "debrisflow/reporting/report.hpp"
@@ -128,6 +130,48 @@ TEST(FlowMaps, InundatedAreaOfAKnownFootprintWithinOneCellRow) {
     EXPECT_NEAR(maps.inundated_area_m2(&left), 0.5 * exact, 0.5 * row + 2 * R);
 }
 
+TEST(DesignLoads, TheFormulasForAKnownFlow) {
+    // rho 2000 kg/m3, v 10 m/s, h 2 m, w 5 m (the loaded face 10 m2), the default coefficients;
+    // the values evaluated by hand from the formulas as published (design_loads.hpp)
+    const auto f = design_formulas({2.0, 10.0, 5.0}, 2000.0, LoadSpec{});
+    ASSERT_EQ(f.size(), 4u);
+    EXPECT_EQ(f[0].name, "hydrodynamic");  // 1.5 rho v^2
+    EXPECT_NEAR(f[0].pressure_Pa, 300000.0, 1.0);
+    EXPECT_NEAR(f[0].force_N, 3.0e6, 10.0);
+    EXPECT_EQ(f[1].name, "hydrostatic");  // 7 rho g h at the base, triangular
+    EXPECT_NEAR(f[1].pressure_Pa, 274680.0, 1.0);
+    EXPECT_NEAR(f[1].force_N, 1373400.0, 10.0);
+    EXPECT_EQ(f[2].name, "hubl_holzinger_2003");  // 5 rho v^0.8 (g h)^0.6
+    EXPECT_NEAR(f[2].pressure_Pa, 376373.8, 1.0);
+    EXPECT_NEAR(f[2].force_N, 3763738.2, 10.0);
+    EXPECT_EQ(f[3].name, "kwan_2012");  // 2.5 rho v^2 h w + 1/2 rho g h^2 w
+    EXPECT_NEAR(f[3].force_N, 5196200.0, 10.0);
+    EXPECT_NEAR(f[3].pressure_Pa, 519620.0, 1.0);
+    // a flow at rest loads only hydrostatically
+    const auto still = design_formulas({2.0, 0.0, 5.0}, 2000.0, LoadSpec{});
+    EXPECT_NEAR(still[0].force_N, 0.0, 1e-9);
+    EXPECT_NEAR(still[3].force_N, 0.5 * 2000.0 * 9.81 * 4.0 * 5.0, 1e-6);
+}
+
+TEST(DesignLoads, TheLoadCellFilterAveragesOverItsWindow) {
+    std::vector<double> t, spike, step;
+    for (int k = 0; k <= 40; ++k) {
+        t.push_back(0.1 * k);
+        spike.push_back(k == 20 ? 10.0 : 0.0);
+        step.push_back(k >= 10 && k < 30 ? 1.0 : 0.0);
+    }
+    // a window of 0.5 s holds 5 samples 0.1 s apart: a one-sample spike of 10 reads 2
+    const auto a = moving_average(t, spike, 0.5);
+    EXPECT_NEAR(*std::max_element(a.begin(), a.end()), 2.0, 1e-12);
+    EXPECT_NEAR(std::accumulate(a.begin(), a.end(), 0.0), 10.0, 1e-9);  // the impulse is kept
+    // a plateau longer than the window keeps its level
+    const auto b = moving_average(t, step, 0.5);
+    EXPECT_NEAR(*std::max_element(b.begin(), b.end()), 1.0, 1e-12);
+    EXPECT_NEAR(b[20], 1.0, 1e-12);
+    // no window: unchanged
+    EXPECT_EQ(moving_average(t, spike, 0.0), spike);
+}
+
 TEST(FlowMaps, IntensityClassesFollowTheRule) {
     const IntensityRule either{};  // high: h > 1 or v h > 1; medium: h > 0.5 or v h > 0.5
     EXPECT_EQ(intensity_class(0.05, 5.0, 0.1, either), 0);  // not inundated
@@ -158,11 +202,36 @@ TEST(Monitors, DischargeOfAUniformPeriodicFlowIsUA) {
     EXPECT_NEAR(sec.volume_m3, u * area * T, 0.05 * u * area * T);
     EXPECT_NEAR(mean_q, u * area, 0.05 * u * area);
     EXPECT_NEAR(sec.peak_discharge_m3s, u * area, 0.5 * u * area);  // one interval's count
+    // the flow depth (0.2 m) and the velocity across the section, from the band along its line
+    const auto h = q.column("X_flow_depth_m"), v = q.column("X_velocity_ms");
+    std::printf("flow depth %.4f m (largest %.4f m) vs 0.2 m, velocity %.4f m/s vs %.1f m/s\n", h.back(),
+                sec.max_flow_depth_m, v.back(), u);
+    EXPECT_NEAR(h.back(), 0.2, 0.05 * 0.2);
+    EXPECT_NEAR(sec.max_flow_depth_m, 0.2, 0.05 * 0.2);
+    EXPECT_NEAR(v.back(), u, 0.05 * u);
+    EXPECT_NEAR(sec.max_velocity_ms, u, 0.05 * u);
+    // 4 particles through the depth: no resolution warning
+    for (const auto& w : j.warnings) EXPECT_EQ(w.find("particles deep"), std::string::npos) << w;
     // the reverse flow gives the negative discharge
     const std::string back = temp_dir("uniform_flow_back");
     ASSERT_TRUE(run_case(parse_case(test::uniform_flow_case(-u, 2.0), "uniform_flow.toml"), test::quiet(back)).ok);
-    EXPECT_NEAR(read_run_summary(back + "/summary.json").sections.at(0).volume_m3, -u * area * T,
-                0.05 * u * area * T);
+    const RunSummary jb = read_run_summary(back + "/summary.json");
+    EXPECT_NEAR(jb.sections.at(0).volume_m3, -u * area * T, 0.05 * u * area * T);
+    EXPECT_NEAR(read_series_csv(back + "/sections.csv").column("X_velocity_ms").back(), -u, 0.05 * u);
+}
+
+TEST(Monitors, AFlowTwoParticlesDeepWarnsThatItsSectionIsNotResolved) {
+    std::string text = test::uniform_flow_case(1.0, 0.3);
+    const std::string top = "max = [1.0, 0.6, 0.5]";
+    text.replace(text.find(top), top.size(), "max = [1.0, 0.6, 0.4]");  // 2 layers of 0.05 m
+    const std::string out = temp_dir("uniform_flow_thin");
+    ASSERT_TRUE(run_case(parse_case(text, "uniform_flow.toml"), test::quiet(out)).ok);
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    EXPECT_NEAR(j.sections.at(0).max_flow_depth_m, 0.1, 0.05 * 0.1);
+    int warned = 0;
+    for (const auto& w : j.warnings)
+        if (w.find("section 'X'") != std::string::npos && w.find("2 particles deep") != std::string::npos) ++warned;
+    EXPECT_EQ(warned, 1);
 }
 
 TEST(Monitors, InterruptedRunResumesToTheSameSeries) {
@@ -239,6 +308,13 @@ name = "plate"
 min = [0.7, -0.2, -0.2]
 max = [0.76, 0.4, 0.4]
 face_normal = [1.0, 0.0, 0.0]
+approach_section = "A"
+[[section]]
+name = "A"
+line = [[0.5, -0.3], [0.5, 0.5]]
+[loads]
+filter_window = 0.4
+hydrodynamic_a = 1.0
 [monitors]
 interval = 0.05
 [output]
@@ -265,6 +341,24 @@ snapshots = false
                 100 * (fm / exact - 1));
     ASSERT_GE(n, 6);
     EXPECT_NEAR(fm, exact, 0.10 * exact);
+    // the design figures: the force filtered over 0.4 s (the front's impact averaged out) peaks at the momentum flux, the approach
+    // section 0.2 m upstream measures the bar (0.2 m deep, 0.2 m wide, 1 m/s), and the
+    // hydrodynamic formula with a = 1 is the momentum flux rho v^2 h w itself
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    ASSERT_EQ(j.structures.size(), 1u);
+    ASSERT_TRUE(j.structures[0].design.has_value());
+    const DesignLoadSummary& d = *j.structures[0].design;
+    std::printf("jet: filtered peak %.2f N at %.2f s; approach h %.3f m, v %.3f m/s, w %.3f m; hydrodynamic %.2f N (ratio %.3f)\n",
+                d.filtered_peak_force_N, d.time_of_filtered_peak_s, d.approach.depth_m, d.approach.velocity_ms,
+                d.approach.width_m, d.formulas.at(0).load.force_N, d.formulas.at(0).force_ratio);
+    EXPECT_NEAR(d.filtered_peak_force_N, exact, 0.15 * exact);
+    // the bar's area 0.04 m2 (it thickens by a few % as it slows towards the plate), its depth
+    // the largest over 3 dp of the line, its speed 1 m/s
+    EXPECT_NEAR(d.approach.depth_m * d.approach.width_m, 0.04, 0.10 * 0.04);
+    EXPECT_NEAR(d.approach.depth_m, 0.2, 0.15 * 0.2);
+    EXPECT_NEAR(d.approach.velocity_ms, 1.0, 0.05);
+    EXPECT_EQ(d.formulas.at(0).load.name, "hydrodynamic");
+    EXPECT_NEAR(d.formulas.at(0).force_ratio, 1.0, 0.15);
 }
 
 TEST(Monitors, TerrainRunWritesEveryOutputOnTheDemGrid) {

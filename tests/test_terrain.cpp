@@ -255,6 +255,33 @@ TEST(SyntheticCatchment, TheFlumeSampleIsTheGeneratorsOutput) {
     EXPECT_NEAR(std::atan(drop / 1.0) * 180 / M_PI, 35.0, 0.1);
 }
 
+TEST(SyntheticCatchment, TheDemoTorrentIsTheGeneratorsOutput) {
+    // data-samples/torrent/torrent.tif: the parameters in data-samples/torrent/SOURCE.md
+    CatchmentParams p;
+    p.cell = 1.0;
+    p.width = 150;
+    p.upper_length = 120;
+    p.upper_slope_deg = 16;
+    p.middle_length = 100;
+    p.middle_slope_deg = 9;
+    p.fan_length = 100;
+    p.fan_slope_deg = 5;
+    p.village_length = 80;
+    p.village_slope_deg = 2;
+    p.transition = 20;
+    p.channel_half_width = 6;
+    p.channel_depth = 5;
+    const Raster dem = synthetic_catchment(p);
+    const Raster sample = read_dem(test::sample("torrent/torrent.tif"));
+    ASSERT_EQ(sample.z.size(), dem.z.size());
+    double worst = 0;
+    for (std::size_t k = 0; k < dem.z.size(); ++k) worst = std::max(worst, std::abs(sample.z[k] - dem.z[k]));
+    EXPECT_LT(worst, 1e-3);  // float GeoTIFF around 1000 m
+    // the upper channel falls at 16 degrees along the thalweg, away from the transitions
+    const double drop = catchment_thalweg(p, 20.0) - catchment_thalweg(p, 100.0);
+    EXPECT_NEAR(std::atan(drop / 80.0) * 180 / M_PI, 16.0, 0.1);
+}
+
 TEST(TerrainParticles, FollowTheSurfaceAndCoverTheSupport) {
     for (double slope : {0.0, 30.0}) {
         const Raster dem = plane(60, 40, 2.0, slope);

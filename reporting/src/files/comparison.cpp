@@ -14,6 +14,8 @@ std::string arrival_time(const std::string& s) { return s + "_t0_s"; }
 std::string section_volume(const std::string& s) { return s + "_volume_m3"; }
 std::string peak_force(const std::string& s) { return s + "_peak_force_N"; }
 std::string peak_pressure(const std::string& s) { return s + "_peak_pressure_Pa"; }
+std::string filtered_force(const std::string& s) { return s + "_filtered_force_N"; }
+std::string face_pressure(const std::string& s) { return s + "_face_pressure_Pa"; }
 std::string retained(const std::string& s) { return s + "_retained_m3"; }
 std::string mean_deposit(const std::string& s) { return s + "_mean_deposit_m"; }
 }  // namespace column

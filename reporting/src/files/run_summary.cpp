@@ -46,6 +46,8 @@ json section_json(const SectionSummary& s) {
             {"time_of_peak_s", s.time_of_peak_s},
             {"volume_m3", s.volume_m3},
             {"threshold_m3s", s.threshold_m3s},
+            {"max_flow_depth_m", s.max_flow_depth_m},
+            {"max_velocity_ms", s.max_velocity_ms},
             {"arrival_time_s", opt(s.arrival_time_s)}};
 }
 SectionSummary section_of(const json& j) {
@@ -55,6 +57,8 @@ SectionSummary section_of(const json& j) {
     get(j, "time_of_peak_s", s.time_of_peak_s);
     get(j, "volume_m3", s.volume_m3);
     get(j, "threshold_m3s", s.threshold_m3s);
+    get(j, "max_flow_depth_m", s.max_flow_depth_m);
+    get(j, "max_velocity_ms", s.max_velocity_ms);
     get_opt(j, "arrival_time_s", s.arrival_time_s);
     return s;
 }
@@ -74,6 +78,24 @@ json structure_json(const StructureSummary& s) {
         for (const auto& p : s.pressure_points)
             pts.push_back({{"name", p.name}, {"peak_pressure_Pa", p.peak_pressure_Pa}, {"time_of_peak_s", p.time_of_peak_s}});
         e["pressure_points"] = pts;
+    }
+    if (s.design) {
+        const DesignLoadSummary& d = *s.design;
+        json f = json::array();
+        for (const auto& x : d.formulas)
+            f.push_back({{"name", x.load.name}, {"pressure_Pa", x.load.pressure_Pa}, {"force_N", x.load.force_N},
+                         {"sph_force_ratio", x.force_ratio}});
+        e["design"] = {{"filter_window_s", d.filter_window_s},
+                       {"filtered_peak_force_N", d.filtered_peak_force_N},
+                       {"time_of_filtered_peak_s", d.time_of_filtered_peak_s},
+                       {"approach_section", d.approach_section},
+                       {"approach_distance_m", d.approach_distance_m},
+                       {"approach_time_s", d.approach_time_s},
+                       {"approach_depth_m", d.approach.depth_m},
+                       {"approach_velocity_ms", d.approach.velocity_ms},
+                       {"approach_width_m", d.approach.width_m},
+                       {"face_pressure_Pa", d.face_pressure_Pa},
+                       {"formulas", f}};
     }
     return e;
 }
@@ -96,6 +118,30 @@ StructureSummary structure_of(const json& j) {
             get(p, "time_of_peak_s", q.time_of_peak_s);
             s.pressure_points.push_back(q);
         }
+    if (j.contains("design") && j["design"].is_object()) {
+        const json& e = j["design"];
+        DesignLoadSummary d;
+        get(e, "filter_window_s", d.filter_window_s);
+        get(e, "filtered_peak_force_N", d.filtered_peak_force_N);
+        get(e, "time_of_filtered_peak_s", d.time_of_filtered_peak_s);
+        get(e, "approach_section", d.approach_section);
+        get(e, "approach_distance_m", d.approach_distance_m);
+        get(e, "approach_time_s", d.approach_time_s);
+        get(e, "approach_depth_m", d.approach.depth_m);
+        get(e, "approach_velocity_ms", d.approach.velocity_ms);
+        get(e, "approach_width_m", d.approach.width_m);
+        get(e, "face_pressure_Pa", d.face_pressure_Pa);
+        if (e.contains("formulas"))
+            for (const auto& x : e["formulas"]) {
+                DesignLoadSummary::Formula f;
+                get(x, "name", f.load.name);
+                get(x, "pressure_Pa", f.load.pressure_Pa);
+                get(x, "force_N", f.load.force_N);
+                get(x, "sph_force_ratio", f.force_ratio);
+                d.formulas.push_back(f);
+            }
+        s.design = d;
+    }
     return s;
 }
 

@@ -141,10 +141,37 @@ struct RunMonitors::Section {
     std::string name;
     std::vector<std::pair<Point2, Point2>> segments;  // local coordinates
     std::vector<Point2> normals;                      // per segment, unit, downstream
+    std::vector<double> arc0;                         // per segment: arc length at its start
     double z_min, z_max;
     double threshold = -1;
     double interval_volume = 0, total_volume = 0;
+    std::vector<double> bins;  // fluid volume per dp of the line in the band (reused per sample)
+    int approach_of = -1;      // a check dam's approach section: the body's index (not in the summary's sections)
 };
+
+namespace {
+
+// A section along the local polyline `pts`, each segment's normal from `normal_of` (unit).
+template <class NormalOf>
+RunMonitors::Section make_section(const std::string& name, const std::vector<Point2>& pts, double z_min, double z_max,
+                                  double dp, NormalOf normal_of) {
+    RunMonitors::Section sec;
+    sec.name = name;
+    sec.z_min = z_min;
+    sec.z_max = z_max;
+    double length = 0;
+    for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+        const Point2 a = pts[k], b = pts[k + 1];
+        sec.arc0.push_back(length);
+        sec.segments.emplace_back(a, b);
+        sec.normals.push_back(normal_of(a, b));
+        length += std::hypot(b.x - a.x, b.y - a.y);
+    }
+    sec.bins.assign(static_cast<std::size_t>(std::ceil(length / dp)) + 1, 0.0);
+    return sec;
+}
+
+}  // namespace
 
 struct RunMonitors::Body {
     std::string name, type;
@@ -154,6 +181,8 @@ struct RunMonitors::Body {
     std::vector<std::array<Real, 3>> face;   // surface particles on the loaded side (local)
     std::array<double, 3> impulse{0, 0, 0};  // integral of F dt over the current interval
     double peak_force = 0, peak_pressure = 0, time_of_peak = 0, time_of_peak_pressure = 0;
+    int approach = -1;              // its approach section (check dams)
+    double approach_distance = 0;   // [m] upstream of the crest
 };
 
 struct RunMonitors::PressurePoint {
@@ -228,19 +257,15 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
     };
 
     for (const auto& s : m.sections) {
-        Section sec;
-        sec.name = s.name;
-        sec.z_min = s.z_min - origin_.oz;
-        sec.z_max = s.z_max - origin_.oz;
-        sec.threshold = s.threshold_m3s ? *s.threshold_m3s : -1.0;
-        for (std::size_t k = 0; k + 1 < s.line.size(); ++k) {
-            const Point2 a = local(s.line[k]), b = local(s.line[k + 1]);
+        std::vector<Point2> pts;
+        for (const auto& p : s.line) pts.push_back(local(p));
+        Section sec = make_section(s.name, pts, s.z_min - origin_.oz, s.z_max - origin_.oz, dp, [&](const Point2& a, const Point2& b) {
             Point2 n = unit(b.y - a.y, -(b.x - a.x));
             const Point2 f = path_direction({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)});
             if (n.x * f.x + n.y * f.y < 0) n = {-n.x, -n.y};
-            sec.segments.emplace_back(a, b);
-            sec.normals.push_back(n);
-        }
+            return n;
+        });
+        sec.threshold = s.threshold_m3s ? *s.threshold_m3s : -1.0;
         sections_.push_back(sec);
     }
 
@@ -266,7 +291,29 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
     for (const auto& f : m.faces) {
         const auto it = std::find(names.begin(), names.end(), f.body);
         add_body(f.body, "wall", static_cast<int>(it - names.begin()), f.normal, f.area_m2);
+        for (std::size_t k = 0; k < sections_.size(); ++k)  // a wall's approach: one of the case's sections
+            if (!f.approach_section.empty() && sections_[k].name == f.approach_section) bodies_.back().approach = static_cast<int>(k);
     }
+    // an approach section upstream of each check dam: the flow whose load the design formulas
+    // give (docs/model.md "Design loads"): the crest line moved upstream by the approach distance
+    if (c.terrain)
+        for (std::size_t bi = 0; bi < bodies_.size(); ++bi) {
+            Body& b = bodies_[bi];
+            const CheckDam* dam = nullptr;
+            for (const auto& d : c.terrain->structures.dams)
+                if (d.name == b.name) dam = &d;
+            if (b.type != "check_dam" || !dam || dam->crest.size() < 2) continue;
+            const double dist = m.loads.approach_distance_m > 0 ? m.loads.approach_distance_m : std::max(2.0 * dam->height, 5.0 * dp);
+            const Point2 n = unit(b.normal[0], b.normal[1]);
+            std::vector<Point2> pts;
+            for (const auto& p : dam->crest) pts.push_back({p.x - origin_.ox - dist * n.x, p.y - origin_.oy - dist * n.y});
+            const double inf = std::numeric_limits<double>::infinity();
+            Section sec = make_section(b.name + "_approach", pts, -inf, inf, dp, [&](const Point2&, const Point2&) { return n; });
+            sec.approach_of = static_cast<int>(bi);
+            b.approach = static_cast<int>(sections_.size());
+            b.approach_distance = dist;
+            sections_.push_back(sec);
+        }
     // face particles: body particles with no particle of the same body one spacing upstream
     // (against the normal); without a normal, those open towards any horizontal axis direction
     for (Body& b : bodies_) {
@@ -298,6 +345,9 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
     Series sec{"sections", {"time_s"}, {}};
     for (const auto& s : sections_) sec.columns.push_back(s.name + "_Q_m3s");
     for (const auto& s : sections_) sec.columns.push_back(s.name + "_volume_m3");
+    for (const auto& s : sections_) sec.columns.push_back(s.name + "_flow_depth_m");
+    for (const auto& s : sections_) sec.columns.push_back(s.name + "_velocity_ms");
+    for (const auto& s : sections_) sec.columns.push_back(s.name + "_width_m");
     Series st{"structures", {"time_s"}, {}};
     for (const auto& b : bodies_)
         for (const char* k : {"_Fx_N", "_Fy_N", "_Fz_N", "_Fn_N", "_wetted_area_m2", "_mean_pressure_Pa"})
@@ -395,7 +445,7 @@ void RunMonitors::after_step(const Solver& s) {
             for (int k = 0; k < 3; ++k) b.impulse[k] += f[static_cast<std::size_t>(b.body)][k] * s.dt();
 }
 
-void RunMonitors::record_sections(double t, double dt) {
+void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
     std::vector<double> row{t};
     for (Section& s : sections_) {
         row.push_back(dt > 0 ? s.interval_volume / dt : 0.0);
@@ -403,6 +453,50 @@ void RunMonitors::record_sections(double t, double dt) {
         s.interval_volume = 0;
     }
     for (const Section& s : sections_) row.push_back(s.total_volume);
+    // flow depth and velocity at each section, from the fluid in a band 2 dp wide along its line:
+    // the depth is the fluid volume per unit area of the band over 3 dp of the line, its largest
+    // value across the section (a volume measure: splashed particles add little, air gaps
+    // nothing); the velocity is the volume-weighted mean velocity across the line (downstream
+    // positive) of all the fluid in the band
+    const ParticleSet& ps = solver.particles();
+    const double dp = case_.solver.dp, half = dp;
+    std::vector<double> depth(sections_.size(), 0.0), velocity(sections_.size(), 0.0), width(sections_.size(), 0.0);
+    for (std::size_t k = 0; k < sections_.size(); ++k) {
+        Section& sec = sections_[k];
+        std::fill(sec.bins.begin(), sec.bins.end(), 0.0);
+        double volume = 0, flux = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Fluid || ps.z[i] < sec.z_min || ps.z[i] > sec.z_max) continue;
+            for (std::size_t j = 0; j < sec.segments.size(); ++j) {
+                const auto& [a, b] = sec.segments[j];
+                const double ex = b.x - a.x, ey = b.y - a.y, L = std::hypot(ex, ey);
+                if (L <= 0) continue;
+                const double px = ps.x[i] - a.x, py = ps.y[i] - a.y;
+                const double along = (px * ex + py * ey) / L;
+                const double across = (px * sec.normals[j].x + py * sec.normals[j].y);
+                if (along < 0 || along > L || std::abs(across) > half) continue;
+                const double v = ps.mass[i] * volume_per_mass_;
+                const auto bin = static_cast<std::size_t>((sec.arc0[j] + along) / dp);
+                sec.bins[std::min(bin, sec.bins.size() - 1)] += v;
+                volume += v;
+                flux += v * (ps.vx[i] * sec.normals[j].x + ps.vy[i] * sec.normals[j].y);
+                break;
+            }
+        }
+        const std::size_t w = std::min<std::size_t>(3, sec.bins.size());  // 3 dp along the line
+        for (std::size_t b = 0; b + w <= sec.bins.size(); ++b) {
+            double v = 0;
+            for (std::size_t c = b; c < b + w; ++c) v += sec.bins[c];
+            depth[k] = std::max(depth[k], v / (static_cast<double>(w) * dp * 2 * half));
+        }
+        velocity[k] = volume > 0 ? flux / volume : 0.0;
+        // the effective width: the flow area across the line (the band's volume per unit band
+        // width) over the largest depth, so that depth x width is the flow area
+        width[k] = depth[k] > 0 ? volume / (2 * half) / depth[k] : 0.0;
+    }
+    row.insert(row.end(), depth.begin(), depth.end());
+    row.insert(row.end(), velocity.begin(), velocity.end());
+    row.insert(row.end(), width.begin(), width.end());
     series_[0].rows.push_back(row);
 }
 
@@ -497,7 +591,7 @@ void RunMonitors::record_balance(const Solver& s, double t) {
 void RunMonitors::sample(const Solver& s) {
     const double t = s.time();
     const double dt = t - last_sample_;
-    record_sections(t, series_[0].rows.empty() ? 0.0 : dt);
+    record_sections(s, t, series_[0].rows.empty() ? 0.0 : dt);
     record_structures(s, series_[1].rows.empty() ? 0.0 : dt);
     record_front(s, t);
     record_balance(s, t);
@@ -539,6 +633,46 @@ std::map<std::string, double> RunMonitors::retained(const Solver& s) const {
     return out;
 }
 
+std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b) const {
+    if (b.approach < 0) return std::nullopt;
+    const LoadSpec& spec = case_.spec.loads;
+    const std::size_t n = sections_.size(), k = static_cast<std::size_t>(b.approach);
+    const Series& sec = series_[0];
+    const Series& st = series_[1];
+    // the approaching flow at the sample of its largest momentum flux v |v| h w towards the
+    // structure (not the peak discharge: an interval's discharge and an instant's depth differ
+    // while the front crosses the band; not the largest depth: that is the deposit's, later)
+    std::size_t at = 0;
+    double best = 0;
+    for (std::size_t r = 0; r < sec.rows.size(); ++r) {
+        const auto& row = sec.rows[r];
+        const double v = row[1 + 3 * n + k], flux = v * std::abs(v) * row[1 + 2 * n + k] * row[1 + 4 * n + k];
+        if (flux > best) {
+            best = flux;
+            at = r;
+        }
+    }
+    if (!(best > 0)) return std::nullopt;  // no flow reached it
+    DesignLoadSummary d;
+    d.approach_section = sections_[k].name;
+    d.approach_distance_m = b.approach_distance;
+    d.approach_time_s = sec.rows[at][0];
+    d.approach = {sec.rows[at][1 + 2 * n + k], sec.rows[at][1 + 3 * n + k], sec.rows[at][1 + 4 * n + k]};
+    // the face-normal force filtered like a load cell
+    const auto f = moving_average(st.column(0), st.column(b.name + "_Fn_N"), spec.filter_window_s);
+    d.filter_window_s = spec.filter_window_s;
+    for (std::size_t r = 0; r < f.size(); ++r)
+        if (f[r] > d.filtered_peak_force_N) {
+            d.filtered_peak_force_N = f[r];
+            d.time_of_filtered_peak_s = st.rows[r][0];
+        }
+    const double face = d.approach.depth_m * d.approach.width_m;
+    d.face_pressure_Pa = face > 0 ? d.filtered_peak_force_N / face : 0.0;
+    for (const FormulaLoad& l : design_formulas(d.approach, case_.solver.rho0, spec))
+        d.formulas.push_back({l, l.force_N > 0 ? d.filtered_peak_force_N / l.force_N : 0.0});
+    return d;
+}
+
 void RunMonitors::finish(const Solver& s, RunSummary& out) {
     if (s.time() > last_sample_ + 1e-12 || series_[0].rows.empty()) sample(s);
     out.monitor_interval_s = interval_;
@@ -546,6 +680,7 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
     out.sections.clear();
     const auto times = series_[0].column(0);
     for (std::size_t k = 0; k < sections_.size(); ++k) {
+        if (sections_[k].approach_of >= 0) continue;  // a dam's approach: in its design figures
         const auto q = series_[0].column(k + 1);
         const HydrographStats h = hydrograph_stats(times, q, times.empty() ? 0.0 : times.front(), sections_[k].threshold);
         SectionSummary e;
@@ -555,7 +690,21 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         e.volume_m3 = sections_[k].total_volume;
         e.threshold_m3s = h.threshold_m3s;
         if (h.arrival_s >= 0) e.arrival_time_s = h.arrival_s;
+        const std::size_t n = sections_.size();
+        for (double v : series_[0].column(1 + 2 * n + k)) e.max_flow_depth_m = std::max(e.max_flow_depth_m, v);
+        for (double v : series_[0].column(1 + 3 * n + k)) e.max_velocity_ms = std::max(e.max_velocity_ms, v);
         out.sections.push_back(e);
+        // a section's figures need the flow resolved through its depth (docs/verification.md:
+        // at 1-2 particles the flow runs nearly without friction)
+        const double dp = case_.solver.dp;
+        if (e.volume_m3 > 0 && e.max_flow_depth_m / dp < kMinFlowLayers - 1e-6) {
+            std::ostringstream w;
+            w.precision(3);
+            w << "section '" << e.name << "': the flow through it was at most " << e.max_flow_depth_m / dp << " particles deep ("
+              << e.max_flow_depth_m << " m at dp = " << dp << " m; fewer than " << kMinFlowLayers
+              << "): its discharge, and the loads of that flow, are not resolved; refine dp";
+            out.warnings.push_back(w.str());
+        }
     }
     // structures
     const std::map<std::string, double> kept = retained(s);
@@ -576,6 +725,7 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         e.retained_volume_m3 = kept_of(b.name);
         for (const auto& p : points_)
             if (p.structure == b.name) e.pressure_points.push_back({p.name, p.peak, p.time_of_peak});
+        e.design = design_load(b);
         out.structures.push_back(e);
     }
     if (case_.terrain)  // platforms (no body): retained volume only

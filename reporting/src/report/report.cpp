@@ -343,11 +343,13 @@ std::string write_run_report(const std::string& run_dir) {
     h << "</table>\n";
     if (!j.sections.empty()) {
         h << "<h2>Cross sections</h2><table><tr><th>section</th><th>peak discharge Qm [m3/s]</th><th>time of peak [s]</th>"
-             "<th>arrival t0 [s]</th><th>volume passed [m3]</th></tr>";
+             "<th>arrival t0 [s]</th><th>volume passed [m3]</th><th>largest flow depth [m]</th>"
+             "<th>largest mean velocity [m/s]</th><th>particles through the depth</th></tr>";
         for (const auto& s : j.sections)
             h << "<tr><td>" << html_escape(s.name) << "</td><td>" << num(s.peak_discharge_m3s) << "</td><td>"
               << num(s.time_of_peak_s) << "</td><td>" << num(s.arrival_time_s) << "</td><td>" << num(s.volume_m3)
-              << "</td></tr>";
+              << "</td><td>" << num(s.max_flow_depth_m) << "</td><td>" << num(s.max_velocity_ms) << "</td><td>"
+              << num(j.dp_m > 0 ? s.max_flow_depth_m / j.dp_m : 0.0) << "</td></tr>";
         h << "</table>\n";
     }
     if (!j.structures.empty()) {
@@ -362,6 +364,39 @@ std::string write_run_report(const std::string& run_dir) {
                   << num(p.peak_pressure_Pa) << "</td><td>" << num(p.time_of_peak_s) << "</td><td></td></tr>";
         }
         h << "</table>\n";
+        bool any = false;
+        for (const auto& s : j.structures) any = any || s.design.has_value();
+        if (any) {
+            // the load-cell filtered force against the design formulas (docs/model.md "Design loads")
+            h << "<h2>Design loads</h2><p>SPH: the face-normal force filtered by a centred moving average (a load "
+                 "cell's response); the approaching flow (depth h, velocity v, width w) from each dam's approach "
+                 "section upstream, at its largest momentum flux; face pressure = filtered force / (h w). Each "
+                 "formula's force on the face h x w and the ratio SPH / formula.</p>"
+                 "<table><tr><th>structure</th><th>filtered peak force [kN]</th><th>window [s]</th><th>at [s]</th>"
+                 "<th>approach h [m]</th><th>v [m/s]</th><th>w [m]</th><th>face pressure [kPa]</th>"
+                 "<th>formula</th><th>pressure [kPa]</th><th>force [kN]</th><th>SPH / formula</th></tr>";
+            for (const auto& s : j.structures) {
+                if (!s.design) continue;
+                const DesignLoadSummary& d = *s.design;
+                const std::size_t rows = std::max<std::size_t>(1, d.formulas.size());
+                for (std::size_t k = 0; k < rows; ++k) {
+                    h << "<tr>";
+                    if (k == 0)
+                        h << "<td rowspan=\"" << rows << "\">" << html_escape(s.name) << "</td><td rowspan=\"" << rows << "\">"
+                          << num(d.filtered_peak_force_N / 1e3) << "</td><td rowspan=\"" << rows << "\">" << num(d.filter_window_s)
+                          << "</td><td rowspan=\"" << rows << "\">" << num(d.time_of_filtered_peak_s) << "</td><td rowspan=\"" << rows
+                          << "\">" << num(d.approach.depth_m) << "</td><td rowspan=\"" << rows << "\">" << num(d.approach.velocity_ms)
+                          << "</td><td rowspan=\"" << rows << "\">" << num(d.approach.width_m) << "</td><td rowspan=\"" << rows
+                          << "\">" << num(d.face_pressure_Pa / 1e3) << "</td>";
+                    if (k < d.formulas.size())
+                        h << "<td>" << html_escape(d.formulas[k].load.name) << "</td><td>" << num(d.formulas[k].load.pressure_Pa / 1e3)
+                          << "</td><td>" << num(d.formulas[k].load.force_N / 1e3) << "</td><td>" << num(d.formulas[k].force_ratio)
+                          << "</td>";
+                    h << "</tr>";
+                }
+            }
+            h << "</table>\n";
+        }
     }
     h << "<h2>Pictures</h2>\n";
     for (const Figure& f : figs)

@@ -101,12 +101,12 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     if (without) drop_structures(root, *without, file);
     static const std::set<std::string> tables = {"case",  "domain", "physics", "material", "sound",     "numerics",
                                                  "fluid", "wall",   "output",  "terrain",  "release",   "check_dam",
-                                                 "platform", "basin", "monitors", "section", "pressure_point", "maps"};
+                                                 "platform", "basin", "monitors", "section", "pressure_point", "maps", "loads"};
     for (const auto& [k, v] : root)
         if (!tables.count(std::string(k.str())))
             throw CaseError(file + ": unknown key '" + std::string(k.str()) +
                             "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output, "
-                            "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps)");
+                            "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps, loads)");
     const bool on_terrain = root.contains("terrain");
     if (on_terrain)
         for (const char* t : {"domain", "fluid", "wall"})
@@ -257,9 +257,10 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
                     area = (w.box.hi[(a + 1) % 3] - w.box.lo[(a + 1) % 3]) * (w.box.hi[(a + 2) % 3] - w.box.lo[(a + 2) % 3]);
             f.area_m2 = s.number_or("face_area", area, 0.0, kInf, "m2", true);
             if (!(f.area_m2 > 0)) s.fail("face_area", "the loaded face area (required when face_normal is not along an axis)");
+            if (s.has("approach_section")) f.approach_section = s.string_or("approach_section", "", {});  // checked against the sections later
             c.monitors.faces.push_back(f);
-        } else if (s.has("face_area")) {
-            s.fail("face_area", "only together with face_normal");
+        } else if (s.has("face_area") || s.has("approach_section")) {
+            s.fail(s.has("face_area") ? "face_area" : "approach_section", "only together with face_normal");
         }
         s.reject_unknown();
         c.walls.push_back(w);

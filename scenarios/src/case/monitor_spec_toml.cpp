@@ -128,6 +128,11 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         m.sections.push_back(sec);
     }
 
+    for (const auto& f : m.faces)
+        if (!f.approach_section.empty() && !names.count(f.approach_section))
+            throw CaseError(file + ": wall '" + f.body + "': key 'approach_section': expected the name of a [[section]] of this case, got \"" +
+                            f.approach_section + "\"");
+
     // the structures a pressure point may sit on: dams and walls
     std::set<std::string> solid;
     if (on_terrain)
@@ -147,6 +152,18 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         s.reject_unknown();
         m.pressure_points.push_back(p);
         ++k;
+    }
+
+    Section loads = section(root, "loads", file, false);
+    if (loads.present()) {
+        LoadSpec& l = m.loads;
+        l.filter_window_s = loads.number_or("filter_window", l.filter_window_s, 0.0, 1e4, "s");
+        l.approach_distance_m = loads.number_or("approach_distance", 0.0, 0.0, 1e4, "m");
+        l.hydrodynamic_a = loads.number_or("hydrodynamic_a", l.hydrodynamic_a, 0.0, 100.0, "");
+        l.hydrostatic_k = loads.number_or("hydrostatic_k", l.hydrostatic_k, 0.0, 100.0, "");
+        l.kwan_alpha = loads.number_or("kwan_alpha", l.kwan_alpha, 0.0, 100.0, "");
+        l.kwan_k = loads.number_or("kwan_k", l.kwan_k, 0.0, 100.0, "");
+        loads.reject_unknown();
     }
 
     Section maps = section(root, "maps", file, false);

@@ -181,6 +181,8 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
                     for (const auto& b : c.terrain->built) {
                         if (b.body >= 0)
                             for (const char* k : {"_peak_force_N", "_peak_pressure_Pa"}) columns.insert(b.name + k);
+                        if (b.type == "check_dam")
+                            for (const char* k : {"_filtered_force_N", "_face_pressure_Pa"}) columns.insert(b.name + k);
                         columns.insert(b.name + "_retained_m3");
                         if (b.type != "check_dam") columns.insert(b.name + "_mean_deposit_m");
                     }
@@ -216,7 +218,7 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
     cmp.matrix = m.name;
     cmp.kind = m.kind;
     cmp.baseline = m.baseline;
-    std::vector<std::string> retained, deposit;
+    std::vector<std::string> retained, deposit, designed;
     auto add = [](std::vector<std::string>& v, const std::string& s) {
         if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
     };
@@ -224,6 +226,7 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
         for (const auto& e : s.sections) add(cmp.sections, e.name);
         for (const auto& e : s.structures) {
             if (e.peak_force_N) add(cmp.structures, e.name);
+            if (e.design) add(designed, e.name);
             if (e.retained_volume_m3) add(retained, e.name);
             if (e.mean_deposit_depth_m) add(deposit, e.name);
         }
@@ -233,6 +236,8 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
         for (const auto& c : {column::peak_discharge(s), column::arrival_time(s), column::section_volume(s)}) columns.push_back(c);
     for (const auto& s : cmp.structures)
         for (const auto& c : {column::peak_force(s), column::peak_pressure(s)}) columns.push_back(c);
+    for (const auto& s : designed)
+        for (const auto& c : {column::filtered_force(s), column::face_pressure(s)}) columns.push_back(c);
     for (const auto& s : retained) columns.push_back(column::retained(s));
     for (const auto& s : deposit) columns.push_back(column::mean_deposit(s));
     for (const char* k : {column::kInundatedArea, column::kProtectedZoneArea, column::kIntensityHigh,
@@ -262,6 +267,10 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
             if (r.values.count(column::peak_force(e.name))) {
                 r.values[column::peak_force(e.name)] = e.peak_force_N;
                 r.values[column::peak_pressure(e.name)] = e.peak_pressure_Pa;
+            }
+            if (e.design && r.values.count(column::filtered_force(e.name))) {
+                r.values[column::filtered_force(e.name)] = e.design->filtered_peak_force_N;
+                r.values[column::face_pressure(e.name)] = e.design->face_pressure_Pa;
             }
             if (r.values.count(column::retained(e.name))) r.values[column::retained(e.name)] = e.retained_volume_m3;
             if (r.values.count(column::mean_deposit(e.name))) r.values[column::mean_deposit(e.name)] = e.mean_deposit_depth_m;

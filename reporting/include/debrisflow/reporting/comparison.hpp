@@ -21,6 +21,8 @@ std::string arrival_time(const std::string& section);    // "<S>_t0_s"
 std::string section_volume(const std::string& section);  // "<S>_volume_m3"
 std::string peak_force(const std::string& structure);    // "<D>_peak_force_N"
 std::string peak_pressure(const std::string& structure); // "<D>_peak_pressure_Pa"
+std::string filtered_force(const std::string& structure); // "<D>_filtered_force_N" (design load, load-cell filtered)
+std::string face_pressure(const std::string& structure);  // "<D>_face_pressure_Pa" (filtered force / approach h w)
 std::string retained(const std::string& structure);      // "<D>_retained_m3"
 std::string mean_deposit(const std::string& structure);  // "<B>_mean_deposit_m"
 inline constexpr const char* kInundatedArea = "inundated_area_m2";

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "debrisflow/reporting/design_loads.hpp"
 #include "debrisflow/terrain/polygon.hpp"
 
 namespace debrisflow {
@@ -34,6 +35,7 @@ struct FaceSpec {
     std::string body;                     // wall name
     std::array<double, 3> normal{1, 0, 0};  // unit, the direction the fluid pushes the wall
     double area_m2 = 0;
+    std::string approach_section;  // a section upstream: the design formulas' flow (empty: none)
 };
 
 /// Intensity classes from maximum flow depth h and maximum v h (per cell, over the run):
@@ -62,6 +64,7 @@ struct MonitorSpec {
     std::optional<Polygon> protected_zone;  // e.g. the village: its inundated area is reported
     std::string protected_zone_name;
     MapSpec maps;
+    LoadSpec loads;
 };
 
 }  // namespace debrisflow

@@ -1,7 +1,8 @@
 #pragma once
 // Monitors computed during a run (docs/case-file.md "Monitors and maps"):
 //  - cross sections: discharge Q(t) from the particle volume (m / rho0) whose path crosses the
-//    section line within its vertical extent, signed (positive down the flow path);
+//    section line within its vertical extent, signed (positive down the flow path); the flow
+//    depth and mean velocity across it from the fluid in a band 2 dp wide along the line;
 //  - structures: force vector on each solid body, its component along the face normal
 //    (the direction the debris pushes), the wetted face area and the mean pressure
 //    F_n / wetted area, pressure at points on the face; all averaged over each sampling
@@ -14,6 +15,7 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,9 @@
 #include "debrisflow/reporting/hydrograph.hpp"
 
 namespace debrisflow {
+
+/// Fewest particles through the flow depth at a section for its figures to be resolved.
+inline constexpr int kMinFlowLayers = 4;
 
 /// A table of samples: one row per time, named columns (first column: time_s).
 struct Series {
@@ -78,15 +83,17 @@ public:
     /// The maps by file name (map_files() order); empty without maps.
     std::vector<std::pair<std::string, Raster>> map_rasters() const;
 
-private:
     struct Section;
+
+private:
     struct Body;
     struct PressurePoint;
-    void record_sections(double t, double dt);
+    void record_sections(const Solver& s, double t, double dt);
     void record_structures(const Solver& s, double dt);
     void record_front(const Solver& s, double t);
     void record_balance(const Solver& s, double t);
     std::map<std::string, double> retained(const Solver& s) const;
+    std::optional<DesignLoadSummary> design_load(const Body& b) const;
     std::vector<double> path_coordinates(const ParticleSet& ps) const;
 
     MonitorContext case_;

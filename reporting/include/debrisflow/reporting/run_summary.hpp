@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "debrisflow/reporting/design_loads.hpp"
+
 #include <nlohmann/json_fwd.hpp>
 
 namespace debrisflow {
@@ -19,6 +21,7 @@ using MapPoint = std::array<double, 2>;  // map coordinates [m]
 struct SectionSummary {
     std::string name;
     double peak_discharge_m3s = 0, time_of_peak_s = 0, volume_m3 = 0, threshold_m3s = 0;
+    double max_flow_depth_m = 0, max_velocity_ms = 0;  // largest flow depth and mean velocity across it
     std::optional<double> arrival_time_s;  // none: the front never reached the threshold
 };
 
@@ -27,12 +30,29 @@ struct PressurePointSummary {
     double peak_pressure_Pa = 0, time_of_peak_s = 0;
 };
 
+/// A check dam's load against the design formulas (docs/model.md "Design loads"): the SPH
+/// face-normal force filtered like a load cell, the approaching flow measured by the dam's own
+/// section upstream, each formula's force and the SPH / formula ratio.
+struct DesignLoadSummary {
+    double filter_window_s = 0, filtered_peak_force_N = 0, time_of_filtered_peak_s = 0;
+    std::string approach_section;
+    double approach_distance_m = 0, approach_time_s = 0;  // the sample of the approach's largest momentum flux
+    ApproachFlow approach;
+    double face_pressure_Pa = 0;  // filtered peak force / (approach depth x width): over the loaded face
+    struct Formula {
+        FormulaLoad load;
+        double force_ratio = 0;  // SPH filtered peak force / the formula's force
+    };
+    std::vector<Formula> formulas;
+};
+
 /// A structure's loads (solid bodies) and retention; platforms carry retention only.
 struct StructureSummary {
     std::string name, type;
     std::optional<double> peak_force_N, peak_pressure_Pa, time_of_peak_s, time_of_peak_pressure_s, face_area_m2;
     std::optional<double> retained_volume_m3, mean_deposit_depth_m;
     std::vector<PressurePointSummary> pressure_points;
+    std::optional<DesignLoadSummary> design;  // check dams in terrain cases
 };
 
 struct ReleaseSummary {

@@ -1,0 +1,36 @@
+#include "debrisflow/reporting/design_loads.hpp"
+
+#include <cmath>
+
+namespace debrisflow {
+
+std::vector<FormulaLoad> design_formulas(const ApproachFlow& f, double rho, const LoadSpec& s) {
+    constexpr double g = 9.81;
+    const double h = std::max(0.0, f.depth_m), v = std::abs(f.velocity_ms), w = std::max(0.0, f.width_m);
+    const double face = h * w;
+    std::vector<FormulaLoad> out;
+    const double p_dyn = s.hydrodynamic_a * rho * v * v;
+    out.push_back({"hydrodynamic", p_dyn, p_dyn * face});
+    const double p_st = s.hydrostatic_k * rho * g * h;
+    out.push_back({"hydrostatic", p_st, 0.5 * p_st * face});
+    const double p_hh = 5.0 * rho * std::pow(v, 0.8) * std::pow(g * h, 0.6);
+    out.push_back({"hubl_holzinger_2003", p_hh, p_hh * face});
+    const double F_kwan = s.kwan_alpha * rho * v * v * face + 0.5 * s.kwan_k * rho * g * h * face;
+    out.push_back({"kwan_2012", face > 0 ? F_kwan / face : 0.0, F_kwan});
+    return out;
+}
+
+std::vector<double> moving_average(const std::vector<double>& t, const std::vector<double>& v, double window) {
+    if (window <= 0 || t.size() != v.size()) return v;
+    std::vector<double> out(v.size(), 0.0);
+    std::size_t lo = 0, hi = 0;
+    double sum = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        while (hi < v.size() && t[hi] <= t[i] + 0.5 * window + 1e-12) sum += v[hi++];
+        while (lo < hi && t[lo] < t[i] - 0.5 * window - 1e-12) sum -= v[lo++];
+        out[i] = sum / static_cast<double>(hi - lo);
+    }
+    return out;
+}
+
+}  // namespace debrisflow
