@@ -187,11 +187,31 @@ TEST(Matrix, ComparisonArithmeticOnSyntheticResults) {
     const std::string csv = comparison_csv(c);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
     EXPECT_NE(csv.find(",pct_S2_Qm_m3s"), std::string::npos);
+    // ties: at dp = 1 m (h = 1.73 m, 0.5 s sampling) an area is resolved to pi (2h)^2 = 37.6 m2
+    // and a discharge to one particle per interval, 2 m3/s: 200 vs 230 m2 of the village with
+    // Qm 60 vs 61 m3/s is a tie (one rank for both); 200 vs 260 m2 is not
+    auto at_dp1 = [&](double zone, double qm2) {
+        RunSummary r = summary(90, qm2, 20, zone, 0, false);
+        r.dp_m = 1.0;
+        r.smoothing_length_m = 1.73;
+        r.monitor_interval_s = 0.5;
+        return r;
+    };
+    const Comparison tied = compare_groups(m, {at_dp1(500, 80), at_dp1(200, 60), at_dp1(230, 61)});
+    EXPECT_NEAR(tied.tie_tolerance.at("protected_zone_inundated_area_m2"), M_PI * 4 * 1.73 * 1.73, 1e-9);
+    EXPECT_NEAR(tied.tie_tolerance.at("S2_Qm_m3s"), 2.0, 1e-12);
+    EXPECT_EQ(tied.rows[1].rank, 1u);
+    EXPECT_EQ(tied.rows[2].rank, 1u);
+    EXPECT_EQ(tied.rows[0].rank, 3u);
+    const Comparison apart = compare_groups(m, {at_dp1(500, 80), at_dp1(200, 60), at_dp1(260, 61)});
+    EXPECT_EQ(apart.rows[1].rank, 1u);
+    EXPECT_EQ(apart.rows[2].rank, 2u);
     // the JSON mapping round-trips
     const Comparison back = nlohmann::json(c).get<Comparison>();
     EXPECT_EQ(back.ranking, c.ranking);
     EXPECT_EQ(back.columns, c.columns);
     EXPECT_NEAR(*back.rows[1].change.at("S2_Qm_m3s"), -20.0, 1e-12);
+    EXPECT_EQ(nlohmann::json(tied).get<Comparison>().tie_tolerance, tied.tie_tolerance);
 }
 
 namespace {

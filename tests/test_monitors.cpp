@@ -82,7 +82,9 @@ TEST(FlowMaps, DepthOfAUniformSlabIsItsThickness) {
     const double dp = 0.4, rho0 = 2000.0;
     const ParticleSet ps = slab(dp, 3.0, 17.4, 2.2, 10.2, 5, rho0);
     const Raster g = grid(0.0, 14.0, 16, 11, 1.3);
-    FlowMaps maps(g, dp, rho0, MapSpec{});
+    MapSpec footprint;
+    footprint.smoothing_radius_m = 0.0;  // each particle on its dp x dp square
+    FlowMaps maps(g, dp, rho0, footprint, 2 * 1.73 * dp);
     maps.sample(0.0, ps, LocalFrame{});
     const Raster& h = maps.depth();
     int inside = 0;
@@ -101,33 +103,108 @@ TEST(FlowMaps, DepthOfAUniformSlabIsItsThickness) {
     EXPECT_LT(worst, 0.5 * dp);
     EXPECT_LT(worst, 1e-5);  // the footprints tile the plane: exact up to the float positions (7 digits)
     EXPECT_NEAR(volume, 14.4 * 8.0 * 2.0, 1e-6);  // no volume is lost or made
+    // the default kernel (R = 2h = 1.38 m): the thickness where the cell lies a radius inside the
+    // slab, the same volume
+    FlowMaps smooth(g, dp, rho0, MapSpec{}, 2 * 1.73 * dp);
+    smooth.sample(0.0, ps, LocalFrame{});
+    const double R = smooth.smoothing_radius_m();
+    double worst_k = 0, volume_k = 0;
+    int deep = 0;
+    for (int r = 0; r < h.ny; ++r)
+        for (int c = 0; c < h.nx; ++c) {
+            const double d = smooth.depth().at(c, r);
+            volume_k += d * 1.3 * 1.3;
+            const double x = h.centre_x(c), y = h.centre_y(r);
+            if (x - R < 3.0 || x + R > 17.4 || y - R < 2.2 || y + R > 10.2) continue;
+            ++deep;
+            worst_k = std::max(worst_k, std::abs(d - 2.0));
+        }
+    std::printf("slab, kernel R = %.2f m: %d cells a radius inside, worst depth error %.2e m\n", R, deep, worst_k);
+    ASSERT_GT(deep, 20);
+    EXPECT_LT(worst_k, 0.01 * 2.0);
+    EXPECT_NEAR(volume_k, 14.4 * 8.0 * 2.0, 1e-6);
 }
 
-TEST(FlowMaps, InundatedAreaOfAKnownFootprintWithinOneCellRow) {
+TEST(FlowMaps, InundatedAreaOfAKnownFootprintWithinOneCellRowAndTheKernel) {
     // a disc of radius 12 m, 3 layers of 0.25 m (0.75 m > the 0.1 m threshold), cells of 1 m
-    const double dp = 0.25, R = 12.0, cx = 20.3, cy = 19.6;
+    const double dp = 0.25, R = 12.0, cx = 20.3, cy = 19.6, support = 2 * 1.73 * dp;
     ParticleSet ps;
     for (int k = 0; k < 3; ++k)
         for (double y = 0.5 * dp; y < 40; y += dp)
             for (double x = 0.5 * dp; x < 40; x += dp)
                 if (std::hypot(x - cx, y - cy) < R) ps.add(x, y, (k + 0.5) * dp, 1000 * dp * dp * dp, 1000, Kind::Fluid, 0);
     const Raster g = grid(0.0, 40.0, 40, 40, 1.0);
-    FlowMaps maps(g, dp, 1000.0, MapSpec{});
-    maps.sample(0.0, ps, LocalFrame{});
     const double exact = M_PI * R * R, row = 2 * M_PI * R * 1.0;  // one cell row along the perimeter
+    // the default maps: the volume spread over the kernel's support (0.865 m); the edge, where
+    // the depth falls through 0.1 m, moves out by less than that radius
+    FlowMaps maps(g, dp, 1000.0, MapSpec{}, support);
+    maps.sample(0.0, ps, LocalFrame{});
+    EXPECT_NEAR(maps.smoothing_radius_m(), support, 1e-12);
     const double a = maps.inundated_area_m2();
     const std::string path = temp_dir("inundation.geojson");
     write_mask_polygons(path, maps.inundation(), "inundation");
     double poly_area = 0.0;
     for (const auto& f : read_features(path, g.crs_wkt))
         for (const auto& p : f.polygons) poly_area += p.area();
-    std::printf("inundated area %.1f m2 (raster), %.1f m2 (polygons) vs pi R^2 = %.1f m2 (one cell row: %.1f m2)\n", a,
-                poly_area, exact, row);
-    EXPECT_NEAR(a, exact, row);
+    std::printf("inundated area %.1f m2 (raster), %.1f m2 (polygons) vs pi R^2 = %.1f m2 (one cell row: %.1f m2, the kernel: %.1f m2)\n", a,
+                poly_area, exact, row, 2 * M_PI * R * support);
+    EXPECT_NEAR(a, exact, row + 2 * M_PI * R * support);
     EXPECT_NEAR(poly_area, a, 1e-6);  // the polygons are the raster's cells
+    // as regions: one polygon carrying its area and largest depth; a minimum area above the
+    // disc's leaves nothing
+    const std::string regions = temp_dir("regions.geojson");
+    EXPECT_EQ(write_region_polygons(regions, maps.inundation(), maps.max_depth(), maps.min_polygon_area_m2(), "inundation"), 1u);
+    const auto feats = read_features(regions, g.crs_wkt);
+    ASSERT_EQ(feats.size(), 1u);
+    EXPECT_NEAR(std::stod(feats[0].attribute("area_m2")), a, 1e-6);
+    EXPECT_NEAR(std::stod(feats[0].attribute("max_depth_m")), 0.75, 0.02 * 0.75);
+    EXPECT_EQ(write_region_polygons(regions, maps.inundation(), maps.max_depth(), 2 * a, "inundation"), 0u);
+    EXPECT_TRUE(read_features(regions, g.crs_wkt).empty());
+    // the disc's volume is kept and its interior keeps its depth
+    double volume = 0;
+    for (double h : maps.depth().z) volume += h;
+    EXPECT_NEAR(volume, static_cast<double>(ps.size()) * dp * dp * dp, 1e-6 * volume);
+    EXPECT_NEAR(maps.depth().at(20, 20), 0.75, 0.02 * 0.75);
     // inside a zone covering the left half of the disc
     const Polygon left = rectangle(0.0, 0.0, 20.0, 40.0);
-    EXPECT_NEAR(maps.inundated_area_m2(&left), 0.5 * exact, 0.5 * row + 2 * R);
+    EXPECT_NEAR(maps.inundated_area_m2(&left), 0.5 * a, 0.5 * row + 2 * R);
+    // the footprint method: within one cell row of the disc
+    MapSpec footprint;
+    footprint.smoothing_radius_m = 0.0;
+    FlowMaps squares(g, dp, 1000.0, footprint, support);
+    squares.sample(0.0, ps, LocalFrame{});
+    EXPECT_NEAR(squares.inundated_area_m2(), exact, row);
+}
+
+TEST(FlowMaps, ALoneParticleIsNoInundationWhenTheKernelSpreadsIt) {
+    // one particle of dp = 1 m on 1 m cells: the footprint method makes it 1 m deep; the kernel
+    // (R = 2h = 3.46 m) spreads its 1 m3 to about 7 / (pi R^2) = 0.19 m, still above 0.1 m, and
+    // the maps say so; at dp = 0.25 m (R = 0.865 m) it stays below 0.1 m and inundates nothing
+    const Raster g = grid(0.0, 20.0, 20, 20, 1.0);
+    for (double dp : {1.0, 0.25}) {
+        ParticleSet ps;
+        ps.add(10.5, 9.5, 0.5 * dp, 1000 * dp * dp * dp, 1000, Kind::Fluid, 0);  // a cell centre
+        ps.add(4.3, 4.6, 0.5 * dp, 1000 * dp * dp * dp, 1000, Kind::Fluid, 0);   // its square on 4 cells, 6 m away
+        const double support = 2 * 1.73 * dp;
+        FlowMaps maps(g, dp, 1000.0, MapSpec{}, support);
+        maps.sample(0.0, ps, LocalFrame{});
+        double top = 0, volume = 0;
+        for (double h : maps.depth().z) {
+            top = std::max(top, h);
+            volume += h;
+        }
+        std::printf("dp %.2f m: a lone particle's largest depth %.4f m (bound %.4f m, 7 V / (pi R^2) = %.4f m)\n", dp, top,
+                    maps.lone_particle_depth_m(), 7 * dp * dp * dp / (M_PI * support * support));
+        EXPECT_NEAR(volume, 2 * dp * dp * dp, 1e-9);
+        EXPECT_LE(top, maps.lone_particle_depth_m() + 1e-12);
+        if (dp == 1.0) {
+            EXPECT_NEAR(top, 7 / (M_PI * support * support), 0.05 * top);  // the kernel's discrete sum
+            EXPECT_GT(maps.lone_particle_depth_m(), 0.1);
+        } else {
+            EXPECT_LT(maps.lone_particle_depth_m(), 0.1);
+            EXPECT_NEAR(maps.inundated_area_m2(), 0.0, 1e-12);
+        }
+    }
 }
 
 TEST(DesignLoads, TheFormulasForAKnownFlow) {

@@ -208,4 +208,85 @@ void write_mask_polygons(const std::string& path, const Raster& mask, const std:
     out.commit();
 }
 
+std::size_t write_region_polygons(const std::string& path, const Raster& mask, const Raster& value, double min_area_m2,
+                                  const std::string& layer_name) {
+    // connected regions of the mask (4-neighbour, as GDALPolygonize joins cells), labelled 1..n
+    const int nx = mask.nx, ny = mask.ny;
+    std::vector<std::int32_t> label(mask.z.size(), 0);
+    std::vector<double> area{0.0}, top{0.0};
+    const double cell = mask.dx * mask.dy;
+    std::vector<std::size_t> stack;
+    for (std::size_t start = 0; start < label.size(); ++start) {
+        if (label[start] || !(std::isfinite(mask.z[start]) && mask.z[start] > 0.5)) continue;
+        const auto id = static_cast<std::int32_t>(area.size());
+        area.push_back(0.0);
+        top.push_back(0.0);
+        label[start] = id;
+        stack.assign(1, start);
+        while (!stack.empty()) {
+            const std::size_t k = stack.back();
+            stack.pop_back();
+            area[id] += cell;
+            if (k < value.z.size() && std::isfinite(value.z[k])) top[id] = std::max(top[id], value.z[k]);
+            const int c = static_cast<int>(k % nx), r = static_cast<int>(k / nx);
+            const int nb[4][2] = {{c - 1, r}, {c + 1, r}, {c, r - 1}, {c, r + 1}};
+            for (const auto& q : nb) {
+                if (q[0] < 0 || q[0] >= nx || q[1] < 0 || q[1] >= ny) continue;
+                const std::size_t n = static_cast<std::size_t>(q[1]) * nx + q[0];
+                if (!label[n] && std::isfinite(mask.z[n]) && mask.z[n] > 0.5) {
+                    label[n] = id;
+                    stack.push_back(n);
+                }
+            }
+        }
+    }
+    // the kept regions keep their labels; the others are cleared
+    std::vector<std::int32_t> keep_id(area.size(), 0);
+    std::size_t kept = 0;
+    for (std::size_t id = 1; id < area.size(); ++id)
+        if (area[id] >= min_area_m2) keep_id[id] = static_cast<std::int32_t>(id), ++kept;
+    for (auto& l : label) l = keep_id[static_cast<std::size_t>(l)];
+
+    ensure_gdal();
+    GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+    if (!mem) throw TerrainError("GDAL has no MEM driver");
+    std::unique_ptr<GDALDataset, DatasetCloser> ds(mem->Create("", nx, ny, 1, GDT_Int32, nullptr));
+    double gt[6] = {mask.x0, mask.dx, 0.0, mask.y0, 0.0, -mask.dy};
+    ds->SetGeoTransform(gt);
+    GDALRasterBand* band = ds->GetRasterBand(1);
+    if (band->RasterIO(GF_Write, 0, 0, nx, ny, label.data(), nx, ny, GDT_Int32, 0, 0) != CE_None)
+        throw TerrainError(path + ": cannot prepare the regions");
+    // polygonise into memory, then write each region with its attributes
+    GDALDriver* mem_vec = GetGDALDriverManager()->GetDriverByName("Memory");
+    if (!mem_vec) throw TerrainError("GDAL has no Memory vector driver");
+    std::unique_ptr<GDALDataset, DatasetCloser> vds(mem_vec->Create("", 0, 0, 0, GDT_Unknown, nullptr));
+    OGRLayer* tmp = vds->CreateLayer("regions", nullptr, wkbPolygon, nullptr);
+    OGRFieldDefn id_field("region", OFTInteger);
+    tmp->CreateField(&id_field);
+    if (GDALPolygonize(band, band, tmp, 0, nullptr, nullptr, nullptr) != CE_None)
+        throw TerrainError(path + ": cannot polygonise the regions");
+
+    VectorOut out(path, mask.crs_wkt, layer_name);
+    OGRFieldDefn f_region("region", OFTInteger), f_value("value", OFTInteger), f_area("area_m2", OFTReal),
+        f_top("max_depth_m", OFTReal);
+    for (OGRFieldDefn* f : {&f_region, &f_value, &f_area, &f_top}) out.layer()->CreateField(f);
+    tmp->ResetReading();
+    int n = 0;
+    for (OGRFeature* in = tmp->GetNextFeature(); in; in = tmp->GetNextFeature()) {
+        const int id = in->GetFieldAsInteger(0);
+        OGRFeature* f = OGRFeature::CreateFeature(out.layer()->GetLayerDefn());
+        f->SetField("region", ++n);
+        f->SetField("value", 1);
+        f->SetField("area_m2", area[static_cast<std::size_t>(id)]);
+        f->SetField("max_depth_m", top[static_cast<std::size_t>(id)]);
+        f->SetGeometry(in->GetGeometryRef());
+        const OGRErr err = out.layer()->CreateFeature(f);
+        OGRFeature::DestroyFeature(f);
+        OGRFeature::DestroyFeature(in);
+        if (err != OGRERR_NONE) throw TerrainError(path + ": cannot write a region");
+    }
+    out.commit();
+    return kept;
+}
+
 }  // namespace debrisflow

@@ -1,5 +1,6 @@
 #include "debrisflow/reporting/comparison.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +20,19 @@ std::string face_pressure(const std::string& s) { return s + "_face_pressure_Pa"
 std::string retained(const std::string& s) { return s + "_retained_m3"; }
 std::string mean_deposit(const std::string& s) { return s + "_mean_deposit_m"; }
 }  // namespace column
+
+double ranking_resolution(const std::string& c, double dp, double h, double interval) {
+    auto ends = [&](const char* tail) {
+        const std::string t(tail);
+        return c.size() >= t.size() && c.compare(c.size() - t.size(), t.size(), t) == 0;
+    };
+    if (ends("_m2")) return M_PI * 4 * h * h;
+    if (ends("_m3")) return dp * dp * dp;
+    if (ends("_m3s")) return interval > 0 ? dp * dp * dp / interval : 0.0;
+    if (ends("_s")) return interval;
+    if (ends("_m")) return dp;
+    return 0.0;
+}
 
 std::optional<double> ComparisonRow::value(const std::string& c) const {
     const auto it = values.find(c);
@@ -62,7 +76,8 @@ void to_json(json& j, const Comparison& c) {
     }
     j = {{"matrix", c.matrix},     {"kind", c.kind},         {"baseline", c.baseline},
          {"rank_by", c.rank_by},   {"columns", all},         {"sections", c.sections},
-         {"structures", c.structures}, {"rows", rows},       {"ranking", c.ranking}};
+         {"structures", c.structures}, {"rows", rows},       {"ranking", c.ranking},
+         {"tie_tolerance", c.tie_tolerance}};
 }
 
 void from_json(const json& j, Comparison& c) {
@@ -87,6 +102,7 @@ void from_json(const json& j, Comparison& c) {
         c.rows.push_back(r);
     }
     c.ranking = j.at("ranking").get<std::vector<std::string>>();
+    if (j.contains("tie_tolerance")) c.tie_tolerance = j["tie_tolerance"].get<std::map<std::string, double>>();
 }
 
 std::string comparison_csv(const Comparison& c) {

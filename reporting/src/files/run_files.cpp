@@ -52,9 +52,10 @@ void write_monitor_files(const std::string& run_dir, const RunMonitors& monitors
             const auto f = std::find_if(files.begin(), files.end(), [&](const MapFile& m) { return m.name == name; });
             write_geotiff((dir / map_file_path(name)).string(), raster, f != files.end() ? f->description : name);
         }
-        const Raster inundation = monitors.maps()->inundation();
-        write_mask_polygons((dir / kInundationPolygons).string(), inundation, "inundation");
-        write_mask_polygons((dir / kInundationGeoPackage).string(), inundation, "inundation");
+        const FlowMaps& m = *monitors.maps();
+        const Raster inundation = m.inundation();
+        for (const char* file : {kInundationPolygons, kInundationGeoPackage})
+            write_region_polygons((dir / file).string(), inundation, m.max_depth(), m.min_polygon_area_m2(), "inundation");
     }
     write_run_hdf5((dir / kHdf5File).string(), monitors.series(), rasters, summary_json);
 }

@@ -43,13 +43,24 @@ int intensity_class(double h, double vh, double inundation_depth, const Intensit
     return 1;
 }
 
-FlowMaps::FlowMaps(const Raster& grid, double dp, double rho0, const MapSpec& spec) : spec_(spec), dp_(dp), rho0_(rho0) {
+FlowMaps::FlowMaps(const Raster& grid, double dp, double rho0, const MapSpec& spec, double support)
+    : spec_(spec), dp_(dp), rho0_(rho0), radius_(spec.smoothing_radius_m < 0 ? support : spec.smoothing_radius_m) {
+    // the kernel's cell offsets and their (unnormalised) 2-D Wendland C2 weights
+    if (radius_ > 0) {
+        const int ni = static_cast<int>(std::floor(radius_ / grid.dx)), nj = static_cast<int>(std::floor(radius_ / grid.dy));
+        for (int dj = -nj; dj <= nj; ++dj)
+            for (int di = -ni; di <= ni; ++di) {
+                const double q = std::hypot(di * grid.dx, dj * grid.dy) / radius_;
+                if (q < 1) kernel_.push_back({di, dj, std::pow(1 - q, 4) * (1 + 4 * q)});
+            }
+    }
     Raster zero = grid;
     for (double& v : zero.z) v = std::isfinite(v) ? 0.0 : Raster::nodata();
     depth_ = max_depth_ = max_speed_ = max_pressure_ = max_vh_ = zero;
     arrival_ = grid.like();
     vol_.assign(grid.z.size(), 0.0);
     speed_ = speed2_ = vol_;
+    if (kernel_.size() > 1) smooth_vol_ = smooth_speed_ = smooth_speed2_ = vol_;
 }
 
 void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
@@ -67,6 +78,7 @@ void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
             speed2_[k] += v * u2 * w;
         });
     }
+    if (kernel_.size() > 1) smooth();
     const double area = depth_.dx * depth_.dy;
     for (std::size_t k = 0; k < vol_.size(); ++k) {
         if (!std::isfinite(depth_.z[k])) continue;
@@ -80,6 +92,58 @@ void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
         max_vh_.z[k] = std::max(max_vh_.z[k], u * h);
         if (h > spec_.inundation_depth_m && !std::isfinite(arrival_.z[k])) arrival_.z[k] = t;
     }
+}
+
+double FlowMaps::lone_particle_depth_m() const {
+    // its footprint depth, at most V / max(dp^2, cell), and after the kernel at most V times the
+    // kernel's largest normalised weight (its centre's) over one cell
+    const double v = dp_ * dp_ * dp_, cell = depth_.dx * depth_.dy;
+    double footprint = v / std::max(dp_ * dp_, cell);
+    if (kernel_.size() > 1) {
+        double sum = 0;
+        for (const Offset& o : kernel_) sum += o.w;
+        footprint = std::min(footprint, v / cell / sum);  // the centre weight is 1
+    }
+    return footprint;
+}
+
+void FlowMaps::smooth() {
+    // each cell's footprint volume (and its volume-weighted speeds) spread over the cells within
+    // the radius, with the kernel's weights normalised over the cells inside the map: a uniform
+    // field stays uniform and no volume is lost or made
+    const Raster& g = depth_;
+    std::fill(smooth_vol_.begin(), smooth_vol_.end(), 0.0);
+    std::fill(smooth_speed_.begin(), smooth_speed_.end(), 0.0);
+    std::fill(smooth_speed2_.begin(), smooth_speed2_.end(), 0.0);
+    for (int r = 0; r < g.ny; ++r)
+        for (int c = 0; c < g.nx; ++c) {
+            const std::size_t k = static_cast<std::size_t>(r) * g.nx + c;
+            if (!(vol_[k] > 0)) continue;
+            double sum = 0;
+            for (const Offset& o : kernel_) {
+                const int cc = c + o.di, rr = r - o.dj;
+                if (cc >= 0 && cc < g.nx && rr >= 0 && rr < g.ny && std::isfinite(g.z[static_cast<std::size_t>(rr) * g.nx + cc])) sum += o.w;
+            }
+            if (!(sum > 0)) {  // no map cell around it: it stays where it is
+                smooth_vol_[k] += vol_[k];
+                smooth_speed_[k] += speed_[k];
+                smooth_speed2_[k] += speed2_[k];
+                continue;
+            }
+            for (const Offset& o : kernel_) {
+                const int cc = c + o.di, rr = r - o.dj;
+                if (cc < 0 || cc >= g.nx || rr < 0 || rr >= g.ny) continue;
+                const std::size_t t = static_cast<std::size_t>(rr) * g.nx + cc;
+                if (!std::isfinite(g.z[t])) continue;
+                const double w = o.w / sum;
+                smooth_vol_[t] += w * vol_[k];
+                smooth_speed_[t] += w * speed_[k];
+                smooth_speed2_[t] += w * speed2_[k];
+            }
+        }
+    vol_.swap(smooth_vol_);
+    speed_.swap(smooth_speed_);
+    speed2_.swap(smooth_speed2_);
 }
 
 Raster FlowMaps::inundation() const {

@@ -381,7 +381,7 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
             for (int cc = 0; cc < g.nx; ++cc)
                 for (const auto& p : t.aoi)
                     if (p.contains(g.centre_x(cc), g.centre_y(r))) g.at(cc, r) = 0.0;
-        maps_ = std::make_unique<FlowMaps>(g, dp, c.solver.rho0, m.maps);
+        maps_ = std::make_unique<FlowMaps>(g, dp, c.solver.rho0, m.maps, 2.0 * c.solver.h());
     }
 
     // initial energy and positions
@@ -776,6 +776,15 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         ms.inundation_depth_m = m.spec().inundation_depth_m;
         out.maps = ms;
         out.inundated_area_m2 = m.inundated_area_m2();
+        if (m.lone_particle_depth_m() > ms.inundation_depth_m) {
+            std::ostringstream w;
+            w.precision(3);
+            w << "one particle alone makes up to " << m.lone_particle_depth_m() << " m of depth on the maps (dp = " << case_.solver.dp
+              << " m spread over a radius of " << m.smoothing_radius_m() << " m), more than the inundation depth "
+              << ms.inundation_depth_m << " m: isolated particles count as inundated, so the inundated areas and "
+                 "intensity areas hold single-particle splash; refine dp or raise maps.inundation_depth";
+            out.warnings.push_back(w.str());
+        }
         const auto ia = m.intensity_area_m2();
         out.intensity_area = IntensityAreas{ia[1], ia[2], ia[3]};
         out.deposit_volume_m3 = m.deposit_volume_m3();

@@ -420,7 +420,10 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
     h << "<h1>Scenario matrix " << html_escape(cmp.matrix) << "</h1>\n<p>" << rows.size() << " groups ("
       << html_escape(cmp.kind) << "), baseline <b>" << html_escape(cmp.baseline) << "</b>; ranked by";
     for (const auto& k : cmp.rank_by) h << " " << html_escape(k);
-    h << " (smaller first; '-' larger first).</p>\n";
+    h << " (smaller first; '-' larger first). Groups whose ranked figures differ by less than the figures' "
+         "resolution tie and share a rank (=";
+    for (const auto& [c, tol] : cmp.tie_tolerance) h << "; " << html_escape(c) << " within " << num(tol);
+    h << ").</p>\n";
     // the table: the paper's Table 4 layout (Qm, t0 per section), then loads, retention, areas
     h << "<h2>Comparison</h2><table><tr><th>rank</th><th>group</th><th>structures</th>";
     for (const auto& s : sections) h << "<th>Qm " << html_escape(s) << " [m3/s]</th>";
@@ -429,7 +432,8 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
     h << "<th>inundated [m2]</th><th>protected zone inundated [m2]</th><th>run-out [m]</th><th>status</th></tr>\n";
     auto kilo = [](const std::optional<double>& v) { return v ? std::optional<double>(*v / 1000.0) : v; };
     for (const auto& r : rows) {
-        h << "<tr><td>" << num(r.rank) << "</td><td>" << html_escape(r.group) << "</td><td>" << html_escape(r.label) << "</td>";
+        const bool tie = std::count_if(rows.begin(), rows.end(), [&](const ComparisonRow& o) { return o.rank == r.rank; }) > 1;
+        h << "<tr><td>" << num(r.rank) << (tie ? "=" : "") << "</td><td>" << html_escape(r.group) << "</td><td>" << html_escape(r.label) << "</td>";
         for (const auto& s : sections) h << "<td>" << num(r.value(column::peak_discharge(s))) << "</td>";
         for (const auto& s : sections) h << "<td>" << num(r.value(column::arrival_time(s)), 1) << "</td>";
         for (const auto& s : forced)

@@ -174,6 +174,8 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         m.maps.cell_m = maps.number_or("cell", 0.0, 0.0, extent, "m", true);
         if (!maps.has("cell")) m.maps.cell_m = 0.0;
         m.maps.inundation_depth_m = maps.number_or("inundation_depth", 0.1, 0.0, 100.0, "m");
+        if (maps.has("smoothing_radius")) m.maps.smoothing_radius_m = maps.number("smoothing_radius", 0.0, extent, "m");
+        if (maps.has("min_polygon_area")) m.maps.min_polygon_area_m2 = maps.number("min_polygon_area", 0.0, kInf, "m2");
         IntensityRule& r = m.maps.intensity;
         r.use_and = maps.string_or("intensity_rule", "or", {"or", "and"}) == "and";
         r.high_depth_m = maps.number_or("high_depth", r.high_depth_m, 0.0, 1000.0, "m");

@@ -328,8 +328,32 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
         }
         return false;
     });
+    // ties: two groups whose ranked figures all differ by less than the figures' resolution
+    // (the coarsest run's) share a rank; a group's rank is one more than the number of groups
+    // better than it by more than the resolution on the first figure where they differ so
+    double dp = 0, h = 0, interval = 0;
+    for (const auto& s : summaries) {
+        dp = std::max(dp, s.dp_m);
+        h = std::max(h, s.smoothing_length_m);
+        interval = std::max(interval, s.monitor_interval_s.value_or(0.0));
+    }
+    for (const auto& k : keys) cmp.tie_tolerance[k.column] = ranking_resolution(k.column, dp, h, interval);
+    auto better = [&](std::size_t a, std::size_t b) {
+        for (const auto& k : keys) {
+            const auto x = cmp.rows[a].value(k.column), y = cmp.rows[b].value(k.column);
+            if (!x || !y) {
+                if (x.has_value() != y.has_value()) return x.has_value();
+                continue;
+            }
+            if (std::abs(*x - *y) <= cmp.tie_tolerance[k.column]) continue;
+            return k.descending ? *x > *y : *x < *y;
+        }
+        return false;
+    };
     for (std::size_t k = 0; k < order.size(); ++k) {
-        cmp.rows[order[k]].rank = k + 1;
+        std::size_t ahead = 0;
+        for (std::size_t j = 0; j < order.size(); ++j) ahead += better(order[j], order[k]);
+        cmp.rows[order[k]].rank = ahead + 1;
         cmp.ranking.push_back(cmp.rows[order[k]].group);
     }
     for (const auto& k : keys) cmp.rank_by.push_back((k.descending ? "-" : "") + k.column);

@@ -55,7 +55,15 @@ struct Comparison {
     std::vector<std::string> structures;  // structures with load columns
     std::vector<ComparisonRow> rows;    // in group order
     std::vector<std::string> ranking;   // group names, best first
+    // per ranked column, the difference below which two groups tie (the figure's resolution:
+    // docs/matrix.md "Ranking"); tied groups share a rank
+    std::map<std::string, double> tie_tolerance;
 };
+
+/// The resolution of a ranked figure, from the runs' dp [m], smoothing length h [m] and monitor
+/// interval [s]: an area one particle's map footprint (pi (2h)^2), a volume one particle (dp^3),
+/// a discharge one particle per interval, a time one interval, a length one dp; 0 otherwise.
+double ranking_resolution(const std::string& column, double dp, double h, double interval);
 
 void to_json(nlohmann::json& j, const Comparison& c);
 void from_json(const nlohmann::json& j, Comparison& c);

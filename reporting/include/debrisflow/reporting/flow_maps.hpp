@@ -4,10 +4,19 @@
 // deposit depth, inundation and intensity classes.
 //
 // Depth from particles: each fluid particle is a column of volume V = m / rho0 standing on a
-// dp x dp square (its share of the plan area). The squares are spread over the cells by their
-// overlap area, so a uniform slab of particles on the lattice gives depth = thickness in every
-// cell it covers, whatever the cell size (tests/test_flow_maps.cpp). Depths are vertical.
+// dp x dp square (its share of the plan area), spread over the cells by overlap area (a uniform
+// slab of particles on the lattice gives depth = thickness in every cell it covers, whatever the
+// cell size). This footprint map is then smoothed with a 2-D Wendland C2 kernel of radius R
+// (default the SPH kernel's support 2h, so the depth is the volume per plan area over at least
+// one support, not one particle per cell),
+//     W(r) = (1 - r/R)^4 (1 + 4 r/R),   r < R,
+// each cell's volume spread over the map cells within R with the weights normalised over them:
+// a uniform field stays uniform and no volume is lost or made; edges taper over R; a lone
+// particle makes at most lone_particle_depth_m() (about 7 V / (pi R^2)). R = 0 (or R below a
+// cell) leaves the footprint map. Velocities are volume-weighted the same way. Depths are
+// vertical (tests/test_monitors.cpp).
 #include <array>
+#include <cmath>
 #include <iosfwd>
 #include <vector>
 
@@ -27,8 +36,9 @@ int intensity_class(double h, double vh, double inundation_depth, const Intensit
 
 class FlowMaps {
 public:
-    /// `grid` fixes the geometry and CRS; its NaN cells are outside the area of interest.
-    FlowMaps(const Raster& grid, double dp, double rho0, const MapSpec& spec);
+    /// `grid` fixes the geometry and CRS; its NaN cells are outside the area of interest;
+    /// `support` (2h) is the smoothing radius where spec.smoothing_radius_m < 0.
+    FlowMaps(const Raster& grid, double dp, double rho0, const MapSpec& spec, double support);
 
     /// One sample at time t of the fluid particles (simulation coordinates = map - origin).
     void sample(double t, const ParticleSet& ps, const LocalFrame& origin);
@@ -48,6 +58,11 @@ public:
     double deposit_volume_m3() const;
     double max_deposit_depth_m() const;
     const MapSpec& spec() const { return spec_; }
+    double smoothing_radius_m() const { return radius_; }
+    /// Inundation polygons smaller than this are left out of the polygon files [m2].
+    double min_polygon_area_m2() const { return spec_.min_polygon_area_m2 >= 0 ? spec_.min_polygon_area_m2 : M_PI * radius_ * radius_; }
+    /// The largest depth one particle alone makes on the maps (7 V / (pi R^2), or dp with R = 0).
+    double lone_particle_depth_m() const;
 
     void save(std::ostream& out) const;
     void load(std::istream& in);
@@ -58,9 +73,16 @@ private:
         return std::array{&m.depth_, &m.max_depth_, &m.max_speed_, &m.max_pressure_, &m.max_vh_, &m.arrival_};
     }
     MapSpec spec_;
-    double dp_, rho0_;
+    double dp_, rho0_, radius_;
     Raster depth_, max_depth_, max_speed_, max_pressure_, max_vh_, arrival_;
     std::vector<double> vol_, speed_, speed2_;  // per-sample scratch
+    struct Offset {
+        int di, dj;  // cells east, north
+        double w;
+    };
+    std::vector<Offset> kernel_;  // the smoothing kernel's cells (one: no smoothing)
+    std::vector<double> smooth_vol_, smooth_speed_, smooth_speed2_;  // scratch
+    void smooth();
 };
 
 }  // namespace debrisflow

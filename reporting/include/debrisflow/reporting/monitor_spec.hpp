@@ -51,6 +51,8 @@ struct IntensityRule {
 struct MapSpec {
     double cell_m = 0.0;             // 0: the DEM's cell size
     double inundation_depth_m = 0.1;  // inundated where the maximum flow depth exceeds it
+    double min_polygon_area_m2 = -1.0;  // inundation polygons smaller than this are left out; < 0: pi R^2 (the kernel's disc)
+    double smoothing_radius_m = -1.0;  // depth from a kernel of this radius; < 0: the SPH kernel's support 2h; 0: each particle's dp x dp footprint
     IntensityRule intensity;
 };
 

@@ -34,4 +34,12 @@ void write_polygons(const std::string& path, const std::vector<std::pair<std::st
 /// GeoJSON or GeoPackage by the extension, in the raster's CRS; atomic.
 void write_mask_polygons(const std::string& path, const Raster& mask, const std::string& layer_name);
 
+/// The connected regions (4-neighbour) of the cells of `mask` with value > 0.5, each region of
+/// at least `min_area_m2` one polygon (a region with holes: one polygon with its holes; GDAL may
+/// split a region that touches itself only at a corner) with attributes region (1..n), value (1),
+/// area_m2 (its cells' area) and max_depth_m (the largest of `value` over its cells); smaller
+/// regions are left out. GeoJSON or GeoPackage by the extension; atomic. Returns the regions kept.
+std::size_t write_region_polygons(const std::string& path, const Raster& mask, const Raster& value, double min_area_m2,
+                                  const std::string& layer_name);
+
 }  // namespace debrisflow
