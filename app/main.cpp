@@ -6,6 +6,10 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "bench.hpp"
@@ -126,6 +130,7 @@ int main(int argc, char** argv) {
     auto* matrix = app.add_subcommand("matrix", "Run a scenario matrix (dam layouts, sweeps), compare and rank the groups");
     std::string matrix_path, matrix_out, matrix_group, collect_dir;
     int jobs = 1, matrix_threads = 0;
+    long parent_pid = 0;
     bool emit = false, matrix_quiet = false;
     std::vector<std::string> matrix_overrides;
     matrix->add_option("matrix", matrix_path, "Matrix file (TOML)");
@@ -137,6 +142,7 @@ int main(int argc, char** argv) {
     matrix->add_flag("--emit-slurm", emit, "Write OUT/slurm.sh, a job array with one group per task, instead of running");
     matrix->add_option("--collect", collect_dir, "Build the comparison and report from the finished group folders in DIR");
     matrix->add_flag("--quiet", matrix_quiet, "No progress output");
+    matrix->add_option("--parent-pid", parent_pid, "With --group: end (checkpointing) when this process ends")->group("");
 
     auto* models = app.add_subcommand("models", "List the laws and numerical choices a case file can name, with their parameters");
 
@@ -240,6 +246,12 @@ int main(int argc, char** argv) {
             std::signal(SIGINT, on_signal);
             std::signal(SIGTERM, on_signal);
             if (!matrix_group.empty()) {
+                // a group started by a matrix process ends with it: SIGTERM (a checkpoint and exit
+                // 130, resumable) when the parent ends, however it ends (kill -9 included)
+                if (parent_pid > 0) {
+                    prctl(PR_SET_PDEATHSIG, SIGTERM);
+                    if (getppid() != static_cast<pid_t>(parent_pid)) return debrisflow::exit_code::kInterrupted;  // already gone
+                }
                 const auto r = debrisflow::run_group(m, matrix_group, matrix_out, matrix_threads, &g_stop, !matrix_quiet);
                 if (r.interrupted) return debrisflow::exit_code::kInterrupted;
                 if (!r.ok) {

@@ -1,15 +1,20 @@
 // Scenario matrices (issue 5): all-subsets naming, parsing and its errors, the comparison
 // arithmetic on synthetic results, resuming an interrupted matrix, and the C0..C7 flume end to
-// end at a tiny resolution.
+// end at a tiny resolution, one writer per folder and groups that end with their matrix.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
+#include "debrisflow/scenarios/folder_lock.hpp"
 #include "debrisflow/scenarios/matrix.hpp"
 #include "debrisflow/scenarios/matrix_run.hpp"
 #include "test_support.hpp"
@@ -98,6 +103,13 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     });
     EXPECT_NE(err.find("'Dam9'"), std::string::npos) << err;
     EXPECT_NE(err.find("in group G0"), std::string::npos) << err;  // the first group that leaves it out
+    // a structure every [[group]] names, which the scenario lacks: an error naming it and the group
+    const std::string every = error_of([&] {
+        load_matrix(matrix("[[group]]\nname = \"C1\"\nstructures = [\"Dam9\"]\n"), {"numerics.dp=4.0"});
+    });
+    EXPECT_NE(every.find("'Dam9'"), std::string::npos) << every;
+    EXPECT_NE(every.find("group 'C1'"), std::string::npos) << every;
+    EXPECT_NE(every.find("Dam1"), std::string::npos) << every;  // what the scenario does define
     // a ranking column no group will have: refused before anything runs
     const std::string rk = error_of([&] {
         load_matrix(matrix("rank_by = [\"S9_Qm_m3s\"]\n[subsets]\ncandidates = [\"Dam1\"]\n"), {"numerics.dp=4.0"});
@@ -279,6 +291,42 @@ TEST(Matrix, AnInterruptedMatrixResumesToTheSameComparison) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("--array=0-2"), std::string::npos);
     EXPECT_NE(text.find("speed_30"), std::string::npos);
+}
+
+TEST(Matrix, GroupsEndWithTheirMatrixAndEachFolderHasOneWriter) {
+    const std::string dir = temp_dir("matrix_orphans");
+    const std::string mfile = quick_matrix(dir), out = dir + "/out";
+    // a matrix process of its own (3000 s of flow per group: it is still running when killed)
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        execl(DEBRISFLOW_EXE, DEBRISFLOW_EXE, "matrix", mfile.c_str(), "--out", out.c_str(), "--jobs", "1", "--threads", "1",
+              "--set", "output.end_time=3000.0", "--quiet", static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    const fs::path group = fs::path(out) / "speed_20.0";
+    for (int k = 0; k < 3000 && !fs::exists(group / "progress.json"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_TRUE(fs::exists(group / "progress.json")) << "the first group did not start";
+    // one writer: the matrix folder and the group folder are held, the messages name the holder
+    const std::string matrix_held = error_of([&] { FolderLock l(out, ".matrix.lock", "the matrix folder"); });
+    EXPECT_NE(matrix_held.find("pid " + std::to_string(pid)), std::string::npos) << matrix_held;
+    const std::string group_held = error_of([&] { FolderLock l(group.string(), ".lock", "the run folder"); });
+    EXPECT_NE(group_held.find("being written by another process"), std::string::npos) << group_held;
+    // kill -9 of the matrix: its group ends too (SIGTERM: a checkpoint, then exit), releasing its folder
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    bool released = false;
+    for (int k = 0; k < 300 && !released; ++k) {
+        try {
+            FolderLock l(group.string(), ".lock", "the run folder");
+            released = true;
+        } catch (const std::runtime_error&) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+    }
+    EXPECT_TRUE(released) << "the group process outlived its matrix by 30 s";
+    EXPECT_TRUE(fs::exists(group / "checkpoint.bin"));  // it stopped as an interrupted run does
+    EXPECT_NE(group_status(group.string()), "completed");
 }
 
 TEST(Matrix, FlumeC0toC7RunsEndToEnd) {

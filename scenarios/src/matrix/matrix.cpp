@@ -208,6 +208,19 @@ CaseDefinition group_case(const MatrixDefinition& m, const MatrixGroup& g) {
     overrides.insert(overrides.end(), g.overrides.begin(), g.overrides.end());
     CaseDefinition c = load_case(m.base, overrides, &without);
     c.name = m.name + "/" + g.name;
+    // every structure the group keeps is one the base scenario defines (a structure every group
+    // names is never dropped, so the drop does not check it)
+    std::set<std::string> present;
+    if (c.terrain)
+        for (const auto& b : c.terrain->built) present.insert(b.name);
+    for (const auto& n : c.body_names()) present.insert(n);
+    for (const auto& st : g.structures)
+        if (!present.count(st)) {
+            std::string known;
+            for (const auto& n : present) known += (known.empty() ? "" : ", ") + n;
+            throw CaseError(m.source + ": group '" + g.name + "' names structure '" + st + "', which the base scenario " + m.base +
+                            " does not define (it defines: " + (known.empty() ? "none" : known) + ")");
+        }
     return c;
 }
 

@@ -1,5 +1,7 @@
 #include "debrisflow/scenarios/matrix_run.hpp"
 
+#include "debrisflow/scenarios/folder_lock.hpp"
+
 #include "debrisflow/scenarios/exit_codes.hpp"
 
 #include <chrono>
@@ -131,6 +133,7 @@ MatrixDefinition read_matrix_manifest(const std::string& out_dir) {
 }
 
 int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
+    const FolderLock lock(o.out_dir, ".matrix.lock", "the matrix folder");  // one matrix process per folder
     write_matrix_manifest(m, o.out_dir);
     const int jobs = std::max(1, o.jobs);
     const int threads = o.threads > 0 ? o.threads
@@ -170,8 +173,9 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             const std::string g = todo[next++];
             const fs::path dir = fs::path(o.out_dir) / g;
             fs::create_directories(dir);
+            // --parent-pid: the child ends (checkpointing) when this process ends, however it ends
             std::vector<std::string> args{o.executable, "matrix", m.source, "--out", o.out_dir, "--group", g,
-                                          "--threads", std::to_string(threads)};
+                                          "--threads", std::to_string(threads), "--parent-pid", std::to_string(getpid())};
             for (const auto& s : m.overrides) {
                 args.push_back("--set");
                 args.push_back(s);

@@ -1,5 +1,7 @@
 #include "debrisflow/scenarios/run_case.hpp"
 
+#include "debrisflow/scenarios/folder_lock.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -146,6 +148,7 @@ void describe_scene(const CaseDefinition& c, std::ostream& out) {
 }
 
 RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
+    const FolderLock lock(opt.out_dir, kRunLockFile, "the run folder");  // one writer at a time
     set_thread_count(opt.threads);
     fs::create_directories(fs::path(opt.out_dir) / kSnapshotDir);
     const auto names = c.body_names();

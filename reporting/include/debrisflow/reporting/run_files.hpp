@@ -20,6 +20,7 @@ namespace debrisflow {
 inline constexpr const char* kSummaryFile = "summary.json";
 inline constexpr const char* kTimeSeriesFile = "timeseries.csv";
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+inline constexpr const char* kRunLockFile = ".lock";  // held by the process writing the folder (scenarios/folder_lock.hpp)
 inline constexpr const char* kHdf5File = "run.h5";
 inline constexpr const char* kTerrainEditedFile = "terrain_edited.tif";
 inline constexpr const char* kStructuresFile = "structures.geojson";
