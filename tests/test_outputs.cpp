@@ -101,6 +101,59 @@ TEST(Outputs, InterruptedRunResumesToTheSameResult) {
     EXPECT_EQ(a.snapshots.size(), b.snapshots.size());
 }
 
+TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
+    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
+    c.output.end_time = 0.01;
+    c.output.interval = 0.004;
+    const std::string dir = (fs::temp_directory_path() / "debrisflow_resume_checks").string();
+    fs::remove_all(dir);
+    std::atomic<bool> stop{true};
+    ASSERT_TRUE(run_case(c, test::quiet(dir, false, &stop)).interrupted);
+    const std::string ck = dir + "/checkpoint.bin";
+    const auto message = [&](const CaseDefinition& cc) -> std::string {
+        try {
+            const RunResult r = run_case(cc, test::quiet(dir, true));
+            return r.ok ? std::string() : r.error;
+        } catch (const std::exception& e) {
+            return e.what();
+        }
+    };
+    // the model changed: the message names what changed (mu) and the way out
+    CaseDefinition other = c;
+    other.solver.rheology.mu *= 2;
+    const std::string changed = message(other);
+    EXPECT_NE(changed.find("material.mu"), std::string::npos) << changed;
+    EXPECT_NE(changed.find("without --resume"), std::string::npos) << changed;
+    // one flipped bit anywhere in the payload (here in the middle of the particle data): the checksum
+    std::string bytes;
+    {
+        std::ifstream in(ck, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    ASSERT_GT(bytes.size(), 100u);
+    const std::string good = bytes;
+    bytes[bytes.size() / 2] ^= 0x10;
+    {
+        std::ofstream out(ck, std::ios::binary | std::ios::trunc);
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    }
+    const std::string flipped = message(c);
+    EXPECT_NE(flipped.find("checksum mismatch"), std::string::npos) << flipped;
+    // a truncated file
+    {
+        std::ofstream out(ck, std::ios::binary | std::ios::trunc);
+        out.write(good.data(), static_cast<std::streamsize>(good.size() - 5));
+    }
+    const std::string cut = message(c);
+    EXPECT_TRUE(cut.find("truncated") != std::string::npos || cut.find("checksum") != std::string::npos) << cut;
+    // the intact file resumes
+    {
+        std::ofstream out(ck, std::ios::binary | std::ios::trunc);
+        out.write(good.data(), static_cast<std::streamsize>(good.size()));
+    }
+    EXPECT_EQ(message(c), "");
+}
+
 // A terrain run stopped at t = 0.7 s (a run to that end time), then interrupted five times after
 // one step each and resumed ends in the same state as the uninterrupted run, bit for bit: the
 // fluid, the densities of the boundary particles (kept in the static store; the checkpoint holds

@@ -2,49 +2,127 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "debrisflow/core/rheology.hpp"
+
 namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '8'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '9'};
+
+// FNV-1a (64 bit) over every byte after the magic: the file's last 8 bytes, so flipped bits and
+// partial writes are found before a resume uses them.
+struct Fnv1a {
+    std::uint64_t h = 1469598103934665603ull;
+    void add(const char* p, std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k) h = (h ^ static_cast<unsigned char>(p[k])) * 1099511628211ull;
+    }
+};
+
+// The stream with the checksum of what passes through it.
+struct HashedOut {
+    std::ofstream& o;
+    Fnv1a sum;
+    void write(const char* p, std::size_t n) {
+        o.write(p, static_cast<std::streamsize>(n));
+        sum.add(p, n);
+    }
+};
+struct HashedIn {
+    std::ifstream& in;
+    Fnv1a sum;
+    bool read(char* p, std::size_t n) {
+        if (!in.read(p, static_cast<std::streamsize>(n))) return false;
+        sum.add(p, n);
+        return true;
+    }
+};
 
 template <class T>
-void put(std::ofstream& o, const T& v) {
+void put(HashedOut& o, const T& v) {
     o.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 template <class T, class A>
-void put_vec(std::ofstream& o, const std::vector<T, A>& v) {
+void put_vec(HashedOut& o, const std::vector<T, A>& v) {
     put<std::uint64_t>(o, v.size());
-    o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+    o.write(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+void put_string(HashedOut& o, const std::string& s) {
+    put<std::uint64_t>(o, s.size());
+    o.write(s.data(), s.size());
 }
 template <class T>
-T get(std::ifstream& in, const std::string& path) {
+T get(HashedIn& in, const std::string& path) {
     T v;
     if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) throw std::runtime_error(path + ": truncated checkpoint");
     return v;
 }
 template <class T, class A>
-void get_vec(std::ifstream& in, std::vector<T, A>& v, const std::string& path) {
+void get_vec(HashedIn& in, std::vector<T, A>& v, const std::string& path) {
     const auto n = get<std::uint64_t>(in, path);
     if (n > (1ull << 34)) throw std::runtime_error(path + ": corrupt checkpoint");
     v.resize(n);
-    if (!in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T))))
-        throw std::runtime_error(path + ": truncated checkpoint");
+    if (!in.read(reinterpret_cast<char*>(v.data()), n * sizeof(T))) throw std::runtime_error(path + ": truncated checkpoint");
+}
+std::string get_string(HashedIn& in, const std::string& path, std::uint64_t max) {
+    const auto len = get<std::uint64_t>(in, path);
+    if (len > max) throw std::runtime_error(path + ": corrupt checkpoint");
+    std::string s(len, '\0');
+    if (!in.read(s.data(), len)) throw std::runtime_error(path + ": truncated checkpoint");
+    return s;
 }
 
 }  // namespace
 
+std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
+    std::vector<std::string> out;
+    auto add = [&](const char* key, double v) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        out.push_back(std::string(key) + " = " + buf);
+    };
+    const NumericalOptions& n = s.numerics;
+    const RheologyParams& r = s.rheology;
+    add("numerics.dp", s.dp);
+    add("numerics.coef_h", n.coef_h);
+    add("material.rho0", s.rho0);
+    add("sound speed Cs", s.sound_speed);
+    add("gravity x", s.gravity[0]);
+    add("gravity y", s.gravity[1]);
+    add("gravity z", s.gravity[2]);
+    out.push_back(std::string("material.rheology = ") + rheology_name(r.law));
+    add("material.mu", r.mu);
+    add("material.n", r.n);
+    add("material.tau_y", r.tau_y);
+    add("material.m", r.m);
+    add("material.phi", r.phi);
+    add("material.c", r.c);
+    add("numerics.kernel", static_cast<double>(static_cast<int>(n.kernel)));
+    add("numerics.density_diffusion", static_cast<double>(static_cast<int>(n.diffusion)));
+    add("numerics.delta", n.delta);
+    add("numerics.artificial_viscosity", n.artificial_viscosity);
+    add("numerics.cfl", n.cfl);
+    add("numerics.viscous_number", n.viscous_number);
+    add("numerics.viscous_limit", static_cast<double>(static_cast<int>(n.viscous_limit)));
+    add("numerics.viscous_stabilisation", n.viscous_stabilisation ? 1.0 : 0.0);
+    add("numerics.dt_max", n.dt_max);
+    add("material.mu_max", n.mu_max);
+    return out;
+}
+
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
     const std::string tmp = path + ".tmp";
     {
-        std::ofstream o(tmp, std::ios::binary);
-        if (!o) throw std::runtime_error(tmp + ": cannot open for writing");
-        o.write(kMagic, sizeof kMagic);
+        std::ofstream file(tmp, std::ios::binary);
+        if (!file) throw std::runtime_error(tmp + ": cannot open for writing");
+        file.write(kMagic, sizeof kMagic);
+        HashedOut o{file, {}};
         put(o, c.time);
         put<std::uint64_t>(o, c.steps);
         put(o, c.next_output);
@@ -54,9 +132,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         c.particles.for_each_field([&](const FieldInfo&, const auto&) { ++fields; });
         put(o, fields);
         c.particles.for_each_field([&](const FieldInfo& f, const auto& a) {
-            const std::string name(f.name);
-            put<std::uint64_t>(o, name.size());
-            o.write(name.data(), static_cast<std::streamsize>(name.size()));
+            put_string(o, std::string(f.name));
             put<std::uint64_t>(o, sizeof(a[0]));
             put_vec(o, a);
         });
@@ -70,15 +146,17 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         put<std::uint64_t>(o, c.snapshots.size());
         for (const auto& [t, f] : c.snapshots) {
             put(o, t);
-            put<std::uint64_t>(o, f.size());
-            o.write(f.data(), static_cast<std::streamsize>(f.size()));
+            put_string(o, f);
         }
         put<std::uint64_t>(o, c.initial_fluid);
         put_vec(o, c.watch);
-        put<std::uint64_t>(o, c.monitors.size());
-        o.write(c.monitors.data(), static_cast<std::streamsize>(c.monitors.size()));
-        o.close();  // the last buffered bytes are written (and checked) before the rename
-        if (o.fail()) {
+        put_string(o, c.monitors);
+        put<std::uint64_t>(o, c.physics.size());
+        for (const auto& line : c.physics) put_string(o, line);
+        const std::uint64_t sum = o.sum.h;
+        file.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+        file.close();  // the last buffered bytes are written (and checked) before the rename
+        if (file.fail()) {
             std::filesystem::remove(tmp);
             throw std::runtime_error(tmp + ": write failed (disk full?); the previous checkpoint is kept");
         }
@@ -87,11 +165,12 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot open the checkpoint");
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw std::runtime_error(path + ": cannot open the checkpoint");
     char magic[8];
-    if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
+    if (!file.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
         throw std::runtime_error(path + ": not a debrisflow checkpoint (or another version)");
+    HashedIn in{file, {}};
     Checkpoint c;
     c.time = get<double>(in, path);
     c.steps = get<std::uint64_t>(in, path);
@@ -103,10 +182,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (fields > 4096) throw std::runtime_error(path + ": corrupt checkpoint");
     std::vector<std::string> found;
     for (std::uint64_t k = 0; k < fields; ++k) {
-        const auto len = get<std::uint64_t>(in, path);
-        if (len > 256) throw std::runtime_error(path + ": corrupt checkpoint");
-        std::string name(len, '\0');
-        if (!in.read(name.data(), static_cast<std::streamsize>(len))) throw std::runtime_error(path + ": truncated checkpoint");
+        const std::string name = get_string(in, path, 256);
         const auto elem = get<std::uint64_t>(in, path);
         bool known = false;
         p.for_each_field([&](const FieldInfo& f, auto& a) {
@@ -139,18 +215,20 @@ Checkpoint read_checkpoint(const std::string& path) {
     const auto ns = get<std::uint64_t>(in, path);
     for (std::uint64_t k = 0; k < ns; ++k) {
         const double t = get<double>(in, path);
-        const auto len = get<std::uint64_t>(in, path);
-        if (len > 4096) throw std::runtime_error(path + ": corrupt checkpoint");
-        std::string f(len, '\0');
-        if (!in.read(f.data(), static_cast<std::streamsize>(len))) throw std::runtime_error(path + ": truncated checkpoint");
-        c.snapshots.emplace_back(t, f);
+        c.snapshots.emplace_back(t, get_string(in, path, 4096));
     }
     c.initial_fluid = get<std::uint64_t>(in, path);
     get_vec(in, c.watch, path);
-    const auto nm = get<std::uint64_t>(in, path);
-    if (nm > (1ull << 36)) throw std::runtime_error(path + ": corrupt checkpoint");
-    c.monitors.resize(nm);
-    if (!in.read(c.monitors.data(), static_cast<std::streamsize>(nm))) throw std::runtime_error(path + ": truncated checkpoint");
+    c.monitors = get_string(in, path, 1ull << 36);
+    const auto np = get<std::uint64_t>(in, path);
+    if (np > 4096) throw std::runtime_error(path + ": corrupt checkpoint");
+    for (std::uint64_t k = 0; k < np; ++k) c.physics.push_back(get_string(in, path, 4096));
+    const std::uint64_t computed = in.sum.h;
+    std::uint64_t stored = 0;
+    if (!file.read(reinterpret_cast<char*>(&stored), sizeof stored)) throw std::runtime_error(path + ": truncated checkpoint (no checksum)");
+    if (stored != computed || file.peek() != std::char_traits<char>::eof())
+        throw std::runtime_error(path + ": checksum mismatch: the checkpoint is corrupt (changed bytes or a partial write); "
+                                 "run without --resume to start again");
     return c;
 }
 

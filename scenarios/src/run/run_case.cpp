@@ -159,6 +159,17 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (resuming) {
         // the boundary as built from the case, the fluid as it was at the checkpoint
         start = read_checkpoint(checkpoint_path);
+        // the model must be the one the checkpoint ran with: a resume with other physics would
+        // splice two models into one result
+        const std::vector<std::string> now = physics_fingerprint(c.solver);
+        std::string changed;
+        for (std::size_t k = 0; k < std::max(now.size(), start.physics.size()); ++k) {
+            const std::string a = k < start.physics.size() ? start.physics[k] : "(none)", b = k < now.size() ? now[k] : "(none)";
+            if (a != b) changed += (changed.empty() ? "" : "; ") + a + " -> " + b;
+        }
+        if (!changed.empty())
+            throw std::runtime_error(checkpoint_path + ": the case's model changed since this checkpoint was written (" + changed +
+                                     "): a resumed run would mix two models; restore the case, or run without --resume to start again");
         start.particles = with_fluid_of(build_particles(c), start.particles);
     } else {
         start.particles = build_particles(c);
@@ -251,6 +262,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.initial_fluid = res.fluid_particles;
         k.monitors = monitors.save();
         k.watch = watch.save();
+        k.physics = physics_fingerprint(c.solver);
         series.publish();  // the time series up to here survive a hard kill
         write_checkpoint(checkpoint_path, k);
     };

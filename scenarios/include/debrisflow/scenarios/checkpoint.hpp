@@ -25,10 +25,17 @@ struct Checkpoint {
     std::uint64_t initial_fluid = 0;  // fluid particles at the start of the run
     std::string monitors;             // the monitors' state (RunMonitors::save), saved with the particles
     std::vector<double> watch;        // the run watch's state (RunWatch::save)
+    std::vector<std::string> physics; // "key = value" of the model it ran with (physics_fingerprint)
 };
 
+/// The model parameters a run's results depend on, one "key = value" line each (the solver's
+/// configuration: dp, h, rho0, Cs, gravity, the law and its parameters, the numerics): stored in
+/// the checkpoint and compared on resume.
+std::vector<std::string> physics_fingerprint(const SolverConfig& s);
+
 void write_checkpoint(const std::string& path, const Checkpoint& c);
-/// Throws std::runtime_error naming the file if it is missing, truncated or of another version.
+/// Throws std::runtime_error naming the file if it is missing, truncated, of another version or
+/// fails its checksum (FNV-1a over the whole payload).
 Checkpoint read_checkpoint(const std::string& path);
 
 }  // namespace debrisflow

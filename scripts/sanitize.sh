@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The unit tests (ctest -L unit: core's unit-core and the module unit tests) built with
+# AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, Debug with -O1), run on the
+# installed packages (scripts/install-deps.sh). Any report fails the run
+# (halt_on_error, -fno-sanitize-recover). docs/reliability.md records the last result.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DBUILD_TESTING=ON -DCMAKE_CXX_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > build-asan.log 2>&1 || { cat build-asan.log; exit 1; }
+targets=(test_kernels test_neighbour_search test_rheology test_particle_arrays test_passes test_hydrostatic_start
+         test_terrain test_structures test_case_file test_run_watch test_terrain_case test_outputs)
+cmake --build build-asan -j "$(nproc)" --target "${targets[@]}" >> build-asan.log 2>&1 || { tail -50 build-asan.log; exit 1; }
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1" UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+cd build-asan && ctest --output-on-failure --timeout 1800 -j 1 -L unit
