@@ -76,6 +76,15 @@ extern "C" void on_signal(int sig) {
         std::raise(sig);
     }
 }
+// The output folder of --out, created up front so that a bad path names the option.
+void prepare_out(const std::string& dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+        throw std::runtime_error("--out " + dir + ": cannot create the output folder (" +
+                                 (ec ? ec.message() : std::string("a file of that name exists")) + ")");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,7 +99,7 @@ int main(int argc, char** argv) {
     bool quiet = false;
     run->add_option("case", case_path, "Case file (TOML)")->required();
     run->add_option("--out", out_dir, "Output folder")->required();
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 4096));
     run->add_flag("--quiet", quiet, "No progress output");
     bool resume = false;
     run->add_flag("--resume", resume, "Continue from OUT/checkpoint.bin (written at every snapshot and on Ctrl-C)");
@@ -135,8 +144,8 @@ int main(int argc, char** argv) {
     std::vector<std::string> matrix_overrides;
     matrix->add_option("matrix", matrix_path, "Matrix file (TOML)");
     matrix->add_option("--out", matrix_out, "Output folder (one sub-folder per group)");
-    matrix->add_option("--jobs", jobs, "Groups run at a time (separate processes)")->check(CLI::PositiveNumber);
-    matrix->add_option("--threads", matrix_threads, "OpenMP threads per group (default: cores / jobs)")->check(CLI::NonNegativeNumber);
+    matrix->add_option("--jobs", jobs, "Groups run at a time (separate processes)")->check(CLI::Range(1, 4096));
+    matrix->add_option("--threads", matrix_threads, "OpenMP threads per group (default: cores / jobs)")->check(CLI::Range(0, 4096));
     matrix->add_option("--set", matrix_overrides, "Override a scenario value in every group: table.key=value");
     matrix->add_option("--group", matrix_group, "Run only this group, in this process (what each job and cluster task does)");
     matrix->add_flag("--emit-slurm", emit, "Write OUT/slurm.sh, a job array with one group per task, instead of running");
@@ -193,6 +202,7 @@ int main(int argc, char** argv) {
     try {
         if (*run) {
             const auto c = debrisflow::load_case(case_path, overrides);
+            prepare_out(out_dir);
             std::signal(SIGINT, on_signal);
             std::signal(SIGTERM, on_signal);
             debrisflow::RunOptions ro;
@@ -237,6 +247,7 @@ int main(int argc, char** argv) {
                 return 0;
             }
             if (matrix_path.empty() || matrix_out.empty()) throw std::runtime_error("matrix: give MATRIX.toml and --out DIR (or --collect DIR)");
+            prepare_out(matrix_out);
             const auto m = debrisflow::load_matrix(matrix_path, matrix_overrides, matrix_group.empty());
             const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
             if (emit) {

@@ -107,6 +107,14 @@ TEST(CaseFile, MissingFileIsNamed) {
     } catch (const CaseError& e) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml: cannot open"), std::string::npos);
     }
+    // a folder given as the case file: named as a folder, not as a case missing its tables
+    const std::string folder = test::sample("torrent");
+    try {
+        load_case(folder);
+        FAIL();
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find(folder + ": is a folder; expected a case file"), std::string::npos) << e.what();
+    }
 }
 
 TEST(CaseFile, BundledVerificationCasesParse) {

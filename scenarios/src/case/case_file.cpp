@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -316,10 +317,15 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
 
 CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides,
                          const std::vector<std::string>* without) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw CaseError(path + ": is a folder; expected a case file (TOML), e.g. " +
+                        (std::filesystem::path(path) / "case.toml").string());
     std::ifstream in(path);
     if (!in) throw CaseError(path + ": cannot open the case file (missing or unreadable)");
     std::stringstream ss;
     ss << in.rdbuf();
+    if (!in.good() && !in.eof()) throw CaseError(path + ": cannot read the case file");
     return parse_case(ss.str(), path, overrides, without);
 }
 
