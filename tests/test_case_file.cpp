@@ -100,6 +100,34 @@ TEST(CaseFile, BinghamNeedsACap) {
     EXPECT_NE(error_of(text).find("key 'material.mu_max'"), std::string::npos) << error_of(text);
 }
 
+TEST(CaseFile, FluidInsideWallsIsReportedAndNoFluidIsAnError) {
+    // the fluid box 0.2 x 0.2 x 0.1 m at dp = 0.01 m: 4000 particles; a wall over its lower half
+    // (z 0.00-0.05) comes first and keeps those sites: 2000 particles (0.002 m3) left out
+    const std::string good = edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]");
+    const std::string half = edit(good, "[[fluid]]", "[[wall]]\nname = \"block\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.05]\n[[fluid]]");
+    std::vector<std::string> warnings;
+    const ParticleSet ps = build_particles(parse_case(half, "half.toml"), &warnings);
+    EXPECT_EQ(ps.count(Kind::Fluid), 2000u);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("2000 of its 4000 particles (0.002 m3"), std::string::npos) << warnings[0];
+    // entirely inside: no fluid at all is an error naming the key
+    const std::string inside = edit(half, "max = [0.2, 0.2, 0.05]", "max = [0.2, 0.2, 0.1]");
+    try {
+        build_particles(parse_case(inside, "inside.toml"));
+        FAIL() << "no error";
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("key 'fluid'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("make no particle"), std::string::npos) << e.what();
+    }
+    // thinner than dp: the same error, and its warning
+    const std::string thin = edit(good, "max = [0.2, 0.2, 0.1]", "max = [0.2, 0.2, 0.004]");
+    EXPECT_THROW(build_particles(parse_case(thin, "thin.toml")), CaseError);
+    // a clean case warns about nothing
+    warnings.clear();
+    build_particles(parse_case(good, "good.toml"), &warnings);
+    EXPECT_TRUE(warnings.empty());
+}
+
 TEST(CaseFile, MissingFileIsNamed) {
     try {
         load_case("/nonexistent/case.toml");

@@ -18,6 +18,16 @@ void ParticleBuilder::for_lattice(const Box& box, const F& f) const {
             for (long long i = lo[0]; i <= hi[0]; ++i) f(i, j, k);
 }
 
+std::size_t ParticleBuilder::lattice_sites(const Box& box) const {
+    std::size_t n = 1;
+    for (int a = 0; a < 3; ++a) {
+        const auto lo = static_cast<long long>(std::ceil(box.lo[a] / dp_ - 0.5 - 1e-6));
+        const auto hi = static_cast<long long>(std::floor(box.hi[a] / dp_ - 0.5 - 1e-6));
+        n *= hi >= lo ? static_cast<std::size_t>(hi - lo + 1) : 0;
+    }
+    return n;
+}
+
 bool ParticleBuilder::claim(long long i, long long j, long long k) {
     const std::uint64_t key = (static_cast<std::uint64_t>(i & 0x1FFFFF) << 42) |
                               (static_cast<std::uint64_t>(j & 0x1FFFFF) << 21) | static_cast<std::uint64_t>(k & 0x1FFFFF);

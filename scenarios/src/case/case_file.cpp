@@ -329,7 +329,7 @@ CaseDefinition load_case(const std::string& path, const std::vector<std::string>
     return parse_case(ss.str(), path, overrides, without);
 }
 
-ParticleSet build_particles(const CaseDefinition& c) {
+ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings) {
     const SolverConfig& cfg = c.solver;
     if (c.terrain) {
         ParticleSet ps = scene_boundary_particles(*c.terrain);
@@ -344,12 +344,29 @@ ParticleSet build_particles(const CaseDefinition& c) {
         else b.add_boundary(w.box, body);
     }
     std::vector<char> hydrostatic;
-    for (const auto& f : c.fluids) {
-        const std::size_t before = b.particles().size();
-        b.add_fluid(f.box, f.velocity);
+    std::size_t fluid = 0;
+    const double v1 = cfg.dp * cfg.dp * cfg.dp;
+    for (std::size_t k = 0; k < c.fluids.size(); ++k) {
+        const auto& f = c.fluids[k];
+        const std::size_t before = b.particles().size(), sites = b.lattice_sites(f.box);
+        const std::size_t added = b.add_fluid(f.box, f.velocity);
+        fluid += added;
         hydrostatic.resize(before, 0);
         hydrostatic.resize(b.particles().size(), f.hydrostatic ? 1 : 0);
+        // what a box loses: to walls or an earlier box (overlap), or all of it (thinner than dp)
+        std::ostringstream w;
+        w.precision(4);
+        if (sites == 0)
+            w << "[[fluid]] " << k + 1 << " is thinner than dp = " << cfg.dp << " m on some axis: it makes no particle";
+        else if (added < sites)
+            w << "[[fluid]] " << k + 1 << ": " << sites - added << " of its " << sites << " particles ("
+              << static_cast<double>(sites - added) * v1 << " m3 of " << static_cast<double>(sites) * v1
+              << " m3) lie inside a wall or an earlier fluid box and are left out";
+        if (!w.str().empty() && warnings) warnings->push_back(w.str());
     }
+    if (!c.fluids.empty() && fluid == 0)
+        throw CaseError(c.source + ": key 'fluid': the [[fluid]] boxes make no particle (each is thinner than dp = " +
+                        Section::fmt(cfg.dp) + " m or lies inside a wall): expected at least one box holding fluid");
     ParticleSet ps = b.take();
     hydrostatic.resize(ps.size(), 0);
     // Dynamic boundary particles under and beside a fluid at rest must already carry its

@@ -156,6 +156,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     const std::string csv_path = (fs::path(opt.out_dir) / kTimeSeriesFile).string();
     const bool resuming = opt.resume && fs::exists(checkpoint_path);
     Checkpoint start;
+    std::vector<std::string> build_warnings;  // fluid left out of box cases
     if (resuming) {
         // the boundary as built from the case, the fluid as it was at the checkpoint
         start = read_checkpoint(checkpoint_path);
@@ -170,9 +171,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         if (!changed.empty())
             throw std::runtime_error(checkpoint_path + ": the case's model changed since this checkpoint was written (" + changed +
                                      "): a resumed run would mix two models; restore the case, or run without --resume to start again");
-        start.particles = with_fluid_of(build_particles(c), start.particles);
+        start.particles = with_fluid_of(build_particles(c, &build_warnings), start.particles);
     } else {
-        start.particles = build_particles(c);
+        start.particles = build_particles(c, &build_warnings);
     }
     RunResult res;
     res.fluid_particles = resuming ? start.initial_fluid : start.particles.count(Kind::Fluid);
@@ -184,6 +185,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         std::cerr << c.name << ": " << res.fluid_particles << " fluid + " << res.boundary_particles
                   << " boundary particles, dp = " << c.solver.dp << " m, Cs = " << c.solver.sound_speed << " m/s\n";
         describe_scene(c, std::cerr);
+        for (const auto& w : build_warnings) std::cerr << "  warning: " << w << "\n";
         if (resuming) std::cerr << "  resuming from " << checkpoint_path << " at t = " << start.time << " s\n";
     }
     if (c.terrain && !resuming) {  // the edited terrain and the structures, for QGIS
@@ -386,6 +388,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         sum.terrain = terrain_summary(*c.terrain);
         sum.warnings = c.terrain->warnings;
     }
+    sum.warnings.insert(sum.warnings.end(), build_warnings.begin(), build_warnings.end());
     sum.at_rest = watch.at_rest();
     if (watch.rest_since() >= 0) sum.rest_since_s = watch.rest_since();
     sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() ? "at_rest" : "end_time");

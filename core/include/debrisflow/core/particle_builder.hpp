@@ -26,6 +26,8 @@ public:
     /// Fluid particles at density rho0, at rest or with a velocity (a hydrostatic start over all
     /// fluid together: set_hydrostatic_start, hydrostatic_start.hpp).
     std::size_t add_fluid(const Box& box, const std::array<double, 3>& velocity);
+    /// Lattice sites (k + 1/2) dp inside the box: the particles it holds when nothing else claims them.
+    std::size_t lattice_sites(const Box& box) const;
 
     ParticleSet& particles() { return ps_; }
     ParticleSet take() { return std::move(ps_); }

@@ -73,6 +73,6 @@ CaseDefinition parse_case(const std::string& text, const std::string& source,
                           const std::vector<std::string>* without = nullptr);
 
 /// Builds the particles (walls first, fluid on free lattice points).
-ParticleSet build_particles(const CaseDefinition& c);
+ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace debrisflow
