@@ -255,6 +255,55 @@ TEST(SyntheticCatchment, TheFlumeSampleIsTheGeneratorsOutput) {
     EXPECT_NEAR(std::atan(drop / 1.0) * 180 / M_PI, 35.0, 0.1);
 }
 
+TEST(MapGeoTiff, ClassesAreColouredBytesAndEveryMapIsACloudOptimizedGeoTiff) {
+    const std::string dir = (std::filesystem::temp_directory_path() / "debrisflow_map_geotiff").string();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    Raster r;
+    r.nx = r.ny = 600;
+    r.x0 = 500000.0;
+    r.y0 = 5000600.0;
+    r.dx = r.dy = 1.0;
+    r.crs_wkt = crs_wkt_from("EPSG:32632", "test");
+    r.z.assign(600 * 600, 0.0);
+    for (int k = 0; k < 600 * 600; ++k) r.z[k] = k % 4;  // classes 0..3
+    r.z[5] = Raster::nodata();
+    write_map_geotiff(dir + "/intensity.tif", r, {"intensity", "", {{{255, 230, 0}}, {{0, 90, 255}}, {{230, 0, 0}}}});
+    write_map_geotiff(dir + "/depth.tif", r, {"depth [m]", "m", {}});
+    GDALAllRegister();
+    for (const char* f : {"intensity.tif", "depth.tif"}) {
+        std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen((dir + "/" + f).c_str(), GA_ReadOnly)));
+        ASSERT_TRUE(ds) << f;
+        GDALRasterBand* b = ds->GetRasterBand(1);
+        const char* layout = ds->GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE");
+        EXPECT_STREQ(layout ? layout : "", "COG") << f;
+        EXPECT_GT(b->GetOverviewCount(), 0) << f;
+        int bx = 0, by = 0;
+        b->GetBlockSize(&bx, &by);
+        EXPECT_EQ(bx, 256);
+        EXPECT_EQ(by, 256);
+        int has = 0;
+        const double nodata = b->GetNoDataValue(&has);
+        EXPECT_TRUE(has);
+        if (std::string(f) == "intensity.tif") {
+            EXPECT_EQ(b->GetRasterDataType(), GDT_Byte);
+            EXPECT_NEAR(nodata, 0.0, 1e-9);
+            ASSERT_NE(b->GetColorTable(), nullptr);
+            EXPECT_EQ(b->GetColorTable()->GetColorEntry(3)->c1, 230);  // high: red
+            EXPECT_EQ(b->GetColorTable()->GetColorEntry(1)->c2, 230);  // low: yellow
+        } else {
+            EXPECT_EQ(b->GetRasterDataType(), GDT_Float32);
+            EXPECT_STREQ(b->GetUnitType(), "m");
+            EXPECT_NEAR(nodata, -9999.0, 1e-9);
+        }
+    }
+    // the values read back: class 3 at cell 3, nodata (NaN) at cell 5
+    const Raster back = read_dem(dir + "/depth.tif");
+    EXPECT_NEAR(back.z[3], 3.0, 1e-6);
+    EXPECT_FALSE(std::isfinite(back.z[5]));
+    std::filesystem::remove_all(dir);
+}
+
 TEST(SyntheticCatchment, TheDemoTorrentIsTheGeneratorsOutput) {
     // data-samples/torrent/torrent.tif: the parameters in data-samples/torrent/SOURCE.md
     CatchmentParams p;

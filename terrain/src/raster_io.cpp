@@ -1,9 +1,12 @@
 #include "debrisflow/terrain/raster_io.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -184,6 +187,59 @@ void write_geotiff(const std::string& path, const Raster& r, const std::string& 
             throw TerrainError(path + ": cannot write the GeoTIFF" + last_gdal_error());
         }
     }
+    std::filesystem::rename(tmp, path);
+}
+
+void write_map_geotiff(const std::string& path, const Raster& r, const MapStyle& style) {
+    ensure_gdal();
+    GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+    GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
+    if (!mem || !cog) throw TerrainError("GDAL has no MEM or COG driver");
+    const bool classes = !style.classes.empty();
+    DatasetPtr ds(mem->Create("", r.nx, r.ny, 1, classes ? GDT_Byte : GDT_Float32, nullptr));
+    if (!ds) throw TerrainError(path + ": cannot prepare the map" + last_gdal_error());
+    double gt[6] = {r.x0, r.dx, 0.0, r.y0, 0.0, -r.dy};
+    ds->SetGeoTransform(gt);
+    if (!r.crs_wkt.empty()) ds->SetProjection(r.crs_wkt.c_str());
+    GDALRasterBand* band = ds->GetRasterBand(1);
+    if (!style.description.empty()) band->SetDescription(style.description.c_str());
+    if (!style.unit.empty()) band->SetUnitType(style.unit.c_str());
+    CPLErr err = CE_None;
+    if (classes) {
+        band->SetNoDataValue(0.0);
+        GDALColorTable ct;
+        const GDALColorEntry none{0, 0, 0, 0};
+        ct.SetColorEntry(0, &none);
+        for (std::size_t k = 0; k < style.classes.size(); ++k) {
+            const GDALColorEntry e{static_cast<short>(style.classes[k][0]), static_cast<short>(style.classes[k][1]),
+                                   static_cast<short>(style.classes[k][2]), 255};
+            ct.SetColorEntry(static_cast<int>(k + 1), &e);
+        }
+        band->SetColorTable(&ct);
+        band->SetColorInterpretation(GCI_PaletteIndex);
+        std::vector<std::uint8_t> buf(r.z.size());
+        for (std::size_t i = 0; i < buf.size(); ++i)
+            buf[i] = std::isfinite(r.z[i]) && r.z[i] >= 0.5 ? static_cast<std::uint8_t>(std::min(255.0, std::round(r.z[i]))) : 0;
+        err = band->RasterIO(GF_Write, 0, 0, r.nx, r.ny, buf.data(), r.nx, r.ny, GDT_Byte, 0, 0);
+    } else {
+        band->SetNoDataValue(-9999.0);
+        std::vector<float> buf(r.z.size());
+        for (std::size_t i = 0; i < buf.size(); ++i) buf[i] = std::isfinite(r.z[i]) ? static_cast<float>(r.z[i]) : -9999.0f;
+        err = band->RasterIO(GF_Write, 0, 0, r.nx, r.ny, buf.data(), r.nx, r.ny, GDT_Float32, 0, 0);
+    }
+    if (err != CE_None) throw TerrainError(path + ": cannot prepare the map" + last_gdal_error());
+    const std::string tmp = path + ".tmp.tif";
+    char** opts = nullptr;
+    opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
+    opts = CSLSetNameValue(opts, "RESAMPLING", classes ? "NEAREST" : "AVERAGE");
+    opts = CSLSetNameValue(opts, "BLOCKSIZE", "256");
+    DatasetPtr out(cog->CreateCopy(tmp.c_str(), ds.get(), FALSE, opts, nullptr, nullptr));
+    CSLDestroy(opts);
+    if (!out) {
+        std::remove(tmp.c_str());
+        throw TerrainError(path + ": cannot write the GeoTIFF (disk full?)" + last_gdal_error());
+    }
+    out.reset();  // closed (and flushed) before the rename
     std::filesystem::rename(tmp, path);
 }
 

@@ -15,15 +15,17 @@ namespace fs = std::filesystem;
 std::string series_file(const std::string& series_name) { return series_name + ".csv"; }
 
 const std::vector<MapFile>& map_files() {
+    // class colours after the Swiss hazard maps (BUWAL 1997): high red, medium blue, low yellow
     static const std::vector<MapFile> files = {
-        {"deposit_depth", "final deposit depth [m]"},
-        {"max_depth", "maximum flow depth [m]"},
-        {"max_velocity", "maximum flow velocity [m/s]"},
-        {"max_pressure", "maximum impact pressure rho v^2 [Pa]"},
-        {"max_vh", "maximum v h [m2/s]"},
-        {"arrival_time", "arrival time [s] (nodata: never inundated)"},
-        {"inundation", "inundated (max depth above the threshold) [1/0]"},
-        {"intensity", "intensity class: 0 none, 1 low, 2 medium, 3 high"}};
+        {"deposit_depth", "final deposit depth [m]", "m", {}, false},
+        {"max_depth", "maximum flow depth [m]", "m", {}, false},
+        {"max_velocity", "maximum flow velocity [m/s] (nodata: never reached)", "m/s", {}, true},
+        {"max_pressure", "maximum impact pressure rho v^2 [Pa] (nodata: never reached)", "Pa", {}, true},
+        {"max_vh", "maximum v h [m2/s] (nodata: never reached)", "m2/s", {}, true},
+        {"arrival_time", "arrival time [s] (nodata: never inundated)", "s", {}, false},
+        {"inundation", "inundated (max depth above the threshold): 1; nodata: not", "", {{{30, 120, 220}}}, false},
+        {"intensity", "intensity class: 1 low, 2 medium, 3 high; nodata: none",
+         "", {{{255, 230, 0}}, {{0, 90, 255}}, {{230, 0, 0}}}, false}};
     return files;
 }
 
@@ -50,7 +52,15 @@ void write_monitor_files(const std::string& run_dir, const RunMonitors& monitors
         for (const auto& [name, raster] : rasters) {
             const auto& files = map_files();
             const auto f = std::find_if(files.begin(), files.end(), [&](const MapFile& m) { return m.name == name; });
-            write_geotiff((dir / map_file_path(name)).string(), raster, f != files.end() ? f->description : name);
+            MapStyle style{f != files.end() ? f->description : name, f != files.end() ? f->unit : "", {}};
+            Raster out = raster;
+            if (f != files.end()) {
+                style.classes = f->classes;
+                if (f->nodata_where_dry)  // never reached: the maximum depth stayed 0
+                    for (std::size_t k = 0; k < out.z.size(); ++k)
+                        if (!(monitors.maps()->max_depth().z[k] > 0)) out.z[k] = Raster::nodata();
+            }
+            write_map_geotiff((dir / map_file_path(name)).string(), out, style);
         }
         const FlowMaps& m = *monitors.maps();
         const Raster inundation = m.inundation();

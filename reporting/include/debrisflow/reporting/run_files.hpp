@@ -10,6 +10,7 @@
 //   particles.pvd, snapshots/*.vtp           particle snapshots for ParaView (the boundary once,
 //                                            snapshots/boundary.vtp, listed with every snapshot)
 //   checkpoint.bin      the state to resume from
+#include <array>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ std::string series_file(const std::string& series_name);
 struct MapFile {
     std::string name;         // also the key in RunSummary::maps->files
     std::string description;  // with its unit, written into the GeoTIFF
+    std::string unit;         // the band's unit type; empty for class rasters
+    std::vector<std::array<int, 3>> classes;  // class rasters: the colour of classes 1..n (Byte, colour table)
+    bool nodata_where_dry = false;  // cells the flow never reached are nodata (not 0)
 };
 /// The flow maps a terrain run writes, in RunMonitors::map_rasters() order.
 const std::vector<MapFile>& map_files();

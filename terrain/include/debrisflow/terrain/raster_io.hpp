@@ -1,6 +1,8 @@
 #pragma once
 // Raster files through GDAL: any GDAL DEM in (GeoTIFF, Arc/Info ASCII grid, ...), GeoTIFF out.
+#include <array>
 #include <string>
+#include <vector>
 
 #include "debrisflow/terrain/raster.hpp"
 
@@ -21,6 +23,20 @@ Raster read_dem(const std::string& path, const DemReadOptions& options = {});
 /// Writes a single-band Float32 GeoTIFF (deflate) with the raster's CRS and geotransform;
 /// NaN becomes the nodata value -9999. Atomic: written beside, then renamed.
 void write_geotiff(const std::string& path, const Raster& raster, const std::string& description = "");
+
+/// How a result map is written for GIS use (write_map_geotiff).
+struct MapStyle {
+    std::string description;  // the band's description
+    std::string unit;         // the band's unit type ("m", "m/s", "Pa", "s", ...); empty for classes
+    /// Class raster: Byte, values 1..classes.size() coloured by `classes` (RGB), 0 nodata (no
+    /// flow or outside the area); otherwise Float32 with nodata -9999.
+    std::vector<std::array<int, 3>> classes;
+};
+
+/// A Cloud Optimized GeoTIFF (GDAL's COG driver: tiled, DEFLATE, internal overviews; nearest
+/// resampling for classes, average otherwise) with the band's unit, description, nodata and, for
+/// class rasters, a colour table; NaN cells are nodata. Atomic (temp file + rename).
+void write_map_geotiff(const std::string& path, const Raster& raster, const MapStyle& style);
 
 /// "EPSG:32617 (WGS 84 / UTM zone 17N)" or the CRS name when it has no EPSG code.
 std::string crs_label(const std::string& wkt);
