@@ -6,7 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g"
+# vptr is left out: CGAL's Arrangement_2 iterators (CGAL/Arrangement_2/Arrangement_2_iterators.h:458) downcast
+# a base node to its Face type, which the vptr check reports in every structure test (CGAL's code)
+flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DBUILD_TESTING=ON -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > build-asan.log 2>&1 || { cat build-asan.log; exit 1; }
 targets=(test_kernels test_neighbour_search test_rheology test_particle_arrays test_passes test_hydrostatic_start
