@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/scenarios/folder_lock.hpp"
 #include "debrisflow/scenarios/matrix.hpp"
 #include "debrisflow/scenarios/matrix_run.hpp"
@@ -308,9 +309,9 @@ TEST(Matrix, GroupsEndWithTheirMatrixAndEachFolderHasOneWriter) {
     for (int k = 0; k < 3000 && !fs::exists(group / "progress.json"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ASSERT_TRUE(fs::exists(group / "progress.json")) << "the first group did not start";
     // one writer: the matrix folder and the group folder are held, the messages name the holder
-    const std::string matrix_held = error_of([&] { FolderLock l(out, ".matrix.lock", "the matrix folder"); });
+    const std::string matrix_held = error_of([&] { FolderLock l(out, kMatrixLockFile, "the matrix folder"); });
     EXPECT_NE(matrix_held.find("pid " + std::to_string(pid)), std::string::npos) << matrix_held;
-    const std::string group_held = error_of([&] { FolderLock l(group.string(), ".lock", "the run folder"); });
+    const std::string group_held = error_of([&] { FolderLock l(group.string(), kRunLockFile, "the run folder"); });
     EXPECT_NE(group_held.find("being written by another process"), std::string::npos) << group_held;
     // kill -9 of the matrix: its group ends too (SIGTERM: a checkpoint, then exit), releasing its folder
     kill(pid, SIGKILL);
@@ -318,7 +319,7 @@ TEST(Matrix, GroupsEndWithTheirMatrixAndEachFolderHasOneWriter) {
     bool released = false;
     for (int k = 0; k < 300 && !released; ++k) {
         try {
-            FolderLock l(group.string(), ".lock", "the run folder");
+            FolderLock l(group.string(), kRunLockFile, "the run folder");
             released = true;
         } catch (const std::runtime_error&) {
             std::this_thread::sleep_for(std::chrono::milliseconds(100));

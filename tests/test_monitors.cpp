@@ -142,7 +142,7 @@ TEST(FlowMaps, InundatedAreaOfAKnownFootprintWithinOneCellRowAndTheKernel) {
     EXPECT_NEAR(maps.smoothing_radius_m(), support, 1e-12);
     const double a = maps.inundated_area_m2();
     const std::string path = temp_dir("inundation.geojson");
-    write_mask_polygons(path, maps.inundation(), "inundation");
+    write_region_polygons(path, maps.inundation(), maps.max_depth(), 0.0, "inundation");
     double poly_area = 0.0;
     for (const auto& f : read_features(path, g.crs_wkt))
         for (const auto& p : f.polygons) poly_area += p.area();

@@ -163,31 +163,7 @@ Raster read_dem(const std::string& path, const DemReadOptions& options) {
 }
 
 void write_geotiff(const std::string& path, const Raster& r, const std::string& description) {
-    ensure_gdal();
-    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
-    if (!drv) throw TerrainError("GDAL has no GTiff driver");
-    const std::string tmp = path + ".tmp.tif";
-    char** opts = nullptr;
-    opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
-    {
-        DatasetPtr ds(drv->Create(tmp.c_str(), r.nx, r.ny, 1, GDT_Float32, opts));
-        CSLDestroy(opts);
-        if (!ds) throw TerrainError(path + ": cannot create the GeoTIFF" + last_gdal_error());
-        double gt[6] = {r.x0, r.dx, 0.0, r.y0, 0.0, -r.dy};
-        ds->SetGeoTransform(gt);
-        if (!r.crs_wkt.empty()) ds->SetProjection(r.crs_wkt.c_str());
-        GDALRasterBand* band = ds->GetRasterBand(1);
-        band->SetNoDataValue(-9999.0);
-        if (!description.empty()) band->SetDescription(description.c_str());
-        std::vector<float> buf(r.z.size());
-        for (std::size_t i = 0; i < buf.size(); ++i) buf[i] = std::isfinite(r.z[i]) ? static_cast<float>(r.z[i]) : -9999.0f;
-        if (band->RasterIO(GF_Write, 0, 0, r.nx, r.ny, buf.data(), r.nx, r.ny, GDT_Float32, 0, 0) != CE_None) {
-            ds.reset();
-            std::remove(tmp.c_str());
-            throw TerrainError(path + ": cannot write the GeoTIFF" + last_gdal_error());
-        }
-    }
-    std::filesystem::rename(tmp, path);
+    write_map_geotiff(path, r, MapStyle{description, "", {}});
 }
 
 void write_map_geotiff(const std::string& path, const Raster& r, const MapStyle& style) {

@@ -188,26 +188,6 @@ void write_polygons(const std::string& path, const std::vector<std::pair<std::st
     out.commit();
 }
 
-void write_mask_polygons(const std::string& path, const Raster& mask, const std::string& layer_name) {
-    VectorOut out(path, mask.crs_wkt, layer_name);
-    OGRFieldDefn value_field("value", OFTInteger);
-    out.layer()->CreateField(&value_field);
-    GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
-    if (!mem) throw TerrainError("GDAL has no MEM driver");
-    std::unique_ptr<GDALDataset, DatasetCloser> ds(mem->Create("", mask.nx, mask.ny, 1, GDT_Byte, nullptr));
-    double gt[6] = {mask.x0, mask.dx, 0.0, mask.y0, 0.0, -mask.dy};
-    ds->SetGeoTransform(gt);
-    std::vector<std::uint8_t> buf(mask.z.size());
-    for (std::size_t i = 0; i < buf.size(); ++i) buf[i] = std::isfinite(mask.z[i]) && mask.z[i] > 0.5 ? 1 : 0;
-    GDALRasterBand* band = ds->GetRasterBand(1);
-    if (band->RasterIO(GF_Write, 0, 0, mask.nx, mask.ny, buf.data(), mask.nx, mask.ny, GDT_Byte, 0, 0) != CE_None)
-        throw TerrainError(path + ": cannot prepare the mask");
-    // the band is its own mask: only the cells set become polygons
-    if (GDALPolygonize(band, band, out.layer(), 0, nullptr, nullptr, nullptr) != CE_None)
-        throw TerrainError(path + ": cannot polygonise the mask");
-    out.commit();
-}
-
 std::size_t write_region_polygons(const std::string& path, const Raster& mask, const Raster& value, double min_area_m2,
                                   const std::string& layer_name) {
     // connected regions of the mask (4-neighbour, as GDALPolygonize joins cells), labelled 1..n

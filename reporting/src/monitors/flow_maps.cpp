@@ -4,6 +4,7 @@
 #include <cmath>
 #include <istream>
 #include <ostream>
+#include <string>
 
 namespace debrisflow {
 
@@ -119,11 +120,16 @@ void FlowMaps::smooth() {
         for (int c = 0; c < g.nx; ++c) {
             const std::size_t k = static_cast<std::size_t>(r) * g.nx + c;
             if (!(vol_[k] > 0)) continue;
-            double sum = 0;
-            for (const Offset& o : kernel_) {
+            // the kernel cell o of cell (c, r) as an index, or npos outside the map
+            const auto target = [&](const Offset& o) {
                 const int cc = c + o.di, rr = r - o.dj;
-                if (cc >= 0 && cc < g.nx && rr >= 0 && rr < g.ny && std::isfinite(g.z[static_cast<std::size_t>(rr) * g.nx + cc])) sum += o.w;
-            }
+                if (cc < 0 || cc >= g.nx || rr < 0 || rr >= g.ny) return std::string::npos;
+                const std::size_t t = static_cast<std::size_t>(rr) * g.nx + cc;
+                return std::isfinite(g.z[t]) ? t : std::string::npos;
+            };
+            double sum = 0;
+            for (const Offset& o : kernel_)
+                if (target(o) != std::string::npos) sum += o.w;
             if (!(sum > 0)) {  // no map cell around it: it stays where it is
                 smooth_vol_[k] += vol_[k];
                 smooth_speed_[k] += speed_[k];
@@ -131,10 +137,8 @@ void FlowMaps::smooth() {
                 continue;
             }
             for (const Offset& o : kernel_) {
-                const int cc = c + o.di, rr = r - o.dj;
-                if (cc < 0 || cc >= g.nx || rr < 0 || rr >= g.ny) continue;
-                const std::size_t t = static_cast<std::size_t>(rr) * g.nx + cc;
-                if (!std::isfinite(g.z[t])) continue;
+                const std::size_t t = target(o);
+                if (t == std::string::npos) continue;
                 const double w = o.w / sum;
                 smooth_vol_[t] += w * vol_[k];
                 smooth_speed_[t] += w * speed_[k];

@@ -142,11 +142,13 @@ struct RunMonitors::Section {
     std::vector<std::pair<Point2, Point2>> segments;  // local coordinates
     std::vector<Point2> normals;                      // per segment, unit, downstream
     std::vector<double> arc0;                         // per segment: arc length at its start
+    std::vector<Point2> along;                        // per segment: unit direction a -> b
+    std::vector<double> length;                       // per segment
     double z_min, z_max;
     double threshold = -1;
     double interval_volume = 0, total_volume = 0;
     std::vector<double> bins;  // fluid volume per dp of the line in the band (reused per sample)
-    int approach_of = -1;      // a check dam's approach section: the body's index (not in the summary's sections)
+    bool approach = false;     // a check dam's approach section (in its design figures, not the summary's sections)
 };
 
 namespace {
@@ -162,10 +164,14 @@ RunMonitors::Section make_section(const std::string& name, const std::vector<Poi
     double length = 0;
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
         const Point2 a = pts[k], b = pts[k + 1];
+        const double L = std::hypot(b.x - a.x, b.y - a.y);
+        if (L <= 0) continue;
         sec.arc0.push_back(length);
         sec.segments.emplace_back(a, b);
         sec.normals.push_back(normal_of(a, b));
-        length += std::hypot(b.x - a.x, b.y - a.y);
+        sec.along.push_back({(b.x - a.x) / L, (b.y - a.y) / L});
+        sec.length.push_back(L);
+        length += L;
     }
     sec.bins.assign(static_cast<std::size_t>(std::ceil(length / dp)) + 1, 0.0);
     return sec;
@@ -309,7 +315,7 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
             for (const auto& p : dam->crest) pts.push_back({p.x - origin_.ox - dist * n.x, p.y - origin_.oy - dist * n.y});
             const double inf = std::numeric_limits<double>::infinity();
             Section sec = make_section(b.name + "_approach", pts, -inf, inf, dp, [&](const Point2&, const Point2&) { return n; });
-            sec.approach_of = static_cast<int>(bi);
+            sec.approach = true;
             b.approach = static_cast<int>(sections_.size());
             b.approach_distance = dist;
             sections_.push_back(sec);
@@ -460,39 +466,40 @@ void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
     // positive) of all the fluid in the band
     const ParticleSet& ps = solver.particles();
     const double dp = case_.solver.dp, half = dp;
-    std::vector<double> depth(sections_.size(), 0.0), velocity(sections_.size(), 0.0), width(sections_.size(), 0.0);
-    for (std::size_t k = 0; k < sections_.size(); ++k) {
-        Section& sec = sections_[k];
-        std::fill(sec.bins.begin(), sec.bins.end(), 0.0);
-        double volume = 0, flux = 0;
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps.kind[i] != Kind::Fluid || ps.z[i] < sec.z_min || ps.z[i] > sec.z_max) continue;
+    const std::size_t n = sections_.size();
+    std::vector<double> volume(n, 0.0), flux(n, 0.0), depth(n, 0.0), velocity(n, 0.0), width(n, 0.0);
+    for (Section& sec : sections_) std::fill(sec.bins.begin(), sec.bins.end(), 0.0);
+    for (std::size_t i = 0; i < ps.size(); ++i) {  // one pass over the particles for every section
+        if (ps.kind[i] != Kind::Fluid) continue;
+        const double v = ps.mass[i] * volume_per_mass_;
+        for (std::size_t k = 0; k < n; ++k) {
+            Section& sec = sections_[k];
+            if (ps.z[i] < sec.z_min || ps.z[i] > sec.z_max) continue;
             for (std::size_t j = 0; j < sec.segments.size(); ++j) {
-                const auto& [a, b] = sec.segments[j];
-                const double ex = b.x - a.x, ey = b.y - a.y, L = std::hypot(ex, ey);
-                if (L <= 0) continue;
-                const double px = ps.x[i] - a.x, py = ps.y[i] - a.y;
-                const double along = (px * ex + py * ey) / L;
-                const double across = (px * sec.normals[j].x + py * sec.normals[j].y);
-                if (along < 0 || along > L || std::abs(across) > half) continue;
-                const double v = ps.mass[i] * volume_per_mass_;
+                const double px = ps.x[i] - sec.segments[j].first.x, py = ps.y[i] - sec.segments[j].first.y;
+                const double along = px * sec.along[j].x + py * sec.along[j].y;
+                const double across = px * sec.normals[j].x + py * sec.normals[j].y;
+                if (along < 0 || along > sec.length[j] || std::abs(across) > half) continue;
                 const auto bin = static_cast<std::size_t>((sec.arc0[j] + along) / dp);
                 sec.bins[std::min(bin, sec.bins.size() - 1)] += v;
-                volume += v;
-                flux += v * (ps.vx[i] * sec.normals[j].x + ps.vy[i] * sec.normals[j].y);
+                volume[k] += v;
+                flux[k] += v * (ps.vx[i] * sec.normals[j].x + ps.vy[i] * sec.normals[j].y);
                 break;
             }
         }
-        const std::size_t w = std::min<std::size_t>(3, sec.bins.size());  // 3 dp along the line
-        for (std::size_t b = 0; b + w <= sec.bins.size(); ++b) {
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::vector<double>& bins = sections_[k].bins;
+        const std::size_t w = std::min<std::size_t>(3, bins.size());  // 3 dp along the line
+        for (std::size_t b = 0; b + w <= bins.size(); ++b) {
             double v = 0;
-            for (std::size_t c = b; c < b + w; ++c) v += sec.bins[c];
+            for (std::size_t c = b; c < b + w; ++c) v += bins[c];
             depth[k] = std::max(depth[k], v / (static_cast<double>(w) * dp * 2 * half));
         }
-        velocity[k] = volume > 0 ? flux / volume : 0.0;
+        velocity[k] = volume[k] > 0 ? flux[k] / volume[k] : 0.0;
         // the effective width: the flow area across the line (the band's volume per unit band
         // width) over the largest depth, so that depth x width is the flow area
-        width[k] = depth[k] > 0 ? volume / (2 * half) / depth[k] : 0.0;
+        width[k] = depth[k] > 0 ? volume[k] / (2 * half) / depth[k] : 0.0;
     }
     row.insert(row.end(), depth.begin(), depth.end());
     row.insert(row.end(), velocity.begin(), velocity.end());
@@ -636,28 +643,27 @@ std::map<std::string, double> RunMonitors::retained(const Solver& s) const {
 std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b) const {
     if (b.approach < 0) return std::nullopt;
     const LoadSpec& spec = case_.spec.loads;
-    const std::size_t n = sections_.size(), k = static_cast<std::size_t>(b.approach);
+    const Section& approach = sections_[static_cast<std::size_t>(b.approach)];
     const Series& sec = series_[0];
     const Series& st = series_[1];
+    const auto h = sec.column(approach.name + "_flow_depth_m"), v = sec.column(approach.name + "_velocity_ms"),
+               w = sec.column(approach.name + "_width_m");
     // the approaching flow at the sample of its largest momentum flux v |v| h w towards the
     // structure (not the peak discharge: an interval's discharge and an instant's depth differ
     // while the front crosses the band; not the largest depth: that is the deposit's, later)
     std::size_t at = 0;
     double best = 0;
-    for (std::size_t r = 0; r < sec.rows.size(); ++r) {
-        const auto& row = sec.rows[r];
-        const double v = row[1 + 3 * n + k], flux = v * std::abs(v) * row[1 + 2 * n + k] * row[1 + 4 * n + k];
-        if (flux > best) {
-            best = flux;
+    for (std::size_t r = 0; r < h.size(); ++r)
+        if (v[r] * std::abs(v[r]) * h[r] * w[r] > best) {
+            best = v[r] * std::abs(v[r]) * h[r] * w[r];
             at = r;
         }
-    }
     if (!(best > 0)) return std::nullopt;  // no flow reached it
     DesignLoadSummary d;
-    d.approach_section = sections_[k].name;
+    d.approach_section = approach.name;
     d.approach_distance_m = b.approach_distance;
     d.approach_time_s = sec.rows[at][0];
-    d.approach = {sec.rows[at][1 + 2 * n + k], sec.rows[at][1 + 3 * n + k], sec.rows[at][1 + 4 * n + k]};
+    d.approach = {h[at], v[at], w[at]};
     // the face-normal force filtered like a load cell
     const auto f = moving_average(st.column(0), st.column(b.name + "_Fn_N"), spec.filter_window_s);
     d.filter_window_s = spec.filter_window_s;
@@ -680,7 +686,7 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
     out.sections.clear();
     const auto times = series_[0].column(0);
     for (std::size_t k = 0; k < sections_.size(); ++k) {
-        if (sections_[k].approach_of >= 0) continue;  // a dam's approach: in its design figures
+        if (sections_[k].approach) continue;  // a dam's approach: in its design figures
         const auto q = series_[0].column(k + 1);
         const HydrographStats h = hydrograph_stats(times, q, times.empty() ? 0.0 : times.front(), sections_[k].threshold);
         SectionSummary e;
@@ -690,9 +696,8 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         e.volume_m3 = sections_[k].total_volume;
         e.threshold_m3s = h.threshold_m3s;
         if (h.arrival_s >= 0) e.arrival_time_s = h.arrival_s;
-        const std::size_t n = sections_.size();
-        for (double v : series_[0].column(1 + 2 * n + k)) e.max_flow_depth_m = std::max(e.max_flow_depth_m, v);
-        for (double v : series_[0].column(1 + 3 * n + k)) e.max_velocity_ms = std::max(e.max_velocity_ms, v);
+        for (double v : series_[0].column(e.name + "_flow_depth_m")) e.max_flow_depth_m = std::max(e.max_flow_depth_m, v);
+        for (double v : series_[0].column(e.name + "_velocity_ms")) e.max_velocity_ms = std::max(e.max_velocity_ms, v);
         out.sections.push_back(e);
         // a section's figures need the flow resolved through its depth (docs/verification.md:
         // at 1-2 particles the flow runs nearly without friction)

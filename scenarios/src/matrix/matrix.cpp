@@ -328,22 +328,8 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
             for (const auto& c : columns) known += (known.empty() ? "" : ", ") + c;
             throw CaseError(m.source + ": key 'matrix.rank_by': unknown column '" + k.column + "' (columns: " + known + ")");
         }
-    std::vector<std::size_t> order(cmp.rows.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        for (const auto& k : keys) {
-            const auto x = cmp.rows[a].value(k.column), y = cmp.rows[b].value(k.column);
-            if (!x || !y) {
-                if (x.has_value() != y.has_value()) return x.has_value();  // missing values last
-                continue;
-            }
-            if (*x != *y) return k.descending ? *x > *y : *x < *y;
-        }
-        return false;
-    });
     // ties: two groups whose ranked figures all differ by less than the figures' resolution
-    // (the coarsest run's) share a rank; a group's rank is one more than the number of groups
-    // better than it by more than the resolution on the first figure where they differ so
+    // (the coarsest run's) share a rank
     double dp = 0, h = 0, interval = 0;
     for (const auto& s : summaries) {
         dp = std::max(dp, s.dp_m);
@@ -351,21 +337,27 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
         interval = std::max(interval, s.monitor_interval_s.value_or(0.0));
     }
     for (const auto& k : keys) cmp.tie_tolerance[k.column] = ranking_resolution(k.column, dp, h, interval);
-    auto better = [&](std::size_t a, std::size_t b) {
+    // a before b on the first ranked figure where they differ by more than the tolerance
+    // (missing values last): exact order with tolerance 0, the ranks with the resolution
+    auto better = [&](std::size_t a, std::size_t b, bool tolerant) {
         for (const auto& k : keys) {
             const auto x = cmp.rows[a].value(k.column), y = cmp.rows[b].value(k.column);
             if (!x || !y) {
                 if (x.has_value() != y.has_value()) return x.has_value();
                 continue;
             }
-            if (std::abs(*x - *y) <= cmp.tie_tolerance[k.column]) continue;
+            if (std::abs(*x - *y) <= (tolerant ? cmp.tie_tolerance[k.column] : 0.0)) continue;
             return k.descending ? *x > *y : *x < *y;
         }
         return false;
     };
+    std::vector<std::size_t> order(cmp.rows.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return better(a, b, false); });
+    // a group's rank: one more than the number of groups better than it beyond the resolution
     for (std::size_t k = 0; k < order.size(); ++k) {
         std::size_t ahead = 0;
-        for (std::size_t j = 0; j < order.size(); ++j) ahead += better(order[j], order[k]);
+        for (std::size_t j = 0; j < order.size(); ++j) ahead += better(order[j], order[k], true);
         cmp.rows[order[k]].rank = ahead + 1;
         cmp.ranking.push_back(cmp.rows[order[k]].group);
     }

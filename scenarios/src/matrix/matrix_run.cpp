@@ -133,7 +133,7 @@ MatrixDefinition read_matrix_manifest(const std::string& out_dir) {
 }
 
 int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
-    const FolderLock lock(o.out_dir, ".matrix.lock", "the matrix folder");  // one matrix process per folder
+    const FolderLock lock(o.out_dir, kMatrixLockFile, "the matrix folder");  // one matrix process per folder
     write_matrix_manifest(m, o.out_dir);
     const int jobs = std::max(1, o.jobs);
     const int threads = o.threads > 0 ? o.threads

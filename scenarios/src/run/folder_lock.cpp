@@ -26,10 +26,9 @@ FolderLock::FolderLock(const std::string& dir, const std::string& name, const st
         throw std::runtime_error(dir + ": " + what + " is being written by another process (pid " + holder +
                                  ", lock " + path + "); wait for it to end or stop it, then run again");
     }
+    // the holder's pid for the message (best effort: without it the lock holds, the message says "?")
     const std::string pid = std::to_string(::getpid());
-    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-        // the lock holds without the pid; the message would say "?"
-    }
+    if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, pid.data(), pid.size(), 0);
 }
 
 FolderLock::~FolderLock() {

@@ -22,6 +22,7 @@ inline constexpr const char* kSummaryFile = "summary.json";
 inline constexpr const char* kTimeSeriesFile = "timeseries.csv";
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kRunLockFile = ".lock";  // held by the process writing the folder (scenarios/folder_lock.hpp)
+inline constexpr const char* kMatrixLockFile = ".matrix.lock";  // held by the matrix process of the folder
 inline constexpr const char* kHdf5File = "run.h5";
 inline constexpr const char* kTerrainEditedFile = "terrain_edited.tif";
 inline constexpr const char* kStructuresFile = "structures.geojson";

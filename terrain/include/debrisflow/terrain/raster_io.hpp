@@ -21,7 +21,8 @@ struct DemReadOptions {
 Raster read_dem(const std::string& path, const DemReadOptions& options = {});
 
 /// Writes a single-band Float32 GeoTIFF (deflate) with the raster's CRS and geotransform;
-/// NaN becomes the nodata value -9999. Atomic: written beside, then renamed.
+/// NaN becomes the nodata value -9999. Atomic: written beside, then renamed (write_map_geotiff
+/// without a unit or classes).
 void write_geotiff(const std::string& path, const Raster& raster, const std::string& description = "");
 
 /// How a result map is written for GIS use (write_map_geotiff).
