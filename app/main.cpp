@@ -105,6 +105,10 @@ int main(int argc, char** argv) {
     run->add_flag("--resume", resume, "Continue from OUT/checkpoint.bin (written at every snapshot and on Ctrl-C)");
     std::vector<std::string> overrides;
     run->add_option("--set", overrides, "Override a case value: table.key=value (e.g. numerics.dp=0.01)");
+    std::string max_memory;  // the same option on run, check and matrix
+    const char* max_memory_help =
+        "Refuse a case whose estimated memory exceeds this (bytes, or with K/M/G/T, e.g. 8G; default: the memory available)";
+    run->add_option("--max-memory", max_memory, max_memory_help);
 
     auto* bench = app.add_subcommand(
         "bench", "Benchmark: the 3D dam break with an obstacle and a terrain flow at field-event scale (docs/performance.md)");
@@ -131,6 +135,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> check_overrides;
     check->add_option("case", check_path, "Case file (TOML)")->required();
     check->add_option("--set", check_overrides, "Override a case value: table.key=value");
+    check->add_option("--max-memory", max_memory, max_memory_help);
 
     auto* report = app.add_subcommand("report", "Write RUN_DIR/report/report.html (maps, hydrographs, forces) and its PNGs");
     std::string report_dir;
@@ -147,6 +152,7 @@ int main(int argc, char** argv) {
     matrix->add_option("--jobs", jobs, "Groups run at a time (separate processes)")->check(CLI::Range(1, 4096));
     matrix->add_option("--threads", matrix_threads, "OpenMP threads per group (default: cores / jobs)")->check(CLI::Range(0, 4096));
     matrix->add_option("--set", matrix_overrides, "Override a scenario value in every group: table.key=value");
+    matrix->add_option("--max-memory", max_memory, std::string(max_memory_help) + "; shared by the --jobs running at a time");
     matrix->add_option("--group", matrix_group, "Run only this group, in this process (what each job and cluster task does)");
     matrix->add_flag("--emit-slurm", emit, "Write OUT/slurm.sh, a job array with one group per task, instead of running");
     matrix->add_option("--collect", collect_dir, "Build the comparison and report from the finished group folders in DIR");
@@ -199,9 +205,18 @@ int main(int argc, char** argv) {
         app.exit(e);  // prints the message
         return debrisflow::exit_code::kUsage;
     }
+    double max_memory_bytes = 0;  // 0: the memory available
+    if (!max_memory.empty()) {
+        try {
+            max_memory_bytes = debrisflow::parse_memory_size(max_memory, "--max-memory");
+        } catch (const std::invalid_argument& e) {
+            std::cerr << "error: " << e.what() << "\n";
+            return debrisflow::exit_code::kUsage;
+        }
+    }
     try {
         if (*run) {
-            const auto c = debrisflow::load_case(case_path, overrides);
+            const auto c = debrisflow::load_case(case_path, overrides, nullptr, max_memory_bytes);
             prepare_out(out_dir);
             std::signal(SIGINT, on_signal);
             std::signal(SIGTERM, on_signal);
@@ -221,7 +236,7 @@ int main(int argc, char** argv) {
                 return debrisflow::exit_code::kRunFailed;
             }
         } else if (*check && is_matrix_file(check_path)) {
-            const auto m = debrisflow::load_matrix(check_path, check_overrides);  // loads every group's scenario
+            const auto m = debrisflow::load_matrix(check_path, check_overrides, true, max_memory_bytes);  // loads every group's scenario
             std::cout << check_path << ": valid matrix '" << m.name << "' (" << m.kind << "), " << m.groups.size()
                       << " groups from " << m.base << ", baseline " << m.baseline << "\n";
             for (const auto& g : m.groups) {
@@ -232,15 +247,16 @@ int main(int argc, char** argv) {
                           << " boundary particles\n";
             }
         } else if (*check) {
-            const auto c = debrisflow::load_case(check_path, check_overrides);
+            const auto c = debrisflow::load_case(check_path, check_overrides, nullptr, max_memory_bytes);
             const auto ps = debrisflow::build_particles(c);
             const std::size_t fluid = ps.count(debrisflow::Kind::Fluid);
             std::cout << check_path << ": valid\n  " << fluid << " fluid + " << ps.size() - fluid
                       << " boundary particles at dp = " << c.solver.dp << " m, Cs = " << c.solver.sound_speed << " m/s\n";
             debrisflow::describe_scene(c, std::cout);
             const auto m = debrisflow::estimate_memory(c, fluid, ps.size() - fluid);
-            std::cout << "  estimated memory: " << m.run_bytes / 1048576.0 << " MiB while running, "
-                      << m.setup_peak_bytes / 1048576.0 << " MiB at the peak of the set-up\n";
+            std::cout << "  estimated memory: " << debrisflow::format_bytes(m.run_bytes) << " while running, "
+                      << debrisflow::format_bytes(m.setup_peak_bytes) << " at the peak of the set-up (limit "
+                      << debrisflow::format_bytes(debrisflow::memory_limit_or_available(max_memory_bytes)) << ")\n";
         } else if (*matrix) {
             if (!collect_dir.empty()) {
                 std::cout << debrisflow::collect_matrix(collect_dir) << "\n";
@@ -248,7 +264,11 @@ int main(int argc, char** argv) {
             }
             if (matrix_path.empty() || matrix_out.empty()) throw std::runtime_error("matrix: give MATRIX.toml and --out DIR (or --collect DIR)");
             prepare_out(matrix_out);
-            const auto m = debrisflow::load_matrix(matrix_path, matrix_overrides, matrix_group.empty());
+            // the groups running at a time share the limit (a group process gets its share)
+            const double group_memory = !matrix_group.empty() || (max_memory_bytes <= 0 && jobs == 1)
+                                            ? max_memory_bytes
+                                            : debrisflow::memory_limit_or_available(max_memory_bytes) / jobs;
+            const auto m = debrisflow::load_matrix(matrix_path, matrix_overrides, matrix_group.empty(), group_memory);
             const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
             if (emit) {
                 std::cout << debrisflow::emit_slurm(m, matrix_out, exe, matrix_threads) << "\n";

@@ -6,6 +6,7 @@ pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 
 add_library(debrisflow_scenarios
   src/case/case_file.cpp
+  src/case/memory_limit.cpp
   src/case/monitor_spec_toml.cpp
   src/case/terrain_scene.cpp
   src/run/checkpoint.cpp

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "debrisflow/scenarios/case_file.hpp"
+#include "debrisflow/scenarios/memory_limit.hpp"
 #include "test_support.hpp"
 
 using namespace debrisflow;
@@ -194,4 +195,57 @@ rest_duration = 0.5
     EXPECT_NEAR(r.duration_s, 0.5, 1e-12);
     text.replace(text.find("rest_speed = 0.01"), 17, "rest_speed = 0.0");
     EXPECT_NE(error_of(text).find("key 'output.rest_ke_fraction'"), std::string::npos) << error_of(text);
+}
+
+// The memory a case needs is estimated before any particle is built: a case above the limit is
+// refused at once (not std::bad_alloc after tens of seconds), naming dp, the estimate and the
+// dp that fits; the dp suggested does fit. The good case (0.2 x 0.2 x 0.1 m of fluid at 1 cm:
+// 4000 particles, 1 x 0.2 x 0.04 m of floor: 8000) needs about 2.6 MiB.
+TEST(CaseFile, ACaseAboveTheMemoryLimitIsRefusedBeforeAllocation) {
+    auto refused = [](const std::string& text, double limit) {
+        try {
+            parse_case(text, "big.toml", {}, nullptr, limit);
+        } catch (const CaseError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(refused(kGood, 16 << 20), "");
+    EXPECT_NE(refused(kGood, 1 << 20), "");
+    // 1e-5 m: 4e11 fluid particles; an explicit 1 GiB limit
+    const std::string tiny = edit(kGood, "dp = 0.01", "dp = 1e-5");
+    const std::string e = refused(tiny, 1024.0 * 1024 * 1024);
+    EXPECT_NE(e.find("big.toml: key 'numerics.dp': at dp = 1e-05 m"), std::string::npos) << e;
+    EXPECT_NE(e.find("above the limit of 1 GiB"), std::string::npos) << e;
+    EXPECT_NE(e.find("more particles than the 4.29e+09 the engine indexes"), std::string::npos) << e;
+    // the dp it names fits the limit, and 1% less does not
+    const auto at = e.find("Expected dp >= ");
+    ASSERT_NE(at, std::string::npos) << e;
+    const double dp_fit = std::stod(e.substr(at + 15));
+    const auto sites = [&](double l) { return std::floor(l / dp_fit + 1e-6); };
+    const ParticleCounts n{sites(0.2) * sites(0.2) * sites(0.1), sites(1.0) * sites(0.2) * sites(0.04)};
+    EXPECT_LE(estimate_memory(n).setup_peak_bytes, 1024.0 * 1024 * 1024);
+    EXPECT_EQ(refused(edit(kGood, "dp = 0.01", "dp = " + std::to_string(dp_fit * 1.01)), 1024.0 * 1024 * 1024), "");
+    EXPECT_NE(refused(edit(kGood, "dp = 0.01", "dp = " + std::to_string(dp_fit * 0.97)), 1024.0 * 1024 * 1024), "");
+    // the default limit is the memory available
+    EXPECT_GT(memory_available_bytes(), 0.0);
+    EXPECT_NE(refused(tiny, 0), "");
+    // sizes on the command line
+    EXPECT_DOUBLE_EQ(parse_memory_size("8G", "--max-memory"), 8.0 * 1024 * 1024 * 1024);
+    EXPECT_DOUBLE_EQ(parse_memory_size("512MiB", "--max-memory"), 512.0 * 1024 * 1024);
+    EXPECT_DOUBLE_EQ(parse_memory_size("1e6", "--max-memory"), 1e6);
+    EXPECT_THROW(parse_memory_size("8X", "--max-memory"), std::invalid_argument);
+    EXPECT_THROW(parse_memory_size("-1G", "--max-memory"), std::invalid_argument);
+}
+
+// What a message says is wrong: an array's content and length, the element that is not a
+// number; the known keys of a table are all of them, not only those read before the bad one.
+TEST(CaseFile, MessagesShowTheBadValueAndEveryKnownKey) {
+    std::string e = error_of(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0]\nmax = [1.0, 0.2, 0.5]"));
+    EXPECT_NE(e.find("key 'domain.min': expected an array of 3 numbers [m], got [ 0.0, 0.0 ] (2 elements)"), std::string::npos) << e;
+    e = error_of(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, \"a\", 0.0]\nmax = [1.0, 0.2, 0.5]"));
+    EXPECT_NE(e.find("element 2 is a string"), std::string::npos) << e;
+    // [sound] with speed: beta, h_max and u_max are known keys too
+    e = error_of(kGood + "[sound]\nspeed = 20.0\nspede = 1\n");
+    EXPECT_NE(e.find("unknown key 'sound.spede' (known keys here: beta, h_max, speed, u_max)"), std::string::npos) << e;
 }

@@ -98,6 +98,9 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     EXPECT_NE(error_of([&] { load_matrix(matrix("[[group]]\nname = \"a/b\"\n")); }).find("names a folder"), std::string::npos);
     EXPECT_NE(error_of([&] { load_matrix(write(dir, "n.toml", "[matrix]\nbase = \"missing.toml\"\n[subsets]\ncandidates = [\"A\"]\n")); })
                   .find("matrix.base"), std::string::npos);
+    // a scenario given as the matrix file: named as a scenario, not as one with unknown keys
+    const std::string scen = error_of([&] { load_matrix(base); });
+    EXPECT_NE(scen.find(base + ": is a scenario (case) file, not a matrix file"), std::string::npos) << scen;
     // a candidate the scenario does not have: named with the group, checked at load
     const std::string err = error_of([&] {
         load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\", \"Dam9\"]\n"), {"numerics.dp=4.0"});

@@ -2,8 +2,11 @@
 // timeseries.csv with one force column triple per body, summary.json; no temporary files left.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -12,6 +15,12 @@
 #include "debrisflow/reporting/run_summary.hpp"
 #include "debrisflow/reporting/snapshots.hpp"
 #include "test_support.hpp"
+
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataReader.h>
 
 using namespace debrisflow;
 namespace fs = std::filesystem;
@@ -28,6 +37,52 @@ void expect_same_state(const Checkpoint& a, const Checkpoint& b) {
         ASSERT_EQ(a.particles.x[i], b.particles.x[i]);
         ASSERT_EQ(a.particles.vz[i], b.particles.vz[i]);
         ASSERT_EQ(a.particles.rho[i], b.particles.rho[i]);
+    }
+}
+
+// A snapshot read back with VTK: the points and every point-data array by name.
+std::map<std::string, std::vector<double>> read_snapshot(const std::string& path) {
+    auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    vtkPolyData* pd = reader->GetOutput();
+    std::map<std::string, std::vector<double>> out;
+    if (!pd || !pd->GetPoints()) return out;
+    for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i) {
+        double x[3];
+        pd->GetPoint(i, x);
+        for (int a = 0; a < 3; ++a) out[std::string("point_") + "xyz"[a]].push_back(x[a]);
+    }
+    vtkPointData* d = pd->GetPointData();
+    for (int k = 0; k < d->GetNumberOfArrays(); ++k) {
+        vtkDataArray* a = d->GetArray(k);
+        if (!a) continue;
+        auto& v = out[a->GetName()];
+        for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+            for (int c = 0; c < a->GetNumberOfComponents(); ++c) v.push_back(a->GetComponent(i, c));
+    }
+    return out;
+}
+
+// Two snapshots hold the same fields with the same values, bit for bit.
+void expect_same_snapshot(const std::string& a, const std::string& b) {
+    const auto fa = read_snapshot(a), fb = read_snapshot(b);
+    std::string names;
+    for (const auto& [n, v] : fa) names += n + " (" + std::to_string(v.size()) + ") ";
+    ASSERT_TRUE(fa.count("mu_eff") && fa.count("strain_rate") && fa.count("density")) << a << ": " << names;
+    ASSERT_EQ(fa.size(), fb.size()) << a << " / " << b;
+    for (const auto& [name, va] : fa) {
+        ASSERT_TRUE(fb.count(name)) << name;
+        const auto& vb = fb.at(name);
+        ASSERT_EQ(va.size(), vb.size()) << name;
+        std::size_t differ = 0, first = va.size();
+        for (std::size_t i = 0; i < va.size(); ++i)
+            if (va[i] != vb[i] && !(std::isnan(va[i]) && std::isnan(vb[i]))) {
+                if (differ++ == 0) first = i;
+            }
+        EXPECT_EQ(differ, 0u) << "field " << name << ": " << differ << " of " << va.size() << " values differ (first at "
+                              << first << ": " << (first < va.size() ? va[first] : 0) << " vs "
+                              << (first < vb.size() ? vb[first] : 0) << ")";
     }
 }
 }  // namespace
@@ -98,7 +153,10 @@ TEST(Outputs, InterruptedRunResumesToTheSameResult) {
         return n;
     };
     EXPECT_EQ(lines(whole + "/timeseries.csv"), lines(parts + "/timeseries.csv"));
-    EXPECT_EQ(a.snapshots.size(), b.snapshots.size());
+    ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
+    // every snapshot after the resume, field by field (mu_eff and strain_rate included)
+    for (std::size_t k = 1; k < a.snapshots.size(); ++k)
+        expect_same_snapshot(whole + "/" + a.snapshots[k].second, parts + "/" + b.snapshots[k].second);
 }
 
 TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
@@ -146,6 +204,17 @@ TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
     }
     const std::string cut = message(c);
     EXPECT_TRUE(cut.find("truncated") != std::string::npos || cut.find("checksum") != std::string::npos) << cut;
+    // a NaN coordinate under a valid checksum (a file written by something else): a damaged
+    // checkpoint, not an unstable run
+    {
+        std::ofstream(ck, std::ios::binary | std::ios::trunc).write(good.data(), static_cast<std::streamsize>(good.size()));
+        Checkpoint k = read_checkpoint(ck);
+        k.particles.x[3] = std::numeric_limits<Real>::quiet_NaN();
+        write_checkpoint(ck, k);
+    }
+    const std::string nan = message(c);
+    EXPECT_NE(nan.find("non-finite value (x of particle 3"), std::string::npos) << nan;
+    EXPECT_EQ(nan.find("unstable"), std::string::npos) << nan;
     // the intact file resumes
     {
         std::ofstream out(ck, std::ios::binary | std::ios::trunc);
@@ -161,7 +230,7 @@ TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
 // selected anew would work on other copies in another order).
 TEST(Outputs, TerrainRunResumesBitIdenticallyAfterInterruptions) {
     CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
-                                 {"numerics.dp=2.0", "output.end_time=1.5", "output.interval=0.5", "output.snapshots=false"});
+                                 {"numerics.dp=2.0", "output.end_time=1.5", "output.interval=0.5"});
     const fs::path tmp = fs::temp_directory_path();
     const std::string whole = (tmp / "debrisflow_terrain_whole").string(), parts = (tmp / "debrisflow_terrain_parts").string();
     fs::remove_all(whole);
@@ -183,6 +252,9 @@ TEST(Outputs, TerrainRunResumesBitIdenticallyAfterInterruptions) {
     EXPECT_EQ(a.boundary_selection.drift, b.boundary_selection.drift);
     EXPECT_EQ(read_run_summary(whole + "/summary.json").sections.at(0).volume_m3,
               read_run_summary(parts + "/summary.json").sections.at(0).volume_m3);
+    // the snapshots after the resumes, field by field (mu_eff and strain_rate of the wall copies too)
+    for (const char* snap : {"/snapshots/particles_00002.vtp", "/snapshots/particles_00003.vtp"})
+        expect_same_snapshot(whole + snap, parts + snap);
 }
 
 // A run with stop_at_rest ends once the debris is at rest for rest_duration, says so in the

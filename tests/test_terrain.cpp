@@ -190,6 +190,44 @@ TEST(Dem, MissingAndForeignUnits) {
     fs::remove_all(dir);
 }
 
+// A DEM cut short (a partial copy or download) is named as truncated at every length, never as
+// "no CRS" because the cut fell in its header's georeferencing.
+TEST(Dem, ATruncatedFileIsNamedAsTruncated) {
+    const std::string dir = tmp_dir("truncated");
+    const std::string whole = test::sample("torrent/torrent.tif");
+    std::ifstream in(whole, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 100000u);
+    for (std::size_t n : {100ul, 400ul, 1000ul, 20000ul, bytes.size() - 10}) {
+        const std::string cut = dir + "/cut.tif";
+        std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(n));
+        try {
+            read_dem(cut);
+            ADD_FAILURE() << n << " bytes read as a DEM";
+        } catch (const TerrainError& e) {
+            const std::string m = e.what();
+            EXPECT_TRUE(m.find("truncated or damaged") != std::string::npos || m.find("not a raster GDAL can read") != std::string::npos)
+                << n << " bytes: " << m;
+            EXPECT_EQ(m.find("no CRS"), std::string::npos) << n << " bytes: " << m;
+        }
+    }
+    fs::remove_all(dir);
+}
+
+// A polygon's ring crossing or touching itself is found, with where (the release, platform,
+// basin and area-of-interest polygons are refused with it).
+TEST(Polygon, SelfIntersectionsAreFound) {
+    Point2 at;
+    EXPECT_FALSE(ring_self_intersection({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, at));
+    EXPECT_FALSE(ring_self_intersection({{0, 0}, {4, 0}, {4, 3}, {0, 3}, {0, 0}}, at));  // closed with the first point
+    EXPECT_FALSE(ring_self_intersection({{0, 0}, {4, 0}, {2, 1}, {4, 3}, {0, 3}}, at));  // concave
+    ASSERT_TRUE(ring_self_intersection({{0, 0}, {4, 4}, {4, 0}, {0, 4}}, at));        // bow tie
+    EXPECT_NEAR(at.x, 2.0, 1e-12);
+    EXPECT_NEAR(at.y, 2.0, 1e-12);
+    EXPECT_TRUE(ring_self_intersection({{0, 0}, {4, 0}, {4, 3}, {2, 0}, {0, 3}}, at));  // a vertex on an edge
+    EXPECT_TRUE(ring_self_intersection({{0, 0}, {4, 0}, {2, 0}, {2, 3}}, at));          // folds back on itself
+}
+
 TEST(SyntheticCatchment, ReachSlopesAndGeoTiffRoundTrip) {
     const CatchmentParams p;
     const Raster dem = synthetic_catchment(p);

@@ -2,9 +2,11 @@
 // name the file and the key; the sample on the real geographic DEM is reprojected and built.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "debrisflow/scenarios/case_file.hpp"
+#include "debrisflow/scenarios/run_case.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "test_support.hpp"
 
@@ -95,4 +97,54 @@ TEST(Dem, JacksboroReleaseExampleBuilds) {
     EXPECT_NE(crs_label(c.terrain->dem.crs_wkt).find("EPSG:32616"), std::string::npos);
     EXPECT_NEAR(c.terrain->plan.realised_volume_m3, 100000.0, 2000.0);
     EXPECT_GT(c.terrain->terrain.particles, 100000u);
+}
+
+// Inputs that used to pass silently or be blamed on the wrong thing (issue 16).
+TEST(TerrainCaseErrors, GeometryAndMemoryAreCheckedBeforeAnythingIsBuilt) {
+    const std::string terrain = "[terrain]\ndem = \"catchment.tif\"\naoi = [600000, 5100110, 600300, 5100190]\n";
+    const std::string release = "[release]\nfile = \"release.geojson\"\ndepth = 3.0\n";
+    auto expect = [&](const std::string& text, const std::string& needle) {
+        const std::string e = case_error(text);
+        EXPECT_NE(e.find(needle), std::string::npos) << "expected '" << needle << "' in: " << e;
+    };
+    // a bow-tie release: its edges cross at the middle (600110, 5100150)
+    expect(terrain + "[release]\npolygon = [[600100, 5100140], [600120, 5100160], [600120, 5100140], [600100, 5100160]]\n"
+                     "depth = 2\n" + kBase,
+           "key 'release.polygon': expected a polygon whose boundary does not cross or touch itself; its outer ring does at "
+           "map point (600110, 5100150)");
+    // a release smaller than one particle (0.5 m3 at dp = 2 m: 8 m3 a particle): named, not "sound speed must be positive"
+    expect(terrain + "[release]\nfile = \"release.geojson\"\nvolume = 0.5\n" + kBase, "key 'release': the release (0.5 m3");
+    expect(terrain + "[release]\nfile = \"release.geojson\"\nvolume = 0.5\n" + kBase, "makes no particle at dp = 2 m");
+    // an area of interest beyond the DEM is named as such, before the dam beyond it too
+    expect("[terrain]\ndem = \"catchment.tif\"\naoi = [600000, 5100110, 609000, 5100190]\n" + release + kBase +
+               "[[check_dam]]\nname = \"D\"\ncrest = [[608100, 5100120], [608100, 5100180]]\nheight = 8\n",
+           "key 'terrain.aoi': expected an area of interest inside the DEM");
+    // lon/lat coordinates on a DEM in metres get the hint to check the CRS
+    expect("[terrain]\ndem = \"catchment.tif\"\naoi = [11.3, 46.0, 11.4, 46.1]\n" + release + kBase,
+           "look like longitude and latitude in degrees");
+    // the memory: 1 cm over 300 x 80 m is 2.4e8 columns
+    try {
+        parse_case(terrain + release + kBase + "", test::sample("catchment/inline.toml"), {"numerics.dp=0.01"}, nullptr,
+                   4.0 * 1024 * 1024 * 1024);
+        ADD_FAILURE() << "a 4 GiB limit accepted dp = 1 cm";
+    } catch (const CaseError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("key 'numerics.dp': at dp = 0.01 m"), std::string::npos) << m;
+        EXPECT_NE(m.find("2.4e+08 terrain columns"), std::string::npos) << m;
+        EXPECT_NE(m.find("above the limit of 4 GiB"), std::string::npos) << m;
+    }
+}
+
+// A case the solver refuses leaves no file behind in the run folder (the edited terrain and the
+// structures layer were written before the solver was built).
+TEST(TerrainCase, ARunTheSolverRefusesLeavesNoFiles) {
+    CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"), {"numerics.dp=2.0"});
+    c.solver.sound_speed = 0.0;  // what a release of no particle used to give
+    const std::string out = (std::filesystem::temp_directory_path() / "debrisflow_refused").string();
+    std::filesystem::remove_all(out);
+    EXPECT_THROW(run_case(c, test::quiet(out)), std::exception);
+    std::size_t files = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(out))
+        if (e.is_regular_file() && e.path().filename() != ".lock") ++files;
+    EXPECT_EQ(files, 0u);
 }

@@ -21,7 +21,7 @@ std::size_t ColumnGrid::active_columns() const {
     return static_cast<std::size_t>(std::count_if(ground.begin(), ground.end(), [](double g) { return std::isfinite(g); }));
 }
 
-ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, double dp) {
+void require_inside_dem(const Raster& dem, const std::vector<Polygon>& aoi) {
     if (aoi.empty()) throw TerrainError("area of interest: no polygon");
     const auto bb = bbox_of(aoi);
     const double tol = 1e-6 * std::max(dem.dx, dem.dy);
@@ -31,15 +31,30 @@ ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, doub
         s << dem.source << ": the area of interest [" << bb[0] << ", " << bb[1] << "] - [" << bb[2] << ", " << bb[3]
           << "] reaches beyond the DEM [" << dem.xmin() << ", " << dem.ymin() << "] - [" << dem.xmax() << ", "
           << dem.ymax() << "] (check the coordinates and their CRS)";
+        const bool dem_in_degrees = dem.xmin() >= -180 && dem.xmax() <= 180 && dem.ymin() >= -90 && dem.ymax() <= 90;
+        if (bb[0] >= -180 && bb[2] <= 180 && bb[1] >= -90 && bb[3] <= 90 && !dem_in_degrees)
+            s << "; the area's coordinates look like longitude and latitude in degrees, the DEM's are metres: give the "
+                 "coordinates in the DEM's CRS, or the layer the CRS it is in (a GeoJSON file without a crs member is "
+                 "WGS 84 by its standard and is reprojected)";
         throw TerrainError(s.str());
     }
+}
+
+ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, double dp) {
+    require_inside_dem(dem, aoi);
+    const auto bb = bbox_of(aoi);
     ColumnGrid g;
     g.dp = dp;
     g.i0 = static_cast<long long>(std::floor(bb[0] / dp));
     g.j0 = static_cast<long long>(std::floor(bb[1] / dp));
-    g.ni = static_cast<int>(static_cast<long long>(std::ceil(bb[2] / dp)) - g.i0);
-    g.nj = static_cast<int>(static_cast<long long>(std::ceil(bb[3] / dp)) - g.j0);
-    if (static_cast<double>(g.ni) * g.nj > 2e9) throw TerrainError("area of interest: too many columns at this dp");
+    // counted in 64 bits before they are narrowed to the grid's int indices
+    const long long ni = static_cast<long long>(std::ceil(bb[2] / dp)) - g.i0;
+    const long long nj = static_cast<long long>(std::ceil(bb[3] / dp)) - g.j0;
+    if (static_cast<double>(ni) * static_cast<double>(nj) > 2e9)
+        throw TerrainError("area of interest: " + std::to_string(static_cast<double>(ni) * static_cast<double>(nj)) +
+                           " columns at dp = " + std::to_string(dp) + " m; at most 2e9 (a larger dp)");
+    g.ni = static_cast<int>(ni);
+    g.nj = static_cast<int>(nj);
     g.ground.assign(static_cast<std::size_t>(g.ni) * g.nj, Raster::nodata());
     g.cos_slope.assign(g.ground.size(), 1.0);
     double zmin = 1e300;

@@ -67,6 +67,59 @@ std::array<double, 4> bbox_of(const std::vector<Polygon>& polygons) {
     return b;
 }
 
+namespace {
+
+double orient(const Point2& a, const Point2& b, const Point2& c) {
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+bool on_segment(const Point2& a, const Point2& b, const Point2& p) {
+    return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
+}
+
+// Do the closed segments ab and cd meet? `at`: a point where they do.
+bool segments_meet(const Point2& a, const Point2& b, const Point2& c, const Point2& d, Point2& at) {
+    const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
+    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
+        const double t = d1 / (d1 - d2);
+        at = {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+        return true;
+    }
+    // touching or collinear overlap
+    if (d1 == 0 && on_segment(c, d, a)) return at = a, true;
+    if (d2 == 0 && on_segment(c, d, b)) return at = b, true;
+    if (d3 == 0 && on_segment(a, b, c)) return at = c, true;
+    if (d4 == 0 && on_segment(a, b, d)) return at = d, true;
+    return false;
+}
+
+}  // namespace
+
+bool ring_self_intersection(const Ring& ring, Point2& at) {
+    Ring r;  // without repeated vertices (a closing point equal to the first included)
+    for (const Point2& p : ring)
+        if (r.empty() || p.x != r.back().x || p.y != r.back().y) r.push_back(p);
+    while (r.size() > 1 && r.front().x == r.back().x && r.front().y == r.back().y) r.pop_back();
+    const std::size_t n = r.size();
+    if (n < 3) return false;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j) {
+            const std::size_t i1 = (i + 1) % n, j1 = (j + 1) % n;
+            if (j == i1 || i == j1) {  // neighbours share a vertex: they meet only if they fold back
+                const Point2& shared = j == i1 ? r[j] : r[i];
+                const Point2& p = j == i1 ? r[i] : r[j];
+                const Point2& q = j == i1 ? r[j1] : r[i1];
+                if (orient(p, shared, q) == 0 && (q.x - shared.x) * (p.x - shared.x) + (q.y - shared.y) * (p.y - shared.y) > 0) {
+                    at = shared;
+                    return true;
+                }
+                continue;
+            }
+            if (segments_meet(r[i], r[i1], r[j], r[j1], at)) return true;
+        }
+    return false;
+}
+
 Polygon rectangle(double xmin, double ymin, double xmax, double ymax) {
     Polygon p;
     p.outer = {{xmin, ymin}, {xmax, ymin}, {xmax, ymax}, {xmin, ymax}};

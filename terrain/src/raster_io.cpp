@@ -91,6 +91,15 @@ Raster read_dem(const std::string& path, const DemReadOptions& options) {
                                                          nullptr, nullptr)));
     if (!src) throw TerrainError(path + ": not a raster GDAL can read" + last_gdal_error());
     if (src->GetRasterCount() < 1) throw TerrainError(path + ": the raster has no band");
+    {   // a truncated or damaged file can open with its header half read (no CRS, no geotransform):
+        // its last row is then missing, and that is the error to report, not the missing CRS
+        const int nx = src->GetRasterXSize(), ny = src->GetRasterYSize();
+        std::vector<double> row(static_cast<std::size_t>(std::max(nx, 1)));
+        CPLErrorReset();
+        if (nx < 1 || ny < 1 ||
+            src->GetRasterBand(1)->RasterIO(GF_Read, 0, ny - 1, nx, 1, row.data(), nx, 1, GDT_Float64, 0, 0) != CE_None)
+            throw TerrainError(path + ": cannot read the raster's last row: the file is truncated or damaged" + last_gdal_error());
+    }
 
     std::string wkt = src->GetProjectionRef() ? src->GetProjectionRef() : "";
     std::string target = options.target_crs.empty() ? "" : crs_wkt_from(options.target_crs, path + ": terrain.crs");

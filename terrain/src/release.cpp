@@ -40,6 +40,14 @@ ReleasePlan plan_release(const ColumnGrid& cols, const ReleaseSpec& spec, const 
         plan.max_height_m = std::max(plan.max_height_m, c * dp);
     }
     plan.realised_volume_m3 = static_cast<double>(plan.particles) * dp * dp * dp;
+    if (plan.particles == 0) {
+        std::ostringstream s;
+        s.precision(4);
+        s << "release: the release (" << plan.requested_volume_m3 << " m3: " << plan.depth_m << " m deep over "
+          << plan.area_m2 << " m2) makes no particle at dp = " << dp << " m (one particle is " << dp * dp * dp
+          << " m3, one per column a depth of " << dp << " m): expected a deeper or larger release, or a smaller dp";
+        throw TerrainError(s.str());
+    }
     return plan;
 }
 

@@ -1,6 +1,7 @@
 #include "debrisflow/scenarios/case_file.hpp"
 
 #include "debrisflow/core/hydrostatic_start.hpp"
+#include "debrisflow/scenarios/memory_limit.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +28,42 @@ Box read_box(Section& s, const std::string& file) {
             throw CaseError(file + ": key '" + s.path("max") + "': expected max > min on every axis (axis " +
                             std::string(1, "xyz"[a]) + ")");
     return b;
+}
+
+// The particles a box case makes at spacing dp, counted from the boxes (upper bounds: overlaps
+// are counted twice), before any is built.
+ParticleCounts box_case_counts(const CaseDefinition& c, double dp) {
+    ParticleCounts n;
+    const auto sites = [dp](const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+        double v = 1.0;
+        for (int a = 0; a < 3; ++a) v *= std::max(0.0, std::floor((hi[a] - lo[a]) / dp + 1e-6));
+        return v;
+    };
+    for (const FluidBlock& f : c.fluids) n.fluid += sites(f.box.lo, f.box.hi);
+    for (const WallBlock& w : c.walls) {
+        if (w.type == WallBlock::Type::Box) {
+            n.boundary += sites(w.box.lo, w.box.hi);
+            continue;
+        }
+        std::array<double, 3> lo = w.box.lo, hi = w.box.hi;  // the tank's outer box
+        for (int a = 0; a < 3; ++a) {
+            lo[a] -= w.layers * dp;
+            hi[a] += w.layers * dp;
+        }
+        n.boundary += std::max(0.0, sites(lo, hi) - sites(w.box.lo, w.box.hi));
+    }
+    return n;
+}
+
+// The particle builder tells lattice sites apart by 21 bits of index per axis (claim()): a box
+// case must span fewer than 2^21 spacings along each axis.
+void check_box_lattice(const CaseDefinition& c) {
+    const Domain& d = c.solver.domain;
+    for (int a = 0; a < 3; ++a)
+        if (d.length(a) / c.solver.dp >= double(1 << 21))
+            throw CaseError(c.source + ": key 'numerics.dp': the domain spans " + Section::fmt(d.length(a) / c.solver.dp) +
+                            " spacings along " + std::string(1, "xyz"[a]) + "; expected fewer than " +
+                            std::to_string(1 << 21) + " (dp >= " + Section::fmt(d.length(a) / double(1 << 21)) + " m)");
 }
 
 bool inside_domain(const Box& b, const Domain& d) {
@@ -82,7 +119,7 @@ void drop_structures(toml::table& root, const std::vector<std::string>& drop, co
 }  // namespace
 
 CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
-                          const std::vector<std::string>* without) {
+                          const std::vector<std::string>* without, double max_memory_bytes) {
     toml::table root = parse_toml(text, file);
     for (const std::string& o : overrides) {
         const auto eq = o.find('='), dot = o.find('.');
@@ -211,7 +248,8 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     }
     mat.reject_unknown();
 
-    if (on_terrain) load_terrain_scene(root, file, c);
+    const double memory_limit = memory_limit_or_available(max_memory_bytes);
+    if (on_terrain) load_terrain_scene(root, file, c, memory_limit);
 
     // Fluid blocks.
     for (const toml::table* t : array_of_tables(root, "fluid", file)) {
@@ -267,6 +305,10 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         c.walls.push_back(w);
     }
     if (c.body_names().size() > 60000) throw CaseError(file + ": too many wall bodies");
+    if (!on_terrain) {  // before any particle is built
+        check_memory(file, cfg.dp, [&](double dp) { return box_case_counts(c, dp); }, memory_limit);
+        check_box_lattice(c);
+    }
 
     Section snd = section(root, "sound", file, false);
     for (const char* k : {"beta", "h_max", "u_max"})
@@ -316,7 +358,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
 }
 
 CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides,
-                         const std::vector<std::string>* without) {
+                         const std::vector<std::string>* without, double max_memory_bytes) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throw CaseError(path + ": is a folder; expected a case file (TOML), e.g. " +
@@ -326,7 +368,7 @@ CaseDefinition load_case(const std::string& path, const std::vector<std::string>
     std::stringstream ss;
     ss << in.rdbuf();
     if (!in.good() && !in.eof()) throw CaseError(path + ": cannot read the case file");
-    return parse_case(ss.str(), path, overrides, without);
+    return parse_case(ss.str(), path, overrides, without, max_memory_bytes);
 }
 
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings) {

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "debrisflow/scenarios/memory_limit.hpp"
 #include "debrisflow/structures/footprint.hpp"
+#include "debrisflow/terrain/columns.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
 
@@ -80,14 +82,32 @@ double attr_number(Section& s, const LayerPick& pick, const std::string& key, co
     return s.number(key, lo, hi, unit, def, lo_open);
 }
 
+// An area must be a simple polygon: a ring that crosses itself has no well-defined inside.
+void require_simple(Section& s, const std::string& key, const Polygon& p) {
+    std::vector<const Ring*> rings{&p.outer};
+    for (const Ring& h : p.holes) rings.push_back(&h);
+    for (const Ring* r : rings) {
+        Point2 at;
+        if (ring_self_intersection(*r, at)) {
+            std::ostringstream m;
+            m.precision(10);
+            m << "a polygon whose boundary does not cross or touch itself; " << (r == &p.outer ? "its outer ring" : "a hole")
+              << " does at map point (" << at.x << ", " << at.y << ")";
+            s.fail(key, m.str());
+        }
+    }
+}
+
 Polygon read_area(Section& s, const LayerPick& pick, const std::string& key) {
     at_most_one(s, key, "file");
     if (pick.from_layer) {
         if (pick.feature.polygons.size() != 1) s.fail("file", "a feature with exactly one polygon");
+        require_simple(s, "file", pick.feature.polygons.front());
         return pick.feature.polygons.front();
     }
     Polygon p;
     p.outer = s.points(key, 3);
+    require_simple(s, key, p);
     return p;
 }
 
@@ -104,7 +124,7 @@ std::string label(const std::string& table, std::size_t k) { return table + "[" 
 
 }  // namespace
 
-void load_terrain_scene(const toml::table& root, const std::string& file, CaseDefinition& c) {
+void load_terrain_scene(const toml::table& root, const std::string& file, CaseDefinition& c, double memory_limit_bytes) {
     auto scene = std::make_shared<TerrainScene>();
     SolverConfig& cfg = c.solver;
     const double dp = cfg.dp, support = 2.0 * cfg.h();
@@ -133,6 +153,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         if (v.size() != 4 || !(v[2] > v[0]) || !(v[3] > v[1]))
             ter.fail("aoi", "[xmin, ymin, xmax, ymax] in map coordinates [m] with xmax > xmin and ymax > ymin");
         scene->aoi.push_back(rectangle(v[0], v[1], v[2], v[3]));
+        if (ter.has("aoi_layer")) ter.fail("aoi_layer", "a layer of aoi_file: only together with aoi_file");
     } else {
         const std::string path = resolve(file, ter.string_or("aoi_file", "", {}));
         const std::string layer = ter.has("aoi_layer") ? ter.string_or("aoi_layer", "", {}) : "";
@@ -143,6 +164,12 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             ter.fail("aoi_file", std::string("a polygon layer: ") + e.what());
         }
         if (scene->aoi.empty()) ter.fail("aoi_file", "a layer with at least one polygon (" + path + " has none)");
+        for (const Polygon& p : scene->aoi) require_simple(ter, "aoi_file", p);
+    }
+    try {  // first: a release or a structure outside the DEM is then blamed on what it is outside of
+        require_inside_dem(dem, scene->aoi);
+    } catch (const TerrainError& e) {
+        ter.fail(ter.has("aoi") ? "aoi" : "aoi_file", std::string("an area of interest inside the DEM: ") + e.what());
     }
     const double headroom = ter.number_or("headroom", 30.0, 0.0, 1e4, "m", true);
     cfg.domain.outflow = ter.boolean_or("outflow", true);
@@ -214,8 +241,13 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     Section rel = section(root, "release", file, true);
     {
         const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt);
-        if (pick.from_layer) scene->release.area = pick.feature.polygons;
-        else scene->release.area.push_back(read_area(rel, pick, "polygon"));
+        if (pick.from_layer) {
+            at_most_one(rel, "polygon", "file");
+            scene->release.area = pick.feature.polygons;
+            for (const Polygon& p : scene->release.area) require_simple(rel, "file", p);
+        } else {
+            scene->release.area.push_back(read_area(rel, pick, "polygon"));
+        }
         if (scene->release.area.empty()) rel.fail("file", "a feature with a polygon");
         if (rel.has("depth") == rel.has("volume")) rel.fail("depth", "either depth [m] or volume [m3] (one of them)");
         if (rel.has("depth")) scene->release.depth = rel.number("depth", 0.0, 500.0, "m", nullptr, true);
@@ -224,6 +256,28 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         for (const Polygon& p : scene->release.area)
             if (!polygon_within(p, scene->aoi))
                 throw CaseError(file + ": key 'release': the release polygon reaches outside the area of interest");
+    }
+
+    // Before anything grows with 1/dp^2 or 1/dp^3: the column grid, the terrain and release
+    // particles and the maps it would take (flat-ground terrain layers; structures left out).
+    {
+        const double aoi_area = [&] {
+            double a = 0;
+            for (const Polygon& p : scene->aoi) a += p.area();
+            return a;
+        }();
+        double release_volume = scene->release.volume;
+        if (release_volume <= 0)
+            for (const Polygon& p : scene->release.area) release_volume += p.area() * scene->release.depth;
+        const double bbox_area = (aoi_box[2] - aoi_box[0]) * (aoi_box[3] - aoi_box[1]);
+        check_memory(file, dp, [&](double d) {
+            ParticleCounts n;
+            n.grid_cells = bbox_area / (d * d);
+            n.boundary = aoi_area / (d * d) * terrain_layers(2.0 * cfg.numerics.coef_h * d, d, 1.0);
+            n.fluid = release_volume / (d * d * d);
+            n.map_bytes = 16.0 * static_cast<double>(dem.z.size()) + 9.0 * 8.0 * aoi_area / (dem.dx * dem.dy);
+            return n;
+        }, memory_limit_bytes);
     }
 
     // Terrain edits, columns, bodies, terrain particles, release.
@@ -254,7 +308,12 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
                 scene->built.push_back(b);
             }
         }
-        scene->plan = plan_release(scene->columns, scene->release, blocked);
+        try {
+            scene->plan = plan_release(scene->columns, scene->release, blocked);
+        } catch (const TerrainError& e) {  // "release: ..." -> "key 'release': ..."
+            const std::string what = e.what();
+            throw CaseError(file + ": key 'release': " + (what.rfind("release: ", 0) == 0 ? what.substr(9) : what));
+        }
         // A flow fewer than 4 particles deep has no resolved bed friction nor deposit depth
         // (docs/verification.md: the slope study and the convergence study).
         const double layers = static_cast<double>(scene->plan.particles) / std::max<std::size_t>(1, scene->plan.columns);
@@ -272,6 +331,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             zhi = std::max(zhi, static_cast<double>(ps.z[i]));
         }
         scene->boundary_particles = ps.size();
+    } catch (const CaseError&) {
+        throw;
     } catch (const std::runtime_error& e) {
         throw CaseError(file + ": " + e.what());
     }

@@ -9,8 +9,9 @@
 namespace debrisflow {
 
 /// Fills c.terrain, c.solver.domain and the scene's particles; c.solver.dp, h() and rho0 must
-/// be set. Throws CaseError naming the file and key.
-void load_terrain_scene(const toml::table& root, const std::string& file, CaseDefinition& c);
+/// be set. Throws CaseError naming the file and key, also when the particles and columns would
+/// need more than `memory_limit_bytes` (checked before they are allocated; 0: no limit).
+void load_terrain_scene(const toml::table& root, const std::string& file, CaseDefinition& c, double memory_limit_bytes);
 
 /// The boundary particles of a scene (terrain, then the structures' bodies), built again from
 /// its columns and structures: the same particles every time.

@@ -22,7 +22,11 @@ public:
         : t_(t), prefix_(std::move(prefix)), file_(file) {}
 
     bool present() const { return t_ != nullptr; }
-    bool has(const std::string& key) const { return t_ && t_->contains(key); }
+    /// Is the key there? (Asking makes it a known key of the table, for reject_unknown's list.)
+    bool has(const std::string& key) const {
+        known_.insert(key);
+        return t_ && t_->contains(key);
+    }
 
     [[noreturn]] void fail(const std::string& key, const std::string& expected) const {
         throw CaseError(file_ + ": key '" + path(key) + "': expected " + expected);
@@ -97,7 +101,8 @@ public:
             const toml::node& e = *a->get(k);
             if (auto d = e.value_exact<double>()) v[k] = *d;
             else if (auto i = e.value_exact<int64_t>()) v[k] = static_cast<double>(*i);
-            else fail(key, "an array of 3 numbers [" + unit + "], got " + describe(*n));
+            else fail(key, "an array of 3 numbers [" + unit + "], got " + describe(*n) + ": element " + std::to_string(k + 1) +
+                               " is " + type_name(e));
             if (!std::isfinite(v[k])) fail(key, "finite numbers");
         }
         return v;
@@ -128,13 +133,14 @@ public:
         std::vector<Point2> out;
         for (const auto& e : *a) {
             const toml::array* q = e.as_array();
-            if (!q || q->size() != 2) fail(key, what);
+            const std::string point = "; point " + std::to_string(out.size() + 1) + " is " + describe(e);
+            if (!q || q->size() != 2) fail(key, what + point);
             double v[2];
             for (std::size_t k = 0; k < 2; ++k) {
                 if (auto d = q->get(k)->value_exact<double>()) v[k] = *d;
                 else if (auto i = q->get(k)->value_exact<int64_t>()) v[k] = static_cast<double>(*i);
-                else fail(key, what);
-                if (!std::isfinite(v[k])) fail(key, what + " (finite)");
+                else fail(key, what + point);
+                if (!std::isfinite(v[k])) fail(key, what + " (finite)" + point);
             }
             out.push_back({v[0], v[1]});
         }
@@ -163,8 +169,11 @@ public:
         for (const auto& [k, v] : *t_) {
             const std::string key(k.str());
             if (!seen_.count(key)) {
+                // every key this table takes: those read and those asked for (alternatives)
+                std::set<std::string> all = known_;
+                all.insert(seen_.begin(), seen_.end());
                 std::string known;
-                for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
+                for (const auto& s : all) known += (known.empty() ? "" : ", ") + s;
                 throw CaseError(file_ + ": unknown key '" + path(key) + "' (known keys here: " + known + ")");
             }
         }
@@ -194,7 +203,15 @@ private:
     static std::string describe(const toml::node& n) {
         std::ostringstream s;
         if (n.is_string()) s << '"' << *n.value<std::string>() << '"';
-        else if (n.is_table() || n.is_array()) s << type_name(n);
+        else if (n.is_array()) {  // the array itself (shortened) and its length: what is wrong shows
+            std::ostringstream a;
+            a << toml::toml_formatter{*n.as_array(), toml::format_flags::none};
+            std::string t = a.str();
+            for (char& ch : t)
+                if (ch == '\n') ch = ' ';
+            if (t.size() > 80) t = t.substr(0, 77) + "...";
+            s << t << " (" << n.as_array()->size() << (n.as_array()->size() == 1 ? " element)" : " elements)");
+        } else if (n.is_table()) s << type_name(n);
         else n.visit([&](auto&& v) { s << v; });
         return s.str();
     }
@@ -211,6 +228,7 @@ private:
     std::string prefix_;
     const std::string& file_;
     std::set<std::string> seen_;
+    mutable std::set<std::string> known_;
 };
 
 constexpr double kInf = 1e308;

@@ -61,12 +61,16 @@ bool valid_group_name(const std::string& s) {
 
 }  // namespace
 
-MatrixDefinition load_matrix(const std::string& path, const std::vector<std::string>& overrides, bool check_groups) {
+MatrixDefinition load_matrix(const std::string& path, const std::vector<std::string>& overrides, bool check_groups,
+                             double max_memory_bytes) {
     std::ifstream in(path);
     if (!in) throw CaseError(path + ": cannot open the matrix file (missing or unreadable)");
     std::stringstream text;
     text << in.rdbuf();
     toml::table root = parse_toml(text.str(), path);
+    if (!root.contains("matrix") && (root.contains("numerics") || root.contains("material") || root.contains("terrain")))
+        throw CaseError(path + ": is a scenario (case) file, not a matrix file (it has no [matrix] table): run it with "
+                               "`debrisflow run " + path + " --out DIR`, or give `matrix` a file whose [matrix] base names it");
     for (const auto& [k, v] : root) {
         const std::string key(k.str());
         if (key != "matrix" && key != "subsets" && key != "group" && key != "sweep")
@@ -75,6 +79,7 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
     MatrixDefinition m;
     m.source = path;
     m.overrides = overrides;
+    m.max_memory_bytes = max_memory_bytes;
     Section mat = section(root, "matrix", path, true);
     m.name = mat.string_or("name", fs::path(path).stem().string(), {});
     m.base = resolve(path, mat.string_or("base", "", {}));
@@ -206,7 +211,7 @@ CaseDefinition group_case(const MatrixDefinition& m, const MatrixGroup& g) {
         if (std::find(g.structures.begin(), g.structures.end(), s) == g.structures.end()) without.push_back(s);
     std::vector<std::string> overrides = m.overrides;
     overrides.insert(overrides.end(), g.overrides.begin(), g.overrides.end());
-    CaseDefinition c = load_case(m.base, overrides, &without);
+    CaseDefinition c = load_case(m.base, overrides, &without, m.max_memory_bytes);
     c.name = m.name + "/" + g.name;
     // every structure the group keeps is one the base scenario defines (a structure every group
     // names is never dropped, so the drop does not check it)

@@ -180,6 +180,10 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
                 args.push_back("--set");
                 args.push_back(s);
             }
+            if (m.max_memory_bytes > 0) {
+                args.push_back("--max-memory");
+                args.push_back(std::to_string(static_cast<long long>(m.max_memory_bytes)));
+            }
             std::vector<char*> argv;
             for (auto& a : args) argv.push_back(a.data());
             argv.push_back(nullptr);
@@ -312,6 +316,7 @@ std::string emit_slurm(const MatrixDefinition& m, const std::string& out_dir, co
       << "exec " << shell_quote(exe) << " matrix " << shell_quote(fs::absolute(m.source).string()) << " --out "
       << shell_quote(fs::absolute(out_dir).string()) << " --group \"${GROUPS_[$SLURM_ARRAY_TASK_ID]}\" --threads \"$OMP_NUM_THREADS\"";
     for (const auto& o : m.overrides) s << " --set " << shell_quote(o);
+    if (m.max_memory_bytes > 0) s << " --max-memory " << static_cast<long long>(m.max_memory_bytes);
     s << "\n";
     const std::string path = (fs::path(out_dir) / "slurm.sh").string();
     write_file_atomic(path, s.str());

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -229,6 +231,20 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (stored != computed || file.peek() != std::char_traits<char>::eof())
         throw std::runtime_error(path + ": checksum mismatch: the checkpoint is corrupt (changed bytes or a partial write); "
                                  "run without --resume to start again");
+    // A run writes only finite states (a step that goes non-finite ends it as unstable before
+    // any checkpoint): a NaN here is a damaged file, not an unstable run.
+    std::string bad;
+    c.particles.for_each_field([&](const FieldInfo& f, const auto& a) {
+        if constexpr (std::is_floating_point_v<std::decay_t<decltype(a[0])>>)
+            for (std::size_t i = 0; i < a.size() && bad.empty(); ++i)
+                if (!std::isfinite(a[i])) bad = std::string(f.name) + " of particle " + std::to_string(i) + " (id " + std::to_string(c.particles.id[i]) + ")";
+    });
+    for (const auto& [pid, rho] : c.boundary_density)
+        if (bad.empty() && !std::isfinite(rho)) bad = "the density of boundary particle " + std::to_string(pid);
+    if (bad.empty() && !(std::isfinite(c.time) && c.time >= 0)) bad = "the time";
+    if (!bad.empty())
+        throw std::runtime_error(path + ": the checkpoint holds a non-finite value (" + bad + "), which no run writes: the file is "
+                                 "damaged or not from this program; run without --resume to start again");
     return c;
 }
 

@@ -108,27 +108,6 @@ ParticleSet with_fluid_of(ParticleSet built, const ParticleSet& fluid) {
 
 }  // namespace
 
-MemoryEstimate estimate_memory(const CaseDefinition& c, std::size_t fluid, std::size_t boundary) {
-    // Measured with `debrisflow bench` (2026-12-16): the static boundary store holds 37 bytes
-    // per boundary particle (fields and grid); a step works on the fluid and copies of the
-    // boundary within reach of it (1.3 x the fluid on terrain, at most every boundary particle)
-    // at 175 bytes each (fields, work arrays, grids); the particles as built take 43 bytes each
-    // until the solver has them; maps take 9 doubles per cell (6 maps, 3 per-sample scratches).
-    MemoryEstimate m;
-    m.fluid = fluid;
-    m.boundary = boundary;
-    const double copies = std::min(double(boundary), 1.5 * double(fluid));
-    double rasters = 0, maps = 0;
-    if (c.terrain) {
-        rasters = 8.0 * (c.terrain->dem.z.size() + c.terrain->edited.z.size()) + 16.0 * c.terrain->columns.ground.size();
-        maps = 9.0 * 8.0 * static_cast<double>(c.terrain->columns.ground.size()) * c.solver.dp * c.solver.dp /
-               (c.terrain->edited.dx * c.terrain->edited.dy);
-    }
-    m.run_bytes = 37.0 * double(boundary) + 175.0 * (double(fluid) + copies) + rasters + maps;
-    m.setup_peak_bytes = m.run_bytes + 43.0 * double(boundary + fluid) + 12.0 * double(boundary);
-    return m;
-}
-
 void describe_scene(const CaseDefinition& c, std::ostream& out) {
     if (!c.terrain) return;
     const TerrainScene& t = *c.terrain;
@@ -188,17 +167,18 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         for (const auto& w : build_warnings) std::cerr << "  warning: " << w << "\n";
         if (resuming) std::cerr << "  resuming from " << checkpoint_path << " at t = " << start.time << " s\n";
     }
-    if (c.terrain && !resuming) {  // the edited terrain and the structures, for QGIS
+    RunMonitors monitors(c.monitor_context(), start.particles);  // the faces of the bodies from every particle
+    Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
+    solver.set_clock(start.time, start.steps);
+    solver.set_outflow_mass(start.outflow_mass);
+    if (c.terrain && !resuming) {  // the edited terrain and the structures, for QGIS (once the solver has
+        // accepted the case: a case it refuses leaves no file behind)
         write_geotiff((fs::path(opt.out_dir) / kTerrainEditedFile).string(), c.terrain->edited, "edited terrain elevation [m]");
         std::vector<std::pair<std::string, Polygon>> fp;
         for (const auto& b : c.terrain->built) fp.emplace_back(b.name, b.footprint);
         for (const auto& p : c.terrain->release.area) fp.emplace_back("release", p);
         write_polygons((fs::path(opt.out_dir) / kStructuresFile).string(), fp, c.terrain->dem.crs_wkt, "structures");
     }
-    RunMonitors monitors(c.monitor_context(), start.particles);  // the faces of the bodies from every particle
-    Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
-    solver.set_clock(start.time, start.steps);
-    solver.set_outflow_mass(start.outflow_mass);
     if (resuming) {
         try {
             solver.boundary().apply_densities(start.boundary_density);

@@ -65,12 +65,15 @@ struct CaseDefinition {
 /// TOML value (e.g. "numerics.dp=0.01"), applied before validation, so they are checked too.
 /// `without` (scenario matrices): leave out these [[check_dam]], [[platform]] and [[basin]]
 /// entries (by name; an unknown name is an error) and the pressure points on them.
+/// `max_memory_bytes` (0: the memory available): the particle counts and the memory are
+/// estimated before anything large is allocated, and a case above the limit is a CaseError
+/// naming dp, the estimate and the dp that fits (memory_limit.hpp).
 CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides = {},
-                         const std::vector<std::string>* without = nullptr);
+                         const std::vector<std::string>* without = nullptr, double max_memory_bytes = 0);
 /// Same, from TOML text (`source` names it in messages and anchors relative paths).
 CaseDefinition parse_case(const std::string& text, const std::string& source,
                           const std::vector<std::string>& overrides = {},
-                          const std::vector<std::string>* without = nullptr);
+                          const std::vector<std::string>* without = nullptr, double max_memory_bytes = 0);
 
 /// Builds the particles (walls first, fluid on free lattice points).
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings = nullptr);

@@ -37,6 +37,7 @@ struct MatrixDefinition {
     std::string baseline;   // group the others are compared with
     std::vector<RankKey> rank;  // empty: the default (protected zone, then the last section's Qm)
     std::vector<std::string> overrides;  // applied to every group (command line --set)
+    double max_memory_bytes = 0;  // each group's memory limit (0: the memory available when it loads)
 };
 
 /// All subsets of `candidates` in docs/model.md's order: by size, then lexicographically by position.
@@ -45,7 +46,7 @@ std::vector<MatrixGroup> subset_groups(const std::vector<std::string>& candidate
 /// Parses a matrix file; errors (CaseError) name the file and key. Every group's scenario is
 /// loaded once to check it.
 MatrixDefinition load_matrix(const std::string& path, const std::vector<std::string>& overrides = {},
-                             bool check_groups = true);
+                             bool check_groups = true, double max_memory_bytes = 0);
 
 /// The scenario of one group.
 CaseDefinition group_case(const MatrixDefinition& m, const MatrixGroup& g);

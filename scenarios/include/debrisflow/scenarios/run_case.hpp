@@ -7,6 +7,7 @@
 #include <string>
 
 #include "debrisflow/scenarios/case_file.hpp"
+#include "debrisflow/scenarios/memory_limit.hpp"
 
 namespace debrisflow {
 
@@ -33,15 +34,6 @@ struct RunResult {
     std::size_t fluid_particles = 0, boundary_particles = 0;
     double mass_start = 0.0, mass_end = 0.0;
 };
-
-/// The memory a run of a case needs, estimated from its particle counts and map cells (the
-/// constants are measured, docs/performance.md "Memory").
-struct MemoryEstimate {
-    std::size_t fluid = 0, boundary = 0;
-    double run_bytes = 0;         // while it runs
-    double setup_peak_bytes = 0;  // while the particles are built and handed to the solver
-};
-MemoryEstimate estimate_memory(const CaseDefinition& c, std::size_t fluid, std::size_t boundary);
 
 /// Prints what a terrain case builds (particle counts, release volumes, structures, warnings).
 void describe_scene(const CaseDefinition& c, std::ostream& out);

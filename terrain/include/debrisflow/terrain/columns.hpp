@@ -40,6 +40,10 @@ struct ColumnGrid {
     std::size_t active_columns() const;
 };
 
+/// Throws TerrainError, naming both extents, when the area of interest reaches beyond the DEM
+/// (with a hint when its coordinates look like longitude/latitude on a DEM in metres).
+void require_inside_dem(const Raster& dem, const std::vector<Polygon>& aoi);
+
 /// Columns of the area of interest (the union of `aoi`) over a DEM in the same CRS. Throws
 /// TerrainError if the area reaches beyond the DEM or holds a nodata cell (naming the cell).
 ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, double dp);

@@ -28,6 +28,10 @@ double signed_area(const Ring& ring);
 bool contains_any(const std::vector<Polygon>& polygons, double x, double y);
 /// The bounding box of several polygons (xmin, ymin, xmax, ymax).
 std::array<double, 4> bbox_of(const std::vector<Polygon>& polygons);
+/// Does the ring cross or touch itself (edges that are not neighbours meet, or neighbours fold
+/// back onto each other)? `at`: a point where it does. A self-intersecting area has no
+/// well-defined inside (the even-odd rule gives a bow tie two triangles, a loop a hole).
+bool ring_self_intersection(const Ring& ring, Point2& at);
 /// An axis-aligned rectangle as a polygon.
 Polygon rectangle(double xmin, double ymin, double xmax, double ymax);
 
