@@ -17,7 +17,7 @@
 
 #include "debrisflow/core/parallel.hpp"
 #include "debrisflow/core/solver.hpp"
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/scenarios/case_file.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/synthetic_catchment.hpp"

@@ -17,7 +17,7 @@
 #include "debrisflow/scenarios/exit_codes.hpp"
 #include "version_info.hpp"
 #include "debrisflow/scenarios/matrix_run.hpp"
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/report.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
@@ -327,6 +327,9 @@ int main(int argc, char** argv) {
                 debrisflow::write_file_atomic(json_path, j.dump(2) + "\n");
             }
         }
+    } catch (const debrisflow::WriteError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return debrisflow::exit_code::kWriteFailed;
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << "\n";
         return debrisflow::exit_code::kError;

@@ -1,5 +1,6 @@
 # The SPH engine: Eigen and OpenMP only.
 add_library(debrisflow_core
+  src/atomic_file.cpp
   src/density_diffusion.cpp
   src/hydrostatic_start.cpp
   src/kernel.cpp

@@ -12,7 +12,6 @@ add_library(debrisflow_reporting
   src/monitors/design_loads.cpp
   src/monitors/hydrograph.cpp
   src/monitors/monitors.cpp
-  src/files/atomic_file.cpp
   src/files/comparison.cpp
   src/files/results_hdf5.cpp
   src/files/run_files.cpp

@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(GDAL REQUIRED)
 include(GoogleTest)
+# per-test limit [s]; the sanitizer build (scripts/sanitize.sh) raises it: its tests run 10-50x slower
+set(DEBRISFLOW_TEST_TIMEOUT 600 CACHE STRING "ctest timeout of each test [s]")
 
 # debrisflow_test(name label LIBS lib... SOURCES src...): each test links only the libraries it
 # tests (and what they bring).
@@ -10,7 +12,7 @@ function(debrisflow_test name label)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE DEBRISFLOW_SAMPLES="${PROJECT_SOURCE_DIR}/data-samples")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${DEBRISFLOW_TEST_TIMEOUT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # core: label unit-core (ctest -L is a regular expression: -L unit selects these too, -L core only

@@ -3,7 +3,9 @@
 // end at a tiny resolution, one writer per folder and groups that end with their matrix.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "debrisflow/reporting/run_files.hpp"
+#include "debrisflow/scenarios/exit_codes.hpp"
 #include "debrisflow/scenarios/folder_lock.hpp"
 #include "debrisflow/scenarios/matrix.hpp"
 #include "debrisflow/scenarios/matrix_run.hpp"
@@ -350,4 +353,34 @@ TEST(Matrix, FlumeC0toC7RunsEndToEnd) {
     EXPECT_TRUE(fs::exists(out + "/comparison.csv"));
     EXPECT_TRUE(fs::exists(out + "/report/matrix.html"));
     EXPECT_TRUE(fs::exists(out + "/differences/C3_minus_C0_deposit_depth.tif"));
+}
+
+// The command line's exit codes and one-line messages for a full disk, a case above the
+// memory limit, a bad --max-memory and a scenario given to `matrix` (exit_codes.hpp).
+TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
+    const std::string dir = temp_dir("cli_exit_codes");
+    const std::string one_dam = test::sample("catchment/one_dam.toml");
+    auto run = [&](const std::string& args, std::string& output) {
+        const std::string log = dir + "/out.log";
+        const int status = std::system(("trap '' XFSZ; " + args + " > " + log + " 2>&1").c_str());
+        std::ifstream in(log);
+        output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status;
+    };
+    const std::string exe = DEBRISFLOW_EXE;
+    std::string out;
+    // a disk that fills (here a 100 KiB file-size limit) at the first large file
+    EXPECT_EQ(run("ulimit -f 100; " + exe + " run " + one_dam + " --out " + dir + "/full --quiet --set numerics.dp=2.0 "
+                  "--set output.end_time=0.5", out), exit_code::kWriteFailed) << out;
+    EXPECT_NE(out.find("cannot write (File too large"), std::string::npos) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;  // one line, no library error stack
+    // a case above --max-memory
+    EXPECT_EQ(run(exe + " check " + one_dam + " --set numerics.dp=0.2 --max-memory 64M", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("key 'numerics.dp': at dp = 0.2 m"), std::string::npos) << out;
+    EXPECT_NE(out.find("above the limit of 64 MiB"), std::string::npos) << out;
+    EXPECT_EQ(run(exe + " check " + one_dam + " --max-memory 12X", out), exit_code::kUsage) << out;
+    // a scenario given to matrix
+    EXPECT_EQ(run(exe + " matrix " + one_dam + " --out " + dir + "/m", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("is a scenario (case) file, not a matrix file"), std::string::npos) << out;
+    fs::remove_all(dir);
 }

@@ -3,13 +3,22 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <sys/resource.h>
+
+#include "debrisflow/core/atomic_file.hpp"
+#include "debrisflow/reporting/plot.hpp"
+#include "debrisflow/reporting/results_hdf5.hpp"
+#include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/vector_io.hpp"
 #include "debrisflow/scenarios/checkpoint.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
 #include "debrisflow/reporting/run_summary.hpp"
@@ -351,4 +360,138 @@ TEST(ParticleFields, AnAddedFieldIsCarriedEverywhere) {
     more.add(0, 0, 0, 1, 1000, Kind::Fluid, 0);
     EXPECT_EQ(more.field("tracer")->size(), more.size());
     EXPECT_EQ(more.field("tracer")->back(), Real(0));
+}
+
+namespace {
+// The file-size limit of this process (RLIMIT_FSIZE, SIGXFSZ ignored) for a scope: every write
+// past it fails (EFBIG) as every write fails on a full disk (ENOSPC): the fault injected.
+struct FileSizeLimit {
+    rlimit old{};
+    explicit FileSizeLimit(rlim_t bytes) {
+        std::signal(SIGXFSZ, SIG_IGN);
+        getrlimit(RLIMIT_FSIZE, &old);
+        rlimit l = old;
+        l.rlim_cur = bytes;
+        setrlimit(RLIMIT_FSIZE, &l);
+    }
+    ~FileSizeLimit() { setrlimit(RLIMIT_FSIZE, &old); }
+};
+
+// The files under dir whose names hold ".tmp" or ".pub" (what a writer left behind).
+std::vector<std::string> leftovers(const std::string& dir) {
+    std::vector<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        const std::string n = e.path().filename().string();
+        if (n.find(".tmp") != std::string::npos || n.find(".pub") != std::string::npos) out.push_back(e.path().string());
+    }
+    return out;
+}
+}  // namespace
+
+// Every writer on a full disk (a write limit of 1 KiB): a WriteError naming the file and the
+// reason, no temporary file left, and what was under the name before is still there, whole.
+TEST(FullDisk, EveryWriterFailsCleanlyAndKeepsThePreviousFile) {
+    const std::string dir = (fs::temp_directory_path() / "debrisflow_full_disk_writers").string();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    Raster r;
+    r.nx = r.ny = 200;
+    r.x0 = 600000;
+    r.y0 = 5100200;
+    r.dx = r.dy = 1;
+    r.crs_wkt = crs_wkt_from("EPSG:32632", "test");
+    r.z.resize(200 * 200);
+    for (std::size_t i = 0; i < r.z.size(); ++i) r.z[i] = std::sin(0.001 * double(i * i % 7919));
+    std::vector<std::pair<std::string, Polygon>> polys;
+    for (int k = 0; k < 50; ++k) polys.emplace_back("p" + std::to_string(k), rectangle(600000 + k, 5100000, 600000.5 + k, 5100010));
+    Series s{"sections", {"time_s", "q_m3s"}, {}};
+    for (int k = 0; k < 2000; ++k) s.rows.push_back({0.1 * k, std::cos(0.1 * k)});
+    ParticleSet ps;
+    for (int k = 0; k < 2000; ++k) ps.add(0.01 * k, 0.5, std::sin(0.1 * k), 1.0, 1000.0, Kind::Fluid, 0);
+    Checkpoint ck;
+    ck.particles = ps;
+    const std::string big(64 * 1024, 'x');
+
+    const std::vector<std::pair<std::string, std::function<void(const std::string&)>>> writers = {
+        {"text.csv", [&](const std::string& p) { write_file_atomic(p, big); }},
+        {"stream.csv", [&](const std::string& p) {
+             AtomicTextFile f(p);
+             for (int k = 0; k < 64; ++k) f.stream() << big.substr(0, 1024) << "\n";
+             f.commit();
+         }},
+        {"map.tif", [&](const std::string& p) { write_map_geotiff(p, r, MapStyle{"test", "m", {}}); }},
+        {"polygons.gpkg", [&](const std::string& p) { write_polygons(p, polys, r.crs_wkt, "test"); }},
+        {"polygons.geojson", [&](const std::string& p) { write_polygons(p, polys, r.crs_wkt, "test"); }},
+        {"run.h5", [&](const std::string& p) { write_run_hdf5(p, {s}, {{"depth", r}}, "{}"); }},
+        {"particles.vtp", [&](const std::string& p) { write_particles_vtp(p, ps, {}); }},
+        {"checkpoint.bin", [&](const std::string& p) { write_checkpoint(p, ck); }},
+        {"chart.png", [&](const std::string& p) {
+             Chart c;
+             c.title = "test";
+             c.curves.push_back(Curve{"q", s.column(0), s.column(1)});
+             render_chart(p, c);
+         }},
+    };
+    for (const auto& [name, write] : writers) {
+        const std::string path = dir + "/" + name;
+        write_file_atomic(path, "the previous version");
+        try {
+            const FileSizeLimit full(1024);
+            write(path);
+            ADD_FAILURE() << name << ": written past a 1 KiB limit";
+        } catch (const WriteError& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find(path + ": cannot write (File too large"), std::string::npos) << name << ": " << m;
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << name << ": not a WriteError: " << e.what();
+        }
+        std::ifstream in(path);
+        std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        EXPECT_EQ(kept, "the previous version") << name;
+        // and without the limit each writer does write
+        write(path);
+        EXPECT_GT(fs::file_size(path), 1024u) << name;
+    }
+    EXPECT_EQ(leftovers(dir), std::vector<std::string>{});
+    fs::remove_all(dir);
+}
+
+// A run whose disk fills (write limits that stop it at the start, at its first snapshot of the
+// boundary, at its first checkpoint) ends with a WriteError, leaves no temporary and no partial
+// file, and once the space is back the same command with --resume gives the uninterrupted run's
+// result, bit for bit.
+TEST(FullDisk, ARunThatFillsTheDiskStopsCleanlyAndResumesToTheSameResult) {
+    CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
+                                 {"numerics.dp=2.0", "output.end_time=1.0", "output.interval=0.5"});
+    const fs::path tmp = fs::temp_directory_path();
+    const std::string whole = (tmp / "debrisflow_full_whole").string();
+    fs::remove_all(whole);
+    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
+    const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin");
+    for (rlim_t limit : {100u * 1024, 1000u * 1024, 2000u * 1024}) {
+        const std::string dir = (tmp / ("debrisflow_full_" + std::to_string(limit))).string();
+        fs::remove_all(dir);
+        try {
+            const FileSizeLimit full(limit);
+            run_case(c, test::quiet(dir));
+            ADD_FAILURE() << limit << ": the run ended without a write error";
+        } catch (const WriteError& e) {
+            EXPECT_NE(std::string(e.what()).find("no partial file is left"), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(leftovers(dir), std::vector<std::string>{}) << limit;
+        for (const auto& e : fs::recursive_directory_iterator(dir))
+            if (e.is_regular_file() && e.path().filename() != ".lock") EXPECT_GT(fs::file_size(e.path()), 0u) << e.path();
+        const RunResult resumed = run_case(c, test::quiet(dir, true));
+        ASSERT_TRUE(resumed.ok) << limit << ": " << resumed.error;
+        expect_same_state(a, read_checkpoint(dir + "/checkpoint.bin"));
+        const auto da = read_hdf5_dataset(whole + "/run.h5", "/maps/max_depth"), db = read_hdf5_dataset(dir + "/run.h5", "/maps/max_depth");
+        ASSERT_EQ(da.size(), db.size());
+        std::size_t wet = 0;
+        for (std::size_t k = 0; k < da.size(); ++k) {
+            wet += da[k] > 0;
+            if (!(std::isnan(da[k]) && std::isnan(db[k]))) ASSERT_EQ(da[k], db[k]) << "cell " << k;  // NaN: dry in both
+        }
+        EXPECT_GT(wet, 10u);
+        fs::remove_all(dir);
+    }
 }

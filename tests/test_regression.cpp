@@ -23,7 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "debrisflow/core/simd.hpp"
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/run_summary.hpp"
 #include "test_support.hpp"
 

@@ -1,5 +1,7 @@
 #include "debrisflow/terrain/raster_io.hpp"
 
+#include "vsimem_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -20,11 +22,6 @@
 namespace debrisflow {
 
 namespace {
-
-std::string last_gdal_error() {
-    const char* m = CPLGetLastErrorMsg();
-    return m && *m ? std::string(" (GDAL: ") + m + ")" : std::string();
-}
 
 struct DatasetCloser {
     void operator()(GDALDataset* d) const { GDALClose(d); }
@@ -213,19 +210,16 @@ void write_map_geotiff(const std::string& path, const Raster& r, const MapStyle&
         err = band->RasterIO(GF_Write, 0, 0, r.nx, r.ny, buf.data(), r.nx, r.ny, GDT_Float32, 0, 0);
     }
     if (err != CE_None) throw TerrainError(path + ": cannot prepare the map" + last_gdal_error());
-    const std::string tmp = path + ".tmp.tif";
+    const VsiMemFile mem_file(".tif");
     char** opts = nullptr;
     opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
     opts = CSLSetNameValue(opts, "RESAMPLING", classes ? "NEAREST" : "AVERAGE");
     opts = CSLSetNameValue(opts, "BLOCKSIZE", "256");
-    DatasetPtr out(cog->CreateCopy(tmp.c_str(), ds.get(), FALSE, opts, nullptr, nullptr));
+    DatasetPtr out(cog->CreateCopy(mem_file.name().c_str(), ds.get(), FALSE, opts, nullptr, nullptr));
     CSLDestroy(opts);
-    if (!out) {
-        std::remove(tmp.c_str());
-        throw TerrainError(path + ": cannot write the GeoTIFF (disk full?)" + last_gdal_error());
-    }
-    out.reset();  // closed (and flushed) before the rename
-    std::filesystem::rename(tmp, path);
+    if (!out) throw TerrainError(path + ": cannot make the GeoTIFF" + last_gdal_error());
+    out.reset();  // closed (and flushed) before its bytes are taken
+    mem_file.save(path);
 }
 
 }  // namespace debrisflow

@@ -13,6 +13,7 @@
 
 #include "debrisflow/terrain/raster.hpp"
 #include "gdal_init.hpp"
+#include "vsimem_file.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 
 namespace debrisflow {
@@ -131,31 +132,27 @@ public:
         const char* driver = ext == ".gpkg" ? "GPKG" : "GeoJSON";
         GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver);
         if (!drv) throw TerrainError(std::string("GDAL has no ") + driver + " driver");
-        tmp_ = path + ".tmp" + ext;
-        std::filesystem::remove(tmp_);
-        ds_.reset(drv->Create(tmp_.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
-        if (!ds_) throw TerrainError(path + ": cannot create the vector file");
+        mem_ = std::make_unique<VsiMemFile>(ext);
+        ds_.reset(drv->Create(mem_->name().c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+        if (!ds_) throw TerrainError(path + ": cannot create the vector file" + last_gdal_error());
         OGRSpatialReference srs;
         if (!wkt.empty()) srs.importFromWkt(wkt.c_str());
         srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
         layer_ = ds_->CreateLayer(layer_name.c_str(), wkt.empty() ? nullptr : &srs, wkbPolygon, nullptr);
         if (!layer_) throw TerrainError(path + ": cannot create the layer");
     }
-    ~VectorOut() {
-        if (ds_) {
-            ds_.reset();
-            std::filesystem::remove(tmp_);
-        }
-    }
     OGRLayer* layer() { return layer_; }
     const std::string& path() const { return path_; }
     void commit() {
-        ds_.reset();
-        std::filesystem::rename(tmp_, path_);
+        CPLErrorReset();
+        GDALClose(ds_.release());  // the driver's last writes, in memory (GDAL 3.6's close returns nothing)
+        if (CPLGetLastErrorType() >= CE_Failure) throw TerrainError(path_ + ": cannot finish the vector file" + last_gdal_error());
+        mem_->save(path_);
     }
 
 private:
-    std::string path_, tmp_;
+    std::string path_;
+    std::unique_ptr<VsiMemFile> mem_;  // outlives ds_ (declared first, destroyed last)
     std::unique_ptr<GDALDataset, DatasetCloser> ds_;
     OGRLayer* layer_ = nullptr;
 };

@@ -1,9 +1,12 @@
 #include "debrisflow/reporting/results_hdf5.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
 #include <hdf5.h>
+
+#include "debrisflow/core/atomic_file.hpp"
 
 namespace debrisflow {
 
@@ -21,9 +24,18 @@ struct H5Handle {
     H5Handle& operator=(const H5Handle&) = delete;
 };
 
+// A dataset of doubles, deflate-compressed in chunks (a chunk: the whole of a series, up to 256
+// rows of a map).
 void write_dataset(hid_t parent, const std::string& name, const std::vector<double>& v, const std::vector<hsize_t>& dims) {
     H5Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose, "create a dataspace");
-    H5Handle set(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    H5Handle props(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create dataset properties");
+    if (!v.empty()) {
+        std::vector<hsize_t> chunk = dims;
+        if (chunk.size() == 2) chunk[0] = std::min<hsize_t>(chunk[0], 256);
+        H5Pset_chunk(props.id, static_cast<int>(chunk.size()), chunk.data());
+        H5Pset_deflate(props.id, 4);
+    }
+    H5Handle set(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, props.id, H5P_DEFAULT),
                  H5Dclose, "create dataset " + name);
     if (H5Dwrite(set.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
         throw std::runtime_error("HDF5: cannot write dataset " + name);
@@ -38,14 +50,30 @@ void write_string_attribute(hid_t obj, const std::string& name, const std::strin
     H5Awrite(attr.id, type.id, text.empty() ? "" : text.c_str());
 }
 
+// HDF5's automatic error stacks off while the writer runs (its failures become one message).
+struct QuietHdf5 {
+    H5E_auto2_t func = nullptr;
+    void* data = nullptr;
+    QuietHdf5() {
+        H5Eget_auto2(H5E_DEFAULT, &func, &data);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
+
 }  // namespace
 
 void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
                     const std::vector<std::pair<std::string, Raster>>& maps, const std::string& summary_json) {
-    const std::string tmp = path + ".tmp";
-    std::filesystem::remove(tmp);
+    // The file is built in memory (the core driver, no backing store) and put on disk by the one
+    // atomic writer: HDF5 never writes to the disk itself, so a full disk cannot leave it with a
+    // half-closed file (which crashed the library at exit) nor a broken run.h5.
+    const QuietHdf5 quiet;
+    std::string image;
     {
-        H5Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create " + tmp);
+        H5Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access properties");
+        if (H5Pset_fapl_core(fapl.id, 1 << 20, 0) < 0) throw std::runtime_error("HDF5: cannot select the in-memory driver");
+        H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id), H5Fclose, "create " + path + " in memory");
         H5Handle root(H5Gopen2(file.id, "/", H5P_DEFAULT), H5Gclose, "open /");
         write_string_attribute(root.id, "summary", summary_json);
         H5Handle sg(H5Gcreate2(file.id, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "create /series");
@@ -67,11 +95,18 @@ void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
             H5Awrite(attr.id, H5T_NATIVE_DOUBLE, gt);
             write_string_attribute(set.id, "crs_wkt", r.crs_wkt);
         }
+        if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot finish " + path);
+        const ssize_t n = H5Fget_file_image(file.id, nullptr, 0);
+        if (n <= 0) throw std::runtime_error("HDF5: cannot take the image of " + path);
+        image.resize(static_cast<std::size_t>(n));
+        if (H5Fget_file_image(file.id, image.data(), image.size()) != n)
+            throw std::runtime_error("HDF5: cannot take the image of " + path);
     }
-    std::filesystem::rename(tmp, path);
+    write_file_atomic(path, image);
 }
 
 std::vector<double> read_hdf5_dataset(const std::string& path, const std::string& dataset) {
+    const QuietHdf5 quiet;
     H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
     H5Handle set(H5Dopen2(file.id, dataset.c_str(), H5P_DEFAULT), H5Dclose, "open " + dataset + " in " + path);
     H5Handle space(H5Dget_space(set.id), H5Sclose, "read the dataspace of " + dataset);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/results_hdf5.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/vector_io.hpp"

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 
 namespace debrisflow {
 

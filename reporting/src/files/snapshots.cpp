@@ -18,7 +18,7 @@
 #include <vtkUnsignedShortArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 
 namespace debrisflow {
 
@@ -92,18 +92,15 @@ void write_particles_vtp(const std::string& path, const ParticleSet& ps, const s
     poly->SetPoints(points);
     poly->SetVerts(verts);
 
-    const std::string tmp = path + ".tmp";
+    // to memory, then to disk by the one atomic writer: VTK's own file output crashes when a
+    // write fails (vtkXMLUnstructuredDataWriter::DeletePositionArrays on a full disk)
     vtkNew<vtkXMLPolyDataWriter> w;
-    w->SetFileName(tmp.c_str());
+    w->SetWriteToOutputString(true);
     w->SetInputData(poly);
     w->SetDataModeToBinary();
     w->SetCompressorTypeToZLib();
-    if (w->Write() != 1) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw std::runtime_error(path + ": VTK writer failed");
-    }
-    fs::rename(tmp, path);
+    if (w->Write() != 1) throw std::runtime_error(path + ": the VTK writer failed");
+    write_file_atomic(path, w->GetOutputString());
 }
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries,

@@ -1,5 +1,7 @@
 #include "debrisflow/reporting/plot.hpp"
 
+#include "debrisflow/core/atomic_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,11 +27,16 @@ struct ContextCloser {
 using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceCloser>;
 using ContextPtr = std::unique_ptr<cairo_t, ContextCloser>;
 
+// The PNG encoded to memory, then put on disk by the one atomic writer.
 void write_png(cairo_surface_t* s, const std::string& path) {
-    const std::string tmp = path + ".tmp.png";
-    if (cairo_surface_write_to_png(s, tmp.c_str()) != CAIRO_STATUS_SUCCESS)
-        throw std::runtime_error(path + ": cannot write the PNG");
-    std::filesystem::rename(tmp, path);
+    std::string bytes;
+    const auto append = [](void* out, const unsigned char* data, unsigned int n) {
+        static_cast<std::string*>(out)->append(reinterpret_cast<const char*>(data), n);
+        return CAIRO_STATUS_SUCCESS;
+    };
+    if (cairo_surface_write_to_png_stream(s, append, &bytes) != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error(path + ": cannot encode the PNG");
+    write_file_atomic(path, bytes);
 }
 
 void colour(cairo_t* c, const Rgb& k, double alpha = 1.0) { cairo_set_source_rgba(c, k.r, k.g, k.b, alpha); }

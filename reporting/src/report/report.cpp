@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/plot.hpp"
 #include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/terrain/raster_io.hpp"

@@ -23,7 +23,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/report.hpp"
 #include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/terrain/raster_io.hpp"

@@ -1,6 +1,7 @@
 #include "debrisflow/scenarios/checkpoint.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/core/rheology.hpp"
 
 namespace debrisflow {
@@ -122,7 +124,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     const std::string tmp = path + ".tmp";
     {
         std::ofstream file(tmp, std::ios::binary);
-        if (!file) throw std::runtime_error(tmp + ": cannot open for writing");
+        if (!file) throw WriteError(write_failure(path, errno));
         file.write(kMagic, sizeof kMagic);
         HashedOut o{file, {}};
         put(o, c.time);
@@ -159,8 +161,9 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         file.write(reinterpret_cast<const char*>(&sum), sizeof sum);
         file.close();  // the last buffered bytes are written (and checked) before the rename
         if (file.fail()) {
+            const int err = errno;
             std::filesystem::remove(tmp);
-            throw std::runtime_error(tmp + ": write failed (disk full?); the previous checkpoint is kept");
+            throw WriteError(write_failure(path, err) + "; the previous checkpoint is kept");
         }
     }
     std::filesystem::rename(tmp, path);

@@ -21,7 +21,7 @@
 #include "debrisflow/reporting/monitors.hpp"
 #include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/reporting/run_summary.hpp"
-#include "debrisflow/reporting/atomic_file.hpp"
+#include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/snapshots.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
