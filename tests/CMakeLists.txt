@@ -29,7 +29,7 @@ debrisflow_test(test_structures unit LIBS debrisflow_structures SOURCES test_str
 # scenarios (case files, runs) and reporting
 debrisflow_test(test_case_file unit LIBS debrisflow_scenarios SOURCES test_case_file.cpp)
 debrisflow_test(test_run_watch unit LIBS debrisflow_scenarios SOURCES test_run_watch.cpp)
-debrisflow_test(test_terrain_case unit LIBS debrisflow_scenarios SOURCES test_terrain_case.cpp)
+debrisflow_test(test_terrain_case unit LIBS debrisflow_scenarios GDAL::GDAL SOURCES test_terrain_case.cpp)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)  # the resume test reads snapshots back
 debrisflow_test(test_outputs unit LIBS debrisflow_scenarios VTK::CommonCore VTK::CommonDataModel VTK::IOXML SOURCES test_outputs.cpp)
 debrisflow_test(test_dam_break verification LIBS debrisflow_scenarios SOURCES test_dam_break.cpp)

@@ -3,7 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
+#include <iostream>
+#include <memory>
 #include <string>
+
+#include <ogr_spatialref.h>
 
 #include "debrisflow/scenarios/case_file.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
@@ -147,4 +152,99 @@ TEST(TerrainCase, ARunTheSolverRefusesLeavesNoFiles) {
     for (const auto& e : std::filesystem::recursive_directory_iterator(out))
         if (e.is_regular_file() && e.path().filename() != ".lock") ++files;
     EXPECT_EQ(files, 0u);
+}
+
+namespace {
+// A depth raster (1 m cells, EPSG:32632 like the catchment DEM) holding a paraboloid mound of
+// depth h0 (1 - r^2 / R^2) centred at (600055, 5100150): volume pi R^2 h0 / 2.
+// In another CRS the mound is centred on the same ground point, given there as (cx, cy).
+std::string write_mound(const std::string& name, double h0, double radius, const std::string& crs = "EPSG:32632",
+                        double cx = 600055.0, double cy = 5100150.0) {
+    Raster d;
+    d.nx = d.ny = 40;
+    d.dx = d.dy = 1.0;
+    d.x0 = std::floor(cx) - 20.0;
+    d.y0 = std::floor(cy) + 20.0;
+    d.crs_wkt = crs_wkt_from(crs, "test");
+    d.z.assign(40 * 40, Raster::nodata());
+    for (int r = 0; r < d.ny; ++r)
+        for (int c = 0; c < d.nx; ++c) {
+            const double x = d.centre_x(c) - cx, y = d.centre_y(r) - cy;
+            const double q = 1.0 - (x * x + y * y) / (radius * radius);
+            if (q > 0) d.at(c, r) = h0 * q;
+        }
+    const std::string path = (std::filesystem::temp_directory_path() / name).string();
+    write_geotiff(path, d, "release depth [m]");
+    return path;
+}
+}  // namespace
+
+// release.depth_raster: each column takes the raster's mean depth over its square, the counts
+// dithered: the raster's volume (the paraboloid's, pi R^2 h0 / 2 = 471.2 m3 for R = 10 m,
+// h0 = 3 m, within 1% on 1 m cells) is realised within one particle per column at dp = 1 m
+// and dp = 2 m, and the mound keeps its shape (the tallest column is at the centre, h0 high to
+// within one particle). Errors name the file and the key.
+TEST(TerrainCase, AReleaseFromADepthRasterRealisesItsVolume) {
+    const std::string terrain = "[terrain]\ndem = \"catchment.tif\"\naoi = [600000, 5100110, 600300, 5100190]\n";
+    const std::string mound = write_mound("debrisflow_mound.tif", 3.0, 10.0);
+    const double analytic = M_PI * 100.0 * 3.0 / 2.0;
+    for (double dp : {1.0, 2.0}) {
+        const CaseDefinition c = parse_case(terrain + "[release]\ndepth_raster = \"" + mound + "\"\n" + kBase,
+                                            test::sample("catchment/inline.toml"), {"numerics.dp=" + std::to_string(dp)});
+        const ReleasePlan& p = c.terrain->plan;
+        EXPECT_NEAR(p.requested_volume_m3, analytic, 0.01 * analytic) << dp;
+        EXPECT_LE(std::abs(p.realised_volume_m3 - p.requested_volume_m3), dp * dp * dp * static_cast<double>(p.columns)) << dp;
+        EXPECT_NEAR(p.realised_volume_m3, p.requested_volume_m3, std::max(dp * dp * dp, 0.01 * analytic)) << dp;
+        EXPECT_NEAR(p.max_height_m, 3.0, dp) << dp;
+        EXPECT_NEAR(p.area_m2, M_PI * 100.0, 0.15 * M_PI * 100.0) << dp;  // the columns with depth
+        ASSERT_FALSE(c.terrain->release.footprint.empty());
+        std::cout << "dp " << dp << ": raster " << p.requested_volume_m3 << " m3, realised " << p.realised_volume_m3
+                  << " m3 in " << p.columns << " columns, tallest " << p.max_height_m << " m\n";
+    }
+    // the same mound in the next UTM zone (EPSG:32633) is reprojected onto the DEM: the same
+    // volume within 2% (the zones' scale factors differ by 1e-3 here; bilinear resampling)
+    {
+        OGRSpatialReference a, b;
+        a.importFromEPSG(32632);
+        b.importFromEPSG(32633);
+        a.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+        b.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+        std::unique_ptr<OGRCoordinateTransformation> t(OGRCreateCoordinateTransformation(&a, &b));
+        double x = 600055.0, y = 5100150.0;
+        ASSERT_TRUE(t && t->Transform(1, &x, &y));
+        const std::string other = write_mound("debrisflow_mound_32633.tif", 3.0, 10.0, "EPSG:32633", x, y);
+        const CaseDefinition c = parse_case(terrain + "[release]\ndepth_raster = \"" + other + "\"\n" + kBase,
+                                            test::sample("catchment/inline.toml"), {"numerics.dp=1.0"});
+        EXPECT_NEAR(c.terrain->plan.requested_volume_m3, analytic, 0.02 * analytic);
+        EXPECT_NEAR(c.terrain->plan.realised_volume_m3, analytic, 0.02 * analytic);
+        std::cout << "from EPSG:32633 (centre " << x << ", " << y << "): raster " << c.terrain->plan.requested_volume_m3
+                  << " m3, realised " << c.terrain->plan.realised_volume_m3 << " m3\n";
+        // the same numbers declared in EPSG:32632 lie hundreds of km away: named, with the CRS hint
+        const std::string missing = write_mound("debrisflow_mound_elsewhere.tif", 3.0, 10.0, "EPSG:32632", x, y);
+        const std::string e = case_error(terrain + "[release]\ndepth_raster = \"" + missing + "\"\n" + kBase);
+        EXPECT_NE(e.find("key 'release.depth_raster': expected a raster with depth > 0 inside the area of interest"),
+                  std::string::npos) << e;
+        EXPECT_NE(e.find("check the raster's CRS"), std::string::npos) << e;
+    }
+    // a negative depth, a depth together with the raster, a missing file
+    {
+        Raster d = read_dem(mound);
+        d.at(20, 20) = -2.0;
+        const std::string neg = (std::filesystem::temp_directory_path() / "debrisflow_mound_negative.tif").string();
+        write_geotiff(neg, d);
+        const std::string e = case_error(terrain + "[release]\ndepth_raster = \"" + neg + "\"\n" + kBase);
+        EXPECT_NE(e.find("key 'release.depth_raster': expected depths in [0, 500] m"), std::string::npos) << e;
+        EXPECT_NE(e.find("cell (column 20, row 20)"), std::string::npos) << e;
+        EXPECT_NE(e.find("holds -2"), std::string::npos) << e;
+    }
+    EXPECT_NE(case_error(terrain + "[release]\ndepth_raster = \"" + mound + "\"\ndepth = 2\n" + kBase)
+                  .find("key 'release.depth': expected either depth_raster or depth / volume"),
+              std::string::npos);
+    EXPECT_NE(case_error(terrain + "[release]\ndepth_raster = \"nothere.tif\"\n" + kBase).find("key 'release.depth_raster'"),
+              std::string::npos);
+    // clipped by a polygon: the half x < 600055
+    const CaseDefinition half = parse_case(
+        terrain + "[release]\ndepth_raster = \"" + mound + "\"\npolygon = [[600040, 5100130], [600055, 5100130], [600055, 5100170], [600040, 5100170]]\n" + kBase,
+        test::sample("catchment/inline.toml"), {"numerics.dp=1.0"});
+    EXPECT_NEAR(half.terrain->plan.requested_volume_m3, analytic / 2, 0.02 * analytic);
 }

@@ -68,6 +68,31 @@ std::string lower(std::string s) {
     return s;
 }
 
+// The regions of a label grid (same geometry as `grid`; 0: none) as polygons in a memory layer,
+// one feature per region with its label in field 0 (GDALPolygonize).
+struct Polygonized {
+    std::unique_ptr<GDALDataset, DatasetCloser> raster, vectors;
+    OGRLayer* layer = nullptr;
+    Polygonized(const Raster& grid, std::vector<std::int32_t>& label, const std::string& what) {
+        ensure_gdal();
+        GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+        GDALDriver* mem_vec = GetGDALDriverManager()->GetDriverByName("Memory");
+        if (!mem || !mem_vec) throw TerrainError("GDAL has no MEM or Memory driver");
+        raster.reset(mem->Create("", grid.nx, grid.ny, 1, GDT_Int32, nullptr));
+        double gt[6] = {grid.x0, grid.dx, 0.0, grid.y0, 0.0, -grid.dy};
+        raster->SetGeoTransform(gt);
+        GDALRasterBand* band = raster->GetRasterBand(1);
+        if (band->RasterIO(GF_Write, 0, 0, grid.nx, grid.ny, label.data(), grid.nx, grid.ny, GDT_Int32, 0, 0) != CE_None)
+            throw TerrainError(what + ": cannot prepare the regions");
+        vectors.reset(mem_vec->Create("", 0, 0, 0, GDT_Unknown, nullptr));
+        layer = vectors->CreateLayer("regions", nullptr, wkbPolygon, nullptr);
+        OGRFieldDefn id_field("region", OFTInteger);
+        layer->CreateField(&id_field);
+        if (GDALPolygonize(band, band, layer, 0, nullptr, nullptr, nullptr) != CE_None)
+            throw TerrainError(what + ": cannot polygonise the regions");
+    }
+};
+
 }  // namespace
 
 std::string Feature::attribute(const std::string& name) const {
@@ -224,24 +249,9 @@ std::size_t write_region_polygons(const std::string& path, const Raster& mask, c
         if (area[id] >= min_area_m2) keep_id[id] = static_cast<std::int32_t>(id), ++kept;
     for (auto& l : label) l = keep_id[static_cast<std::size_t>(l)];
 
-    ensure_gdal();
-    GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
-    if (!mem) throw TerrainError("GDAL has no MEM driver");
-    std::unique_ptr<GDALDataset, DatasetCloser> ds(mem->Create("", nx, ny, 1, GDT_Int32, nullptr));
-    double gt[6] = {mask.x0, mask.dx, 0.0, mask.y0, 0.0, -mask.dy};
-    ds->SetGeoTransform(gt);
-    GDALRasterBand* band = ds->GetRasterBand(1);
-    if (band->RasterIO(GF_Write, 0, 0, nx, ny, label.data(), nx, ny, GDT_Int32, 0, 0) != CE_None)
-        throw TerrainError(path + ": cannot prepare the regions");
     // polygonise into memory, then write each region with its attributes
-    GDALDriver* mem_vec = GetGDALDriverManager()->GetDriverByName("Memory");
-    if (!mem_vec) throw TerrainError("GDAL has no Memory vector driver");
-    std::unique_ptr<GDALDataset, DatasetCloser> vds(mem_vec->Create("", 0, 0, 0, GDT_Unknown, nullptr));
-    OGRLayer* tmp = vds->CreateLayer("regions", nullptr, wkbPolygon, nullptr);
-    OGRFieldDefn id_field("region", OFTInteger);
-    tmp->CreateField(&id_field);
-    if (GDALPolygonize(band, band, tmp, 0, nullptr, nullptr, nullptr) != CE_None)
-        throw TerrainError(path + ": cannot polygonise the regions");
+    const Polygonized regions(mask, label, path);
+    OGRLayer* tmp = regions.layer;
 
     VectorOut out(path, mask.crs_wkt, layer_name);
     OGRFieldDefn f_region("region", OFTInteger), f_value("value", OFTInteger), f_area("area_m2", OFTReal),
@@ -264,6 +274,19 @@ std::size_t write_region_polygons(const std::string& path, const Raster& mask, c
     }
     out.commit();
     return kept;
+}
+
+std::vector<Polygon> mask_polygons(const Raster& mask) {
+    std::vector<std::int32_t> label(mask.z.size());
+    for (std::size_t k = 0; k < label.size(); ++k) label[k] = std::isfinite(mask.z[k]) && mask.z[k] > 0.5 ? 1 : 0;
+    const Polygonized regions(mask, label, mask.source.empty() ? std::string("mask") : mask.source);
+    Feature all;
+    regions.layer->ResetReading();
+    for (OGRFeature* f = regions.layer->GetNextFeature(); f; f = regions.layer->GetNextFeature()) {
+        collect(f->GetGeometryRef(), all);
+        OGRFeature::DestroyFeature(f);
+    }
+    return all.polygons;
 }
 
 }  // namespace debrisflow

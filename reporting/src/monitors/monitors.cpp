@@ -235,7 +235,7 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
                 dir = unit(-b, -cc);
             }
             double rx = 0, ry = 0;
-            const auto& rel = c.terrain->release.area;
+            const auto& rel = c.terrain->release.footprint;
             double ra = 0;
             for (const auto& poly : rel) {
                 const auto [x0, y0, x1, y1] = poly.bbox();

@@ -237,25 +237,78 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         throw CaseError(file + ": " + e.what());
     }
 
-    // Release.
+    // Release: a polygon (inline or from a layer) with a depth or a volume, or a depth raster
+    // (optionally clipped by the polygon).
     Section rel = section(root, "release", file, true);
+    double raster_volume_inside = 0;  // a depth raster's volume inside the area of interest (and the clip)
     {
+        const bool from_raster = rel.has("depth_raster");
         const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt);
         if (pick.from_layer) {
             at_most_one(rel, "polygon", "file");
             scene->release.area = pick.feature.polygons;
             for (const Polygon& p : scene->release.area) require_simple(rel, "file", p);
-        } else {
+        } else if (!from_raster || rel.has("polygon")) {
             scene->release.area.push_back(read_area(rel, pick, "polygon"));
         }
-        if (scene->release.area.empty()) rel.fail("file", "a feature with a polygon");
-        if (rel.has("depth") == rel.has("volume")) rel.fail("depth", "either depth [m] or volume [m3] (one of them)");
-        if (rel.has("depth")) scene->release.depth = rel.number("depth", 0.0, 500.0, "m", nullptr, true);
-        else scene->release.volume = rel.number("volume", 0.0, 1e9, "m3", nullptr, true);
+        if (scene->release.area.empty() && !from_raster) rel.fail("file", "a feature with a polygon");
+        if (from_raster) {
+            for (const char* k : {"depth", "volume"})
+                if (rel.has(k)) rel.fail(k, "either depth_raster or depth / volume, not both");
+            const std::string path = resolve(file, rel.string_or("depth_raster", "", {}));
+            DemReadOptions o;
+            o.target_crs = dem.crs_wkt;  // reprojected like the DEM; a raster without a CRS is taken to be in it
+            Raster d;
+            try {
+                d = read_dem(path, o);
+            } catch (const TerrainError& e) {
+                rel.fail("depth_raster", std::string("a readable raster of depths [m]: ") + e.what());
+            }
+            for (int r = 0; r < d.ny; ++r)
+                for (int c = 0; c < d.nx; ++c)
+                    if (const double v = d.at(c, r); std::isfinite(v) && (v < 0 || v > 500)) {
+                        std::ostringstream m;
+                        m.precision(10);
+                        m << "depths in [0, 500] m (nodata for none) in " << path << "; cell (column " << c << ", row " << r
+                          << ") at map point (" << d.centre_x(c) << ", " << d.centre_y(r) << ") holds " << v;
+                        rel.fail("depth_raster", m.str());
+                    }
+            raster_volume_inside = raster_volume(d, scene->aoi, scene->release.area);
+            if (!(raster_volume_inside > 0)) {
+                std::ostringstream m;
+                m.precision(10);
+                m << "a raster with depth > 0 inside the area of interest (and the release polygon, if given); " << path
+                  << " covers [" << d.xmin() << ", " << d.ymin() << "] - [" << d.xmax() << ", " << d.ymax()
+                  << "] in the DEM's CRS, the area of interest [" << aoi_box[0] << ", " << aoi_box[1] << "] - [" << aoi_box[2]
+                  << ", " << aoi_box[3] << "] (check the raster's CRS)";
+                rel.fail("depth_raster", m.str());
+            }
+            const double all = raster_volume(d, {rectangle(d.xmin(), d.ymin(), d.xmax(), d.ymax())}, scene->release.area);
+            if (all > raster_volume_inside * (1 + 1e-9)) {
+                std::ostringstream w;
+                w.precision(4);
+                w << "release.depth_raster: " << all - raster_volume_inside << " m3 of the " << all << " m3 of " << path
+                  << " lie outside the area of interest and are left out";
+                scene->warnings.push_back(w.str());
+            }
+            if (scene->release.area.empty()) {  // the footprint, for the maps and structures.geojson
+                Raster mask = d.like(0.0);
+                for (std::size_t k = 0; k < d.z.size(); ++k) mask.z[k] = std::isfinite(d.z[k]) && d.z[k] > 0 ? 1.0 : 0.0;
+                scene->release.footprint = mask_polygons(mask);
+            }
+            scene->release.depth_raster = std::make_shared<const Raster>(std::move(d));
+        } else {
+            if (rel.has("depth") == rel.has("volume"))
+                rel.fail("depth", "either depth [m] or volume [m3] (one of them), or depth_raster");
+            if (rel.has("depth")) scene->release.depth = rel.number("depth", 0.0, 500.0, "m", nullptr, true);
+            else scene->release.volume = rel.number("volume", 0.0, 1e9, "m3", nullptr, true);
+        }
         rel.reject_unknown();
-        for (const Polygon& p : scene->release.area)
-            if (!polygon_within(p, scene->aoi))
-                throw CaseError(file + ": key 'release': the release polygon reaches outside the area of interest");
+        if (!from_raster)
+            for (const Polygon& p : scene->release.area)
+                if (!polygon_within(p, scene->aoi))
+                    throw CaseError(file + ": key 'release': the release polygon reaches outside the area of interest");
+        if (scene->release.footprint.empty()) scene->release.footprint = scene->release.area;
     }
 
     // Before anything grows with 1/dp^2 or 1/dp^3: the column grid, the terrain and release
@@ -266,7 +319,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             for (const Polygon& p : scene->aoi) a += p.area();
             return a;
         }();
-        double release_volume = scene->release.volume;
+        double release_volume = scene->release.depth_raster ? raster_volume_inside : scene->release.volume;
         if (release_volume <= 0)
             for (const Polygon& p : scene->release.area) release_volume += p.area() * scene->release.depth;
         const double bbox_area = (aoi_box[2] - aoi_box[0]) * (aoi_box[3] - aoi_box[1]);
@@ -310,6 +363,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         }
         try {
             scene->plan = plan_release(scene->columns, scene->release, blocked);
+            if (scene->release.depth_raster) scene->plan.requested_volume_m3 = raster_volume_inside;  // what the raster holds
         } catch (const TerrainError& e) {  // "release: ..." -> "key 'release': ..."
             const std::string what = e.what();
             throw CaseError(file + ": key 'release': " + (what.rfind("release: ", 0) == 0 ? what.substr(9) : what));

@@ -176,7 +176,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         write_geotiff((fs::path(opt.out_dir) / kTerrainEditedFile).string(), c.terrain->edited, "edited terrain elevation [m]");
         std::vector<std::pair<std::string, Polygon>> fp;
         for (const auto& b : c.terrain->built) fp.emplace_back(b.name, b.footprint);
-        for (const auto& p : c.terrain->release.area) fp.emplace_back("release", p);
+        for (const auto& p : c.terrain->release.footprint) fp.emplace_back("release", p);
         write_polygons((fs::path(opt.out_dir) / kStructuresFile).string(), fp, c.terrain->dem.crs_wkt, "structures");
     }
     if (resuming) {

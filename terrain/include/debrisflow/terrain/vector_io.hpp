@@ -30,6 +30,10 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
 void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
                     const std::string& wkt, const std::string& layer_name);
 
+/// The cells of `mask` with value > 0.5 as polygons (outer rings and holes along the cell
+/// edges), in the mask's map coordinates.
+std::vector<Polygon> mask_polygons(const Raster& mask);
+
 /// The connected regions (4-neighbour) of the cells of `mask` with value > 0.5, each region of
 /// at least `min_area_m2` one polygon (a region with holes: one polygon with its holes; GDAL may
 /// split a region that touches itself only at a corner) with attributes region (1..n), value (1),
