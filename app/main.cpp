@@ -35,6 +35,11 @@ std::string version_text() {
     return s.str();
 }
 
+// What summary.json and the report record as the program that wrote them.
+std::string program_text() {
+    return std::string("debrisflow ") + debrisflow::kVersion + " (commit " + debrisflow::kCommit + ", " + debrisflow::kBuildType + ")";
+}
+
 template <class T>
 void print_choices(std::ostream& o, const debrisflow::ChoiceRegistry<T>& r, const std::string& key) {
     o << r.what() << " (" << key << "):\n";
@@ -226,6 +231,7 @@ int main(int argc, char** argv) {
             ro.progress = !quiet;
             ro.resume = resume;
             ro.stop = &g_stop;
+            ro.program = program_text();
             const auto r = debrisflow::run_case(c, ro);
             if (r.interrupted) {
                 std::cerr << r.error << "\n";
@@ -283,7 +289,7 @@ int main(int argc, char** argv) {
                     prctl(PR_SET_PDEATHSIG, SIGTERM);
                     if (getppid() != static_cast<pid_t>(parent_pid)) return debrisflow::exit_code::kInterrupted;  // already gone
                 }
-                const auto r = debrisflow::run_group(m, matrix_group, matrix_out, matrix_threads, &g_stop, !matrix_quiet);
+                const auto r = debrisflow::run_group(m, matrix_group, matrix_out, matrix_threads, &g_stop, !matrix_quiet, program_text());
                 if (r.interrupted) return debrisflow::exit_code::kInterrupted;
                 if (!r.ok) {
                     std::cerr << "error: " << r.error << "\n";

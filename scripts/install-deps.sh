@@ -6,6 +6,7 @@ PACKAGES=(
   libeigen3-dev libvtk9-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev
   libgdal-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libhdf5-dev libcairo2-dev fonts-dejavu-core
+  chromium-headless-shell   # the report layout test (Reports.FitAnA4LandscapePageAndEveryFigureLoads)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

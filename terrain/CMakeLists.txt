@@ -5,6 +5,7 @@ find_package(GDAL REQUIRED)
 add_library(debrisflow_terrain
   src/columns.cpp
   src/polygon.cpp
+  src/qgis_style.cpp
   src/raster_io.cpp
   src/release.cpp
   src/synthetic_catchment.cpp

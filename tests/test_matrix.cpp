@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "debrisflow/reporting/report.hpp"
 #include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/scenarios/exit_codes.hpp"
 #include "debrisflow/scenarios/folder_lock.hpp"
@@ -382,5 +383,58 @@ TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
     // a scenario given to matrix
     EXPECT_EQ(run(exe + " matrix " + one_dam + " --out " + dir + "/m", out), exit_code::kError) << out;
     EXPECT_NE(out.find("is a scenario (case) file, not a matrix file"), std::string::npos) << out;
+    fs::remove_all(dir);
+}
+
+namespace {
+// Opens `html` in headless Chromium at the printable width of an A4 landscape page (297 mm less
+// two 12 mm margins: 1032 px at 96 dpi) and returns what does not fit or load: "ok", or one line
+// per image that did not load and per element reaching past the page.
+std::string check_in_chromium(const std::string& html) {
+    const char* browsers[] = {"/usr/bin/chromium-headless-shell", "/usr/bin/chromium"};
+    std::string browser;
+    for (const char* b : browsers)
+        if (fs::exists(b)) browser = b;
+    if (browser.empty()) return "no Chromium (scripts/install-deps.sh installs chromium-headless-shell)";
+    std::ifstream in(html);
+    std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string script = R"(<script>
+window.addEventListener('load', () => {
+  const bad = [], width = document.documentElement.clientWidth;
+  document.querySelectorAll('img').forEach(i => { if (!i.complete || i.naturalWidth === 0) bad.push('image not loaded: ' + (i.getAttribute('src') || '').slice(0, 60)); });
+  document.querySelectorAll('table, figure, img, pre, p, h1, h2, ul, div').forEach(e => {
+    const r = e.getBoundingClientRect();
+    if (r.right > width + 1) bad.push(e.tagName + ' reaches ' + Math.round(r.right) + ' px of ' + width + ': ' + e.textContent.slice(0, 50));
+  });
+  const d = document.createElement('pre'); d.id = 'layout-check'; d.textContent = bad.length ? bad.join('\n') : 'ok'; document.body.appendChild(d);
+});
+</script>)";
+    const auto end = page.rfind("</body>");
+    page.insert(end == std::string::npos ? page.size() : end, script);
+    const std::string checked = (fs::path(html).parent_path() / "layout_check.html").string(), dom = checked + ".dom";
+    std::ofstream(checked) << page;
+    const std::string cmd = browser + " --no-sandbox --disable-gpu --hide-scrollbars --window-size=1032,1400 "
+                            "--virtual-time-budget=10000 --dump-dom file://" + checked + " > " + dom + " 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) return "Chromium failed: " + cmd;
+    std::ifstream d(dom);
+    const std::string out((std::istreambuf_iterator<char>(d)), std::istreambuf_iterator<char>());
+    const auto a = out.find("<pre id=\"layout-check\">"), b = out.find("</pre>", a);
+    if (a == std::string::npos || b == std::string::npos) return "no layout check in the page Chromium read";
+    return out.substr(a + 23, b - a - 23);
+}
+}  // namespace
+
+// Both reports fit an A4 landscape page and every figure loads, in headless Chromium: the
+// matrix report of the catchment's G0-G7 (dp = 4 m, 3 s of flow: the layout, not the figures)
+// and the run report of its group with every structure.
+TEST(Reports, FitAnA4LandscapePageAndEveryFigureLoads) {
+    const std::string dir = temp_dir("reports_print");
+    const MatrixDefinition m = load_matrix(test::sample("catchment/dams_G0-G7.toml"),
+                                           {"numerics.dp=4.0", "output.end_time=3.0", "output.interval=1.5"});
+    MatrixRunOptions o = runner(dir);
+    o.jobs = 2;
+    ASSERT_EQ(run_matrix(m, o), 0);
+    EXPECT_EQ(check_in_chromium(dir + "/report/matrix.html"), "ok");
+    EXPECT_EQ(check_in_chromium(write_run_report(dir + "/G7")), "ok");
     fs::remove_all(dir);
 }

@@ -15,6 +15,7 @@
 #include "debrisflow/reporting/hydrograph.hpp"
 #include "debrisflow/reporting/report.hpp"
 #include "debrisflow/reporting/results_hdf5.hpp"
+#include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
@@ -493,8 +494,8 @@ snapshots = false
         EXPECT_NEAR(fx, std::round(fx), 1e-9) << name;
         EXPECT_NEAR(fy, std::round(fy), 1e-9) << name;
     }
-    ASSERT_TRUE(fs::exists(out + "/maps/inundation.geojson"));
-    ASSERT_TRUE(fs::exists(out + "/maps/inundation.gpkg"));
+    ASSERT_TRUE(fs::exists(out + "/" + kInundationPolygons));
+    ASSERT_TRUE(fs::exists(out + "/" + kInundationGeoPackage));
     // run.h5: the series and the maps
     const auto mass = read_hdf5_dataset(out + "/run.h5", "/series/balance/fluid_mass_kg");
     EXPECT_NEAR(mass.front(), 30.0 / 0.125 * 2000.0 * 0.125, 1e-3);

@@ -2,6 +2,7 @@
 // timeseries.csv with one force column triple per body, summary.json; no temporary files left.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -18,7 +19,9 @@
 #include "debrisflow/reporting/plot.hpp"
 #include "debrisflow/reporting/results_hdf5.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
+#include "debrisflow/terrain/qgis_style.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
+#include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/scenarios/checkpoint.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
 #include "debrisflow/reporting/run_summary.hpp"
@@ -26,6 +29,7 @@
 #include "test_support.hpp"
 
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -494,4 +498,65 @@ TEST(FullDisk, ARunThatFillsTheDiskStopsCleanlyAndResumesToTheSameResult) {
         EXPECT_GT(wet, 10u);
         fs::remove_all(dir);
     }
+}
+
+// The GIS deliverables of a terrain run: results.gpkg with the inundation, the structures and
+// the sections carrying the summary's figures as attributes and their styles in layer_styles; a
+// QGIS style beside every map and layer; the snapshots carry the shift to map coordinates.
+TEST(GisFiles, ResultsGeoPackageStylesAndTheSnapshotsMapOrigin) {
+    const CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
+                                       {"numerics.dp=2.0", "output.end_time=4.0", "output.interval=2.0"});
+    const std::string dir = (fs::temp_directory_path() / "debrisflow_gis_files").string();
+    fs::remove_all(dir);
+    ASSERT_TRUE(run_case(c, test::quiet(dir)).ok);
+    const RunSummary sum = read_run_summary(dir + "/summary.json");
+    const std::string wkt = c.terrain->dem.crs_wkt;
+    // the sections: one line each with Qm and the volume of the summary
+    const auto sections = read_features(dir + "/results.gpkg", wkt, "sections");
+    ASSERT_EQ(sections.size(), sum.sections.size());
+    for (const Feature& f : sections) {
+        const auto s = std::find_if(sum.sections.begin(), sum.sections.end(), [&](const SectionSummary& x) { return x.name == f.attribute("name"); });
+        ASSERT_NE(s, sum.sections.end()) << f.attribute("name");
+        EXPECT_EQ(f.lines.size(), 1u);
+        EXPECT_NEAR(std::stod(f.attribute("Qm_m3s")), s->peak_discharge_m3s, 1e-9 * (1 + s->peak_discharge_m3s));
+        EXPECT_NEAR(std::stod(f.attribute("volume_m3")), s->volume_m3, 1e-9 * (1 + s->volume_m3));
+    }
+    // the structures: the dam's footprint with its peak force in kN
+    const auto structures = read_features(dir + "/results.gpkg", wkt, "structures");
+    ASSERT_EQ(structures.size(), c.terrain->built.size());
+    for (const Feature& f : structures) {
+        const StructureSummary* st = sum.structure(f.attribute("name"));
+        ASSERT_TRUE(st) << f.attribute("name");
+        ASSERT_EQ(f.polygons.size(), 1u);
+        if (st->peak_force_N) EXPECT_NEAR(std::stod(f.attribute("peak_force_kN")), *st->peak_force_N / 1000.0, 1e-9 * (1 + *st->peak_force_N));
+    }
+    // the inundation regions add up to the inundated area (regions above the minimum area)
+    double area = 0;
+    for (const Feature& f : read_features(dir + "/results.gpkg", wkt, "inundation")) area += std::stod(f.attribute("area_m2"));
+    ASSERT_TRUE(sum.inundated_area_m2);
+    EXPECT_GT(area, 0.0);
+    EXPECT_LE(area, *sum.inundated_area_m2 * (1 + 1e-9));
+    // a style beside every map and layer, of the right kind
+    auto text = [](const std::string& path) {
+        std::ifstream in(path);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    for (const auto& e : fs::directory_iterator(dir + "/maps"))
+        if (e.path().extension() == ".tif") {
+            const std::string qml = text(fs::path(e.path()).replace_extension(".qml").string());
+            const bool classes = e.path().stem() == "intensity" || e.path().stem() == "inundation";
+            EXPECT_NE(qml.find(classes ? "type=\"paletted\"" : "type=\"singlebandpseudocolor\""), std::string::npos) << e.path();
+        }
+    EXPECT_NE(text(qml_path(dir + "/" + kInundationPolygons)).find("SimpleFill"), std::string::npos);
+    EXPECT_NE(text(dir + "/structures.qml").find("SimpleFill"), std::string::npos);
+    EXPECT_NE(text(dir + "/terrain_edited.qml").find("singlebandpseudocolor"), std::string::npos);
+    // the snapshots' shift to map coordinates: the summary's origin
+    auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    reader->SetFileName((dir + "/snapshots/particles_00001.vtp").c_str());
+    reader->Update();
+    vtkDataArray* o = reader->GetOutput()->GetFieldData()->GetArray("map_origin_m");
+    ASSERT_TRUE(o);
+    ASSERT_TRUE(sum.terrain);
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(o->GetComponent(0, a), sum.terrain->origin_m[a]);
+    fs::remove_all(dir);
 }

@@ -146,12 +146,11 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
 
 namespace {
 
-// A new vector file (GeoJSON or GeoPackage, by the extension) at a temporary path with one layer
-// in the CRS `wkt`; commit() renames it onto the path.
+// A new vector file (GeoJSON: one layer, or GeoPackage, by the extension) written in memory;
+// commit() puts it on disk atomically.
 class VectorOut {
 public:
-    VectorOut(const std::string& path, const std::string& wkt, const std::string& layer_name)
-        : path_(path) {
+    VectorOut(const std::string& path, const std::string& wkt) : path_(path) {
         ensure_gdal();
         const std::string ext = lower(std::filesystem::path(path).extension().string());
         const char* driver = ext == ".gpkg" ? "GPKG" : "GeoJSON";
@@ -160,14 +159,23 @@ public:
         mem_ = std::make_unique<VsiMemFile>(ext);
         ds_.reset(drv->Create(mem_->name().c_str(), 0, 0, 0, GDT_Unknown, nullptr));
         if (!ds_) throw TerrainError(path + ": cannot create the vector file" + last_gdal_error());
-        OGRSpatialReference srs;
-        if (!wkt.empty()) srs.importFromWkt(wkt.c_str());
-        srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-        layer_ = ds_->CreateLayer(layer_name.c_str(), wkt.empty() ? nullptr : &srs, wkbPolygon, nullptr);
-        if (!layer_) throw TerrainError(path + ": cannot create the layer");
+        if (!wkt.empty()) srs_.importFromWkt(wkt.c_str());
+        srs_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+        has_srs_ = !wkt.empty();
     }
-    OGRLayer* layer() { return layer_; }
+    OGRLayer* add_layer(const std::string& name, OGRwkbGeometryType type) {
+        OGRLayer* l = ds_->CreateLayer(name.c_str(), has_srs_ ? &srs_ : nullptr, type, nullptr);
+        if (!l) throw TerrainError(path_ + ": cannot create the layer " + name + last_gdal_error());
+        return l;
+    }
     const std::string& path() const { return path_; }
+    /// Runs SQL on the file (a GeoPackage: SQLite); throws on an error.
+    void sql(const std::string& statement) {
+        CPLErrorReset();
+        OGRLayer* result = ds_->ExecuteSQL(statement.c_str(), nullptr, nullptr);
+        if (result) ds_->ReleaseResultSet(result);
+        if (CPLGetLastErrorType() >= CE_Failure) throw TerrainError(path_ + ": " + statement.substr(0, 40) + "...: " + last_gdal_error());
+    }
     void commit() {
         CPLErrorReset();
         GDALClose(ds_.release());  // the driver's last writes, in memory (GDAL 3.6's close returns nothing)
@@ -179,39 +187,102 @@ private:
     std::string path_;
     std::unique_ptr<VsiMemFile> mem_;  // outlives ds_ (declared first, destroyed last)
     std::unique_ptr<GDALDataset, DatasetCloser> ds_;
-    OGRLayer* layer_ = nullptr;
+    OGRSpatialReference srs_;
+    bool has_srs_ = false;
 };
+
+OGRPolygon ogr_polygon(const Polygon& poly) {
+    OGRPolygon g;
+    auto add_ring = [&](const Ring& r) {
+        OGRLinearRing lr;
+        for (const Point2& p : r) lr.addPoint(p.x, p.y);
+        if (!r.empty()) lr.addPoint(r.front().x, r.front().y);
+        g.addRing(&lr);
+    };
+    add_ring(poly.outer);
+    for (const Ring& h : poly.holes) add_ring(h);
+    return g;
+}
 
 }  // namespace
 
-void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
-                    const std::string& wkt, const std::string& layer_name) {
-    VectorOut out(path, wkt, layer_name);
-    OGRLayer* lyr = out.layer();
-    OGRFieldDefn name_field("name", OFTString);
-    lyr->CreateField(&name_field);
-    for (const auto& [name, poly] : polygons) {
-        OGRFeature* f = OGRFeature::CreateFeature(lyr->GetLayerDefn());
-        f->SetField("name", name.c_str());
-        OGRPolygon g;
-        auto add_ring = [&](const Ring& r) {
-            OGRLinearRing lr;
-            for (const Point2& p : r) lr.addPoint(p.x, p.y);
-            if (!r.empty()) lr.addPoint(r.front().x, r.front().y);
-            g.addRing(&lr);
+void write_vector_layers(const std::string& path, const std::string& wkt, const std::vector<VectorLayer>& layers) {
+    VectorOut out(path, wkt);
+    for (const VectorLayer& layer : layers) {
+        bool multi = false;
+        for (const VectorFeature& f : layer.features) multi = multi || f.polygons.size() > 1;
+        OGRLayer* lyr = out.add_layer(layer.name, layer.lines ? wkbLineString : multi ? wkbMultiPolygon : wkbPolygon);
+        if (!layer.features.empty()) {  // the fields, from the first feature
+            for (const auto& [name, v] : layer.features.front().texts) {
+                OGRFieldDefn d(name.c_str(), OFTString);
+                lyr->CreateField(&d);
+            }
+            for (const auto& [name, v] : layer.features.front().numbers) {
+                OGRFieldDefn d(name.c_str(), OFTReal);
+                lyr->CreateField(&d);
+            }
+        }
+        for (const VectorFeature& vf : layer.features) {
+            OGRFeature* f = OGRFeature::CreateFeature(lyr->GetLayerDefn());
+            for (const auto& [name, v] : vf.texts) f->SetField(name.c_str(), v.c_str());
+            for (const auto& [name, v] : vf.numbers)
+                if (v) f->SetField(name.c_str(), *v);
+                else f->SetFieldNull(f->GetFieldIndex(name.c_str()));
+            OGRLineString line;
+            OGRMultiPolygon polys;
+            OGRPolygon one;
+            if (layer.lines) {
+                for (const Point2& p : vf.line) line.addPoint(p.x, p.y);
+                f->SetGeometry(&line);
+            } else if (multi) {
+                for (const Polygon& p : vf.polygons) {
+                    const OGRPolygon g = ogr_polygon(p);
+                    polys.addGeometry(&g);
+                }
+                f->SetGeometry(&polys);
+            } else if (!vf.polygons.empty()) {
+                one = ogr_polygon(vf.polygons.front());
+                f->SetGeometry(&one);
+            }
+            const OGRErr err = lyr->CreateFeature(f);
+            OGRFeature::DestroyFeature(f);
+            if (err != OGRERR_NONE) throw TerrainError(path + ": cannot write a feature of layer " + layer.name + last_gdal_error());
+        }
+    }
+    // the styles, where QGIS looks for a GeoPackage layer's default style
+    const bool gpkg = lower(std::filesystem::path(path).extension().string()) == ".gpkg";
+    bool styles = false;
+    for (const VectorLayer& layer : layers) {
+        if (!gpkg || layer.qml.empty()) continue;
+        if (!styles) {
+            out.sql("CREATE TABLE layer_styles (id INTEGER PRIMARY KEY AUTOINCREMENT, f_table_catalog TEXT(256), "
+                    "f_table_schema TEXT(256), f_table_name TEXT(256), f_geometry_column TEXT(256), styleName TEXT(30), "
+                    "styleQML TEXT, styleSLD TEXT, useAsDefault BOOLEAN, description TEXT, owner TEXT(30), ui TEXT(30), "
+                    "update_time DATETIME DEFAULT CURRENT_TIMESTAMP)");
+            out.sql("INSERT INTO gpkg_contents (table_name, data_type, identifier) VALUES ('layer_styles', 'attributes', 'layer_styles')");
+            styles = true;
+        }
+        auto quoted = [](const std::string& t) {
+            std::string q = "'";
+            for (char ch : t) q += ch == '\'' ? std::string("''") : std::string(1, ch);
+            return q + "'";
         };
-        add_ring(poly.outer);
-        for (const Ring& h : poly.holes) add_ring(h);
-        f->SetGeometry(&g);
-        const OGRErr err = lyr->CreateFeature(f);
-        OGRFeature::DestroyFeature(f);
-        if (err != OGRERR_NONE) throw TerrainError(path + ": cannot write feature '" + name + "'");
+        out.sql("INSERT INTO layer_styles (f_table_catalog, f_table_schema, f_table_name, f_geometry_column, styleName, "
+                "styleQML, styleSLD, useAsDefault, description, owner, ui) VALUES ('', '', " + quoted(layer.name) +
+                ", 'geom', " + quoted(layer.name) + ", " + quoted(layer.qml) + ", '', 1, 'debrisflow', '', '')");
     }
     out.commit();
 }
 
-std::size_t write_region_polygons(const std::string& path, const Raster& mask, const Raster& value, double min_area_m2,
-                                  const std::string& layer_name) {
+void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
+                    const std::string& wkt, const std::string& layer_name) {
+    VectorLayer layer{layer_name, false, {}};
+    for (const auto& [name, poly] : polygons) layer.features.push_back({{poly}, {}, {{"name", name}}, {}});
+    write_vector_layers(path, wkt, {layer});
+}
+
+std::pair<VectorLayer, std::size_t> region_layer(const Raster& mask, const Raster& value, double min_area_m2,
+                                                 const std::string& layer_name) {
     // connected regions of the mask (4-neighbour, as GDALPolygonize joins cells), labelled 1..n
     const int nx = mask.nx, ny = mask.ny;
     std::vector<std::int32_t> label(mask.z.size(), 0);
@@ -249,30 +320,26 @@ std::size_t write_region_polygons(const std::string& path, const Raster& mask, c
         if (area[id] >= min_area_m2) keep_id[id] = static_cast<std::int32_t>(id), ++kept;
     for (auto& l : label) l = keep_id[static_cast<std::size_t>(l)];
 
-    // polygonise into memory, then write each region with its attributes
-    const Polygonized regions(mask, label, path);
-    OGRLayer* tmp = regions.layer;
-
-    VectorOut out(path, mask.crs_wkt, layer_name);
-    OGRFieldDefn f_region("region", OFTInteger), f_value("value", OFTInteger), f_area("area_m2", OFTReal),
-        f_top("max_depth_m", OFTReal);
-    for (OGRFieldDefn* f : {&f_region, &f_value, &f_area, &f_top}) out.layer()->CreateField(f);
-    tmp->ResetReading();
+    // polygonise, then one feature per GDAL polygon with its region's attributes
+    const Polygonized regions(mask, label, layer_name);
+    VectorLayer layer{layer_name, false, {}};
+    regions.layer->ResetReading();
     int n = 0;
-    for (OGRFeature* in = tmp->GetNextFeature(); in; in = tmp->GetNextFeature()) {
-        const int id = in->GetFieldAsInteger(0);
-        OGRFeature* f = OGRFeature::CreateFeature(out.layer()->GetLayerDefn());
-        f->SetField("region", ++n);
-        f->SetField("value", 1);
-        f->SetField("area_m2", area[static_cast<std::size_t>(id)]);
-        f->SetField("max_depth_m", top[static_cast<std::size_t>(id)]);
-        f->SetGeometry(in->GetGeometryRef());
-        const OGRErr err = out.layer()->CreateFeature(f);
-        OGRFeature::DestroyFeature(f);
+    for (OGRFeature* in = regions.layer->GetNextFeature(); in; in = regions.layer->GetNextFeature()) {
+        const auto id = static_cast<std::size_t>(in->GetFieldAsInteger(0));
+        Feature g;
+        collect(in->GetGeometryRef(), g);
         OGRFeature::DestroyFeature(in);
-        if (err != OGRERR_NONE) throw TerrainError(path + ": cannot write a region");
+        layer.features.push_back(
+            {g.polygons, {}, {}, {{"region", ++n}, {"value", 1.0}, {"area_m2", area[id]}, {"max_depth_m", top[id]}}});
     }
-    out.commit();
+    return {layer, kept};
+}
+
+std::size_t write_region_polygons(const std::string& path, const Raster& mask, const Raster& value, double min_area_m2,
+                                  const std::string& layer_name) {
+    const auto [layer, kept] = region_layer(mask, value, min_area_m2, layer_name);
+    write_vector_layers(path, mask.crs_wkt, {layer});
     return kept;
 }
 

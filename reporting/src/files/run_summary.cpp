@@ -246,6 +246,9 @@ void to_json(json& j, const RunSummary& s) {
     if (s.outflow_mass_kg) j["outflow_mass_kg"] = *s.outflow_mass_kg;
     if (s.terrain) j["terrain"] = terrain_json(*s.terrain);
     j["warnings"] = s.warnings;
+    j["program"] = s.program;
+    j["model"] = s.model;
+    j["overrides"] = s.overrides;
     j["end_reason"] = s.end_reason;
     j["at_rest"] = s.at_rest;
     j["rest_since_s"] = opt(s.rest_since_s);
@@ -310,6 +313,9 @@ void from_json(const json& j, RunSummary& s) {
     get_opt(j, "outflow_mass_kg", s.outflow_mass_kg);
     if (j.contains("terrain") && j["terrain"].is_object()) s.terrain = terrain_of(j["terrain"]);
     get(j, "warnings", s.warnings);
+    get(j, "program", s.program);
+    get(j, "model", s.model);
+    get(j, "overrides", s.overrides);
     get(j, "end_reason", s.end_reason);
     get(j, "at_rest", s.at_rest);
     get_opt(j, "rest_since_s", s.rest_since_s);

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -36,7 +38,8 @@ template <class T> auto vtk_array_for() {
 
 }  // namespace
 
-void write_particles_vtp(const std::string& path, const ParticleSet& ps, const std::vector<NamedField>& outputs) {
+void write_particles_vtp(const std::string& path, const ParticleSet& ps, const std::vector<NamedField>& outputs,
+                         const std::array<double, 3>& map_origin) {
     const vtkIdType n = static_cast<vtkIdType>(ps.size());
     vtkNew<vtkPoints> points;
     points->SetDataTypeToFloat();
@@ -91,6 +94,11 @@ void write_particles_vtp(const std::string& path, const ParticleSet& ps, const s
     for (vtkIdType i = 0; i < n; ++i) verts->InsertNextCell(1, &i);
     poly->SetPoints(points);
     poly->SetVerts(verts);
+    vtkNew<vtkDoubleArray> origin;  // the shift to map coordinates, in the file itself
+    origin->SetName("map_origin_m");
+    origin->SetNumberOfComponents(3);
+    origin->InsertNextTuple(map_origin.data());
+    poly->GetFieldData()->AddArray(origin);
 
     // to memory, then to disk by the one atomic writer: VTK's own file output crashes when a
     // write fails (vtkXMLUnstructuredDataWriter::DeletePositionArrays on a full disk)

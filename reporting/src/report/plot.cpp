@@ -63,6 +63,24 @@ std::string label(double v) {
     return s.str();
 }
 
+// A legend label in lines of at most `chars` characters, broken at spaces (a longer word: its own line).
+std::vector<std::string> wrap(const std::string& t, std::size_t chars) {
+    std::vector<std::string> lines;
+    std::istringstream words(t);
+    std::string line;
+    for (std::string w; words >> w;) {
+        if (!line.empty() && line.size() + 1 + w.size() > chars) {
+            lines.push_back(line);
+            line.clear();
+        }
+        line += (line.empty() ? "" : " ") + w;
+    }
+    if (!line.empty() || lines.empty()) lines.push_back(line);
+    return lines;
+}
+
+constexpr std::size_t kLegendChars = 30;  // of 12 px text in the 230 px legend column
+
 }  // namespace
 
 Rgb ColourRamp::at(double t) const {
@@ -222,7 +240,12 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
     const double mw = width - legend_w - 2 * margin;
     const double scale = mw / (ex1 - ex0);  // pixels per metre
     const double mh = (ey1 - ey0) * scale;
-    const int height = static_cast<int>(std::max(mh + title_h + 2 * margin + 40, 300.0));
+    // tall enough for the whole legend: the unit, the colour bar or classes, every overlay
+    double legend_h = 16 + (m.classes.empty() && m.values ? std::min(220.0, mh - 40.0) + 20 : 22.0 * m.classes.size() + 10);
+    for (const MapOverlay& o : m.overlays)
+        if (!o.legend.empty()) legend_h += 20 + 15.0 * (wrap(o.legend, kLegendChars).size() - 1);
+    for (const auto& c : m.classes) legend_h += 15.0 * (wrap(c, kLegendChars).size() - 1);
+    const int height = static_cast<int>(std::max({mh + title_h + 2 * margin + 40, legend_h + title_h + 2 * margin + 20, 300.0}));
     SurfacePtr surf(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
     ContextPtr c(cairo_create(surf.get()));
     cairo_t* cr = c.get();
@@ -346,12 +369,25 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
             cairo_fill(cr);
         }
         colour(cr, {0.1, 0.1, 0.1});
-        for (double t : nice_ticks(m.vmin, m.vmax, 5)) {
+        // the ends marked: the top is ">=" when values above it are drawn in its colour
+        double above = -1e300;
+        for (double v : m.values->z)
+            if (std::isfinite(v)) above = std::max(above, v);
+        const bool clipped = above > m.vmax * (1 + 1e-9) + 1e-12;
+        std::vector<double> ticks;
+        for (double t : nice_ticks(m.vmin, m.vmax, 5))
+            if (std::abs(t - m.vmax) > 0.08 * (m.vmax - m.vmin) && std::abs(t - m.vmin) > 0.08 * (m.vmax - m.vmin)) ticks.push_back(t);
+        ticks.push_back(m.vmin);
+        ticks.push_back(m.vmax);
+        for (double t : ticks) {
             const double yy = ly + bh * (1.0 - (t - m.vmin) / (m.vmax - m.vmin));
             cairo_move_to(cr, lx + 22, yy);
             cairo_line_to(cr, lx + 27, yy);
             cairo_stroke(cr);
-            text(cr, lx + 31, yy + 4, label(t), 12);
+            const bool end = t == m.vmax || t == m.vmin;
+            std::ostringstream v;
+            v << std::setprecision(3) << t;  // the ends: 3 significant digits
+            text(cr, lx + 31, yy + 4, (t == m.vmax && clipped ? ">= " : "") + (end ? v.str() : label(t)), 12, 0.0, end);
         }
         ly += bh + 20;
     } else {
@@ -360,8 +396,9 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
             cairo_rectangle(cr, lx, ly, 22, 16);
             cairo_fill(cr);
             colour(cr, {0.1, 0.1, 0.1});
-            text(cr, lx + 30, ly + 13, m.classes[k], 12);
-            ly += 22;
+            const auto lines = wrap(m.classes[k], kLegendChars);
+            for (std::size_t l = 0; l < lines.size(); ++l) text(cr, lx + 30, ly + 13 + 15.0 * l, lines[l], 12);
+            ly += 22 + 15.0 * (lines.size() - 1);
         }
         ly += 10;
     }
@@ -376,8 +413,9 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
         cairo_stroke(cr);
         cairo_set_dash(cr, dash, 0, 0);
         colour(cr, {0.1, 0.1, 0.1});
-        text(cr, lx + 30, ly + 4, o.legend, 12);
-        ly += 20;
+        const auto lines = wrap(o.legend, kLegendChars);
+        for (std::size_t l = 0; l < lines.size(); ++l) text(cr, lx + 30, ly + 4 + 15.0 * l, lines[l], 12);
+        ly += 20 + 15.0 * (lines.size() - 1);
     }
     write_png(surf.get(), png);
 }

@@ -75,12 +75,16 @@ std::string html_escape(const std::string& s) {
 std::string num(double d, int prec = 3) {
     if (!std::isfinite(d)) return "&ndash;";
     std::ostringstream s;
-    if (d != 0 && (std::abs(d) >= 1e6 || std::abs(d) < 1e-3)) s << std::scientific << std::setprecision(prec) << d;
+    // fixed notation up to 1e9 (the tables' units keep figures there: kN, kPa, m3), three
+    // significant digits in scientific notation only for the tiny
+    if (d != 0 && (std::abs(d) >= 1e9 || std::abs(d) < 1e-3)) s << std::scientific << std::setprecision(prec) << d;
     else s << std::fixed << std::setprecision(std::abs(d) >= 100 ? 0 : prec) << d;
     return s.str();
 }
 std::string num(const std::optional<double>& v, int prec = 3) { return v ? num(*v, prec) : "&ndash;"; }
 std::string num(std::size_t v) { return std::to_string(v); }
+// N -> kN, Pa -> kPa (the report's units for loads)
+std::optional<double> kilo(const std::optional<double>& v) { return v ? std::optional<double>(*v / 1e3) : std::nullopt; }
 
 double robust_max(const Raster& r, double q = 0.99) {
     std::vector<double> v;
@@ -169,8 +173,13 @@ std::string html_head(const std::string& title) {
            "h1{font-size:24px}h2{font-size:19px;margin-top:30px;border-bottom:1px solid #ccc}"
            "table{border-collapse:collapse;margin:8px 0;font-size:13px}td,th{border:1px solid #bbb;padding:4px 8px;"
            "text-align:right}th{background:#eef}td:first-child,th:first-child{text-align:left}figure{margin:18px 0}"
-           "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:13px;color:#555}"
-           ".grid{display:grid;grid-template-columns:1fr 1fr;gap:10px}</style></head><body>\n";
+           "img{max-width:100%;box-sizing:border-box;border:1px solid #ddd}figcaption{font-size:13px;color:#555}"
+           ".grid{display:grid;grid-template-columns:1fr 1fr;gap:10px}.warn{color:#a00}"
+           // printed: A4 landscape, the tables and figures kept whole and within the page
+           "@page{size:A4 landscape;margin:12mm}@media print{body{max-width:none;margin:0}"
+           "table,figure{break-inside:avoid}h2{break-after:avoid}}"
+           "table{max-width:100%}th{white-space:normal}.wide{font-size:11px}.wide td,.wide th{padding:3px 4px}"
+           "</style></head><body>\n";
 }
 
 std::string img_tag(const fs::path& png, const std::string& rel) {
@@ -313,8 +322,35 @@ std::string write_run_report(const std::string& run_dir) {
     std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
     h << "<h1>debrisflow report: " << html_escape(j.case_name) << "</h1>\n<p>Status <b>" << html_escape(j.status)
       << "</b>, case file " << html_escape(j.case_file) << ", report written " << when << ".</p>\n";
-    h << "<h2>Run</h2><table>";
     auto row = [&](const std::string& k, const std::string& v) { h << "<tr><td>" << k << "</td><td>" << v << "</td></tr>"; };
+    // what the figures rest on: the program, the model as run, the overrides, the warnings
+    h << "<h2>Inputs</h2><table>";
+    row("program", html_escape(j.program.empty() ? std::string("debrisflow") : j.program));
+    row("case file", html_escape(j.case_file));
+    row("overrides (--set)", j.overrides.empty() ? std::string("none") : html_escape([&] {
+        std::string o;
+        for (const auto& s : j.overrides) o += (o.empty() ? "" : ", ") + s;
+        return o;
+    }()));
+    for (const auto& line : j.model) {
+        const auto eq = line.find(" = ");
+        row(html_escape(line.substr(0, eq)), html_escape(eq == std::string::npos ? std::string() : line.substr(eq + 3)));
+    }
+    row("smoothing length h [m]", num(j.smoothing_length_m));
+    if (j.terrain) {
+        row("CRS of the map coordinates", html_escape(j.terrain->crs));
+        row("simulation origin in map coordinates (x, y, z) [m]",
+            num(j.terrain->origin_m[0], 1) + ", " + num(j.terrain->origin_m[1], 1) + ", " + num(j.terrain->origin_m[2], 1));
+    }
+    h << "</table>\n";
+    h << "<h2>Warnings</h2>";
+    if (j.warnings.empty()) h << "<p>None.</p>\n";
+    else {
+        h << "<ul>";
+        for (const auto& w : j.warnings) h << "<li class=\"warn\">" << html_escape(w) << "</li>";
+        h << "</ul>\n";
+    }
+    h << "<h2>Run</h2><table>";
     if (j.terrain) row("DEM and CRS", html_escape(j.terrain->dem + ", " + j.terrain->crs));
     row("particles (fluid / boundary)", num(j.fluid_particles) + " / " + num(j.boundary_particles));
     row("particle spacing dp [m]", num(j.dp_m));
@@ -322,6 +358,8 @@ std::string write_run_report(const std::string& run_dir) {
     row("steps", num(j.steps));
     row("wall time [s]", num(j.wall_time_s, 1));
     row("mass error (fluid + outflow vs start)", num(j.mass_error, 2));
+    row("largest Mach number |u| / Cs (weakly compressible: <= 0.1)", num(j.max_mach, 3));
+    row("largest density deviation |rho / rho0 - 1|", num(j.max_density_deviation, 3));
     if (j.release_volume_m3) row("release volume [m3]", num(j.release_volume_m3));
     h << "</table>\n";
     h << "<h2>Key figures</h2><table>";
@@ -353,15 +391,15 @@ std::string write_run_report(const std::string& run_dir) {
         h << "</table>\n";
     }
     if (!j.structures.empty()) {
-        h << "<h2>Structures</h2><table><tr><th>structure</th><th>type</th><th>peak force [N]</th><th>peak mean pressure "
-             "[Pa]</th><th>time of peak force [s]</th><th>retained volume [m3]</th></tr>";
+        h << "<h2>Structures</h2><table><tr><th>structure</th><th>type</th><th>peak force [kN]</th><th>peak mean pressure "
+             "[kPa]</th><th>time of peak force [s]</th><th>retained volume [m3]</th></tr>";
         for (const auto& s : j.structures) {
             h << "<tr><td>" << html_escape(s.name) << "</td><td>" << html_escape(s.type) << "</td><td>"
-              << num(s.peak_force_N) << "</td><td>" << num(s.peak_pressure_Pa) << "</td><td>" << num(s.time_of_peak_s)
+              << num(kilo(s.peak_force_N)) << "</td><td>" << num(kilo(s.peak_pressure_Pa)) << "</td><td>" << num(s.time_of_peak_s)
               << "</td><td>" << num(s.retained_volume_m3) << "</td></tr>";
             for (const auto& p : s.pressure_points)
                 h << "<tr><td>&nbsp;&nbsp;point " << html_escape(p.name) << "</td><td></td><td></td><td>"
-                  << num(p.peak_pressure_Pa) << "</td><td>" << num(p.time_of_peak_s) << "</td><td></td></tr>";
+                  << num(p.peak_pressure_Pa / 1e3) << "</td><td>" << num(p.time_of_peak_s) << "</td><td></td></tr>";
         }
         h << "</table>\n";
         bool any = false;
@@ -425,22 +463,43 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
     for (const auto& [c, tol] : cmp.tie_tolerance) h << "; " << html_escape(c) << " within " << num(tol);
     h << ").</p>\n";
     // the table: the paper's Table 4 layout (Qm, t0 per section), then loads, retention, areas
-    h << "<h2>Comparison</h2><table><tr><th>rank</th><th>group</th><th>structures</th>";
-    for (const auto& s : sections) h << "<th>Qm " << html_escape(s) << " [m3/s]</th>";
-    for (const auto& s : sections) h << "<th>t0 " << html_escape(s) << " [s]</th>";
-    for (const auto& s : forced) h << "<th>peak force " << html_escape(s) << " [kN]</th><th>peak pressure " << html_escape(s) << " [kPa]</th>";
-    h << "<th>inundated [m2]</th><th>protected zone inundated [m2]</th><th>run-out [m]</th><th>status</th></tr>\n";
-    auto kilo = [](const std::optional<double>& v) { return v ? std::optional<double>(*v / 1000.0) : v; };
-    for (const auto& r : rows) {
+    // two tables in rank order (ties in group order), each within an A4 landscape page: the flow
+    // (Qm, t0 per section, the areas) and the loads with the ranked figures' change
+    std::vector<const ComparisonRow*> by_rank;
+    for (const auto& r : rows) by_rank.push_back(&r);
+    std::stable_sort(by_rank.begin(), by_rank.end(), [](const ComparisonRow* a, const ComparisonRow* b) { return a->rank < b->rank; });
+    std::vector<std::string> ranked;  // the ranked columns, for their change against the baseline
+    for (const auto& k : cmp.rank_by) ranked.push_back(!k.empty() && k[0] == '-' ? k.substr(1) : k);
+    const auto head = [&](const ComparisonRow& r) {
         const bool tie = std::count_if(rows.begin(), rows.end(), [&](const ComparisonRow& o) { return o.rank == r.rank; }) > 1;
         h << "<tr><td>" << num(r.rank) << (tie ? "=" : "") << "</td><td>" << html_escape(r.group) << "</td><td>" << html_escape(r.label) << "</td>";
-        for (const auto& s : sections) h << "<td>" << num(r.value(column::peak_discharge(s))) << "</td>";
-        for (const auto& s : sections) h << "<td>" << num(r.value(column::arrival_time(s)), 1) << "</td>";
+    };
+    h << "<h2>Comparison: the flow</h2><table class=\"wide\"><tr><th>rank</th><th>group</th><th>structures</th>";
+    for (const auto& s : sections) h << "<th>Qm " << html_escape(s) << " [m3/s]</th>";
+    for (const auto& s : sections) h << "<th>t0 " << html_escape(s) << " [s]</th>";
+    h << "<th>inundated [m2]</th><th>protected zone inundated [m2]</th><th>run-out [m]</th></tr>\n";
+    for (const ComparisonRow* r : by_rank) {
+        head(*r);
+        for (const auto& s : sections) h << "<td>" << num(r->value(column::peak_discharge(s))) << "</td>";
+        for (const auto& s : sections) h << "<td>" << num(r->value(column::arrival_time(s)), 1) << "</td>";
+        h << "<td>" << num(r->value(column::kInundatedArea)) << "</td><td>" << num(r->value(column::kProtectedZoneArea))
+          << "</td><td>" << num(r->value(column::kRunout), 1) << "</td></tr>\n";
+    }
+    h << "</table>\n<h2>Comparison: the loads and the change against " << html_escape(cmp.baseline)
+      << "</h2><table class=\"wide\"><tr><th>rank</th><th>group</th><th>structures</th>";
+    for (const auto& s : forced) h << "<th>peak force " << html_escape(s) << " [kN]</th><th>peak pressure " << html_escape(s) << " [kPa]</th>";
+    for (const auto& k : ranked) h << "<th>" << html_escape(k) << " vs " << html_escape(cmp.baseline) << " [%]</th>";
+    h << "<th>status</th></tr>\n";
+    for (const ComparisonRow* r : by_rank) {
+        head(*r);
         for (const auto& s : forced)
-            h << "<td>" << num(kilo(r.value(column::peak_force(s)))) << "</td><td>" << num(kilo(r.value(column::peak_pressure(s))))
+            h << "<td>" << num(kilo(r->value(column::peak_force(s)))) << "</td><td>" << num(kilo(r->value(column::peak_pressure(s))))
               << "</td>";
-        h << "<td>" << num(r.value(column::kInundatedArea)) << "</td><td>" << num(r.value(column::kProtectedZoneArea))
-          << "</td><td>" << num(r.value(column::kRunout), 1) << "</td><td>" << html_escape(r.status) << "</td></tr>\n";
+        for (const auto& k : ranked) {
+            const auto c = r->change_pct.find(k);
+            h << "<td>" << (c != r->change_pct.end() ? num(c->second, 1) : std::string("&ndash;")) << "</td>";
+        }
+        h << "<td>" << html_escape(r->status) << "</td></tr>\n";
     }
     h << "</table><p>Every column, the retained volumes, intensity areas and the change of each group against the "
          "baseline are in comparison.csv and comparison.json.</p>\n";

@@ -157,6 +157,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
 
     CaseDefinition c;
     c.source = file;
+    c.overrides = overrides;
     SolverConfig& cfg = c.solver;
 
     Section cs = section(root, "case", file, false);

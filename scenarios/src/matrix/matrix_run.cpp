@@ -74,7 +74,7 @@ std::string group_status(const std::string& dir) {
 }
 
 RunResult run_group(const MatrixDefinition& m, const std::string& group, const std::string& out_dir, int threads,
-                    const std::atomic<bool>* stop, bool progress) {
+                    const std::atomic<bool>* stop, bool progress, const std::string& program) {
     const auto it = std::find_if(m.groups.begin(), m.groups.end(), [&](const MatrixGroup& g) { return g.name == group; });
     if (it == m.groups.end()) throw CaseError(m.source + ": no group named '" + group + "'");
     const CaseDefinition c = group_case(m, *it);
@@ -88,6 +88,7 @@ RunResult run_group(const MatrixDefinition& m, const std::string& group, const s
     o.stop = stop;
     o.progress_file = (dir / kProgressFile).string();
     o.checkpoint_wall_s = 60.0;
+    o.program = program;
     return run_case(c, o);
 }
 

@@ -23,6 +23,7 @@
 #include "debrisflow/reporting/run_summary.hpp"
 #include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/snapshots.hpp"
+#include "debrisflow/terrain/qgis_style.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
 
@@ -178,6 +179,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         for (const auto& b : c.terrain->built) fp.emplace_back(b.name, b.footprint);
         for (const auto& p : c.terrain->release.footprint) fp.emplace_back("release", p);
         write_polygons((fs::path(opt.out_dir) / kStructuresFile).string(), fp, c.terrain->dem.crs_wkt, "structures");
+        // their QGIS styles beside them
+        write_file_atomic(qml_path((fs::path(opt.out_dir) / kTerrainEditedFile).string()),
+                          raster_qml(c.terrain->edited, MapStyle{"edited terrain elevation [m]", "m", {}}));
+        write_file_atomic(qml_path((fs::path(opt.out_dir) / kStructuresFile).string()), polygon_qml({120, 120, 120}, 0.6));
     }
     if (resuming) {
         try {
@@ -252,13 +257,16 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     // of the boundary next to it (their density and pressure), and the .pvd lists the static
     // block with every snapshot.
     const std::string static_path = (fs::path(opt.out_dir) / kStaticSnapshot).string();
+    const std::array<double, 3> map_origin =
+        c.terrain ? std::array<double, 3>{c.terrain->columns.frame.ox, c.terrain->columns.frame.oy, c.terrain->columns.frame.oz}
+                  : std::array<double, 3>{0.0, 0.0, 0.0};
     if (c.output.snapshots && !fs::exists(static_path))
-        write_particles_vtp(static_path, solver.boundary().as_particles(), {});
+        write_particles_vtp(static_path, solver.boundary().as_particles(), {}, map_origin);
     auto write_snapshot = [&]() {
         if (!c.output.snapshots) return;
         const std::string rel = snapshot_name(snap++);
         write_particles_vtp((fs::path(opt.out_dir) / rel).string(), solver.particles(),
-                            {{"mu_eff", &solver.mu_eff()}, {"strain_rate", &solver.strain_rate()}});
+                            {{"mu_eff", &solver.mu_eff()}, {"strain_rate", &solver.strain_rate()}}, map_origin);
         pvd.emplace_back(solver.time(), rel);
         write_pvd((fs::path(opt.out_dir) / kSnapshotCollection).string(), pvd, kStaticSnapshot);
     };
@@ -344,6 +352,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     RunSummary sum;
     sum.case_name = c.name;
     sum.case_file = c.source;
+    sum.program = opt.program;
+    sum.model = physics_fingerprint(c.solver);
+    sum.overrides = c.overrides;
     sum.status = res.ok ? "completed" : (res.interrupted ? "interrupted" : "unstable");
     if (!res.ok) sum.error = res.error;
     sum.fluid_particles = res.fluid_particles;
@@ -384,7 +395,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (c.solver.domain.outflow) sum.outflow_mass_kg = solver.outflow_mass();
     if (!res.interrupted) {
         monitors.finish(solver, sum);
-        write_monitor_files(opt.out_dir, monitors, nlohmann::json(sum).dump());
+        std::vector<std::pair<std::string, Polygon>> footprints;
+        if (c.terrain)
+            for (const auto& b : c.terrain->built) footprints.emplace_back(b.name, b.footprint);
+        write_monitor_files(opt.out_dir, monitors, sum, footprints);
     }
     write_run_summary((fs::path(opt.out_dir) / kSummaryFile).string(), sum);
     if (opt.progress)

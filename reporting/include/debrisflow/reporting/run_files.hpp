@@ -4,7 +4,10 @@
 //   summary.json        the run's figures (run_summary.hpp)
 //   timeseries.csv      per step: time, dt, kinetic energy, fluid mass, force on every body
 //   sections.csv, structures.csv, front.csv, balance.csv   the monitor series
-//   maps/*.tif          the flow maps (GeoTIFF on the DEM grid), maps/inundation.geojson/.gpkg
+//   maps/*.tif          the flow maps (GeoTIFF on the DEM grid), maps/inundation_outline.geojson/.gpkg (the polygons),
+//                       each with its QGIS style beside it (maps/*.qml)
+//   results.gpkg        the run for GIS in one file: inundation, structures and sections with their
+//                       figures as attributes (write_results_geopackage), styled
 //   run.h5              the series and maps together (results_hdf5.hpp)
 //   terrain_edited.tif, structures.geojson   the scene, for GIS
 //   particles.pvd, snapshots/*.vtp           particle snapshots for ParaView (the boundary once,
@@ -12,6 +15,7 @@
 //   checkpoint.bin      the state to resume from
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "debrisflow/reporting/monitors.hpp"
@@ -30,8 +34,9 @@ inline constexpr const char* kSnapshotCollection = "particles.pvd";
 inline constexpr const char* kSnapshotDir = "snapshots";
 inline constexpr const char* kStaticSnapshot = "snapshots/boundary.vtp";  // the boundary particles, once
 inline constexpr const char* kProgressFile = "progress.json";
-inline constexpr const char* kInundationPolygons = "maps/inundation.geojson";
-inline constexpr const char* kInundationGeoPackage = "maps/inundation.gpkg";
+inline constexpr const char* kInundationPolygons = "maps/inundation_outline.geojson";
+inline constexpr const char* kInundationGeoPackage = "maps/inundation_outline.gpkg";
+inline constexpr const char* kResultsGeoPackage = "results.gpkg";
 
 /// A monitor series' CSV file: "<name>.csv" (sections, structures, front, balance).
 std::string series_file(const std::string& series_name);
@@ -48,8 +53,21 @@ const std::vector<MapFile>& map_files();
 /// "maps/<name>.tif"
 std::string map_file_path(const std::string& name);
 
+struct RunSummary;
+
 /// Writes the monitors' files into the run folder: the series (CSV), the maps (GeoTIFF and the
-/// inundation polygons) and run.h5 (with `summary_json`, the summary as text). Atomic each.
-void write_monitor_files(const std::string& run_dir, const RunMonitors& monitors, const std::string& summary_json);
+/// inundation polygons, with their QGIS styles), results.gpkg (terrain runs: with the
+/// structures' `footprints`) and run.h5 (with the summary as text). Atomic each.
+void write_monitor_files(const std::string& run_dir, const RunMonitors& monitors, const RunSummary& summary,
+                         const std::vector<std::pair<std::string, Polygon>>& footprints);
+
+/// One GeoPackage of a terrain run: layers "inundation" (regions: area_m2, max_depth_m),
+/// "structures" (footprints: type, peak and filtered peak force [kN], face pressure [kPa],
+/// retained volume [m3], mean deposit depth [m]; null where a figure does not apply),
+/// "sections" (lines: Qm [m3/s], t0 [s], time of peak [s], volume [m3], largest depth [m] and
+/// velocity [m/s]) and "protected_zone" (inundated area [m2]); each layer's QGIS style in the
+/// file's layer_styles table (QGIS applies it on opening).
+void write_results_geopackage(const std::string& path, const RunMonitors& monitors, const RunSummary& summary,
+                              const std::vector<std::pair<std::string, Polygon>>& footprints);
 
 }  // namespace debrisflow

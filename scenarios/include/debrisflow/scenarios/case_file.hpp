@@ -49,6 +49,7 @@ struct OutputOptions {
 /// run and the particle counts are known.
 struct CaseDefinition {
     std::string source;  // file path (for messages)
+    std::vector<std::string> overrides;  // the --set values applied (matrix groups: theirs too)
     std::string name;
     SolverConfig solver;
     std::vector<FluidBlock> fluids;

@@ -27,7 +27,7 @@ std::string group_status(const std::string& group_dir);
 
 /// Runs one group in this process (continuing from its checkpoint if there is one).
 RunResult run_group(const MatrixDefinition& m, const std::string& group, const std::string& out_dir, int threads,
-                    const std::atomic<bool>* stop, bool progress);
+                    const std::atomic<bool>* stop, bool progress, const std::string& program = "debrisflow");
 
 /// Runs every group that is not completed, then collect_matrix(). Returns the process exit code:
 /// 0 all completed, 130 stopped (Ctrl-C / kill; finished groups stay), 3 a group failed.

@@ -22,6 +22,8 @@ struct RunOptions {
     std::string progress_file;
     /// A checkpoint also at least every this many wall-clock seconds (0: only at snapshots).
     double checkpoint_wall_s = 120.0;
+    /// The program and its version, recorded in summary.json and the report.
+    std::string program = "debrisflow";
 };
 
 struct RunResult {

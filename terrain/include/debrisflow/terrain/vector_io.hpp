@@ -2,7 +2,9 @@
 // Vector layers through OGR (GeoJSON, Shapefile, GeoPackage, ...): the polygons, lines and
 // attributes users draw in QGIS, transformed into the working CRS.
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "debrisflow/terrain/polygon.hpp"
@@ -25,6 +27,25 @@ struct Feature {
 /// that cannot be transformed).
 std::vector<Feature> read_features(const std::string& path, const std::string& target_wkt, const std::string& layer = "");
 
+/// A feature to write: polygons (a polygon layer's; several: a multipolygon) or a line, with
+/// text and number attributes (a number without a value is null). Every feature of a layer has
+/// the same attributes in the same order.
+struct VectorFeature {
+    std::vector<Polygon> polygons;
+    Polyline line;
+    std::vector<std::pair<std::string, std::string>> texts;
+    std::vector<std::pair<std::string, std::optional<double>>> numbers;
+};
+struct VectorLayer {
+    std::string name;
+    bool lines = false;  // line geometry (else polygons)
+    std::vector<VectorFeature> features;
+    std::string qml;     // a QGIS style (qgis_style.hpp): in a GeoPackage, its layer_styles table
+};
+/// Writes the layers into one file in the CRS `wkt`: a GeoPackage (any number of layers) or
+/// GeoJSON (one layer), by the extension; atomic.
+void write_vector_layers(const std::string& path, const std::string& wkt, const std::vector<VectorLayer>& layers);
+
 /// Writes polygons (with one "name" attribute each) as a GeoJSON or GeoPackage layer (by the
 /// extension) in the CRS `wkt`; atomic.
 void write_polygons(const std::string& path, const std::vector<std::pair<std::string, Polygon>>& polygons,
@@ -41,5 +62,8 @@ std::vector<Polygon> mask_polygons(const Raster& mask);
 /// regions are left out. GeoJSON or GeoPackage by the extension; atomic. Returns the regions kept.
 std::size_t write_region_polygons(const std::string& path, const Raster& mask, const Raster& value, double min_area_m2,
                                   const std::string& layer_name);
+/// The same regions as a layer to write (with the number of regions kept).
+std::pair<VectorLayer, std::size_t> region_layer(const Raster& mask, const Raster& value, double min_area_m2,
+                                                 const std::string& layer_name);
 
 }  // namespace debrisflow
