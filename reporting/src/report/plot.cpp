@@ -99,7 +99,10 @@ ColourRamp colour_ramp(const std::string& name) {
         return {{{0.78, 0.91, 0.98}, {0.42, 0.68, 0.89}, {0.13, 0.44, 0.71}, {0.03, 0.19, 0.42}, {0.25, 0.0, 0.35}}};
     if (name == "velocity" || name == "pressure")
         return {{{0.99, 0.91, 0.64}, {0.99, 0.68, 0.38}, {0.94, 0.40, 0.20}, {0.74, 0.11, 0.15}, {0.40, 0.0, 0.05}}};
-    if (name == "classes") return {{{1.0, 0.93, 0.25}, {1.0, 0.60, 0.10}, {0.85, 0.10, 0.10}}};
+    // the class colours of the intensity GeoTIFF (run_files.cpp, after the Swiss hazard maps)
+    if (name == "classes") return {{{1.0, 0.90, 0.0}, {0.0, 0.35, 1.0}, {0.90, 0.0, 0.0}}};
+    if (name == "difference")  // less (blue) - none (white) - more (red)
+        return {{{0.13, 0.40, 0.67}, {0.57, 0.77, 0.87}, {0.97, 0.97, 0.97}, {0.96, 0.65, 0.51}, {0.70, 0.09, 0.17}}};
     // viridis-like
     return {{{0.27, 0.00, 0.33}, {0.23, 0.32, 0.55}, {0.13, 0.57, 0.55}, {0.37, 0.79, 0.38}, {0.99, 0.91, 0.14}}};
 }
@@ -273,7 +276,7 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
             Rgb k = on_relief ? Rgb{0.93 * shade, 0.92 * shade, 0.89 * shade} : Rgb{1, 1, 1};
             if (m.values && m.values->cell_of(x, y, cc, rr)) {
                 const double v = m.values->at(cc, rr);
-                if (std::isfinite(v) && v > m.hide_below) {
+                if (std::isfinite(v) && (m.hide_by_magnitude ? std::abs(v) : v) > m.hide_below) {
                     const Rgb r = m.classes.empty()
                                       ? m.ramp.at((v - m.vmin) / (m.vmax - m.vmin))
                                       : m.ramp.at(m.classes.size() > 1 ? (v - 1.0) / (m.classes.size() - 1.0) : 0.0);

@@ -564,7 +564,66 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
             render_map((out / file).string(), m, 900);
             h << "<figure>" << img_tag(out / file, file) << "<figcaption>" << html_escape(m.title) << "</figcaption></figure>\n";
         }
-        h << "</div><p>Difference maps (group minus baseline) of the deposit and the maximum depth: differences/*.tif.</p>\n";
+        h << "</div>\n";
+        // the change against the baseline: deposit depth difference, one colour scale for all
+        std::vector<std::pair<std::size_t, Raster>> diffs;
+        double dmax = 0;
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            const fs::path p = dir / "differences" / (rows[k].group + "_minus_" + cmp.baseline + "_deposit_depth.tif");
+            if (!fs::exists(p)) continue;
+            diffs.emplace_back(k, read_dem(p.string()));
+            Raster mag = diffs.back().second;
+            for (double& v : mag.z) v = std::abs(v);
+            dmax = std::max(dmax, robust_max(mag, 0.995));
+        }
+        if (!diffs.empty()) {
+            h << "<h2>Deposit depth against " << html_escape(cmp.baseline) << "</h2><p>Group minus baseline: red where a group "
+                 "deposits more, blue less (differences/*.tif, also of the maximum depth).</p><div class=\"grid\">\n";
+            for (const auto& [k, d] : diffs) {
+                const fs::path g = dir / rows[k].group;
+                const MapBackdrop bd = map_backdrop(g, read_run_summary((g / kSummaryFile).string()));
+                MapPicture m;
+                m.title = rows[k].group + " minus " + cmp.baseline;
+                m.relief = &bd.relief;
+                m.values = &d;
+                m.hide_below = 0.01;
+                m.hide_by_magnitude = true;
+                m.vmin = -(dmax > 0 ? dmax : 1.0);
+                m.vmax = dmax > 0 ? dmax : 1.0;
+                m.ramp = colour_ramp("difference");
+                m.unit = "change [m]";
+                m.overlays = bd.overlays;
+                m.extent = bd.extent;
+                const std::string file = "difference_" + rows[k].group + ".png";
+                render_map((out / file).string(), m, 900);
+                h << "<figure>" << img_tag(out / file, file) << "<figcaption>" << html_escape(m.title) << "</figcaption></figure>\n";
+            }
+            h << "</div>\n";
+        }
+        // the intensity classes of every group
+        h << "<h2>Intensity</h2><div class=\"grid\">\n";
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            const fs::path g = dir / rows[k].group, p = g / map_file_path("intensity");
+            if (!fs::exists(p)) continue;
+            const Raster in = read_dem(p.string());
+            const MapBackdrop bd = map_backdrop(g, read_run_summary((g / kSummaryFile).string()));
+            MapPicture m;
+            m.title = rows[k].group + ": " + rows[k].label;
+            m.relief = &bd.relief;
+            m.values = &in;
+            m.hide_below = 0.5;
+            m.vmin = 1;
+            m.vmax = 3;
+            m.ramp = colour_ramp("classes");
+            m.classes = {"low", "medium", "high"};
+            m.unit = "intensity";
+            m.overlays = bd.overlays;
+            m.extent = bd.extent;
+            const std::string file = "intensity_" + rows[k].group + ".png";
+            render_map((out / file).string(), m, 900);
+            h << "<figure>" << img_tag(out / file, file) << "<figcaption>" << html_escape(m.title) << "</figcaption></figure>\n";
+        }
+        h << "</div>\n";
     }
     h << "</body></html>\n";
     const std::string html = (out / "matrix.html").string();

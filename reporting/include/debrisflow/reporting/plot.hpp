@@ -55,6 +55,7 @@ struct MapPicture {
     const Raster* relief = nullptr;  // hillshade in [0, 1] (see hillshade())
     const Raster* values = nullptr;  // the result; NaN and values <= hide_below are not drawn
     double hide_below = 0.0;
+    bool hide_by_magnitude = false;  // hide |value| <= hide_below instead (differences: both signs drawn)
     double vmin = 0, vmax = 1;
     ColourRamp ramp;
     std::string unit;
