@@ -550,6 +550,11 @@ TEST(GisFiles, ResultsGeoPackageStylesAndTheSnapshotsMapOrigin) {
     EXPECT_NE(text(qml_path(dir + "/" + kInundationPolygons)).find("SimpleFill"), std::string::npos);
     EXPECT_NE(text(dir + "/structures.qml").find("SimpleFill"), std::string::npos);
     EXPECT_NE(text(dir + "/terrain_edited.qml").find("singlebandpseudocolor"), std::string::npos);
+    // run.h5: each map with its unit, nodata and georeferencing
+    EXPECT_EQ(read_hdf5_string_attribute(dir + "/run.h5", "/maps/max_depth", "units"), "m");
+    EXPECT_EQ(read_hdf5_string_attribute(dir + "/run.h5", "/maps/max_velocity", "units"), "m/s");
+    EXPECT_NE(read_hdf5_string_attribute(dir + "/run.h5", "/maps/max_depth", "nodata").find("NaN"), std::string::npos);
+    EXPECT_FALSE(read_hdf5_string_attribute(dir + "/run.h5", "/maps/max_depth", "crs_wkt").empty());
     // the snapshots' shift to map coordinates: the summary's origin
     auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
     reader->SetFileName((dir + "/snapshots/particles_00001.vtp").c_str());

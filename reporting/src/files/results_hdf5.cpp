@@ -7,6 +7,7 @@
 #include <hdf5.h>
 
 #include "debrisflow/core/atomic_file.hpp"
+#include "debrisflow/reporting/run_files.hpp"
 
 namespace debrisflow {
 
@@ -94,6 +95,12 @@ void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
                           H5Aclose, "create attribute geotransform");
             H5Awrite(attr.id, H5T_NATIVE_DOUBLE, gt);
             write_string_attribute(set.id, "crs_wkt", r.crs_wkt);
+            // what a reader needs besides the numbers: the unit and what marks "no value"
+            const auto& files = map_files();
+            const auto f = std::find_if(files.begin(), files.end(), [&](const MapFile& m) { return m.name == name; });
+            write_string_attribute(set.id, "units", f != files.end() ? (f->unit.empty() ? std::string("class") : f->unit) : std::string());
+            write_string_attribute(set.id, "description", f != files.end() ? f->description : name);
+            write_string_attribute(set.id, "nodata", "NaN (no flow, outside the area of interest)");
         }
         if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot finish " + path);
         const ssize_t n = H5Fget_file_image(file.id, nullptr, 0);
@@ -115,6 +122,18 @@ std::vector<double> read_hdf5_dataset(const std::string& path, const std::string
     if (n > 0 && H5Dread(set.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
         throw std::runtime_error("HDF5: cannot read " + dataset + " in " + path);
     return v;
+}
+
+std::string read_hdf5_string_attribute(const std::string& path, const std::string& object, const std::string& name) {
+    const QuietHdf5 quiet;
+    H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+    H5Handle attr(H5Aopen_by_name(file.id, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                  "open attribute " + name + " of " + object + " in " + path);
+    H5Handle type(H5Aget_type(attr.id), H5Tclose, "read the type of " + name);
+    std::string text(H5Tget_size(type.id), '\0');
+    if (H5Aread(attr.id, type.id, text.data()) < 0) throw std::runtime_error("HDF5: cannot read attribute " + name + " in " + path);
+    while (!text.empty() && text.back() == '\0') text.pop_back();
+    return text;
 }
 
 }  // namespace debrisflow
