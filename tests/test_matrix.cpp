@@ -413,7 +413,7 @@ window.addEventListener('load', () => {
     page.insert(end == std::string::npos ? page.size() : end, script);
     const std::string checked = (fs::path(html).parent_path() / "layout_check.html").string(), dom = checked + ".dom";
     std::ofstream(checked) << page;
-    const std::string cmd = browser + " --no-sandbox --disable-gpu --hide-scrollbars --window-size=1032,1400 "
+    const std::string cmd = browser + " --no-sandbox --disable-gpu --disable-dev-shm-usage --hide-scrollbars --window-size=1032,1400 "
                             "--virtual-time-budget=10000 --dump-dom file://" + checked + " > " + dom + " 2>/dev/null";
     if (std::system(cmd.c_str()) != 0) return "Chromium failed: " + cmd;
     std::ifstream d(dom);
