@@ -15,4 +15,5 @@ targets=(test_kernels test_neighbour_search test_rheology test_particle_arrays t
          test_terrain test_structures test_case_file test_run_watch test_terrain_case test_outputs)
 cmake --build build-asan -j "$(nproc)" --target "${targets[@]}" >> build-asan.log 2>&1 || { tail -50 build-asan.log; exit 1; }
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1" UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp"  # third-party caches kept until exit (fontconfig)
 cd build-asan && ctest --output-on-failure -j 1 -L unit

@@ -138,6 +138,13 @@ TEST(TerrainCaseErrors, GeometryAndMemoryAreCheckedBeforeAnythingIsBuilt) {
         EXPECT_NE(m.find("2.4e+08 terrain columns"), std::string::npos) << m;
         EXPECT_NE(m.find("above the limit of 4 GiB"), std::string::npos) << m;
     }
+    // a limit below what the DEM and the maps need at any dp: said so, not a dp of 1e60 m
+    try {
+        parse_case(terrain + release + kBase, test::sample("catchment/inline.toml"), {}, nullptr, 1000.0);
+        ADD_FAILURE() << "a 1000-byte limit accepted the case";
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("at any dp (the DEM and the maps alone)"), std::string::npos) << e.what();
+    }
 }
 
 // A case the solver refuses leaves no file behind in the run folder (the edited terrain and the

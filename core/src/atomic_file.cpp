@@ -71,11 +71,12 @@ void AtomicTextFile::publish() {
     const std::string pub = path_ + ".pub";
     std::error_code ec;
     fs::copy_file(tmp_, pub, fs::copy_options::overwrite_existing, ec);
+    if (!ec) fs::rename(pub, path_, ec);
     if (ec) {
+        const int err = ec.value();
         fs::remove(pub, ec);
-        throw WriteError(write_failure(path_, ec.value()));
+        throw WriteError(write_failure(path_, err));
     }
-    fs::rename(pub, path_);
 }
 
 void AtomicTextFile::commit() {
@@ -83,7 +84,9 @@ void AtomicTextFile::commit() {
     check("at the end");
     out_.close();
     check("at the close");
-    fs::rename(tmp_, path_);
+    std::error_code ec;
+    fs::rename(tmp_, path_, ec);
+    if (ec) throw WriteError(path_ + ": cannot rename the written file onto its name (" + ec.message() + ")");  // the destructor removes tmp_
     done_ = true;
 }
 

@@ -79,13 +79,15 @@ struct Polygonized {
         GDALDriver* mem_vec = GetGDALDriverManager()->GetDriverByName("Memory");
         if (!mem || !mem_vec) throw TerrainError("GDAL has no MEM or Memory driver");
         raster.reset(mem->Create("", grid.nx, grid.ny, 1, GDT_Int32, nullptr));
+        if (!raster) throw TerrainError(what + ": cannot prepare the regions" + last_gdal_error());
         double gt[6] = {grid.x0, grid.dx, 0.0, grid.y0, 0.0, -grid.dy};
         raster->SetGeoTransform(gt);
         GDALRasterBand* band = raster->GetRasterBand(1);
         if (band->RasterIO(GF_Write, 0, 0, grid.nx, grid.ny, label.data(), grid.nx, grid.ny, GDT_Int32, 0, 0) != CE_None)
             throw TerrainError(what + ": cannot prepare the regions");
         vectors.reset(mem_vec->Create("", 0, 0, 0, GDT_Unknown, nullptr));
-        layer = vectors->CreateLayer("regions", nullptr, wkbPolygon, nullptr);
+        if (vectors) layer = vectors->CreateLayer("regions", nullptr, wkbPolygon, nullptr);
+        if (!layer) throw TerrainError(what + ": cannot prepare the region layer" + last_gdal_error());
         OGRFieldDefn id_field("region", OFTInteger);
         layer->CreateField(&id_field);
         if (GDALPolygonize(band, band, layer, 0, nullptr, nullptr, nullptr) != CE_None)

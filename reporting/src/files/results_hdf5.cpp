@@ -44,11 +44,12 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<doub
 
 void write_string_attribute(hid_t obj, const std::string& name, const std::string& text) {
     H5Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy a string type");
-    H5Tset_size(type.id, text.empty() ? 1 : text.size());
+    if (H5Tset_size(type.id, text.empty() ? 1 : text.size()) < 0 || H5Tset_strpad(type.id, H5T_STR_NULLPAD) < 0)
+        throw std::runtime_error("HDF5: cannot make a string type for " + name);
     H5Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a dataspace");
     H5Handle attr(H5Acreate2(obj, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
                   "create attribute " + name);
-    H5Awrite(attr.id, type.id, text.empty() ? "" : text.c_str());
+    if (H5Awrite(attr.id, type.id, text.empty() ? "" : text.c_str()) < 0) throw std::runtime_error("HDF5: cannot write attribute " + name);
 }
 
 // HDF5's automatic error stacks off while the writer runs (its failures become one message).
@@ -93,7 +94,7 @@ void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
             H5Handle space(H5Screate_simple(1, &six, nullptr), H5Sclose, "create a dataspace");
             H5Handle attr(H5Acreate2(set.id, "geotransform", H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT),
                           H5Aclose, "create attribute geotransform");
-            H5Awrite(attr.id, H5T_NATIVE_DOUBLE, gt);
+            if (H5Awrite(attr.id, H5T_NATIVE_DOUBLE, gt) < 0) throw std::runtime_error("HDF5: cannot write the geotransform of " + name);
             write_string_attribute(set.id, "crs_wkt", r.crs_wkt);
             // what a reader needs besides the numbers: the unit and what marks "no value"
             const auto& files = map_files();
@@ -130,6 +131,7 @@ std::string read_hdf5_string_attribute(const std::string& path, const std::strin
     H5Handle attr(H5Aopen_by_name(file.id, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
                   "open attribute " + name + " of " + object + " in " + path);
     H5Handle type(H5Aget_type(attr.id), H5Tclose, "read the type of " + name);
+    if (H5Tis_variable_str(type.id) != 0) throw std::runtime_error("HDF5: attribute " + name + " in " + path + " is not a fixed-length string");
     std::string text(H5Tget_size(type.id), '\0');
     if (H5Aread(attr.id, type.id, text.data()) < 0) throw std::runtime_error("HDF5: cannot read attribute " + name + " in " + path);
     while (!text.empty() && text.back() == '\0') text.pop_back();

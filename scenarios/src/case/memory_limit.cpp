@@ -80,8 +80,9 @@ std::string format_bytes(double bytes) {
         ++k;
     }
     std::ostringstream s;
-    s.precision(k == 0 ? 0 : 3);  // 3 significant digits (beyond EiB in exponent form)
-    if (k == 0) s.setf(std::ios::fixed);
+    // whole numbers from 100 up, else 3 significant digits (beyond EiB in exponent form)
+    if (k == 0 || (bytes >= 100 && bytes < 1e5)) s.setf(std::ios::fixed), s.precision(0);
+    else s.precision(3);
     s << bytes << " " << units[k];
     return s.str();
 }
@@ -115,6 +116,13 @@ void check_memory(const std::string& file, double dp, const std::function<Partic
     // the smallest dp that fits: the counts fall as dp grows, so bisect on log dp
     double lo = dp, hi = dp;
     for (int k = 0; k < 200 && !fits(counts_at(hi), limit); ++k) hi *= 2.0;
+    if (!fits(counts_at(hi), limit)) {  // what does not shrink with dp (the DEM, the maps) is too large by itself
+        std::ostringstream s;
+        s << file << ": the case needs an estimated " << format_bytes(estimate_memory(counts_at(hi)).setup_peak_bytes)
+          << " at any dp (the DEM and the maps alone), above the limit of " << format_bytes(limit_bytes)
+          << " (--max-memory; default: the memory available): expected a smaller DEM or area of interest";
+        throw CaseError(s.str());
+    }
     for (int k = 0; k < 60; ++k) {
         const double mid = std::sqrt(lo * hi);
         if (fits(counts_at(mid), limit)) hi = mid;

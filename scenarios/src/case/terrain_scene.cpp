@@ -246,6 +246,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt);
         if (pick.from_layer) {
             at_most_one(rel, "polygon", "file");
+            if (pick.feature.polygons.empty()) rel.fail("file", "a feature with a polygon");
             scene->release.area = pick.feature.polygons;
             for (const Polygon& p : scene->release.area) require_simple(rel, "file", p);
         } else if (!from_raster || rel.has("polygon")) {

@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 #include "debrisflow/core/atomic_file.hpp"
@@ -237,9 +238,10 @@ Checkpoint read_checkpoint(const std::string& path) {
     // A run writes only finite states (a step that goes non-finite ends it as unstable before
     // any checkpoint): a NaN here is a damaged file, not an unstable run.
     std::string bad;
+    static const std::set<std::string> kept_finite = {"x", "y", "z", "vx", "vy", "vz", "density", "mass"};  // Solver::check_state
     c.particles.for_each_field([&](const FieldInfo& f, const auto& a) {
         if constexpr (std::is_floating_point_v<std::decay_t<decltype(a[0])>>)
-            for (std::size_t i = 0; i < a.size() && bad.empty(); ++i)
+            for (std::size_t i = 0; i < a.size() && bad.empty() && kept_finite.count(f.name); ++i)
                 if (!std::isfinite(a[i])) bad = std::string(f.name) + " of particle " + std::to_string(i) + " (id " + std::to_string(c.particles.id[i]) + ")";
     });
     for (const auto& [pid, rho] : c.boundary_density)
