@@ -364,8 +364,7 @@ TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
     auto run = [&](const std::string& args, std::string& output) {
         const std::string log = dir + "/out.log";
         const int status = std::system(("trap '' XFSZ; " + args + " > " + log + " 2>&1").c_str());
-        std::ifstream in(log);
-        output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        output = test::read_file(log);
         return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status;
     };
     const std::string exe = DEBRISFLOW_EXE;
@@ -396,8 +395,7 @@ std::string check_in_chromium(const std::string& html) {
     for (const char* b : browsers)
         if (fs::exists(b)) browser = b;
     if (browser.empty()) return "no Chromium (scripts/install-deps.sh installs chromium-headless-shell)";
-    std::ifstream in(html);
-    std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string page = test::read_file(html);
     const std::string script = R"(<script>
 window.addEventListener('load', () => {
   const bad = [], width = document.documentElement.clientWidth;
@@ -416,8 +414,7 @@ window.addEventListener('load', () => {
     const std::string cmd = browser + " --no-sandbox --disable-gpu --disable-dev-shm-usage --hide-scrollbars --window-size=1032,1400 "
                             "--virtual-time-budget=10000 --dump-dom file://" + checked + " > " + dom + " 2>/dev/null";
     if (std::system(cmd.c_str()) != 0) return "Chromium failed: " + cmd;
-    std::ifstream d(dom);
-    const std::string out((std::istreambuf_iterator<char>(d)), std::istreambuf_iterator<char>());
+    const std::string out = test::read_file(dom);
     const auto a = out.find("<pre id=\"layout-check\">"), b = out.find("</pre>", a);
     if (a == std::string::npos || b == std::string::npos) return "no layout check in the page Chromium read";
     return out.substr(a + 23, b - a - 23);

@@ -449,9 +449,7 @@ TEST(FullDisk, EveryWriterFailsCleanlyAndKeepsThePreviousFile) {
         } catch (const std::exception& e) {
             ADD_FAILURE() << name << ": not a WriteError: " << e.what();
         }
-        std::ifstream in(path);
-        std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        EXPECT_EQ(kept, "the previous version") << name;
+        EXPECT_EQ(test::read_file(path), "the previous version") << name;
         // and without the limit each writer does write
         write(path);
         EXPECT_GT(fs::file_size(path), 1024u) << name;
@@ -537,19 +535,15 @@ TEST(GisFiles, ResultsGeoPackageStylesAndTheSnapshotsMapOrigin) {
     EXPECT_GT(area, 0.0);
     EXPECT_LE(area, *sum.inundated_area_m2 * (1 + 1e-9));
     // a style beside every map and layer, of the right kind
-    auto text = [](const std::string& path) {
-        std::ifstream in(path);
-        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    };
     for (const auto& e : fs::directory_iterator(dir + "/maps"))
         if (e.path().extension() == ".tif") {
-            const std::string qml = text(fs::path(e.path()).replace_extension(".qml").string());
+            const std::string qml = test::read_file(fs::path(e.path()).replace_extension(".qml").string());
             const bool classes = e.path().stem() == "intensity" || e.path().stem() == "inundation";
             EXPECT_NE(qml.find(classes ? "type=\"paletted\"" : "type=\"singlebandpseudocolor\""), std::string::npos) << e.path();
         }
-    EXPECT_NE(text(qml_path(dir + "/" + kInundationPolygons)).find("SimpleFill"), std::string::npos);
-    EXPECT_NE(text(dir + "/structures.qml").find("SimpleFill"), std::string::npos);
-    EXPECT_NE(text(dir + "/terrain_edited.qml").find("singlebandpseudocolor"), std::string::npos);
+    EXPECT_NE(test::read_file(qml_path(dir + "/" + kInundationPolygons)).find("SimpleFill"), std::string::npos);
+    EXPECT_NE(test::read_file(dir + "/structures.qml").find("SimpleFill"), std::string::npos);
+    EXPECT_NE(test::read_file(dir + "/terrain_edited.qml").find("singlebandpseudocolor"), std::string::npos);
     // run.h5: each map with its unit, nodata and georeferencing
     EXPECT_EQ(read_hdf5_string_attribute(dir + "/run.h5", "/maps/max_depth", "units"), "m");
     EXPECT_EQ(read_hdf5_string_attribute(dir + "/run.h5", "/maps/max_velocity", "units"), "m/s");

@@ -195,8 +195,7 @@ TEST(Dem, MissingAndForeignUnits) {
 TEST(Dem, ATruncatedFileIsNamedAsTruncated) {
     const std::string dir = tmp_dir("truncated");
     const std::string whole = test::sample("torrent/torrent.tif");
-    std::ifstream in(whole, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string bytes = test::read_file(whole);
     ASSERT_GT(bytes.size(), 100000u);
     for (std::size_t n : {100ul, 400ul, 1000ul, 20000ul, bytes.size() - 10}) {
         const std::string cut = dir + "/cut.tif";
@@ -226,6 +225,14 @@ TEST(Polygon, SelfIntersectionsAreFound) {
     EXPECT_NEAR(at.y, 2.0, 1e-12);
     EXPECT_TRUE(ring_self_intersection({{0, 0}, {4, 0}, {4, 3}, {2, 0}, {0, 3}}, at));  // a vertex on an edge
     EXPECT_TRUE(ring_self_intersection({{0, 0}, {4, 0}, {2, 0}, {2, 3}}, at));          // folds back on itself
+    // a detailed outline (20000 vertices on a circle of radius 100 m) is simple; moving one
+    // vertex across the centre to the far side makes its two edges cross the circle there
+    Ring circle;
+    for (int k = 0; k < 20000; ++k) circle.push_back({100 * std::cos(2 * M_PI * k / 20000), 100 * std::sin(2 * M_PI * k / 20000)});
+    EXPECT_FALSE(ring_self_intersection(circle, at));
+    circle[0] = {-150, 0};
+    ASSERT_TRUE(ring_self_intersection(circle, at));
+    EXPECT_NEAR(std::hypot(at.x, at.y), 100.0, 1.0);  // where the moved edges cross the circle
 }
 
 TEST(SyntheticCatchment, ReachSlopesAndGeoTiffRoundTrip) {

@@ -102,8 +102,16 @@ bool ring_self_intersection(const Ring& ring, Point2& at) {
     while (r.size() > 1 && r.front().x == r.back().x && r.front().y == r.back().y) r.pop_back();
     const std::size_t n = r.size();
     if (n < 3) return false;
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = i + 1; j < n; ++j) {
+    // edges sorted by their smallest x: an edge meets only the edges that start before it ends
+    // (a sweep along x, not every pair: areas of interest can have 1e5 vertices)
+    const auto xmin = [&](std::size_t e) { return std::min(r[e].x, r[(e + 1) % n].x); };
+    const auto xmax = [&](std::size_t e) { return std::max(r[e].x, r[(e + 1) % n].x); };
+    std::vector<std::size_t> order(n);
+    for (std::size_t e = 0; e < n; ++e) order[e] = e;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return xmin(a) < xmin(b); });
+    for (std::size_t oi = 0; oi < n; ++oi)
+        for (std::size_t oj = oi + 1; oj < n && xmin(order[oj]) <= xmax(order[oi]); ++oj) {
+            const std::size_t i = std::min(order[oi], order[oj]), j = std::max(order[oi], order[oj]);
             const std::size_t i1 = (i + 1) % n, j1 = (j + 1) % n;
             if (j == i1 || i == j1) {  // neighbours share a vertex: they meet only if they fold back
                 const Point2& shared = j == i1 ? r[j] : r[i];

@@ -35,7 +35,8 @@ double raster_volume(const Raster& depth, const std::vector<Polygon>& within, co
             const double d = depth.at(c, r);
             if (!(std::isfinite(d) && d > 0)) continue;
             const double x = depth.centre_x(c), y = depth.centre_y(r);
-            if (contains_any(within, x, y) && (clip.empty() || contains_any(clip, x, y))) v += d * depth.dx * depth.dy;
+            if ((within.empty() || contains_any(within, x, y)) && (clip.empty() || contains_any(clip, x, y)))
+                v += d * depth.dx * depth.dy;
         }
     return v;
 }
@@ -57,16 +58,16 @@ ReleasePlan plan_release(const ColumnGrid& cols, const ReleaseSpec& spec, const 
             if (!blocked.empty() && blocked[k]) {
                 std::ostringstream s;
                 s.precision(10);
-                s << "release: the release area overlaps a structure at map point (" << x << ", " << y << ")";
+                s << "the release area overlaps a structure at map point (" << x << ", " << y << ")";
                 throw TerrainError(s.str());
             }
             in.push_back(k);
             if (raster) prefix.push_back(prefix.back() + d / dp);
         }
     if (in.empty())
-        throw TerrainError(raster ? "release: the depth raster " + raster->source +
+        throw TerrainError(raster ? "the depth raster " + raster->source +
                                         " has no depth > 0 over a terrain column inside the area of interest (check its extent and CRS)"
-                                  : "release: the release polygon holds no terrain column inside the area of interest");
+                                  : "the release polygon holds no terrain column inside the area of interest");
     plan.columns = in.size();
     plan.area_m2 = static_cast<double>(in.size()) * dp * dp;
     if (raster) {
@@ -90,7 +91,7 @@ ReleasePlan plan_release(const ColumnGrid& cols, const ReleaseSpec& spec, const 
     if (plan.particles == 0) {
         std::ostringstream s;
         s.precision(4);
-        s << "release: the release (" << plan.requested_volume_m3 << " m3: " << plan.depth_m << " m deep over "
+        s << "the release (" << plan.requested_volume_m3 << " m3: " << plan.depth_m << " m deep over "
           << plan.area_m2 << " m2) makes no particle at dp = " << dp << " m (one particle is " << dp * dp * dp
           << " m3, one per column a depth of " << dp << " m): expected a deeper or larger release, or a smaller dp";
         throw TerrainError(s.str());

@@ -97,10 +97,9 @@ void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
             if (H5Awrite(attr.id, H5T_NATIVE_DOUBLE, gt) < 0) throw std::runtime_error("HDF5: cannot write the geotransform of " + name);
             write_string_attribute(set.id, "crs_wkt", r.crs_wkt);
             // what a reader needs besides the numbers: the unit and what marks "no value"
-            const auto& files = map_files();
-            const auto f = std::find_if(files.begin(), files.end(), [&](const MapFile& m) { return m.name == name; });
-            write_string_attribute(set.id, "units", f != files.end() ? (f->unit.empty() ? std::string("class") : f->unit) : std::string());
-            write_string_attribute(set.id, "description", f != files.end() ? f->description : name);
+            const MapFile* f = map_file(name);
+            write_string_attribute(set.id, "units", f ? (f->unit.empty() ? std::string("class") : f->unit) : std::string());
+            write_string_attribute(set.id, "description", f ? f->description : name);
             write_string_attribute(set.id, "nodata", "NaN (no flow, outside the area of interest)");
         }
         if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot finish " + path);

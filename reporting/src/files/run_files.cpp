@@ -28,13 +28,19 @@ const std::vector<MapFile>& map_files() {
         {"max_pressure", "maximum impact pressure rho v^2 [Pa] (nodata: never reached)", "Pa", {}, true},
         {"max_vh", "maximum v h [m2/s] (nodata: never reached)", "m2/s", {}, true},
         {"arrival_time", "arrival time [s] (nodata: never inundated)", "s", {}, false},
-        {"inundation", "inundated (max depth above the threshold): 1; nodata: not", "", {{{30, 120, 220}}}, false},
+        {"inundation", "inundated (max depth above the threshold): 1; nodata: not", "", {{{30, 120, 220}}}, false, {"inundated"}},
         {"intensity", "intensity class: 1 low, 2 medium, 3 high; nodata: none",
-         "", {{{255, 230, 0}}, {{0, 90, 255}}, {{230, 0, 0}}}, false}};
+         "", {{{255, 230, 0}}, {{0, 90, 255}}, {{230, 0, 0}}}, false, {"low", "medium", "high"}}};
     return files;
 }
 
 std::string map_file_path(const std::string& name) { return "maps/" + name + ".tif"; }
+
+const MapFile* map_file(const std::string& name) {
+    const auto& files = map_files();
+    const auto f = std::find_if(files.begin(), files.end(), [&](const MapFile& m) { return m.name == name; });
+    return f != files.end() ? &*f : nullptr;
+}
 
 namespace {
 
@@ -50,14 +56,13 @@ void write_results_geopackage(const std::string& path, const RunMonitors& monito
     inundation.qml = polygon_qml(kInundationBlue, 0.5);
     layers.push_back(inundation);
     VectorLayer structures{"structures", false, {}, polygon_qml({120, 120, 120}, 0.9)};
-    const auto kilo = [](const std::optional<double>& v) { return v ? std::optional<double>(*v / 1000.0) : std::nullopt; };
     for (const auto& [name, footprint] : footprints) {
         const StructureSummary* st = sum.structure(name);
         VectorFeature f{{footprint}, {}, {{"name", name}, {"type", st ? st->type : std::string()}}, {}};
         const bool design = st && st->design;
         f.numbers = {{"peak_force_kN", st ? kilo(st->peak_force_N) : std::nullopt},
-                     {"filtered_peak_force_kN", design ? std::optional<double>(st->design->filtered_peak_force_N / 1000.0) : std::nullopt},
-                     {"face_pressure_kPa", design ? std::optional<double>(st->design->face_pressure_Pa / 1000.0) : std::nullopt},
+                     {"filtered_peak_force_kN", design ? kilo(st->design->filtered_peak_force_N) : std::nullopt},
+                     {"face_pressure_kPa", design ? kilo(st->design->face_pressure_Pa) : std::nullopt},
                      {"time_of_peak_s", st ? st->time_of_peak_s : std::nullopt},
                      {"retained_volume_m3", st ? st->retained_volume_m3 : std::nullopt},
                      {"mean_deposit_depth_m", st ? st->mean_deposit_depth_m : std::nullopt}};
@@ -111,11 +116,10 @@ void write_monitor_files(const std::string& run_dir, const RunMonitors& monitors
     if (!rasters.empty()) {
         fs::create_directories(dir / "maps");
         for (const auto& [name, raster] : rasters) {
-            const auto& files = map_files();
-            const auto f = std::find_if(files.begin(), files.end(), [&](const MapFile& m) { return m.name == name; });
-            MapStyle style{f != files.end() ? f->description : name, f != files.end() ? f->unit : "", {}};
+            const MapFile* f = map_file(name);
+            MapStyle style{f ? f->description : name, f ? f->unit : "", {}};
             Raster out = raster;
-            if (f != files.end()) {
+            if (f) {
                 style.classes = f->classes;
                 if (f->nodata_where_dry)  // never reached: the maximum depth stayed 0
                     for (std::size_t k = 0; k < out.z.size(); ++k)
@@ -123,8 +127,7 @@ void write_monitor_files(const std::string& run_dir, const RunMonitors& monitors
             }
             const std::string path = (dir / map_file_path(name)).string();
             write_map_geotiff(path, out, style);
-            write_file_atomic(qml_path(path), raster_qml(out, style, name == "intensity" ? std::vector<std::string>{"low", "medium", "high"}
-                                                                     : std::vector<std::string>{"inundated"}));
+            write_file_atomic(qml_path(path), raster_qml(out, style, f ? f->class_labels : std::vector<std::string>{}));
         }
         const FlowMaps& m = *monitors.maps();
         const Raster inundation = m.inundation();

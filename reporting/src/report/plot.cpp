@@ -243,11 +243,15 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
     const double mw = width - legend_w - 2 * margin;
     const double scale = mw / (ex1 - ex0);  // pixels per metre
     const double mh = (ey1 - ey0) * scale;
+    // the legend's labels in lines, once: they size the picture and are drawn
+    std::vector<std::vector<std::string>> class_lines, overlay_lines;
+    for (const auto& c : m.classes) class_lines.push_back(wrap(c, kLegendChars));
+    for (const MapOverlay& o : m.overlays) overlay_lines.push_back(o.legend.empty() ? std::vector<std::string>{} : wrap(o.legend, kLegendChars));
     // tall enough for the whole legend: the unit, the colour bar or classes, every overlay
-    double legend_h = 16 + (m.classes.empty() && m.values ? std::min(220.0, mh - 40.0) + 20 : 22.0 * m.classes.size() + 10);
-    for (const MapOverlay& o : m.overlays)
-        if (!o.legend.empty()) legend_h += 20 + 15.0 * (wrap(o.legend, kLegendChars).size() - 1);
-    for (const auto& c : m.classes) legend_h += 15.0 * (wrap(c, kLegendChars).size() - 1);
+    double legend_h = 16 + (m.classes.empty() && m.values ? std::min(220.0, mh - 40.0) + 20 : 10.0);
+    for (const auto& lines : class_lines) legend_h += 22 + 15.0 * (lines.size() - 1);
+    for (const auto& lines : overlay_lines)
+        if (!lines.empty()) legend_h += 20 + 15.0 * (lines.size() - 1);
     const int height = static_cast<int>(std::max({mh + title_h + 2 * margin + 40, legend_h + title_h + 2 * margin + 20, 300.0}));
     SurfacePtr surf(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
     ContextPtr c(cairo_create(surf.get()));
@@ -399,14 +403,16 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
             cairo_rectangle(cr, lx, ly, 22, 16);
             cairo_fill(cr);
             colour(cr, {0.1, 0.1, 0.1});
-            const auto lines = wrap(m.classes[k], kLegendChars);
+            const auto& lines = class_lines[k];
             for (std::size_t l = 0; l < lines.size(); ++l) text(cr, lx + 30, ly + 13 + 15.0 * l, lines[l], 12);
             ly += 22 + 15.0 * (lines.size() - 1);
         }
         ly += 10;
     }
-    for (const MapOverlay& o : m.overlays) {
-        if (o.legend.empty()) continue;
+    for (std::size_t k = 0; k < m.overlays.size(); ++k) {
+        const MapOverlay& o = m.overlays[k];
+        const auto& lines = overlay_lines[k];
+        if (lines.empty()) continue;
         colour(cr, o.colour);
         cairo_set_line_width(cr, 2.5);
         const double dash[] = {6.0, 4.0};
@@ -416,7 +422,6 @@ void render_map(const std::string& png, const MapPicture& m, int width) {
         cairo_stroke(cr);
         cairo_set_dash(cr, dash, 0, 0);
         colour(cr, {0.1, 0.1, 0.1});
-        const auto lines = wrap(o.legend, kLegendChars);
         for (std::size_t l = 0; l < lines.size(); ++l) text(cr, lx + 30, ly + 4 + 15.0 * l, lines[l], 12);
         ly += 20 + 15.0 * (lines.size() - 1);
     }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <optional>
+#include <functional>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -83,8 +85,6 @@ std::string num(double d, int prec = 3) {
 }
 std::string num(const std::optional<double>& v, int prec = 3) { return v ? num(*v, prec) : "&ndash;"; }
 std::string num(std::size_t v) { return std::to_string(v); }
-// N -> kN, Pa -> kPa (the report's units for loads)
-std::optional<double> kilo(const std::optional<double>& v) { return v ? std::optional<double>(*v / 1e3) : std::nullopt; }
 
 double robust_max(const Raster& r, double q = 0.99) {
     std::vector<double> v;
@@ -109,6 +109,16 @@ struct MapBackdrop {
     std::vector<MapOverlay> overlays;
     std::array<double, 4> extent{};
 };
+
+// How the intensity classes are drawn (the run report and the matrix report).
+MapPicture intensity_style() {
+    MapPicture m;
+    m.hide_below = 0.5;
+    m.ramp = colour_ramp("classes");
+    m.unit = "intensity";
+    m.classes = {"low", "medium", "high"};
+    return m;
+}
 
 MapBackdrop map_backdrop(const fs::path& dir, const RunSummary& j) {
     MapBackdrop bd;
@@ -238,14 +248,10 @@ std::string write_run_report(const std::string& run_dir) {
         picture("map_max_pressure.png", "Maximum impact pressure (rho v^2)", map("max_pressure"), "pressure",
                 "pressure [Pa]", 0.0, overlays, "Maximum dynamic impact pressure rho v^2 over the run.");
         const Raster cls = map("intensity");
-        MapPicture m;
+        MapPicture m = intensity_style();
         m.title = "Intensity classes";
         m.relief = &relief;
         m.values = &cls;
-        m.hide_below = 0.5;
-        m.ramp = colour_ramp("classes");
-        m.unit = "intensity";
-        m.classes = {"low", "medium", "high"};
         m.overlays = overlays;
         m.extent = extent;
         render_map((out / "map_intensity.png").string(), m);
@@ -535,95 +541,69 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
         h << "<figure>" << img_tag(out / file, file) << "<figcaption>Force on " << html_escape(s)
           << " along its face normal (interval means) in every group that has it.</figcaption></figure>\n";
     }
-    // deposit maps side by side on one colour scale
-    const fs::path first = dir / rows[0].group;
-    if (fs::exists(first / map_file_path("deposit_depth"))) {
-        double vmax = 0;
-        std::vector<Raster> depths;
-        for (const auto& r : rows) {
-            const fs::path p = dir / r.group / map_file_path("deposit_depth");
-            depths.push_back(fs::exists(p) ? read_dem(p.string()) : Raster{});
-            vmax = std::max(vmax, depths.back().z.empty() ? 0.0 : robust_max(depths.back(), 0.995));
-        }
-        h << "<h2>Deposit depth</h2><div class=\"grid\">\n";
+    // the groups' maps side by side, each on one scale for all groups: the deposit, its change
+    // against the baseline, the intensity classes. A group's backdrop (hillshade, outlines) is
+    // built once for all three.
+    std::vector<std::optional<MapBackdrop>> backdrops(rows.size());
+    const auto grid_of_maps = [&](const std::string& heading, const std::string& note, const std::string& prefix,
+                                  const std::vector<Raster>& values, const MapPicture& style, bool against_baseline) {
+        h << "<h2>" << html_escape(heading) << "</h2>" << note << "<div class=\"grid\">\n";
         for (std::size_t k = 0; k < rows.size(); ++k) {
-            if (depths[k].z.empty()) continue;
+            if (values[k].z.empty()) continue;
             const fs::path g = dir / rows[k].group;
-            const MapBackdrop bd = map_backdrop(g, read_run_summary((g / kSummaryFile).string()));
-            MapPicture m;
-            m.title = rows[k].group + ": " + rows[k].label;
-            m.relief = &bd.relief;
-            m.values = &depths[k];
-            m.hide_below = 0.01;
-            m.vmax = vmax > 0 ? vmax : 1.0;
-            m.ramp = colour_ramp("depth");
-            m.unit = "depth [m]";
-            m.overlays = bd.overlays;
-            m.extent = bd.extent;
-            const std::string file = "deposit_" + rows[k].group + ".png";
+            if (!backdrops[k]) backdrops[k] = map_backdrop(g, read_run_summary((g / kSummaryFile).string()));
+            MapPicture m = style;
+            m.title = rows[k].group + (against_baseline ? " minus " + cmp.baseline : ": " + rows[k].label);
+            m.relief = &backdrops[k]->relief;
+            m.values = &values[k];
+            m.overlays = backdrops[k]->overlays;
+            m.extent = backdrops[k]->extent;
+            const std::string file = prefix + rows[k].group + ".png";
             render_map((out / file).string(), m, 900);
             h << "<figure>" << img_tag(out / file, file) << "<figcaption>" << html_escape(m.title) << "</figcaption></figure>\n";
         }
         h << "</div>\n";
-        // the change against the baseline: deposit depth difference, one colour scale for all
-        std::vector<std::pair<std::size_t, Raster>> diffs;
-        double dmax = 0;
-        for (std::size_t k = 0; k < rows.size(); ++k) {
-            const fs::path p = dir / "differences" / (rows[k].group + "_minus_" + cmp.baseline + "_deposit_depth.tif");
-            if (!fs::exists(p)) continue;
-            diffs.emplace_back(k, read_dem(p.string()));
-            Raster mag = diffs.back().second;
+    };
+    // a raster of every group (empty where it has none) and the largest |value| (0.995 quantile)
+    const auto read_all = [&](const std::function<fs::path(const ComparisonRow&)>& path, double& vmax) {
+        std::vector<Raster> all;
+        vmax = 0;
+        for (const auto& r : rows) {
+            const fs::path p = path(r);
+            all.push_back(fs::exists(p) ? read_dem(p.string()) : Raster{});
+            Raster mag = all.back();
             for (double& v : mag.z) v = std::abs(v);
-            dmax = std::max(dmax, robust_max(mag, 0.995));
+            if (!mag.z.empty()) vmax = std::max(vmax, robust_max(mag, 0.995));
         }
-        if (!diffs.empty()) {
-            h << "<h2>Deposit depth against " << html_escape(cmp.baseline) << "</h2><p>Group minus baseline: red where a group "
-                 "deposits more, blue less (differences/*.tif, also of the maximum depth).</p><div class=\"grid\">\n";
-            for (const auto& [k, d] : diffs) {
-                const fs::path g = dir / rows[k].group;
-                const MapBackdrop bd = map_backdrop(g, read_run_summary((g / kSummaryFile).string()));
-                MapPicture m;
-                m.title = rows[k].group + " minus " + cmp.baseline;
-                m.relief = &bd.relief;
-                m.values = &d;
-                m.hide_below = 0.01;
-                m.hide_by_magnitude = true;
-                m.vmin = -(dmax > 0 ? dmax : 1.0);
-                m.vmax = dmax > 0 ? dmax : 1.0;
-                m.ramp = colour_ramp("difference");
-                m.unit = "change [m]";
-                m.overlays = bd.overlays;
-                m.extent = bd.extent;
-                const std::string file = "difference_" + rows[k].group + ".png";
-                render_map((out / file).string(), m, 900);
-                h << "<figure>" << img_tag(out / file, file) << "<figcaption>" << html_escape(m.title) << "</figcaption></figure>\n";
-            }
-            h << "</div>\n";
-        }
-        // the intensity classes of every group
-        h << "<h2>Intensity</h2><div class=\"grid\">\n";
-        for (std::size_t k = 0; k < rows.size(); ++k) {
-            const fs::path g = dir / rows[k].group, p = g / map_file_path("intensity");
-            if (!fs::exists(p)) continue;
-            const Raster in = read_dem(p.string());
-            const MapBackdrop bd = map_backdrop(g, read_run_summary((g / kSummaryFile).string()));
-            MapPicture m;
-            m.title = rows[k].group + ": " + rows[k].label;
-            m.relief = &bd.relief;
-            m.values = &in;
-            m.hide_below = 0.5;
-            m.vmin = 1;
-            m.vmax = 3;
-            m.ramp = colour_ramp("classes");
-            m.classes = {"low", "medium", "high"};
-            m.unit = "intensity";
-            m.overlays = bd.overlays;
-            m.extent = bd.extent;
-            const std::string file = "intensity_" + rows[k].group + ".png";
-            render_map((out / file).string(), m, 900);
-            h << "<figure>" << img_tag(out / file, file) << "<figcaption>" << html_escape(m.title) << "</figcaption></figure>\n";
-        }
-        h << "</div>\n";
+        return all;
+    };
+    if (fs::exists(dir / rows[0].group / map_file_path("deposit_depth"))) {
+        double vmax = 0;
+        const auto depths = read_all([&](const ComparisonRow& r) { return dir / r.group / map_file_path("deposit_depth"); }, vmax);
+        MapPicture depth;
+        depth.hide_below = 0.01;
+        depth.vmax = vmax > 0 ? vmax : 1.0;
+        depth.ramp = colour_ramp("depth");
+        depth.unit = "depth [m]";
+        grid_of_maps("Deposit depth", "", "deposit_", depths, depth, false);
+
+        const auto diffs = read_all([&](const ComparisonRow& r) {
+            return dir / "differences" / (r.group + "_minus_" + cmp.baseline + "_deposit_depth.tif");
+        }, vmax);
+        MapPicture change;
+        change.hide_below = 0.01;
+        change.hide_by_magnitude = true;
+        change.vmax = vmax > 0 ? vmax : 1.0;
+        change.vmin = -change.vmax;
+        change.ramp = colour_ramp("difference");
+        change.unit = "change [m]";
+        grid_of_maps("Deposit depth against " + cmp.baseline,
+                     "<p>Group minus baseline: red where a group deposits more, blue less (differences/*.tif, also of the "
+                     "maximum depth).</p>", "difference_", diffs, change, true);
+
+        double unused = 0;
+        const auto classes = read_all([&](const ComparisonRow& r) { return dir / r.group / map_file_path("intensity"); }, unused);
+        grid_of_maps("Intensity", "", "intensity_", classes, intensity_style(), false);
     }
     h << "</body></html>\n";
     const std::string html = (out / "matrix.html").string();

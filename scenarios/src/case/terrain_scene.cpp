@@ -120,6 +120,56 @@ Polyline read_line(Section& s, const LayerPick& pick, const std::string& key) {
     return s.points(key, 2);
 }
 
+// release.depth_raster: reads the raster into the working CRS, checks its depths, warns about
+// volume outside the area of interest and, without a clip polygon, takes the release footprint
+// from its cells; sets scene.release.depth_raster. Returns the volume inside the area (and clip).
+double read_depth_raster(Section& rel, const std::string& path, const Raster& dem, const std::vector<Polygon>& aoi,
+                         TerrainScene& scene) {
+    DemReadOptions o;
+    o.target_crs = dem.crs_wkt;  // reprojected like the DEM; a raster without a CRS is taken to be in it
+    Raster d;
+    try {
+        d = read_dem(path, o);
+    } catch (const TerrainError& e) {
+        rel.fail("depth_raster", std::string("a readable raster of depths [m]: ") + e.what());
+    }
+    for (int r = 0; r < d.ny; ++r)
+        for (int c = 0; c < d.nx; ++c)
+            if (const double v = d.at(c, r); std::isfinite(v) && (v < 0 || v > 500)) {
+                std::ostringstream m;
+                m.precision(10);
+                m << "depths in [0, 500] m (nodata for none) in " << path << "; cell (column " << c << ", row " << r
+                  << ") at map point (" << d.centre_x(c) << ", " << d.centre_y(r) << ") holds " << v;
+                rel.fail("depth_raster", m.str());
+            }
+    const std::vector<Polygon>& clip = scene.release.area;
+    const double inside = raster_volume(d, aoi, clip);
+    if (!(inside > 0)) {
+        const auto aoi_box = bbox_of(aoi);
+        std::ostringstream m;
+        m.precision(10);
+        m << "a raster with depth > 0 inside the area of interest (and the release polygon, if given); " << path << " covers ["
+          << d.xmin() << ", " << d.ymin() << "] - [" << d.xmax() << ", " << d.ymax() << "] in the DEM's CRS, the area of interest ["
+          << aoi_box[0] << ", " << aoi_box[1] << "] - [" << aoi_box[2] << ", " << aoi_box[3] << "] (check the raster's CRS)";
+        rel.fail("depth_raster", m.str());
+    }
+    const double all = raster_volume(d, {}, clip);
+    if (all > inside * (1 + 1e-9)) {
+        std::ostringstream w;
+        w.precision(4);
+        w << "release.depth_raster: " << all - inside << " m3 of the " << all << " m3 of " << path
+          << " lie outside the area of interest and are left out";
+        scene.warnings.push_back(w.str());
+    }
+    if (clip.empty()) {  // the footprint, for the maps and structures.geojson
+        Raster mask = d.like(0.0);
+        for (std::size_t k = 0; k < d.z.size(); ++k) mask.z[k] = std::isfinite(d.z[k]) && d.z[k] > 0 ? 1.0 : 0.0;
+        scene.release.footprint = mask_polygons(mask);
+    }
+    scene.release.depth_raster = std::make_shared<const Raster>(std::move(d));
+    return inside;
+}
+
 std::string label(const std::string& table, std::size_t k) { return table + "[" + std::to_string(k) + "]"; }
 
 }  // namespace
@@ -252,52 +302,11 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         } else if (!from_raster || rel.has("polygon")) {
             scene->release.area.push_back(read_area(rel, pick, "polygon"));
         }
-        if (scene->release.area.empty() && !from_raster) rel.fail("file", "a feature with a polygon");
         if (from_raster) {
             for (const char* k : {"depth", "volume"})
                 if (rel.has(k)) rel.fail(k, "either depth_raster or depth / volume, not both");
-            const std::string path = resolve(file, rel.string_or("depth_raster", "", {}));
-            DemReadOptions o;
-            o.target_crs = dem.crs_wkt;  // reprojected like the DEM; a raster without a CRS is taken to be in it
-            Raster d;
-            try {
-                d = read_dem(path, o);
-            } catch (const TerrainError& e) {
-                rel.fail("depth_raster", std::string("a readable raster of depths [m]: ") + e.what());
-            }
-            for (int r = 0; r < d.ny; ++r)
-                for (int c = 0; c < d.nx; ++c)
-                    if (const double v = d.at(c, r); std::isfinite(v) && (v < 0 || v > 500)) {
-                        std::ostringstream m;
-                        m.precision(10);
-                        m << "depths in [0, 500] m (nodata for none) in " << path << "; cell (column " << c << ", row " << r
-                          << ") at map point (" << d.centre_x(c) << ", " << d.centre_y(r) << ") holds " << v;
-                        rel.fail("depth_raster", m.str());
-                    }
-            raster_volume_inside = raster_volume(d, scene->aoi, scene->release.area);
-            if (!(raster_volume_inside > 0)) {
-                std::ostringstream m;
-                m.precision(10);
-                m << "a raster with depth > 0 inside the area of interest (and the release polygon, if given); " << path
-                  << " covers [" << d.xmin() << ", " << d.ymin() << "] - [" << d.xmax() << ", " << d.ymax()
-                  << "] in the DEM's CRS, the area of interest [" << aoi_box[0] << ", " << aoi_box[1] << "] - [" << aoi_box[2]
-                  << ", " << aoi_box[3] << "] (check the raster's CRS)";
-                rel.fail("depth_raster", m.str());
-            }
-            const double all = raster_volume(d, {rectangle(d.xmin(), d.ymin(), d.xmax(), d.ymax())}, scene->release.area);
-            if (all > raster_volume_inside * (1 + 1e-9)) {
-                std::ostringstream w;
-                w.precision(4);
-                w << "release.depth_raster: " << all - raster_volume_inside << " m3 of the " << all << " m3 of " << path
-                  << " lie outside the area of interest and are left out";
-                scene->warnings.push_back(w.str());
-            }
-            if (scene->release.area.empty()) {  // the footprint, for the maps and structures.geojson
-                Raster mask = d.like(0.0);
-                for (std::size_t k = 0; k < d.z.size(); ++k) mask.z[k] = std::isfinite(d.z[k]) && d.z[k] > 0 ? 1.0 : 0.0;
-                scene->release.footprint = mask_polygons(mask);
-            }
-            scene->release.depth_raster = std::make_shared<const Raster>(std::move(d));
+            raster_volume_inside =
+                read_depth_raster(rel, resolve(file, rel.string_or("depth_raster", "", {})), dem, scene->aoi, *scene);
         } else {
             if (rel.has("depth") == rel.has("volume"))
                 rel.fail("depth", "either depth [m] or volume [m3] (one of them), or depth_raster");
@@ -365,9 +374,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         try {
             scene->plan = plan_release(scene->columns, scene->release, blocked);
             if (scene->release.depth_raster) scene->plan.requested_volume_m3 = raster_volume_inside;  // what the raster holds
-        } catch (const TerrainError& e) {  // "release: ..." -> "key 'release': ..."
-            const std::string what = e.what();
-            throw CaseError(file + ": key 'release': " + (what.rfind("release: ", 0) == 0 ? what.substr(9) : what));
+        } catch (const TerrainError& e) {
+            throw CaseError(file + ": key 'release': " + e.what());
         }
         // A flow fewer than 4 particles deep has no resolved bed friction nor deposit depth
         // (docs/verification.md: the slope study and the convergence study).

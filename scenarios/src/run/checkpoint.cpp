@@ -240,9 +240,14 @@ Checkpoint read_checkpoint(const std::string& path) {
     std::string bad;
     static const std::set<std::string> kept_finite = {"x", "y", "z", "vx", "vy", "vz", "density", "mass"};  // Solver::check_state
     c.particles.for_each_field([&](const FieldInfo& f, const auto& a) {
-        if constexpr (std::is_floating_point_v<std::decay_t<decltype(a[0])>>)
-            for (std::size_t i = 0; i < a.size() && bad.empty() && kept_finite.count(f.name); ++i)
-                if (!std::isfinite(a[i])) bad = std::string(f.name) + " of particle " + std::to_string(i) + " (id " + std::to_string(c.particles.id[i]) + ")";
+        if constexpr (std::is_floating_point_v<std::decay_t<decltype(a[0])>>) {
+            if (!bad.empty() || !kept_finite.count(f.name)) return;  // the name once per field, not per particle
+            const auto it = std::find_if(a.begin(), a.end(), [](auto v) { return !std::isfinite(v); });
+            if (it != a.end()) {
+                const auto i = static_cast<std::size_t>(it - a.begin());
+                bad = std::string(f.name) + " of particle " + std::to_string(i) + " (id " + std::to_string(c.particles.id[i]) + ")";
+            }
+        }
     });
     for (const auto& [pid, rho] : c.boundary_density)
         if (bad.empty() && !std::isfinite(rho)) bad = "the density of boundary particle " + std::to_string(pid);

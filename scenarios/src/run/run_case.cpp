@@ -74,6 +74,14 @@ TerrainSummary terrain_summary(const TerrainScene& t) {
     return s;
 }
 
+// Each structure's name and plan-view footprint (terrain cases; none in box cases).
+std::vector<std::pair<std::string, Polygon>> structure_footprints(const CaseDefinition& c) {
+    std::vector<std::pair<std::string, Polygon>> fp;
+    if (c.terrain)
+        for (const auto& b : c.terrain->built) fp.emplace_back(b.name, b.footprint);
+    return fp;
+}
+
 // The fluid particles of a set (their order kept).
 ParticleSet fluid_of(const ParticleSet& ps) {
     std::vector<std::uint32_t> keep;
@@ -175,8 +183,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (c.terrain && !resuming) {  // the edited terrain and the structures, for QGIS (once the solver has
         // accepted the case: a case it refuses leaves no file behind)
         write_geotiff((fs::path(opt.out_dir) / kTerrainEditedFile).string(), c.terrain->edited, "edited terrain elevation [m]");
-        std::vector<std::pair<std::string, Polygon>> fp;
-        for (const auto& b : c.terrain->built) fp.emplace_back(b.name, b.footprint);
+        auto fp = structure_footprints(c);
         for (const auto& p : c.terrain->release.footprint) fp.emplace_back("release", p);
         write_polygons((fs::path(opt.out_dir) / kStructuresFile).string(), fp, c.terrain->dem.crs_wkt, "structures");
         // their QGIS styles beside them
@@ -395,10 +402,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (c.solver.domain.outflow) sum.outflow_mass_kg = solver.outflow_mass();
     if (!res.interrupted) {
         monitors.finish(solver, sum);
-        std::vector<std::pair<std::string, Polygon>> footprints;
-        if (c.terrain)
-            for (const auto& b : c.terrain->built) footprints.emplace_back(b.name, b.footprint);
-        write_monitor_files(opt.out_dir, monitors, sum, footprints);
+        write_monitor_files(opt.out_dir, monitors, sum, structure_footprints(c));
     }
     write_run_summary((fs::path(opt.out_dir) / kSummaryFile).string(), sum);
     if (opt.progress)

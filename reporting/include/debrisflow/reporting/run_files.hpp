@@ -47,9 +47,12 @@ struct MapFile {
     std::string unit;         // the band's unit type; empty for class rasters
     std::vector<std::array<int, 3>> classes;  // class rasters: the colour of classes 1..n (Byte, colour table)
     bool nodata_where_dry = false;  // cells the flow never reached are nodata (not 0)
+    std::vector<std::string> class_labels = {};  // the classes' names (QGIS styles, legends)
 };
 /// The flow maps a terrain run writes, in RunMonitors::map_rasters() order.
 const std::vector<MapFile>& map_files();
+/// The map of that name (nullptr for another).
+const MapFile* map_file(const std::string& name);
 /// "maps/<name>.tif"
 std::string map_file_path(const std::string& name);
 

@@ -18,6 +18,9 @@ namespace debrisflow {
 
 using MapPoint = std::array<double, 2>;  // map coordinates [m]
 
+/// N -> kN, Pa -> kPa: the unit the reports and the GIS layers give loads in.
+inline std::optional<double> kilo(const std::optional<double>& v) { return v ? std::optional<double>(*v / 1e3) : std::nullopt; }
+
 struct SectionSummary {
     std::string name;
     double peak_discharge_m3s = 0, time_of_peak_s = 0, volume_m3 = 0, threshold_m3s = 0;

@@ -23,8 +23,8 @@ struct ReleaseSpec {
     std::vector<Polygon> footprint;  // where the release lies, for maps and layers (the area, or a raster's cells)
 };
 
-/// The volume of a depth raster [m3] in cells whose centre lies inside `within` (and inside
-/// `clip` when it is not empty): sum of depth x cell area.
+/// The volume of a depth raster [m3] in cells whose centre lies inside `within` and inside
+/// `clip` (either empty: no restriction): sum of depth x cell area.
 double raster_volume(const Raster& depth, const std::vector<Polygon>& within, const std::vector<Polygon>& clip);
 
 struct ReleasePlan {
@@ -38,8 +38,8 @@ struct ReleasePlan {
 };
 
 /// Plans the release on the columns; `blocked` marks columns taken by structures (a release
-/// there is an error). Throws TerrainError (message starts with "release:") if the polygon
-/// holds no column.
+/// there is an error). Throws TerrainError if the polygon (or the raster) holds no column or the
+/// release makes no particle (the message says what; the caller names the key).
 ReleasePlan plan_release(const ColumnGrid& cols, const ReleaseSpec& spec, const std::vector<std::uint8_t>& blocked);
 
 /// Adds the planned fluid particles at rest with hydrostatic density (p = rho0 |g| (top - z),
