@@ -248,6 +248,15 @@ TEST(DesignLoads, TheLoadCellFilterAveragesOverItsWindow) {
     EXPECT_NEAR(b[20], 1.0, 1e-12);
     // no window: unchanged
     EXPECT_EQ(moving_average(t, spike, 0.0), spike);
+    // the peak is taken where the whole window fits: a spike at the first sample is averaged
+    // over the 5 samples of a full window (10 / 5), not over the 3 of the first one's half window
+    std::vector<double> first(t.size(), 0.0);
+    first[0] = 10.0;
+    const SeriesPeak p = filtered_peak(t, first, 0.5);
+    EXPECT_NEAR(p.value, 2.0, 1e-12);
+    EXPECT_NEAR(p.time_s, 0.2, 1e-12);
+    EXPECT_NEAR(filtered_peak(t, spike, 0.5).time_s, 1.8, 1e-12);  // the first of the equal maxima
+    EXPECT_NEAR(filtered_peak(t, step, 0.5).value, 1.0, 1e-12);
 }
 
 TEST(FlowMaps, IntensityClassesFollowTheRule) {
@@ -337,7 +346,9 @@ TEST(Monitors, ForceAndPressureOnAWallFromAFluidColumnAtRest) {
     std::string text = ss.str();
     const std::string key = "name = \"right_wall\"";
     text.replace(text.find(key), key.size(), key + "\nface_normal = [1.0, 0.0, 0.0]");
-    text += "\n[monitors]\ninterval = 0.1\n";
+    // a sensor of 0.01 m2 centred at mid-depth (the face particle at z = 0.15 m)
+    text += "\n[monitors]\ninterval = 0.1\n[loads]\nfilter_window = 0.2\n"
+            "[[pressure_point]]\nstructure = \"right_wall\"\nname = \"S\"\npoint = [0.29, 0.1, 0.15]\narea = 0.01\n";
     CaseDefinition c = parse_case(text, test::sample("verification/hydrostatic_tank.toml"),
                                   {"numerics.dp=0.02", "output.end_time=0.8", "output.snapshots=false"});
     const std::string out = temp_dir("wall_at_rest");
@@ -354,6 +365,87 @@ TEST(Monitors, ForceAndPressureOnAWallFromAFluidColumnAtRest) {
     EXPECT_NEAR(fn, f_exact, 0.05 * f_exact);
     EXPECT_NEAR(area, h * w, 0.02 * w + 1e-9);  // within one particle row
     EXPECT_NEAR(p, 0.5 * rho * g * h, 0.10 * 0.5 * rho * g * h);
+    // filtered like a load cell (0.2 s), the force peaks at the static thrust: the column starts
+    // hydrostatic, so settling adds no surge
+    const SeriesPeak fp = filtered_peak(s.column(0), s.column("right_wall_Fn_N"), 0.2);
+    std::printf("wall at rest: filtered peak F_n %.2f N at %.2f s (%+.2f%%)\n", fp.value, fp.time_s,
+                100 * (fp.value / f_exact - 1));
+    EXPECT_NEAR(fp.value, f_exact, 0.05 * f_exact);
+    // the sensor: the mean over a disc around z = 0.15 m of a linear profile is its centre's
+    // rho g (h - 0.15 m); the disc's particles cover its area within a particle's share
+    const double ps = s.column("right_wall_S_pressure_Pa").back(), p_exact = rho * g * (h - 0.15);
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    ASSERT_EQ(j.structures.at(0).pressure_points.size(), 1u);
+    const PressurePointSummary& sensor = j.structures[0].pressure_points[0];
+    ASSERT_TRUE(sensor.covered_area_m2 && sensor.filtered_peak_pressure_Pa);
+    std::printf("wall at rest: sensor of 0.01 m2 (covers %.4f m2) reads %.0f Pa vs rho g (h - 0.15) = %.0f Pa (%+.1f%%); "
+                "filtered peak %.0f Pa\n",
+                *sensor.covered_area_m2, ps, p_exact, 100 * (ps / p_exact - 1), *sensor.filtered_peak_pressure_Pa);
+    EXPECT_NEAR(ps, p_exact, 0.05 * p_exact);
+    EXPECT_NEAR(*sensor.filtered_peak_pressure_Pa, p_exact, 0.10 * p_exact);
+    EXPECT_NEAR(*sensor.covered_area_m2, 0.01, 0.02 * 0.02 * 4);  // within 4 particles' faces
+}
+
+TEST(Monitors, SurgeAgainstAWallCarriesTheReflectedBoresThrust) {
+    // data-samples/verification/surge_on_wall.toml at dp = h1 / 6: a stream 0.1 m deep at 1 m/s
+    // runs into a wall; shallow-water theory: a bore reflects, the water behind it stands at h2
+    // from u1 = (h2 - h1) sqrt(g (h1 + h2) / (2 h1 h2)), and the wall carries 1/2 rho g h2^2 w
+    const double rho = 1000, g = 9.81, h1 = 0.1, u1 = 1.0, w = 0.2;
+    double lo = h1, hi = 1.0;  // bisection for h2
+    for (int k = 0; k < 100; ++k) {
+        const double m = 0.5 * (lo + hi);
+        ((m - h1) * std::sqrt(g * (h1 + m) / (2 * h1 * m)) < u1 ? lo : hi) = m;
+    }
+    const double h2 = 0.5 * (lo + hi), thrust = 0.5 * rho * g * h2 * h2 * w;
+    CaseDefinition c = load_case(test::sample("verification/surge_on_wall.toml"), {"numerics.dp=0.016667"});
+    const std::string out = temp_dir("surge_on_wall");
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const Series s = read_series_csv(out + "/structures.csv");
+    // the plateau: after the run-up's first fall-backs (0.25 s), before the rarefaction from the
+    // stream's tail reaches the wall (theory: about 0.55 s); the force filtered over 0.2 s
+    const auto t = s.column(0);
+    const auto f = moving_average(t, s.column("wall_Fn_N"), 0.2), ps = moving_average(t, s.column("wall_S_pressure_Pa"), 0.2);
+    double fm = 0, pm = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+        if (t[k] >= 0.25 && t[k] <= 0.5) {
+            fm += f[k];
+            pm += ps[k];
+            ++n;
+        }
+    ASSERT_GE(n, 20);
+    fm /= n;
+    pm /= n;
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    ASSERT_TRUE(j.structures.at(0).design.has_value());
+    const DesignLoadSummary& d = *j.structures[0].design;
+    std::printf("surge: h2 %.4f m; plateau force %.1f N vs 1/2 rho g h2^2 w = %.1f N (%+.1f%%); filtered peak %.1f N at %.2f s; "
+                "approach h %.3f m v %.3f m/s; sensor %.0f Pa vs rho g (h2 - 0.1) = %.0f Pa\n",
+                h2, fm, thrust, 100 * (fm / thrust - 1), d.filtered_peak_force_N, d.time_of_filtered_peak_s,
+                d.approach.depth_m, d.approach.velocity_ms, pm, rho * g * (h2 - 0.1));
+    // the wall carries the bore's thrust (the design figure, the filtered peak, falls in the
+    // plateau); shallow-water theory leaves out the run-up jet the impact sheds and the slowing
+    // of the stream by the impact's pressure wave, which make the plateau's mean 10-13% lower
+    // (printed above; docs/verification.md)
+    EXPECT_NEAR(d.filtered_peak_force_N, thrust, 0.15 * thrust);
+    EXPECT_GE(d.time_of_filtered_peak_s, 0.25);
+    // the formulas take the stream as it comes
+    EXPECT_NEAR(d.approach.depth_m, h1, 0.05 * h1);
+    EXPECT_NEAR(d.approach.velocity_ms, u1, 0.05 * u1);
+    // each formula's ratio SPH / formula is the theory's within the same 15%: hydrodynamic
+    // a = 1.5 under-predicts this surge, Lichtenhahn k = 7 and Kwan (2012) are on the safe side
+    ASSERT_EQ(d.formulas.size(), 4u);
+    for (const auto& x : d.formulas) {
+        const double theory = thrust / x.load.force_N;
+        std::printf("surge: %-20s %.1f N, SPH / formula %.3f, theory %.3f\n", x.load.name.c_str(), x.load.force_N,
+                    x.force_ratio, theory);
+        EXPECT_NEAR(x.force_ratio, theory, 0.15 * theory) << x.load.name;
+    }
+    EXPECT_GT(d.formulas[0].force_ratio, 1.0);  // hydrodynamic
+    EXPECT_LT(d.formulas[1].force_ratio, 1.0);  // hydrostatic-type
+    EXPECT_LT(d.formulas[3].force_ratio, 1.0);  // Kwan
+    // the sensor at mid-height of the standing water reads its hydrostatic pressure
+    EXPECT_NEAR(pm, rho * g * (h2 - 0.1), 0.15 * rho * g * (h2 - 0.1));
 }
 
 TEST(Monitors, ForceOfASteadyJetOnAPlateIsRhoV2A) {

@@ -76,7 +76,13 @@ json structure_json(const StructureSummary& s) {
     if (!s.pressure_points.empty()) {
         json pts = json::array();
         for (const auto& p : s.pressure_points)
-            pts.push_back({{"name", p.name}, {"peak_pressure_Pa", p.peak_pressure_Pa}, {"time_of_peak_s", p.time_of_peak_s}});
+            pts.push_back({{"name", p.name},
+                           {"peak_pressure_Pa", p.peak_pressure_Pa},
+                           {"time_of_peak_s", p.time_of_peak_s},
+                           {"area_m2", opt(p.area_m2)},
+                           {"covered_area_m2", opt(p.covered_area_m2)},
+                           {"filtered_peak_pressure_Pa", opt(p.filtered_peak_pressure_Pa)},
+                           {"time_of_filtered_peak_s", opt(p.time_of_filtered_peak_s)}});
         e["pressure_points"] = pts;
     }
     if (s.design) {
@@ -116,6 +122,10 @@ StructureSummary structure_of(const json& j) {
             get(p, "name", q.name);
             get(p, "peak_pressure_Pa", q.peak_pressure_Pa);
             get(p, "time_of_peak_s", q.time_of_peak_s);
+            get_opt(p, "area_m2", q.area_m2);
+            get_opt(p, "covered_area_m2", q.covered_area_m2);
+            get_opt(p, "filtered_peak_pressure_Pa", q.filtered_peak_pressure_Pa);
+            get_opt(p, "time_of_filtered_peak_s", q.time_of_filtered_peak_s);
             s.pressure_points.push_back(q);
         }
     if (j.contains("design") && j["design"].is_object()) {

@@ -33,4 +33,20 @@ std::vector<double> moving_average(const std::vector<double>& t, const std::vect
     return out;
 }
 
+SeriesPeak filtered_peak(const std::vector<double>& t, const std::vector<double>& v, double window) {
+    const std::vector<double> f = moving_average(t, v, window);
+    // a window fits when it reaches no further than half a sample spacing beyond the series
+    const double spacing = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
+    const double half = window > 0 ? std::max(0.0, 0.5 * window - 0.5 * spacing) : 0.0;
+    const bool fits = !t.empty() && t.back() - t.front() >= 2 * half;
+    SeriesPeak p;
+    bool any = false;
+    for (std::size_t r = 0; r < f.size(); ++r) {
+        if (fits && (t[r] < t.front() + half - 1e-12 || t[r] > t.back() - half + 1e-12)) continue;
+        if (!any || f[r] > p.value) p = {f[r], t[r]};
+        any = true;
+    }
+    return p;
+}
+
 }  // namespace debrisflow

@@ -194,6 +194,9 @@ struct RunMonitors::Body {
 struct RunMonitors::PressurePoint {
     std::string name, structure;
     std::array<double, 3> x;  // local
+    double area = 0;           // the sensor's stated area [m2]; 0: a point
+    double covered_area = 0;   // the face area its particles represent [m2]
+    std::vector<std::array<Real, 3>> plate;  // a sensor's face particles (local)
     double peak = 0, time_of_peak = 0;
 };
 
@@ -344,6 +347,28 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
         q.name = p.name;
         q.structure = p.structure;
         q.x = {p.point[0] - origin_.ox, p.point[1] - origin_.oy, p.point[2] - origin_.oz};
+        q.area = p.area_m2;
+        if (q.area > 0) {
+            // a sensor: the face particles within a disc of its area around the face particle
+            // nearest the point (at least that one); each stands for the face area over the count
+            const Body* on = nullptr;
+            for (const Body& b : bodies_)
+                if (b.name == q.structure) on = &b;
+            if (!on || on->face.empty())
+                throw std::runtime_error("pressure_point '" + q.name + "': structure '" + q.structure + "' has no loaded face for a sensor");
+            auto d2 = [&](const std::array<Real, 3>& f, const std::array<double, 3>& c) {
+                return (f[0] - c[0]) * (f[0] - c[0]) + (f[1] - c[1]) * (f[1] - c[1]) + (f[2] - c[2]) * (f[2] - c[2]);
+            };
+            const auto centre = *std::min_element(on->face.begin(), on->face.end(), [&](const auto& a, const auto& b) {
+                return d2(a, q.x) < d2(b, q.x);
+            });
+            const std::array<double, 3> c3{centre[0], centre[1], centre[2]};
+            const double r2 = q.area / M_PI;
+            for (const auto& f : on->face)
+                if (d2(f, c3) <= r2) q.plate.push_back(f);
+            if (q.plate.empty()) q.plate.push_back(centre);
+            q.covered_area = static_cast<double>(q.plate.size()) * on->face_area / static_cast<double>(on->face.size());
+        }
         points_.push_back(q);
     }
 
@@ -513,9 +538,20 @@ void RunMonitors::record_structures(const Solver& s, double dt) {
     const auto fluid = fluid_indices(ps);
     std::vector<double> row{s.time()};
     if (!bodies_.empty()) {
-        // a face particle is wetted when fluid lies within 1.25 dp of it: the nearest fluid
-        // layer rests about dp from the boundary particles, the next (diagonal) one further
+        // a face particle is wetted when fluid lies in front of it: within the kernel support
+        // along the normal (the boundary holds a moving flow up to about 1.5 dp off, more than
+        // at rest) and within 0.75 dp across it (so the face is wetted up to the flow height,
+        // not a support above it); without a normal, fluid within 1.25 dp in any direction
         const PointCloud wet_cloud(ps, fluid, 1.25 * dp, 2.0 * h);
+        const PointCloud front_cloud(ps, fluid, 2.0 * h, 2.0 * h);
+        auto wetted = [&](const std::array<Real, 3>& q, const std::array<double, 3>& n) {
+            bool hit = false;
+            front_cloud.near(q[0], q[1], q[2], [&](std::size_t j, double r2) {
+                const double d = -((ps.x[j] - q[0]) * n[0] + (ps.y[j] - q[1]) * n[1] + (ps.z[j] - q[2]) * n[2]);
+                hit = hit || (d > 0 && r2 - d * d <= 0.5625 * dp * dp);
+            });
+            return hit;
+        };
         for (Body& b : bodies_) {
             std::array<double, 3> F{0, 0, 0};
             for (int k = 0; k < 3; ++k) F[k] = dt > 0 ? b.impulse[k] / dt : 0.0;
@@ -523,7 +559,10 @@ void RunMonitors::record_structures(const Solver& s, double dt) {
             const bool has_normal = std::abs(b.normal[0]) + std::abs(b.normal[1]) + std::abs(b.normal[2]) > 0;
             const double Fn = has_normal ? F[0] * b.normal[0] + F[1] * b.normal[1] + F[2] * b.normal[2] : std::hypot(F[0], F[1]);
             std::size_t wet = 0;
-            for (const auto& q : b.face) wet += wet_cloud.any_near(q[0], q[1], q[2]);
+            const double nn = std::sqrt(b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2]);
+            for (const auto& q : b.face)
+                wet += has_normal ? wetted(q, {b.normal[0] / nn, b.normal[1] / nn, b.normal[2] / nn})
+                                  : wet_cloud.any_near(q[0], q[1], q[2]);
             const double share = b.face.empty() ? dp * dp : b.face_area / static_cast<double>(b.face.size());
             const double area = static_cast<double>(wet) * share;
             const double p = area > 0 ? std::max(0.0, Fn) / area : 0.0;
@@ -541,14 +580,24 @@ void RunMonitors::record_structures(const Solver& s, double dt) {
     if (!points_.empty()) {
         const Kernel w{case_.solver.numerics.kernel, h};
         const PointCloud near(ps, fluid, w.support());
-        for (PressurePoint& q : points_) {
+        // the kernel-weighted (Shepard) mean pressure of the fluid around a point
+        auto pressure_at = [&](double x, double y, double z) {
             double sw = 0, swp = 0;
-            near.near(q.x[0], q.x[1], q.x[2], [&](std::size_t j, double r2) {
+            near.near(x, y, z, [&](std::size_t j, double r2) {
                 const double wt = w.w(std::sqrt(r2));
                 sw += wt;
                 swp += wt * ps.p[j];
             });
-            const double p = sw > 0 ? swp / sw : 0.0;
+            return sw > 0 ? swp / sw : 0.0;
+        };
+        for (PressurePoint& q : points_) {
+            double p = 0;
+            if (q.plate.empty()) {
+                p = pressure_at(q.x[0], q.x[1], q.x[2]);
+            } else {  // a sensor: the mean over its face particles, one without fluid in its support reading 0
+                for (const auto& f : q.plate) p += std::max(0.0, pressure_at(f[0], f[1], f[2]));
+                p /= static_cast<double>(q.plate.size());
+            }
             if (p > q.peak) {
                 q.peak = p;
                 q.time_of_peak = s.time();
@@ -640,6 +689,23 @@ std::map<std::string, double> RunMonitors::retained(const Solver& s) const {
     return out;
 }
 
+PressurePointSummary RunMonitors::pressure_point_summary(const PressurePoint& p) const {
+    PressurePointSummary e;
+    e.name = p.name;
+    e.peak_pressure_Pa = p.peak;
+    e.time_of_peak_s = p.time_of_peak;
+    if (p.area <= 0) return e;
+    // a sensor's reading filtered like the structure's force (the load cell's window)
+    e.area_m2 = p.area;
+    e.covered_area_m2 = p.covered_area;
+    const Series& st = series_[1];
+    const SeriesPeak f = filtered_peak(st.column(0), st.column(p.structure + "_" + p.name + "_pressure_Pa"),
+                                       case_.spec.loads.filter_window_s);
+    e.filtered_peak_pressure_Pa = std::max(0.0, f.value);
+    e.time_of_filtered_peak_s = f.time_s;
+    return e;
+}
+
 std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b) const {
     if (b.approach < 0) return std::nullopt;
     const LoadSpec& spec = case_.spec.loads;
@@ -665,13 +731,10 @@ std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b) const {
     d.approach_time_s = sec.rows[at][0];
     d.approach = {h[at], v[at], w[at]};
     // the face-normal force filtered like a load cell
-    const auto f = moving_average(st.column(0), st.column(b.name + "_Fn_N"), spec.filter_window_s);
+    const SeriesPeak f = filtered_peak(st.column(0), st.column(b.name + "_Fn_N"), spec.filter_window_s);
     d.filter_window_s = spec.filter_window_s;
-    for (std::size_t r = 0; r < f.size(); ++r)
-        if (f[r] > d.filtered_peak_force_N) {
-            d.filtered_peak_force_N = f[r];
-            d.time_of_filtered_peak_s = st.rows[r][0];
-        }
+    d.filtered_peak_force_N = std::max(0.0, f.value);
+    d.time_of_filtered_peak_s = f.time_s;
     const double face = d.approach.depth_m * d.approach.width_m;
     d.face_pressure_Pa = face > 0 ? d.filtered_peak_force_N / face : 0.0;
     for (const FormulaLoad& l : design_formulas(d.approach, case_.solver.rho0, spec))
@@ -729,10 +792,19 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         e.face_area_m2 = b.face_area;
         e.retained_volume_m3 = kept_of(b.name);
         for (const auto& p : points_)
-            if (p.structure == b.name) e.pressure_points.push_back({p.name, p.peak, p.time_of_peak});
+            if (p.structure == b.name) e.pressure_points.push_back(pressure_point_summary(p));
         e.design = design_load(b);
         out.structures.push_back(e);
     }
+    for (const PressurePoint& p : points_)  // a sensor needs a few particles to average over
+        if (p.area > 0 && p.plate.size() < 4) {
+            std::ostringstream w;
+            w.precision(3);
+            w << "pressure sensor '" << p.name << "' on '" << p.structure << "': its " << p.area << " m2 cover "
+              << p.plate.size() << " face particle(s) at dp = " << case_.solver.dp << " m (" << p.covered_area
+              << " m2): its reading is a particle's pressure, not the mean over the sensor; refine dp or enlarge the area";
+            out.warnings.push_back(w.str());
+        }
     if (case_.terrain)  // platforms (no body): retained volume only
         for (const auto& b : case_.terrain->built)
             if (b.body < 0) {

@@ -408,6 +408,24 @@ std::string write_run_report(const std::string& run_dir) {
                   << num(p.peak_pressure_Pa / 1e3) << "</td><td>" << num(p.time_of_peak_s) << "</td><td></td></tr>";
         }
         h << "</table>\n";
+        bool sensors = false;
+        for (const auto& s : j.structures)
+            for (const auto& p : s.pressure_points) sensors = sensors || p.area_m2.has_value();
+        if (sensors) {
+            h << "<h2>Pressure sensors</h2><p>The mean pressure over the face particles within a disc of the sensor's "
+                 "area (the area they cover is given: a sensor smaller than one particle's face reads one particle); "
+                 "its peak as sampled and filtered with the load-cell window.</p><table><tr><th>structure</th>"
+                 "<th>sensor</th><th>area [m2]</th><th>covered [m2]</th><th>peak [kPa]</th><th>filtered peak [kPa]</th>"
+                 "<th>at [s]</th></tr>";
+            for (const auto& s : j.structures)
+                for (const auto& p : s.pressure_points)
+                    if (p.area_m2)
+                        h << "<tr><td>" << html_escape(s.name) << "</td><td>" << html_escape(p.name) << "</td><td>"
+                          << num(p.area_m2) << "</td><td>" << num(p.covered_area_m2) << "</td><td>"
+                          << num(p.peak_pressure_Pa / 1e3) << "</td><td>" << num(kilo(p.filtered_peak_pressure_Pa))
+                          << "</td><td>" << num(p.time_of_filtered_peak_s) << "</td></tr>";
+            h << "</table>\n";
+        }
         bool any = false;
         for (const auto& s : j.structures) any = any || s.design.has_value();
         if (any) {

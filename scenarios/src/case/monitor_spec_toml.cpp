@@ -149,6 +149,7 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         p.name = s.string_or("name", "P" + std::to_string(k + 1), {});
         p.point = s.vec3("point", nullptr, "m");
         check_inside(s, "point", {{p.point[0], p.point[1]}}, ext);
+        p.area_m2 = s.number_or("area", 0.0, 0.0, 1e4, "m2");
         s.reject_unknown();
         m.pressure_points.push_back(p);
         ++k;

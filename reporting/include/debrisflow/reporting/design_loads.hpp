@@ -42,4 +42,12 @@ std::vector<FormulaLoad> design_formulas(const ApproachFlow& f, double rho, cons
 /// the series as it is.
 std::vector<double> moving_average(const std::vector<double>& t, const std::vector<double>& v, double window);
 
+struct SeriesPeak {
+    double value = 0, time_s = 0;
+};
+/// The largest value of the series filtered by moving_average(), over the samples whose whole
+/// window lies within the series (near its ends the average would hold fewer samples, and a
+/// spike there would weigh more); over every sample when the series is shorter than a window.
+SeriesPeak filtered_peak(const std::vector<double>& t, const std::vector<double>& v, double window);
+
 }  // namespace debrisflow

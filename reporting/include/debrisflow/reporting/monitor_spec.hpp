@@ -23,11 +23,15 @@ struct SectionSpec {
     std::optional<double> threshold_m3s;  // arrival threshold; default: a fraction of the peak
 };
 
-/// A point on a structure's face where the pressure of the fluid against it is recorded.
+/// A point on a structure's face where the pressure of the fluid against it is recorded: with
+/// area_m2 = 0 the fluid pressure at the point; with an area, a pressure sensor: the mean
+/// pressure over the face particles within a disc of that area centred at the face particle
+/// nearest the point (a load plate's reading).
 struct PressurePointSpec {
     std::string structure;  // check dam or wall name
     std::string name;
     std::array<double, 3> point{0, 0, 0};
+    double area_m2 = 0;
 };
 
 /// The loaded face of a wall of a box case (dams get theirs from their geometry).

@@ -94,6 +94,7 @@ private:
     void record_balance(const Solver& s, double t);
     std::map<std::string, double> retained(const Solver& s) const;
     std::optional<DesignLoadSummary> design_load(const Body& b) const;
+    PressurePointSummary pressure_point_summary(const PressurePoint& p) const;
     std::vector<double> path_coordinates(const ParticleSet& ps) const;
 
     MonitorContext case_;

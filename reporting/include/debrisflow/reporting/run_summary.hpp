@@ -28,9 +28,12 @@ struct SectionSummary {
     std::optional<double> arrival_time_s;  // none: the front never reached the threshold
 };
 
+/// A pressure point's peak (sampled); a sensor (a stated area) adds its area, the face area its
+/// particles cover and the peak of its reading filtered with the load-cell window.
 struct PressurePointSummary {
     std::string name;
     double peak_pressure_Pa = 0, time_of_peak_s = 0;
+    std::optional<double> area_m2, covered_area_m2, filtered_peak_pressure_Pa, time_of_filtered_peak_s;
 };
 
 /// A check dam's load against the design formulas (docs/model.md "Design loads"): the SPH
