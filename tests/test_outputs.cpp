@@ -557,5 +557,44 @@ TEST(GisFiles, ResultsGeoPackageStylesAndTheSnapshotsMapOrigin) {
     ASSERT_TRUE(o);
     ASSERT_TRUE(sum.terrain);
     for (int a = 0; a < 3; ++a) EXPECT_EQ(o->GetComponent(0, a), sum.terrain->origin_m[a]);
+    // the terrain and the dam once, as a surface listed with every snapshot: a point per column
+    // of the area of interest at its ground, raised to the crest where the dam stands
+    const std::string pvd = test::read_file(dir + "/particles.pvd");
+    EXPECT_NE(pvd.find("part=\"2\" file=\"snapshots/surface.vtp\""), std::string::npos) << pvd;
+    auto surface = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    surface->SetFileName((dir + "/snapshots/surface.vtp").c_str());
+    surface->Update();
+    vtkPolyData* sf = surface->GetOutput();
+    const ColumnGrid& cols = c.terrain->columns;
+    ASSERT_EQ(static_cast<std::size_t>(sf->GetNumberOfPoints()), cols.active_columns());
+    EXPECT_GT(sf->GetNumberOfPolys(), static_cast<vtkIdType>(cols.active_columns() / 2));
+    vtkDataArray* elevation = sf->GetPointData()->GetArray("elevation_m");
+    vtkDataArray* body = sf->GetPointData()->GetArray("body");
+    ASSERT_TRUE(elevation && body && sf->GetFieldData()->GetArray("map_origin_m"));
+    const BuiltStructure& dam = c.terrain->built.at(0);
+    ASSERT_EQ(dam.type, "check_dam");
+    double dam_top = -1e300;
+    std::size_t on_ground = 0, on_dam = 0;
+    vtkIdType k = 0;
+    for (int b = 0; b < cols.nj; ++b)
+        for (int a = 0; a < cols.ni; ++a) {
+            if (!cols.inside(a, b)) continue;
+            const double z = elevation->GetComponent(k, 0), ground = cols.ground[cols.index(a, b)];
+            EXPECT_GE(z, ground - 1e-3);
+            if (body->GetComponent(k, 0) == dam.body) {
+                ++on_dam;
+                dam_top = std::max(dam_top, z);
+            } else {
+                EXPECT_NEAR(z, ground, 1e-3);
+                ++on_ground;
+            }
+            double x[3];
+            sf->GetPoint(k, x);
+            EXPECT_NEAR(x[2] + o->GetComponent(0, 2), z, 1e-2);
+            ++k;
+        }
+    EXPECT_GT(on_dam, 0u);
+    EXPECT_GT(on_ground, on_dam);
+    EXPECT_NEAR(dam_top, dam.crest_elevation, cols.dp);  // its top particles lie within one spacing of the crest
     fs::remove_all(dir);
 }

@@ -15,6 +15,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkTypeUInt32Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedShortArray.h>
@@ -34,6 +35,24 @@ template <class T> auto vtk_array_for() {
     else if constexpr (std::is_same_v<T, Kind>) return vtkSmartPointer<vtkUnsignedCharArray>::New();
     else if constexpr (std::is_same_v<T, std::uint16_t>) return vtkSmartPointer<vtkUnsignedShortArray>::New();
     else return vtkSmartPointer<vtkTypeUInt32Array>::New();
+}
+
+// The shift to map coordinates into the file's field data; to memory, then to disk by the one
+// atomic writer: VTK's own file output crashes when a write fails
+// (vtkXMLUnstructuredDataWriter::DeletePositionArrays on a full disk).
+void write_polydata(const std::string& path, vtkPolyData* poly, const std::array<double, 3>& map_origin) {
+    vtkNew<vtkDoubleArray> origin;
+    origin->SetName("map_origin_m");
+    origin->SetNumberOfComponents(3);
+    origin->InsertNextTuple(map_origin.data());
+    poly->GetFieldData()->AddArray(origin);
+    vtkNew<vtkXMLPolyDataWriter> w;
+    w->SetWriteToOutputString(true);
+    w->SetInputData(poly);
+    w->SetDataModeToBinary();
+    w->SetCompressorTypeToZLib();
+    if (w->Write() != 1) throw std::runtime_error(path + ": the VTK writer failed");
+    write_file_atomic(path, w->GetOutputString());
 }
 
 }  // namespace
@@ -94,31 +113,70 @@ void write_particles_vtp(const std::string& path, const ParticleSet& ps, const s
     for (vtkIdType i = 0; i < n; ++i) verts->InsertNextCell(1, &i);
     poly->SetPoints(points);
     poly->SetVerts(verts);
-    vtkNew<vtkDoubleArray> origin;  // the shift to map coordinates, in the file itself
-    origin->SetName("map_origin_m");
-    origin->SetNumberOfComponents(3);
-    origin->InsertNextTuple(map_origin.data());
-    poly->GetFieldData()->AddArray(origin);
+    write_polydata(path, poly, map_origin);
+}
 
-    // to memory, then to disk by the one atomic writer: VTK's own file output crashes when a
-    // write fails (vtkXMLUnstructuredDataWriter::DeletePositionArrays on a full disk)
-    vtkNew<vtkXMLPolyDataWriter> w;
-    w->SetWriteToOutputString(true);
-    w->SetInputData(poly);
-    w->SetDataModeToBinary();
-    w->SetCompressorTypeToZLib();
-    if (w->Write() != 1) throw std::runtime_error(path + ": the VTK writer failed");
-    write_file_atomic(path, w->GetOutputString());
+void write_surface_vtp(const std::string& path, const ColumnGrid& cols, const ParticleSet& boundary,
+                       const std::vector<std::string>& body_names) {
+    const LocalFrame& f = cols.frame;
+    // the top of each column: the ground, raised by any structure particle standing in it
+    const std::size_t nc = static_cast<std::size_t>(cols.ni) * static_cast<std::size_t>(cols.nj);
+    std::vector<double> top(cols.ground);
+    std::vector<std::uint16_t> body(nc, 0);
+    for (std::size_t i = 0; i < boundary.size(); ++i) {
+        if (boundary.body[i] == 0) continue;
+        int a = 0, b = 0;
+        if (!cols.column_of(boundary.x[i] + f.ox, boundary.y[i] + f.oy, a, b) || !cols.inside(a, b)) continue;
+        const std::size_t k = cols.index(a, b);
+        const double z = boundary.z[i] + f.oz;
+        if (z > top[k]) {
+            top[k] = z;
+            body[k] = boundary.body[i];
+        }
+    }
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToFloat();
+    vtkNew<vtkFloatArray> elevation;
+    elevation->SetName("elevation_m");
+    vtkNew<vtkUnsignedShortArray> body_id;
+    body_id->SetName("body");
+    std::vector<vtkIdType> id(nc, -1);
+    for (int b = 0; b < cols.nj; ++b)
+        for (int a = 0; a < cols.ni; ++a) {
+            const std::size_t k = cols.index(a, b);
+            if (!cols.inside(a, b)) continue;
+            id[k] = points->InsertNextPoint(cols.map_x(a) - f.ox, cols.map_y(b) - f.oy, top[k] - f.oz);
+            elevation->InsertNextValue(static_cast<float>(top[k]));
+            body_id->InsertNextValue(body[k]);
+        }
+    vtkNew<vtkCellArray> quads;
+    for (int b = 0; b + 1 < cols.nj; ++b)
+        for (int a = 0; a + 1 < cols.ni; ++a) {
+            const vtkIdType q[4] = {id[cols.index(a, b)], id[cols.index(a + 1, b)], id[cols.index(a + 1, b + 1)],
+                                    id[cols.index(a, b + 1)]};
+            if (q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[3] >= 0) quads->InsertNextCell(4, q);
+        }
+    vtkNew<vtkPolyData> poly;
+    poly->SetPoints(points);
+    poly->SetPolys(quads);
+    poly->GetPointData()->AddArray(elevation);
+    poly->GetPointData()->AddArray(body_id);
+    vtkNew<vtkStringArray> names;
+    names->SetName("body_names");
+    for (const auto& n : body_names) names->InsertNextValue(n);
+    poly->GetFieldData()->AddArray(names);
+    write_polydata(path, poly, {f.ox, f.oy, f.oz});
 }
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries,
-               const std::string& static_file) {
+               const std::vector<std::string>& static_files) {
     std::ostringstream s;
     s.precision(10);
     s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
     for (const auto& [t, file] : entries) {
         s << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << file << "\"/>\n";
-        if (!static_file.empty()) s << "    <DataSet timestep=\"" << t << "\" part=\"1\" file=\"" << static_file << "\"/>\n";
+        for (std::size_t k = 0; k < static_files.size(); ++k)
+            s << "    <DataSet timestep=\"" << t << "\" part=\"" << k + 1 << "\" file=\"" << static_files[k] << "\"/>\n";
     }
     s << "  </Collection>\n</VTKFile>\n";
     write_file_atomic(path, s.str());

@@ -2,6 +2,7 @@
 
 #include "debrisflow/scenarios/folder_lock.hpp"
 
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -267,15 +268,25 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     const std::array<double, 3> map_origin =
         c.terrain ? std::array<double, 3>{c.terrain->columns.frame.ox, c.terrain->columns.frame.oy, c.terrain->columns.frame.oz}
                   : std::array<double, 3>{0.0, 0.0, 0.0};
-    if (c.output.snapshots && !fs::exists(static_path))
-        write_particles_vtp(static_path, solver.boundary().as_particles(), {}, map_origin);
+    std::vector<std::string> static_files{kStaticSnapshot};
+    if (c.terrain) static_files.push_back(kSurfaceSnapshot);
+    if (c.output.snapshots) {
+        std::optional<ParticleSet> boundary;
+        auto particles = [&]() -> const ParticleSet& {
+            if (!boundary) boundary = solver.boundary().as_particles();
+            return *boundary;
+        };
+        if (!fs::exists(static_path)) write_particles_vtp(static_path, particles(), {}, map_origin);
+        const fs::path surface = fs::path(opt.out_dir) / kSurfaceSnapshot;
+        if (c.terrain && !fs::exists(surface)) write_surface_vtp(surface.string(), c.terrain->columns, particles(), names);
+    }
     auto write_snapshot = [&]() {
         if (!c.output.snapshots) return;
         const std::string rel = snapshot_name(snap++);
         write_particles_vtp((fs::path(opt.out_dir) / rel).string(), solver.particles(),
                             {{"mu_eff", &solver.mu_eff()}, {"strain_rate", &solver.strain_rate()}}, map_origin);
         pvd.emplace_back(solver.time(), rel);
-        write_pvd((fs::path(opt.out_dir) / kSnapshotCollection).string(), pvd, kStaticSnapshot);
+        write_pvd((fs::path(opt.out_dir) / kSnapshotCollection).string(), pvd, static_files);
     };
 
     const auto t0 = std::chrono::steady_clock::now();

@@ -33,6 +33,7 @@ inline constexpr const char* kStructuresFile = "structures.geojson";
 inline constexpr const char* kSnapshotCollection = "particles.pvd";
 inline constexpr const char* kSnapshotDir = "snapshots";
 inline constexpr const char* kStaticSnapshot = "snapshots/boundary.vtp";  // the boundary particles, once
+inline constexpr const char* kSurfaceSnapshot = "snapshots/surface.vtp";  // terrain runs: terrain and structures as a surface, once
 inline constexpr const char* kProgressFile = "progress.json";
 inline constexpr const char* kInundationPolygons = "maps/inundation_outline.geojson";
 inline constexpr const char* kInundationGeoPackage = "maps/inundation_outline.gpkg";

@@ -8,6 +8,7 @@
 
 #include "debrisflow/core/particles.hpp"
 #include "debrisflow/core/real.hpp"
+#include "debrisflow/terrain/columns.hpp"
 
 namespace debrisflow {
 
@@ -25,9 +26,17 @@ struct NamedField {
 void write_particles_vtp(const std::string& path, const ParticleSet& ps, const std::vector<NamedField>& outputs,
                          const std::array<double, 3>& map_origin = {0.0, 0.0, 0.0});
 
-/// ParaView collection file listing (time, relative file) pairs as part 0; a non-empty
-/// `static_file` is listed as part 1 of every time (a block that does not change).
+/// The terrain and the structures on it once, as a surface (VTK XML PolyData, quads between
+/// neighbouring columns of the area of interest): at each column the top of its boundary
+/// particles, the ground or a structure's crest, in the snapshots' local frame (field data
+/// "map_origin_m" as for the particles); point data "elevation_m" (map elevation) and "body"
+/// (the body id of the column's top particle, 0 the terrain), field data "body_names".
+void write_surface_vtp(const std::string& path, const ColumnGrid& columns, const ParticleSet& boundary,
+                       const std::vector<std::string>& body_names);
+
+/// ParaView collection file listing (time, relative file) pairs as part 0; each of
+/// `static_files` is listed as a further part of every time (blocks that do not change).
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries,
-               const std::string& static_file = "");
+               const std::vector<std::string>& static_files = {});
 
 }  // namespace debrisflow
