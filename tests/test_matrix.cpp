@@ -261,6 +261,29 @@ nlohmann::json comparable(const std::string& out) {
 
 }  // namespace
 
+TEST(Matrix, OverallEtaFallsAsTheGroupsRun) {
+    // 8 groups of T = 100 s on 2 jobs take 400 s: at every moment the ETA is what is left of
+    // that, and it falls as the groups run (it grew before: elapsed / finished x waiting)
+    const double T = 100;
+    const std::vector<double> none;
+    std::optional<double> last;
+    for (int pair = 0; pair < 4; ++pair) {
+        std::vector<double> finished(static_cast<std::size_t>(2 * pair), T);
+        for (double t = 5; t < T; t += 5) {
+            const auto eta = matrix_eta({{t, T - t}, {t, T - t}}, static_cast<std::size_t>(6 - 2 * pair), finished, 2);
+            ASSERT_TRUE(eta.has_value());
+            const double left = 400 - (pair * T + t);
+            EXPECT_NEAR(*eta, left, 1e-9) << "pair " << pair << ", t = " << t;
+            if (last) EXPECT_LT(*eta, *last);
+            last = eta;
+        }
+    }
+    // one job: the work in sequence; the longest running group bounds it from below
+    EXPECT_NEAR(*matrix_eta({{10, 90}}, 3, none, 1), 90 + 3 * 100, 1e-9);
+    EXPECT_NEAR(*matrix_eta({{10, 500}, {10, 10}}, 0, none, 2), 500, 1e-9);
+    EXPECT_FALSE(matrix_eta({}, 4, none, 2).has_value());  // nothing known yet
+}
+
 TEST(Matrix, AnInterruptedMatrixResumesToTheSameComparison) {
     const std::string dir = temp_dir("matrix_resume");
     const MatrixDefinition m = load_matrix(quick_matrix(dir));

@@ -133,6 +133,26 @@ MatrixDefinition read_matrix_manifest(const std::string& out_dir) {
     return m;
 }
 
+std::optional<double> matrix_eta(const std::vector<GroupPace>& running, std::size_t waiting,
+                                 const std::vector<double>& finished_wall_s, int jobs) {
+    double per_group = 0;
+    if (!finished_wall_s.empty()) {
+        for (double w : finished_wall_s) per_group += w;
+        per_group /= static_cast<double>(finished_wall_s.size());
+    } else if (!running.empty()) {
+        for (const GroupPace& g : running) per_group += g.elapsed_s + g.eta_s;
+        per_group /= static_cast<double>(running.size());
+    } else {
+        return std::nullopt;
+    }
+    double work = static_cast<double>(waiting) * per_group, longest = 0;
+    for (const GroupPace& g : running) {
+        work += g.eta_s;
+        longest = std::max(longest, g.eta_s);
+    }
+    return std::max(longest, work / static_cast<double>(std::max(1, jobs)));
+}
+
 int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
     const FolderLock lock(o.out_dir, kMatrixLockFile, "the matrix folder");  // one matrix process per folder
     write_matrix_manifest(m, o.out_dir);
@@ -159,6 +179,8 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
         }
     } guard{running};
     std::vector<std::string> failed;
+    std::map<std::string, double> started;  // group -> elapsed() at its start
+    std::vector<double> finished_wall;       // wall times of the groups completed in this run
     std::size_t next = 0, done = m.groups.size() - todo.size();
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -205,6 +227,7 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             posix_spawnattr_destroy(&attr);
             if (rc != 0) throw std::runtime_error("cannot start " + o.executable + " for group " + g);
             running[pid] = g;
+            started[g] = elapsed();
             if (o.progress) std::cerr << "  " << g << ": started (log " << log << ")\n";
         }
         int status = 0;
@@ -223,8 +246,12 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             running.erase(pid);
             const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
             const std::string st = group_status((fs::path(o.out_dir) / g).string());
-            if (st == "completed") ++done;
-            else if (!stopping || code != 130) failed.push_back(g);
+            if (st == "completed") {
+                ++done;
+                finished_wall.push_back(elapsed() - started[g]);
+            } else if (!stopping || code != 130) {
+                failed.push_back(g);
+            }
             if (o.progress)
                 std::cerr << "  " << g << ": " << st << (st == "completed" ? "" : " (exit " + std::to_string(code) + ", see " + g + "/run.log)")
                           << "  [" << done << "/" << m.groups.size() << " groups done]\n";
@@ -235,19 +262,17 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             std::ostringstream line;
             line << std::fixed << std::setprecision(1) << "  [" << done << "/" << m.groups.size() << " done, "
                  << running.size() << " running, " << todo.size() - next << " waiting]";
+            std::vector<GroupPace> paces;
             for (const auto& [p, g] : running) {
                 const nlohmann::json pr = read_json_file(fs::path(o.out_dir) / g / kProgressFile);
                 if (!pr.is_object()) continue;
                 line << " " << g << ": t = " << pr["time_s"].get<double>() << "/" << pr["end_time_s"].get<double>()
                      << " s, ETA " << std::setprecision(0) << pr["eta_s"].get<double>() << " s" << std::setprecision(1);
+                paces.push_back({elapsed() - started[g], pr["eta_s"].get<double>()});
             }
-            // overall: the groups still to finish at the pace of those finished in this run
-            const std::size_t finished_here = done - (m.groups.size() - todo.size());
-            if (finished_here > 0) {
-                const double per_group = elapsed() / static_cast<double>(finished_here);
-                line << "; overall ETA " << std::setprecision(0)
-                     << per_group * static_cast<double>(todo.size() - finished_here) << " s";
-            }
+            // overall: what the running groups say they need, and the waiting ones at a group's pace
+            if (const auto eta = matrix_eta(paces, todo.size() - next, finished_wall, jobs))
+                line << "; overall ETA " << std::setprecision(0) << *eta << " s";
             std::cerr << line.str() << "\n";
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -6,7 +6,9 @@
 // cluster: emit_slurm() writes a job array that runs one group per task, collect_matrix()
 // builds the comparison from the finished folders.
 #include <atomic>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "debrisflow/scenarios/matrix.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
@@ -32,6 +34,18 @@ RunResult run_group(const MatrixDefinition& m, const std::string& group, const s
 /// Runs every group that is not completed, then collect_matrix(). Returns the process exit code:
 /// 0 all completed, 130 stopped (Ctrl-C / kill; finished groups stay), 3 a group failed.
 int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& options);
+
+/// A running group's wall time so far and its own ETA (from its progress file) [s].
+struct GroupPace {
+    double elapsed_s = 0, eta_s = 0;
+};
+
+/// The matrix's overall ETA [s]: the running groups' own ETAs plus the waiting groups at a
+/// group's wall time (the mean of the groups finished in this run, else of the running groups'
+/// elapsed + ETA), that work shared among `jobs`, and never less than the longest running ETA.
+/// None while nothing gives a group's wall time.
+std::optional<double> matrix_eta(const std::vector<GroupPace>& running, std::size_t waiting,
+                                 const std::vector<double>& finished_wall_s, int jobs);
 
 /// matrix.json in the output folder: the matrix definition the collection needs.
 void write_matrix_manifest(const MatrixDefinition& m, const std::string& out_dir);
