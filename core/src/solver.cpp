@@ -92,6 +92,33 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     origin_.assign(ps_.size(), kFluidOrigin);
     resize_work_arrays();
     body_force_.assign(static_cast<std::size_t>(body_count), {0.0, 0.0, 0.0});
+    slip_body_.assign(static_cast<std::size_t>(body_count), 0);
+    for (int b : cfg_.basal.bodies) {
+        if (b < 0 || b >= body_count) throw std::invalid_argument("solver: basal friction on a body id beyond body_count");
+        slip_body_[static_cast<std::size_t>(b)] = 1;
+    }
+    if (cfg_.basal.enabled()) {
+        if (!(cfg_.basal.voellmy.xi > 0) || !(cfg_.basal.voellmy.mu >= 0))
+            throw std::invalid_argument("solver: Voellmy friction needs xi > 0 and mu >= 0");
+        // K = sum over a column of fluid particles k dp above a flat bed lattice (surface at 0,
+        // layers down through the support; fluid from dp up) of dp |dc/dz|, c = sum_bed V W:
+        // the share of the bed's traction particle k takes is dp |grad c_k| / K (they add to 1)
+        const double dp = cfg_.dp, support = kernel_.support();
+        const int reach = static_cast<int>(std::ceil(support / dp)) + 1;
+        double k_sum = 0;
+        for (int k = 1; k <= reach; ++k) {
+            double dcdz = 0;
+            for (int l = 0; l <= reach; ++l)
+                for (int a = -reach; a <= reach; ++a)
+                    for (int b = -reach; b <= reach; ++b) {
+                        const double dx = -a * dp, dy = -b * dp, dz = (k + l) * dp;
+                        const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+                        if (r < support) dcdz += dp * dp * dp * kernel_.grad_factor(r) * dz;
+                    }
+            k_sum += dp * std::abs(dcdz);
+        }
+        basal_norm_ = k_sum;
+    }
     update_pressure();
 }
 
@@ -100,7 +127,7 @@ auto Solver::work_arrays(Self& s) {
     using Array = std::conditional_t<std::is_const_v<Self>, const RealArray, RealArray>;
     std::vector<Array*> v{&s.x0_,  &s.y0_,  &s.z0_,  &s.vx0_, &s.vy0_, &s.vz0_, &s.rho0_, &s.ax_,
                           &s.ay_,  &s.az_,  &s.drho_, &s.sxx_, &s.syy_, &s.szz_, &s.sxy_,  &s.sxz_,
-                          &s.syz_, &s.mu_,  &s.gd_,  &s.mu_dt_, &s.vol_, &s.fluid_};
+                          &s.syz_, &s.mu_,  &s.gd_,  &s.mu_dt_, &s.vol_, &s.fluid_, &s.slip_};
     for (auto& l : s.l_) v.push_back(&l);
     return v;
 }
@@ -196,6 +223,10 @@ void Solver::sort_and_bin() {
     colour_groups();
     const Kind* kind = ps_.kind.data();
     parallel_for(n, [&](std::size_t i) { fluid_[i] = kind[i] == Kind::Fluid ? Real(1) : Real(0); });
+    if (cfg_.basal.enabled())
+        parallel_for(n, [&](std::size_t i) {
+            slip_[i] = kind[i] == Kind::Boundary && slip_body_[ps_.body[i]] ? Real(1) : Real(0);
+        });
 }
 
 // The copies' densities after the step go back to the static store.
@@ -361,13 +392,15 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         Grad grad;
         Real s2, eta2, diff_coef, gx, gy, gz, rho_ref;
         DensityDiffusion diffusion;
+        const Real* slip;  // free-slip partners (basal friction) or null
     } shared{fields(), drho_.data(), {}, grad,
              static_cast<Real>(4.0 * h * h),  // support^2
              static_cast<Real>(0.01 * h * h),
              static_cast<Real>(2.0 * cfg_.numerics.delta * h * cfg_.sound_speed),
              static_cast<Real>(cfg_.gravity[0] * gb), static_cast<Real>(cfg_.gravity[1] * gb),
              static_cast<Real>(cfg_.gravity[2] * gb), static_cast<Real>(cfg_.rho0),
-             cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None};
+             cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None,
+             cfg_.basal.enabled() ? slip_.data() : nullptr};
     for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
@@ -405,8 +438,10 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
                 }
                 dri += add_i;
                 b.add_to(c.drho, add_j);
-                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i
-                const RealV du[3] = {dux, duy, duz}, gw[3] = {-f * dx, -f * dy, -f * dz};
+                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i (not
+                // across a free-slip bed: the rheology does not see it)
+                const RealV fs = c.slip ? f * (RealV(1) - b.load(c.slip)) : f;
+                const RealV du[3] = {dux, duy, duz}, gw[3] = {-fs * dx, -fs * dy, -fs * dz};
                 for (int r = 0; r < 3; ++r)
                     for (int q = 0; q < 3; ++q) {
                         const RealV t = du[r] * gw[q];
@@ -462,6 +497,7 @@ void Solver::pass_momentum(const Grad& grad) {
         Grad grad;
         Real s2, eta2, alpha_ch;
         bool stabilise;
+        const Real *p, *slip;  // pressure; free-slip partners (basal friction) or null
     } shared{fields(),
              // The odd-even correction uses the rate-dependent viscosity only: the yield part of
              // mu_eff stands for a bounded stress and must not become a viscous Laplacian.
@@ -470,7 +506,7 @@ void Solver::pass_momentum(const Grad& grad) {
              static_cast<Real>(4.0 * h * h),  // support^2
              static_cast<Real>(0.01 * h * h),
              static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h),
-             cfg_.numerics.viscous_stabilisation};
+             cfg_.numerics.viscous_stabilisation, ps_.p.data(), cfg_.basal.enabled() ? slip_.data() : nullptr};
     for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
@@ -485,6 +521,7 @@ void Solver::pass_momentum(const Grad& grad) {
         const Real vxi = fd.vx[i], vyi = fd.vy[i], vzi = fd.vz[i], rhoi = fd.rho[i], mui = c.mu[i];
         const Real voli = fd.volume[i];
         const Real sxx = c.sxx[i], syy = c.syy[i], szz = c.szz[i], sxy = c.sxy[i], sxz = c.sxz[i], syz = c.syz[i];
+        const Real pi = c.p[i];
         Real li[9];
         for (int a = 0; a < 9; ++a) li[a] = c.L[a][i];
         RealV fx = 0, fy = 0, fz = 0;
@@ -507,18 +544,37 @@ void Solver::pass_momentum(const Grad& grad) {
                     sum_yy += av;
                     sum_zz += av;
                 }
-                RealV px = sum_xx * dx + sum_xy * dy + sum_xz * dz;
-                RealV py = sum_xy * dx + sum_yy * dy + sum_yz * dz;
-                RealV pz = sum_xz * dx + sum_yz * dy + sum_zz * dz;
+                RealV px, py, pz, keep = 1;
+                if (!c.slip) {
+                    px = sum_xx * dx + sum_xy * dy + sum_xz * dz;
+                    py = sum_xy * dx + sum_yy * dy + sum_yz * dz;
+                    pz = sum_xz * dx + sum_yz * dy + sum_zz * dz;
+                } else {  // keep = 0 across a free-slip bed: the pressure term alone
+                    keep = RealV(1) - b.load(c.slip);
+                    const RealV iso = -(RealV(pi) + b.load(c.p));
+                    sum_xx = iso + keep * (sum_xx - iso);
+                    sum_yy = iso + keep * (sum_yy - iso);
+                    sum_zz = iso + keep * (sum_zz - iso);
+                    const RealV kxy = keep * sum_xy, kxz = keep * sum_xz, kyz = keep * sum_yz;
+                    px = sum_xx * dx + kxy * dy + kxz * dz;
+                    py = kxy * dx + sum_yy * dy + kyz * dz;
+                    pz = kxz * dx + kyz * dy + sum_zz * dz;
+                }
                 if (c.stabilise) {  // odd-even correction (viscous_stabilisation.hpp); the arrays hold L/2
                     auto lsum = [&](int a) DEBRISFLOW_INLINE { return li[a] + b.load(c.L[a]); };
                     const viscous_stabilisation::Vec3<RealV> h{lsum(0) * dx + lsum(1) * dy + lsum(2) * dz,
                                                                lsum(3) * dx + lsum(4) * dy + lsum(5) * dz,
                                                                lsum(6) * dx + lsum(7) * dy + lsum(8) * dz};
                     const auto v = viscous_stabilisation::pair_term(mui + b.load(c.mu), r2, c.eta2, {dux, duy, duz}, h);
-                    px += v.x;
-                    py += v.y;
-                    pz += v.z;
+                    if (c.slip) {
+                        px += keep * v.x;
+                        py += keep * v.y;
+                        pz += keep * v.z;
+                    } else {
+                        px += v.x;
+                        py += v.y;
+                        pz += v.z;
+                    }
                 }
                 // rho_i a_i += V_j F P, rho_j a_j -= V_i F P
                 const RealV cj = f * b.load(fd.volume), ci = f * voli;
@@ -553,6 +609,78 @@ void Solver::pass_momentum(const Grad& grad) {
     });
 }
 
+// Pass 3 (basal friction on): the Voellmy traction of the free-slip bed on the fluid next to it.
+// Per fluid particle, from the bed's boundary copies in its support: c = sum V_j W_ij (the
+// smoothed bed indicator), its gradient pointing into the bed, the bed normal n = -grad c / |grad c|;
+// the particle takes the share dp |grad c| / K of the traction of a bed area dp^2 under it (K:
+// the same sum over a column above a flat bed, so the shares of a column add to 1), the traction
+// tau_b (basal_friction_voellmy.hpp) opposing its velocity along the bed, with sigma_n its
+// pressure carried hydrostatically down to the bed (half a spacing beyond the nearest bed
+// particle). The Coulomb part fades below 1 mm/s (1 - exp(-|u_t| / 1 mm/s)), so that a layer at
+// rest is not pushed to and fro by an explicit step. Acceleration per particle:
+//   a = -(tau_b / rho) (|grad c| / K) u_t / |u_t|.
+void Solver::pass_basal_friction() {
+    const double dp = cfg_.dp, s2 = 4.0 * kernel_.h * kernel_.h;
+    const double g = std::sqrt(cfg_.gravity[0] * cfg_.gravity[0] + cfg_.gravity[1] * cfg_.gravity[1] +
+                               cfg_.gravity[2] * cfg_.gravity[2]);
+    const voellmy::Params law = cfg_.basal.voellmy;
+    const double rho0 = cfg_.rho0, norm = basal_norm_;
+    const auto nf = static_cast<std::uint32_t>(n_fluid_);
+    const Real *x = ps_.x.data(), *y = ps_.y.data(), *z = ps_.z.data();
+    for (RealArray& f : basal_force_) f.assign(n_fluid_, 0);
+    basal_body_.assign(n_fluid_, 0);
+    parallel_blocks(n_fluid_, 256, [&](std::size_t i0, std::size_t i1) {
+        NeighbourSearch::RowCache cache;
+        for (std::size_t i = i0; i < i1; ++i) {
+            double gx = 0, gy = 0, gz = 0, near2 = 1e300, nx0 = 0, ny0 = 0, nz0 = 0;
+            std::uint16_t near_body = 0;
+            wall_search_.for_each_range_at(search_.cell_coords(search_.cell_of_point(i)), x[i], y[i], z[i], cache,
+                                           [&](std::uint32_t b, std::uint32_t e, Real qx, Real qy, Real qz) {
+                                               for (std::uint32_t jj = b; jj < e; ++jj) {
+                                                   const std::size_t j = nf + jj;
+                                                   if (slip_[j] == 0) continue;
+                                                   const double dx = qx - x[j], dy = qy - y[j], dz = qz - z[j];
+                                                   const double r2 = dx * dx + dy * dy + dz * dz;
+                                                   if (r2 >= s2) continue;
+                                                   const double f = vol_[j] * kernel_.grad_factor(std::sqrt(r2));
+                                                   gx += f * dx;
+                                                   gy += f * dy;
+                                                   gz += f * dz;
+                                                   if (r2 < near2) {
+                                                       near2 = r2;
+                                                       nx0 = dx;
+                                                       ny0 = dy;
+                                                       nz0 = dz;
+                                                       near_body = ps_.body[j];
+                                                   }
+                                               }
+                                           });
+            const double gn = std::sqrt(gx * gx + gy * gy + gz * gz);
+            if (!(gn > 0)) continue;
+            const double nx = -gx / gn, ny = -gy / gn, nz = -gz / gn;  // out of the bed
+            const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
+            const double un = vx * nx + vy * ny + vz * nz;
+            const double tx = vx - un * nx, ty = vy - un * ny, tz = vz - un * nz;
+            const double speed = std::sqrt(tx * tx + ty * ty + tz * tz);
+            if (!(speed > 0)) continue;
+            const double height = std::max(0.0, nx0 * nx + ny0 * ny + nz0 * nz - 0.5 * dp);  // above the bed
+            const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
+            const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
+            const double fade = 1.0 - std::exp(-speed / 1e-3);
+            const double tau = law.mu * sigma_n * fade + rho0 * g * speed * speed / law.xi;
+            const double a = tau / ps_.rho[i] * gn / norm / speed;
+            ax_[i] -= static_cast<Real>(a * tx);
+            ay_[i] -= static_cast<Real>(a * ty);
+            az_[i] -= static_cast<Real>(a * tz);
+            const double m = ps_.mass[i];
+            basal_force_[0][i] = static_cast<Real>(m * a * tx);  // on the bed: along the flow
+            basal_force_[1][i] = static_cast<Real>(m * a * ty);
+            basal_force_[2][i] = static_cast<Real>(m * a * tz);
+            basal_body_[i] = near_body;
+        }
+    });
+}
+
 void Solver::evaluate() {
     parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
     if (kernel_.type == KernelType::WendlandC2) {
@@ -564,6 +692,7 @@ void Solver::evaluate() {
         pass_strain_and_continuity(g);
         pass_momentum(g);
     }
+    if (cfg_.basal.enabled()) pass_basal_friction();
 }
 
 BoundarySelection Solver::boundary_selection() const {
@@ -746,6 +875,11 @@ void Solver::step() {
         f[1] += double(ps_.mass[i]) * ay_[i];
         f[2] += double(ps_.mass[i]) * az_[i];
     }
+    if (cfg_.basal.enabled())  // the basal traction's reaction (of the corrector's evaluation)
+        for (std::size_t i = 0; i < n_fluid_; ++i) {
+            auto& f = body_force_[basal_body_[i]];
+            for (int a = 0; a < 3; ++a) f[static_cast<std::size_t>(a)] += basal_force_[static_cast<std::size_t>(a)][i];
+        }
     write_back_boundary();
     // how far the fluid may have moved since the boundary selection: x1 - x0 = dt (v0 + v1)/2
     const double v1 = parallel_max(n_fluid_, 0.0, [&](std::size_t i) {

@@ -139,12 +139,14 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     if (without) drop_structures(root, *without, file);
     static const std::set<std::string> tables = {"case",  "domain", "physics", "material", "sound",     "numerics",
                                                  "fluid", "wall",   "output",  "terrain",  "release",   "check_dam",
-                                                 "platform", "basin", "monitors", "section", "pressure_point", "maps", "loads"};
+                                                 "platform", "basin", "monitors", "section", "pressure_point", "maps", "loads",
+                                                 "basal_friction"};
     for (const auto& [k, v] : root)
         if (!tables.count(std::string(k.str())))
             throw CaseError(file + ": unknown key '" + std::string(k.str()) +
                             "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output, "
-                            "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps, loads)");
+                            "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps, loads, "
+                            "basal_friction)");
     const bool on_terrain = root.contains("terrain");
     if (on_terrain)
         for (const char* t : {"domain", "fluid", "wall"})
@@ -310,6 +312,22 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         check_memory(file, cfg.dp, [&](double dp) { return box_case_counts(c, dp); }, memory_limit);
         check_box_lattice(c);
     }
+
+    // [basal_friction]: a Voellmy-type bed on chosen bodies (default: the terrain)
+    Section bf = section(root, "basal_friction", file, false);
+    if (bf.string_or("law", "none", {"none", "voellmy"}) == "voellmy") {
+        cfg.basal.voellmy.mu = bf.number("mu", 0.0, 10.0, "", nullptr);
+        cfg.basal.voellmy.xi = bf.number("xi", 0.0, 1e6, "m/s2", nullptr, true);
+        const auto names = c.body_names();
+        const auto on = bf.strings("bodies", names, on_terrain ? std::vector<std::string>{"terrain"} : std::vector<std::string>{});
+        if (on.empty()) bf.fail("bodies", "the walls the debris slides on (names of [[wall]] tables)");
+        for (const auto& n : on)
+            cfg.basal.bodies.push_back(static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin()));
+    } else {
+        for (const char* k : {"mu", "xi", "bodies"})
+            if (bf.has(k)) bf.fail(k, "only with law = \"voellmy\"");
+    }
+    bf.reject_unknown();
 
     Section snd = section(root, "sound", file, false);
     for (const char* k : {"beta", "h_max", "u_max"})

@@ -118,6 +118,12 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     add("numerics.viscous_stabilisation", n.viscous_stabilisation ? 1.0 : 0.0);
     add("numerics.dt_max", n.dt_max);
     add("material.mu_max", n.mu_max);
+    if (s.basal.enabled()) {  // (absent without it: older checkpoints keep their fingerprint)
+        out.push_back("basal_friction.law = voellmy");
+        add("basal_friction.mu", s.basal.voellmy.mu);
+        add("basal_friction.xi", s.basal.voellmy.xi);
+        for (int b : s.basal.bodies) add("basal_friction body", b);
+    }
     return out;
 }
 

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "debrisflow/core/basal_friction_voellmy.hpp"
 #include "debrisflow/core/density_diffusion.hpp"
 #include "debrisflow/core/domain.hpp"
 #include "debrisflow/core/kernel.hpp"
@@ -44,6 +45,16 @@ struct NumericalOptions {
     double mu_max = std::numeric_limits<double>::infinity();  // cap on mu_eff [Pa s]
 };
 
+/// Basal friction of the Voellmy type on chosen boundary bodies (docs/model.md "Voellmy basal
+/// friction"): those bodies are free-slip for the bulk rheology (their pairs with the fluid keep
+/// only the pressure term) and the fluid next to them gets the traction of
+/// basal_friction_voellmy.hpp instead. No body: the bulk rheology meets every wall (no-slip).
+struct BasalFriction {
+    voellmy::Params voellmy;
+    std::vector<int> bodies;  // body ids
+    bool enabled() const { return !bodies.empty(); }
+};
+
 struct SolverConfig {
     Domain domain;
     std::array<double, 3> gravity{0.0, 0.0, -9.81};
@@ -52,6 +63,7 @@ struct SolverConfig {
     double sound_speed = 10.0;   // Cs [m/s]
     RheologyParams rheology;
     NumericalOptions numerics;
+    BasalFriction basal;
     double h() const { return numerics.coef_h * dp; }
 };
 
@@ -171,6 +183,7 @@ private:
     };
     template <class Range> void for_each_pair_range(std::size_t i, PairCaches& cache, const Range& range) const;
     template <class Grad> void pass_momentum(const Grad& grad);
+    void pass_basal_friction();
     double next_dt() const;
     void check_state();
     const char* invalid_state(std::size_t i) const;
@@ -203,6 +216,13 @@ private:
     RealArray sxx_, syy_, szz_, sxy_, sxz_, syz_;  // stress tau - p I (momentum pass)
     RealArray l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major (halved after the rheology)
     RealArray mu_, gd_, mu_dt_, vol_, fluid_;
+    RealArray slip_;  // 1 for copies of basal-friction bodies (free-slip pairs), else 0
+    std::vector<std::uint8_t> slip_body_;  // per body id: under basal friction
+    double basal_norm_ = 1.0;  // the flat-bed sum K of pass_basal_friction()
+    // per fluid particle, the last basal-friction evaluation: its force [N] and the body it acts
+    // against (the nearest bed particle's), for the bodies' forces
+    std::array<RealArray, 3> basal_force_;
+    std::vector<std::uint16_t> basal_body_;
     std::vector<std::array<double, 3>> body_force_;
 
     double mach_ = 0.0, density_deviation_ = 0.0;
