@@ -270,6 +270,103 @@ TEST(Outputs, TerrainRunResumesBitIdenticallyAfterInterruptions) {
         expect_same_snapshot(whole + snap, parts + snap);
 }
 
+// A second surge ([[surge]]) upstream of the release starts at 2 s: before, only the release
+// moves; at its start its particles join (ids of their own), its mass counts in the balance
+// (injected_mass_kg; the balance error stays at rounding), the summary gives each release's
+// volume, and a run interrupted before the start and stopped exactly at it resumes to the
+// uninterrupted run's state, bit for bit.
+TEST(Surges, ASecondSurgeStartsOnTimeCountsInTheBalanceAndResumesBitIdentically) {
+    std::string text = test::read_file(test::sample("catchment/one_dam.toml"));
+    text += "\n[[surge]]\nname = \"second\"\nstart = 2.0\ndepth = 4.0\n"
+            "polygon = [[600004.0, 5100140.0], [600026.0, 5100140.0], [600026.0, 5100160.0], [600004.0, 5100160.0]]\n";
+    const CaseDefinition c = parse_case(text, test::sample("catchment/one_dam.toml"),
+                                        {"numerics.dp=2.0", "output.end_time=3.0", "output.interval=0.5"});
+    ASSERT_EQ(c.terrain->surges.size(), 1u);
+    const Surge& sg = c.terrain->surges[0];
+    EXPECT_EQ(sg.plan.particles, 11u * 10u * 2u);  // 22 m x 20 m (columns with centres inside) x 2 layers
+    const fs::path tmp = fs::temp_directory_path();
+    const std::string whole = (tmp / "debrisflow_surge_whole").string(), parts = (tmp / "debrisflow_surge_parts").string();
+    fs::remove_all(whole);
+    fs::remove_all(parts);
+    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
+    const RunSummary j = read_run_summary(whole + "/summary.json");
+    ASSERT_EQ(j.surges.size(), 2u);
+    EXPECT_EQ(j.surges[0].name, "release");
+    EXPECT_EQ(j.surges[1].name, "second");
+    EXPECT_TRUE(j.surges[1].started);
+    const double dp3 = 8.0, m = c.solver.rho0 * dp3;
+    EXPECT_NEAR(j.surges[1].volume_m3, static_cast<double>(sg.plan.particles) * dp3, 1e-9);
+    EXPECT_NEAR(j.surges[1].requested_volume_m3, 22.0 * 20.0 * 4.0, 1e-6);
+    ASSERT_TRUE(j.injected_mass_kg && j.release_volume_m3 && j.mass_error);
+    EXPECT_NEAR(*j.injected_mass_kg, static_cast<double>(sg.plan.particles) * m, 1e-6 * m);
+    EXPECT_NEAR(*j.release_volume_m3, j.surges[0].volume_m3 + j.surges[1].volume_m3, 1e-9);
+    EXPECT_LT(std::abs(*j.mass_error), 1e-6);
+    // the fluid at the end: both releases, less what left the area
+    const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin");
+    const double left = j.outflow_mass_kg.value_or(0.0) / m;
+    EXPECT_NEAR(static_cast<double>(a.particles.count(Kind::Fluid)) + left,
+                static_cast<double>(c.terrain->plan.particles + sg.plan.particles), 1e-6);
+    // its particles carry ids after every other
+    std::uint32_t max_id = 0;
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+        if (a.particles.kind[i] == Kind::Fluid) max_id = std::max(max_id, a.particles.id[i]);
+    EXPECT_EQ(max_id + 1, c.terrain->boundary_particles + c.terrain->plan.particles + sg.plan.particles);
+    // interrupted before the start, stopped at it, resumed across it
+    CaseDefinition early = c;
+    early.output.end_time = 1.0;
+    ASSERT_TRUE(run_case(early, test::quiet(parts)).ok);
+    std::atomic<bool> stop{true};
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(run_case(c, test::quiet(parts, true, &stop)).interrupted);
+    CaseDefinition at = c;
+    at.output.end_time = 2.0;
+    ASSERT_TRUE(run_case(at, test::quiet(parts, true)).ok);
+    EXPECT_TRUE(read_run_summary(parts + "/summary.json").surges.at(1).started);
+    const RunResult last = run_case(c, test::quiet(parts, true));
+    ASSERT_TRUE(last.ok) << last.error;
+    const Checkpoint b = read_checkpoint(parts + "/checkpoint.bin");
+    expect_same_state(a, b);
+    EXPECT_EQ(a.boundary_density, b.boundary_density);
+    const RunSummary jb = read_run_summary(parts + "/summary.json");
+    ASSERT_TRUE(jb.injected_mass_kg && jb.mass_error);
+    EXPECT_EQ(*jb.injected_mass_kg, *j.injected_mass_kg);
+    EXPECT_EQ(*jb.mass_error, *j.mass_error);
+    EXPECT_EQ(jb.mass_start_kg, j.mass_start_kg);
+    EXPECT_EQ(j.sections.at(0).volume_m3, jb.sections.at(0).volume_m3);
+}
+
+TEST(Surges, ErrorsNameTheSurgeAndTheKey) {
+    const std::string base = test::read_file(test::sample("catchment/one_dam.toml"));
+    const std::string poly = "polygon = [[600004.0, 5100140.0], [600026.0, 5100140.0], [600026.0, 5100160.0], [600004.0, 5100160.0]]\n";
+    auto message = [&](const std::string& surges) -> std::string {
+        try {
+            parse_case(base + surges, test::sample("catchment/one_dam.toml"), {"numerics.dp=2.0"});
+        } catch (const std::exception& e) {
+            return e.what();
+        }
+        return "";
+    };
+    std::string m = message("\n[[surge]]\ndepth = 4.0\n" + poly);
+    EXPECT_NE(m.find("surge[0].start"), std::string::npos) << m;
+    m = message("\n[[surge]]\nstart = -1.0\ndepth = 4.0\n" + poly);
+    EXPECT_NE(m.find("surge[0].start"), std::string::npos) << m;
+    m = message("\n[[surge]]\nstart = 1.0\n" + poly);
+    EXPECT_NE(m.find("surge[0].depth"), std::string::npos) << m;
+    m = message("\n[[surge]]\nname = \"a\"\nstart = 1.0\ndepth = 4.0\n" + poly + "\n[[surge]]\nname = \"a\"\nstart = 2.0\ndepth = 4.0\n" + poly);
+    EXPECT_NE(m.find("surge[1].name"), std::string::npos) << m;
+    m = message("\n[[surge]]\nstart = 1.0\ndepth = 4.0\npolygon = [[590000.0, 5100140.0], [590020.0, 5100140.0], [590020.0, 5100160.0]]\n");
+    EXPECT_NE(m.find("surge[0]"), std::string::npos) << m;
+    m = message("\n[[surge]]\nstart = 1.0\ndepth = 4.0\nspeed = 3.0\n" + poly);
+    EXPECT_NE(m.find("surge[0].speed"), std::string::npos) << m;
+    // a box case has no surges
+    const std::string box = test::read_file(test::sample("verification/hydrostatic_tank.toml"));
+    try {
+        parse_case(box + "\n[[surge]]\nstart = 1.0\ndepth = 1.0\n", "tank.toml");
+        ADD_FAILURE() << "a surge in a box case";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("'surge': needs a [terrain] table"), std::string::npos) << e.what();
+    }
+}
+
 // A run with stop_at_rest ends once the debris is at rest for rest_duration, says so in the
 // summary (end_reason, at_rest, rest_since_s) and leaves its checkpoint there; without it the
 // run goes on to end_time and still says whether the debris was at rest. The fluid of the

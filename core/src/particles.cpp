@@ -1,5 +1,7 @@
 #include "debrisflow/core/particles.hpp"
 
+#include <type_traits>
+
 #include <stdexcept>
 
 namespace debrisflow {
@@ -25,6 +27,24 @@ void ParticleSet::add(double px, double py, double pz, double mass_, double rho_
     kind.back() = k;
     body.back() = body_;
     id.back() = next;
+}
+
+void ParticleSet::append(const ParticleSet& other) {
+    if (other.extra.size() != extra.size())
+        throw std::invalid_argument("particles: appending a set with other fields");
+    for (std::size_t k = 0; k < extra.size(); ++k)
+        if (other.extra[k].name != extra[k].name) throw std::invalid_argument("particles: appending a set with other fields");
+    // the fields of both sets, visited in the same order: the k-th of one is the k-th of the other
+    std::size_t k = 0;
+    for_each_field([&](const FieldInfo&, auto& mine) {
+        std::size_t j = 0;
+        other.for_each_field([&](const FieldInfo&, const auto& theirs) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(mine)>, std::decay_t<decltype(theirs)>>)
+                if (j == k) mine.insert(mine.end(), theirs.begin(), theirs.end());
+            ++j;
+        });
+        ++k;
+    });
 }
 
 RealArray& ParticleSet::add_field(const std::string& name, const std::string& unit) {

@@ -143,6 +143,20 @@ void Solver::drop_boundary_copies() {
     ps_.for_each_field([&](const FieldInfo&, auto& a) { a.resize(n_fluid_); });
 }
 
+void Solver::add_fluid(const ParticleSet& fluid) {
+    for (std::size_t i = 0; i < fluid.size(); ++i)
+        if (fluid.kind[i] != Kind::Fluid) throw std::invalid_argument("solver: add_fluid with a boundary particle");
+    if (fluid.size() == 0) return;
+    drop_boundary_copies();  // their densities went back to the store at the end of the step
+    ps_.append(fluid);
+    const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
+    for (std::size_t i = n_fluid_; i < ps_.size(); ++i) ps_.p[i] = static_cast<Real>(tait::pressure(ps_.rho[i], eos));
+    n_fluid_ = ps_.size();
+    origin_.assign(n_fluid_, kFluidOrigin);
+    injected_mass_ += fluid.total_mass();
+    selection_drift_ = std::numeric_limits<double>::infinity();  // their boundary too
+}
+
 // Open boundaries: fluid particles outside the domain along a non-periodic axis leave the run.
 void Solver::remove_outflow() {
     if (!cfg_.domain.outflow) return;

@@ -253,6 +253,18 @@ void to_json(json& j, const RunSummary& s) {
     j["peak_rss_bytes"] = s.peak_rss_bytes;
     j["bodies"] = s.bodies;
     if (s.release_volume_m3) j["release_volume_m3"] = *s.release_volume_m3;
+    if (!s.surges.empty()) {
+        json a = json::array();
+        for (const SurgeSummary& g : s.surges)
+            a.push_back({{"name", g.name},
+                         {"start_s", g.start_s},
+                         {"particles", g.particles},
+                         {"requested_volume_m3", g.requested_volume_m3},
+                         {"volume_m3", g.volume_m3},
+                         {"started", g.started}});
+        j["surges"] = a;
+    }
+    if (s.injected_mass_kg) j["injected_mass_kg"] = *s.injected_mass_kg;
     if (s.outflow_mass_kg) j["outflow_mass_kg"] = *s.outflow_mass_kg;
     if (s.terrain) j["terrain"] = terrain_json(*s.terrain);
     j["warnings"] = s.warnings;
@@ -320,6 +332,18 @@ void from_json(const json& j, RunSummary& s) {
     get(j, "peak_rss_bytes", s.peak_rss_bytes);
     get(j, "bodies", s.bodies);
     get_opt(j, "release_volume_m3", s.release_volume_m3);
+    if (j.contains("surges"))
+        for (const auto& e : j["surges"]) {
+            SurgeSummary g;
+            get(e, "name", g.name);
+            get(e, "start_s", g.start_s);
+            get(e, "particles", g.particles);
+            get(e, "requested_volume_m3", g.requested_volume_m3);
+            get(e, "volume_m3", g.volume_m3);
+            get(e, "started", g.started);
+            s.surges.push_back(g);
+        }
+    get_opt(j, "injected_mass_kg", s.injected_mass_kg);
     get_opt(j, "outflow_mass_kg", s.outflow_mass_kg);
     if (j.contains("terrain") && j["terrain"].is_object()) s.terrain = terrain_of(j["terrain"]);
     get(j, "warnings", s.warnings);

@@ -446,9 +446,16 @@ void RunMonitors::after_step(const Solver& s) {
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.kind[i] != Kind::Fluid || ps.id[i] < id_base_) continue;
         const std::uint32_t id = ps.id[i] - id_base_;
-        if (id >= prev_.size()) continue;
+        if (id >= prev_.size()) {  // fluid added during the run (a surge): no previous position yet
+            prev_.resize(static_cast<std::size_t>(id) + 1, {0, 0, 0});
+            seen_.resize(static_cast<std::size_t>(id) + 1, 0);
+        }
         std::array<Real, 3> cur{ps.x[i], ps.y[i], ps.z[i]};
-        if (seen_[id]) {
+        if (!seen_[id]) {  // a surge's particle, seen for the first time: its energy joins the budget
+            const auto& gv = case_.solver.gravity;
+            energy0_ += ps.mass[i] * (0.5 * (double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]) -
+                                      (gv[0] * ps.x[i] + gv[1] * ps.y[i] + gv[2] * ps.z[i]));
+        } else {
             std::array<double, 3> a{prev_[id][0], prev_[id][1], prev_[id][2]};
             for (int k = 0; k < 3; ++k)  // a jump across a periodic boundary is no motion
                 if (d.periodic[k]) {
@@ -639,8 +646,10 @@ void RunMonitors::record_balance(const Solver& s, double t) {
         ke += 0.5 * ps.mass[i] * (double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]);
         pe -= ps.mass[i] * (gv[0] * ps.x[i] + gv[1] * ps.y[i] + gv[2] * ps.z[i]);
     }
-    const double m0 = series_[3].rows.empty() ? mass + s.outflow_mass() : series_[3].rows.front()[1] + series_[3].rows.front()[2];
-    const double err = m0 > 0 ? (mass + s.outflow_mass() - m0) / m0 : 0.0;
+    // the mass at the start (no surge has started at the first sample), and now less what surges added
+    const double m0 = series_[3].rows.empty() ? mass + s.outflow_mass() - s.injected_mass()
+                                              : series_[3].rows.front()[1] + series_[3].rows.front()[2];
+    const double err = m0 > 0 ? (mass + s.outflow_mass() - s.injected_mass() - m0) / m0 : 0.0;
     series_[3].rows.push_back({t, mass, s.outflow_mass(), err, ke, pe, energy0_ - ke - pe});
 }
 

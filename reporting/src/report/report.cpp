@@ -396,6 +396,15 @@ std::string write_run_report(const std::string& run_dir) {
               << num(j.dp_m > 0 ? s.max_flow_depth_m / j.dp_m : 0.0) << "</td></tr>";
         h << "</table>\n";
     }
+    if (!j.surges.empty()) {
+        h << "<h2>Surges</h2><table><tr><th>release</th><th>start [s]</th><th>particles</th><th>requested volume [m3]</th>"
+             "<th>realised volume [m3]</th><th>started in the run</th></tr>";
+        for (const SurgeSummary& g : j.surges)
+            h << "<tr><td>" << html_escape(g.name) << "</td><td>" << num(g.start_s) << "</td><td>" << g.particles << "</td><td>"
+              << num(g.requested_volume_m3) << "</td><td>" << num(g.volume_m3) << "</td><td>" << (g.started ? "yes" : "no")
+              << "</td></tr>";
+        h << "</table>\n";
+    }
     if (!j.structures.empty()) {
         h << "<h2>Structures</h2><table><tr><th>structure</th><th>type</th><th>peak force [kN]</th><th>peak mean pressure "
              "[kPa]</th><th>time of peak force [s]</th><th>retained volume [m3]</th></tr>";

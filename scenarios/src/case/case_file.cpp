@@ -140,13 +140,13 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     static const std::set<std::string> tables = {"case",  "domain", "physics", "material", "sound",     "numerics",
                                                  "fluid", "wall",   "output",  "terrain",  "release",   "check_dam",
                                                  "platform", "basin", "monitors", "section", "pressure_point", "maps", "loads",
-                                                 "basal_friction"};
+                                                 "basal_friction", "surge"};
     for (const auto& [k, v] : root)
         if (!tables.count(std::string(k.str())))
             throw CaseError(file + ": unknown key '" + std::string(k.str()) +
                             "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output, "
                             "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps, loads, "
-                            "basal_friction)");
+                            "basal_friction, surge)");
     const bool on_terrain = root.contains("terrain");
     if (on_terrain)
         for (const char* t : {"domain", "fluid", "wall"})
@@ -154,7 +154,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
                 throw CaseError(file + ": key '" + t + "': not allowed in a terrain case (the domain comes from the area of "
                                 "interest, the fluid from [release], the walls from the structures)");
     if (!on_terrain)
-        for (const char* t : {"release", "check_dam", "platform", "basin"})
+        for (const char* t : {"release", "surge", "check_dam", "platform", "basin"})
             if (root.contains(t)) throw CaseError(file + ": key '" + t + "': needs a [terrain] table");
 
     CaseDefinition c;
@@ -352,7 +352,10 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
             }
             hmax = std::max(hmax, top - bot);
         }
-        if (c.terrain) hmax = c.terrain->plan.max_height_m;
+        if (c.terrain) {
+            hmax = c.terrain->plan.max_height_m;
+            for (const Surge& sg : c.terrain->surges) hmax = std::max(hmax, sg.plan.max_height_m);
+        }
         hmax = snd.number_or("h_max", hmax, 0.0, 1e5, "m", true);
         if (g <= 0.0) throw CaseError(file + ": key 'sound.speed': expected a sound speed when gravity is zero");
         cfg.sound_speed = beta * std::sqrt(g * hmax);
@@ -388,6 +391,17 @@ CaseDefinition load_case(const std::string& path, const std::vector<std::string>
     ss << in.rdbuf();
     if (!in.good() && !in.eof()) throw CaseError(path + ": cannot read the case file");
     return parse_case(ss.str(), path, overrides, without, max_memory_bytes);
+}
+
+ParticleSet build_surge_particles(const CaseDefinition& c, std::size_t k) {
+    const TerrainScene& t = *c.terrain;
+    // ids after the boundary, the first release and the surges before
+    std::size_t first = t.boundary_particles + t.plan.particles;
+    for (std::size_t j = 0; j < k; ++j) first += t.surges[j].plan.particles;
+    ParticleSet ps;
+    add_release_particles(ps, t.columns, t.surges.at(k).plan, c.solver.rho0, -c.solver.gravity[2], c.solver.sound_speed);
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.id[i] = static_cast<std::uint32_t>(first + i);
+    return ps;
 }
 
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings) {

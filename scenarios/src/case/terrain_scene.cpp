@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "debrisflow/scenarios/memory_limit.hpp"
@@ -124,7 +125,7 @@ Polyline read_line(Section& s, const LayerPick& pick, const std::string& key) {
 // volume outside the area of interest and, without a clip polygon, takes the release footprint
 // from its cells; sets scene.release.depth_raster. Returns the volume inside the area (and clip).
 double read_depth_raster(Section& rel, const std::string& path, const Raster& dem, const std::vector<Polygon>& aoi,
-                         TerrainScene& scene) {
+                         ReleaseSpec& release, std::vector<std::string>& warnings) {
     DemReadOptions o;
     o.target_crs = dem.crs_wkt;  // reprojected like the DEM; a raster without a CRS is taken to be in it
     Raster d;
@@ -142,7 +143,7 @@ double read_depth_raster(Section& rel, const std::string& path, const Raster& de
                   << ") at map point (" << d.centre_x(c) << ", " << d.centre_y(r) << ") holds " << v;
                 rel.fail("depth_raster", m.str());
             }
-    const std::vector<Polygon>& clip = scene.release.area;
+    const std::vector<Polygon>& clip = release.area;
     const double inside = raster_volume(d, aoi, clip);
     if (!(inside > 0)) {
         const auto aoi_box = bbox_of(aoi);
@@ -157,17 +158,65 @@ double read_depth_raster(Section& rel, const std::string& path, const Raster& de
     if (all > inside * (1 + 1e-9)) {
         std::ostringstream w;
         w.precision(4);
-        w << "release.depth_raster: " << all - inside << " m3 of the " << all << " m3 of " << path
+        w << rel.name() << ".depth_raster: " << all - inside << " m3 of the " << all << " m3 of " << path
           << " lie outside the area of interest and are left out";
-        scene.warnings.push_back(w.str());
+        warnings.push_back(w.str());
     }
     if (clip.empty()) {  // the footprint, for the maps and structures.geojson
         Raster mask = d.like(0.0);
         for (std::size_t k = 0; k < d.z.size(); ++k) mask.z[k] = std::isfinite(d.z[k]) && d.z[k] > 0 ? 1.0 : 0.0;
-        scene.release.footprint = mask_polygons(mask);
+        release.footprint = mask_polygons(mask);
     }
-    scene.release.depth_raster = std::make_shared<const Raster>(std::move(d));
+    release.depth_raster = std::make_shared<const Raster>(std::move(d));
     return inside;
+}
+
+struct ReadRelease {
+    ReleaseSpec spec;
+    double raster_volume_inside = 0;  // a depth raster's volume inside the area of interest (and the clip)
+    double volume_estimate() const {  // for the memory estimate
+        if (spec.depth_raster) return raster_volume_inside;
+        double v = spec.volume;
+        if (v <= 0)
+            for (const Polygon& p : spec.area) v += p.area() * spec.depth;
+        return v;
+    }
+};
+
+// A release ([release] or a [[surge]]): a polygon (inline or from a layer) with a depth or a
+// volume, or a depth raster (optionally clipped by the polygon). Rejects unknown keys.
+ReadRelease read_release(Section& rel, const std::string& file, const Raster& dem, const std::vector<Polygon>& aoi,
+                         const std::string& wkt, std::vector<std::string>& warnings) {
+    ReadRelease out;
+    ReleaseSpec& spec = out.spec;
+    const bool from_raster = rel.has("depth_raster");
+    const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt);
+    if (pick.from_layer) {
+        at_most_one(rel, "polygon", "file");
+        if (pick.feature.polygons.empty()) rel.fail("file", "a feature with a polygon");
+        spec.area = pick.feature.polygons;
+        for (const Polygon& p : spec.area) require_simple(rel, "file", p);
+    } else if (!from_raster || rel.has("polygon")) {
+        spec.area.push_back(read_area(rel, pick, "polygon"));
+    }
+    if (from_raster) {
+        for (const char* k : {"depth", "volume"})
+            if (rel.has(k)) rel.fail(k, "either depth_raster or depth / volume, not both");
+        out.raster_volume_inside =
+            read_depth_raster(rel, resolve(file, rel.string_or("depth_raster", "", {})), dem, aoi, spec, warnings);
+    } else {
+        if (rel.has("depth") == rel.has("volume"))
+            rel.fail("depth", "either depth [m] or volume [m3] (one of them), or depth_raster");
+        if (rel.has("depth")) spec.depth = rel.number("depth", 0.0, 500.0, "m", nullptr, true);
+        else spec.volume = rel.number("volume", 0.0, 1e9, "m3", nullptr, true);
+    }
+    rel.reject_unknown();
+    if (!from_raster)
+        for (const Polygon& p : spec.area)
+            if (!polygon_within(p, aoi))
+                throw CaseError(file + ": key '" + rel.name() + "': the release polygon reaches outside the area of interest");
+    if (spec.footprint.empty()) spec.footprint = spec.area;
+    return out;
 }
 
 std::string label(const std::string& table, std::size_t k) { return table + "[" + std::to_string(k) + "]"; }
@@ -287,38 +336,29 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         throw CaseError(file + ": " + e.what());
     }
 
-    // Release: a polygon (inline or from a layer) with a depth or a volume, or a depth raster
-    // (optionally clipped by the polygon).
+    // Release, and further surges with their start times
     Section rel = section(root, "release", file, true);
-    double raster_volume_inside = 0;  // a depth raster's volume inside the area of interest (and the clip)
+    const ReadRelease first = read_release(rel, file, dem, scene->aoi, wkt, scene->warnings);
+    scene->release = first.spec;
+    const double raster_volume_inside = first.raster_volume_inside;
+    double release_volume = first.volume_estimate();
+    std::vector<double> surge_raster_volumes;
     {
-        const bool from_raster = rel.has("depth_raster");
-        const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt);
-        if (pick.from_layer) {
-            at_most_one(rel, "polygon", "file");
-            if (pick.feature.polygons.empty()) rel.fail("file", "a feature with a polygon");
-            scene->release.area = pick.feature.polygons;
-            for (const Polygon& p : scene->release.area) require_simple(rel, "file", p);
-        } else if (!from_raster || rel.has("polygon")) {
-            scene->release.area.push_back(read_area(rel, pick, "polygon"));
+        std::size_t k = 0;
+        std::set<std::string> names;
+        for (const toml::table* t : array_of_tables(root, "surge", file)) {
+            Section s(t, label("surge", k), file);
+            Surge sg;
+            sg.name = s.string_or("name", "surge " + std::to_string(k + 2), {});
+            if (!names.insert(sg.name).second) s.fail("name", "a name of its own (two surges are called '" + sg.name + "')");
+            sg.start_s = s.number("start", 0.0, 1e7, "s", nullptr, true);
+            const ReadRelease r = read_release(s, file, dem, scene->aoi, wkt, scene->warnings);
+            sg.spec = r.spec;
+            surge_raster_volumes.push_back(r.raster_volume_inside);
+            release_volume += r.volume_estimate();
+            scene->surges.push_back(sg);
+            ++k;
         }
-        if (from_raster) {
-            for (const char* k : {"depth", "volume"})
-                if (rel.has(k)) rel.fail(k, "either depth_raster or depth / volume, not both");
-            raster_volume_inside =
-                read_depth_raster(rel, resolve(file, rel.string_or("depth_raster", "", {})), dem, scene->aoi, *scene);
-        } else {
-            if (rel.has("depth") == rel.has("volume"))
-                rel.fail("depth", "either depth [m] or volume [m3] (one of them), or depth_raster");
-            if (rel.has("depth")) scene->release.depth = rel.number("depth", 0.0, 500.0, "m", nullptr, true);
-            else scene->release.volume = rel.number("volume", 0.0, 1e9, "m3", nullptr, true);
-        }
-        rel.reject_unknown();
-        if (!from_raster)
-            for (const Polygon& p : scene->release.area)
-                if (!polygon_within(p, scene->aoi))
-                    throw CaseError(file + ": key 'release': the release polygon reaches outside the area of interest");
-        if (scene->release.footprint.empty()) scene->release.footprint = scene->release.area;
     }
 
     // Before anything grows with 1/dp^2 or 1/dp^3: the column grid, the terrain and release
@@ -329,9 +369,6 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             for (const Polygon& p : scene->aoi) a += p.area();
             return a;
         }();
-        double release_volume = scene->release.depth_raster ? raster_volume_inside : scene->release.volume;
-        if (release_volume <= 0)
-            for (const Polygon& p : scene->release.area) release_volume += p.area() * scene->release.depth;
         const double bbox_area = (aoi_box[2] - aoi_box[0]) * (aoi_box[3] - aoi_box[1]);
         check_memory(file, dp, [&](double d) {
             ParticleCounts n;
@@ -377,6 +414,17 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         } catch (const TerrainError& e) {
             throw CaseError(file + ": key 'release': " + e.what());
         }
+        for (std::size_t k = 0; k < scene->surges.size(); ++k) {
+            Surge& sg = scene->surges[k];
+            try {
+                sg.plan = plan_release(scene->columns, sg.spec, blocked);
+                if (sg.spec.depth_raster) sg.plan.requested_volume_m3 = surge_raster_volumes[k];
+            } catch (const TerrainError& e) {
+                throw CaseError(file + ": key '" + label("surge", k) + "': " + e.what());
+            }
+        }
+        std::stable_sort(scene->surges.begin(), scene->surges.end(),
+                         [](const Surge& a, const Surge& b) { return a.start_s < b.start_s; });
         // A flow fewer than 4 particles deep has no resolved bed friction nor deposit depth
         // (docs/verification.md: the slope study and the convergence study).
         const double layers = static_cast<double>(scene->plan.particles) / std::max<std::size_t>(1, scene->plan.columns);
@@ -406,7 +454,9 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     double ground_top = -1e300;
     for (double g : scene->columns.ground)
         if (std::isfinite(g)) ground_top = std::max(ground_top, g);
-    zhi = std::max(zhi, ground_top - scene->columns.frame.oz + scene->plan.max_height_m);
+    double tallest = scene->plan.max_height_m;
+    for (const Surge& sg : scene->surges) tallest = std::max(tallest, sg.plan.max_height_m);
+    zhi = std::max(zhi, ground_top - scene->columns.frame.oz + tallest);
     cfg.domain.lo = {0.0, 0.0, zlo - dp};
     cfg.domain.hi = {scene->columns.ni * dp, scene->columns.nj * dp, zhi + headroom};
     cfg.domain.periodic = {false, false, false};

@@ -36,6 +36,8 @@ public:
         throw CaseError(file_ + ": key '" + path(key) + "': " + why);
     }
     std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+    /// The table's name as the messages give it ("release", "surge[0]").
+    const std::string& name() const { return prefix_; }
 
     const toml::node* node(const std::string& key) {
         seen_.insert(key);

@@ -126,6 +126,9 @@ void describe_scene(const CaseDefinition& c, std::ostream& out) {
         << t.terrain.max_layers << " layers)\n";
     out << "  release: " << t.plan.particles << " particles, requested " << t.plan.requested_volume_m3
         << " m3, realised " << t.plan.realised_volume_m3 << " m3 (N dp^3)\n";
+    for (const Surge& sg : t.surges)
+        out << "  surge '" << sg.name << "' at t = " << sg.start_s << " s: " << sg.plan.particles << " particles, requested "
+            << sg.plan.requested_volume_m3 << " m3, realised " << sg.plan.realised_volume_m3 << " m3\n";
     for (const auto& b : t.built)
         out << "  " << b.type << " '" << b.name << "': "
             << (b.body >= 0 ? std::to_string(b.particles) + " particles" : std::string("terrain edit"))
@@ -205,6 +208,33 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             throw std::runtime_error(checkpoint_path + ": " + e.what());
         }
     }
+
+    // further surges start after the step that reaches their start time (so a checkpoint at t
+    // holds exactly those with start <= t)
+    const std::size_t n_surges = c.terrain ? c.terrain->surges.size() : 0;
+    std::vector<char> surge_started(n_surges, 0);
+    if (resuming) {
+        double injected = 0;
+        for (std::size_t k = 0; k < n_surges; ++k)
+            if (c.terrain->surges[k].start_s <= solver.time() + 1e-12) {
+                surge_started[k] = 1;
+                injected += build_surge_particles(c, k).total_mass();
+            }
+        solver.set_injected_mass(injected);
+        res.mass_start -= injected;  // the mass at t = 0
+    }
+    auto start_surges = [&]() {
+        for (std::size_t k = 0; k < n_surges; ++k) {
+            const Surge& sg = c.terrain->surges[k];
+            if (surge_started[k] || solver.time() < sg.start_s - 1e-12) continue;
+            solver.add_fluid(build_surge_particles(c, k));
+            surge_started[k] = 1;
+            if (opt.progress)
+                std::cerr << "  t = " << solver.time() << " s: surge '" << sg.name << "' starts (" << sg.plan.particles
+                          << " particles, " << sg.plan.realised_volume_m3 << " m3)\n";
+        }
+    };
+    auto surges_pending = [&]() { return std::find(surge_started.begin(), surge_started.end(), 0) != surge_started.end(); };
 
     RunWatch watch(c.output.rest, c.solver.sound_speed);
     if (resuming) {
@@ -302,6 +332,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         while (solver.time() < end - 1e-12) {
             solver.step();
             monitors.after_step(solver);
+            start_surges();
             {
                 const Diagnostics d = solver.diagnostics();
                 watch.after_step(solver.time(), d.kinetic_energy, d.max_speed, solver.density_deviation());
@@ -313,7 +344,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                 while (next_out <= solver.time() + 1e-12) next_out += c.output.interval;
                 checkpoint();
             }
-            if (watch.should_stop()) {  // the deposit is at rest: the run ends here
+            if (watch.should_stop() && !surges_pending()) {  // the deposit is at rest: the run ends here
                 if (c.output.snapshots && (pvd.empty() || pvd.back().first < solver.time())) write_snapshot();
                 checkpoint();
                 break;
@@ -393,6 +424,17 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     }
     sum.bodies = names;
     sum.release_volume_m3 = c.terrain ? c.terrain->plan.realised_volume_m3 : res.mass_start / c.solver.rho0;
+    if (n_surges > 0) {
+        const TerrainScene& t = *c.terrain;
+        sum.surges.push_back({"release", 0.0, t.plan.particles, t.plan.requested_volume_m3, t.plan.realised_volume_m3, true});
+        for (std::size_t k = 0; k < n_surges; ++k) {
+            const Surge& sg = t.surges[k];
+            sum.surges.push_back({sg.name, sg.start_s, sg.plan.particles, sg.plan.requested_volume_m3,
+                                  sg.plan.realised_volume_m3, surge_started[k] != 0});
+            *sum.release_volume_m3 += sg.plan.realised_volume_m3;
+        }
+        sum.injected_mass_kg = solver.injected_mass();
+    }
     if (c.terrain) {
         sum.terrain = terrain_summary(*c.terrain);
         sum.warnings = c.terrain->warnings;
@@ -400,7 +442,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     sum.warnings.insert(sum.warnings.end(), build_warnings.begin(), build_warnings.end());
     sum.at_rest = watch.at_rest();
     if (watch.rest_since() >= 0) sum.rest_since_s = watch.rest_since();
-    sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() ? "at_rest" : "end_time");
+    sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() && !surges_pending() ? "at_rest" : "end_time");
     sum.max_mach = watch.max_mach();
     sum.max_density_deviation = watch.max_density_deviation();
     for (const auto& w : watch.warnings()) {

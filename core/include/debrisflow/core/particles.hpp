@@ -80,6 +80,9 @@ struct ParticleSet {
     /// Reorders every array: new[i] = old[order[i]] (a shorter order drops the particles it omits).
     void permute(const std::vector<std::uint32_t>& order);
     void permute(const std::vector<std::uint32_t>& order, PermuteScratch& scratch);
+    /// Appends every particle of `other`, which must hold the same fields (extra ones by name,
+    /// in the same order); throws std::invalid_argument if it does not.
+    void append(const ParticleSet& other);
     double total_mass() const;
     /// Bytes held by the fields.
     std::size_t bytes() const;

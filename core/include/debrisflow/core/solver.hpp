@@ -152,6 +152,12 @@ public:
 
     /// Restores time and step count (resume from a snapshot).
     void set_clock(double time, std::size_t steps) { time_ = time; steps_ = steps; }
+    /// Adds fluid particles now (a surge that starts, an inflow): after a step, before the next;
+    /// they must hold the solver's fields and ids of their own. Their mass counts in injected_mass().
+    void add_fluid(const ParticleSet& fluid);
+    /// Fluid mass added by add_fluid() so far [kg] (set on resume).
+    double injected_mass() const { return injected_mass_; }
+    void set_injected_mass(double m) { injected_mass_ = m; }
     /// Fluid mass removed through open boundaries (Domain::outflow) so far [kg].
     double outflow_mass() const { return outflow_mass_; }
     void set_outflow_mass(double m) { outflow_mass_ = m; }
@@ -227,7 +233,7 @@ private:
 
     double mach_ = 0.0, density_deviation_ = 0.0;
     double time_ = 0.0;
-    double outflow_mass_ = 0.0;
+    double outflow_mass_ = 0.0, injected_mass_ = 0.0;
     double dt_ = 0.0;
     std::size_t steps_ = 0;
     std::uint64_t interactions_ = 0;

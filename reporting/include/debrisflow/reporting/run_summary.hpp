@@ -103,6 +103,15 @@ struct ProtectedZoneSummary {
     std::vector<MapPoint> polygon;
 };
 
+/// One release of the event: [release] (start 0) and each [[surge]].
+struct SurgeSummary {
+    std::string name;
+    double start_s = 0;
+    std::size_t particles = 0;
+    double requested_volume_m3 = 0, volume_m3 = 0;  // asked for; realised (N dp^3)
+    bool started = false;                           // within the run
+};
+
 struct RunSummary {
     // the run
     std::string case_name, case_file;
@@ -119,8 +128,10 @@ struct RunSummary {
     double mass_start_kg = 0, mass_end_kg = 0;
     double peak_rss_bytes = 0;        // of the run's process
     std::vector<std::string> bodies;  // by body id
-    std::optional<double> release_volume_m3;  // the fluid volume at the start (terrain: realised release)
+    std::optional<double> release_volume_m3;  // the fluid volume released (terrain: realised, every surge)
     std::optional<double> outflow_mass_kg;    // open domains
+    std::vector<SurgeSummary> surges;         // terrain cases with [[surge]]: every release, in start order
+    std::optional<double> injected_mass_kg;   // fluid added during the run (surges)
     std::optional<TerrainSummary> terrain;
     std::vector<std::string> warnings;
     std::string end_reason;           // "end_time", "at_rest", "interrupted", "unstable"

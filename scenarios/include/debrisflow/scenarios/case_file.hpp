@@ -78,5 +78,9 @@ CaseDefinition parse_case(const std::string& text, const std::string& source,
 
 /// Builds the particles (walls first, fluid on free lattice points).
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings = nullptr);
+/// The fluid of terrain surge k (TerrainScene::surges, in start order) at rest with hydrostatic
+/// density, with ids after every particle of build_particles() and of the surges before it (the
+/// ground under it is not pre-loaded: it takes the load when the surge starts).
+ParticleSet build_surge_particles(const CaseDefinition& c, std::size_t k);
 
 }  // namespace debrisflow

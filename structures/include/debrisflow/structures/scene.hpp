@@ -14,6 +14,15 @@
 
 namespace debrisflow {
 
+/// A further surge of the event ([[surge]]): a release that starts at `start_s` (the first
+/// release, [release], starts at 0).
+struct Surge {
+    std::string name;
+    double start_s = 0;
+    ReleaseSpec spec;
+    ReleasePlan plan;
+};
+
 struct TerrainScene {
     std::string dem_path;
     Raster dem;      // as read, in the working CRS
@@ -23,6 +32,7 @@ struct TerrainScene {
     StructureSet structures;
     ColumnGrid columns;
     ReleasePlan plan;
+    std::vector<Surge> surges;  // further surges, in start order
     StackStats terrain;
     std::vector<BuiltStructure> built;  // edits and bodies, in input order of type
     std::vector<std::string> body_names;  // "terrain", then the solid bodies
