@@ -3,6 +3,7 @@ find_package(CGAL REQUIRED)
 
 add_library(debrisflow_structures
   src/footprint.cpp
+  src/inflow.cpp
   src/solid_bodies.cpp
   src/terrain_edits.cpp
   src/validate.cpp

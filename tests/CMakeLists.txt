@@ -42,6 +42,7 @@ debrisflow_test(test_monitors verification LIBS debrisflow_scenarios SOURCES tes
 debrisflow_test(test_matrix verification LIBS debrisflow_scenarios SOURCES test_matrix.cpp)
 target_compile_definitions(test_matrix PRIVATE DEBRISFLOW_EXE="$<TARGET_FILE:debrisflow>")
 add_dependencies(test_matrix debrisflow)
+debrisflow_test(test_inflow verification LIBS debrisflow_scenarios SOURCES test_inflow.cpp)
 debrisflow_test(test_voellmy verification LIBS debrisflow_scenarios SOURCES test_voellmy.cpp)
 debrisflow_test(test_slope_friction validation LIBS debrisflow_scenarios SOURCES test_slope_friction.cpp)
 debrisflow_test(test_regression verification LIBS debrisflow_scenarios SOURCES test_regression.cpp)

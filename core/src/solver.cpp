@@ -241,6 +241,15 @@ void Solver::sort_and_bin() {
         parallel_for(n, [&](std::size_t i) {
             slip_[i] = kind[i] == Kind::Boundary && slip_body_[ps_.body[i]] ? Real(1) : Real(0);
         });
+    held_.assign(holds_.empty() ? 0 : nf, 0);
+    for (const InletHold& h : holds_)
+        parallel_for(held_.size(), [&](std::size_t i) {
+            if (ps_.id[i] >= h.id_begin && ps_.id[i] < h.id_end &&
+                h.normal[0] * ps_.x[i] + h.normal[1] * ps_.y[i] + h.normal[2] * ps_.z[i] < h.offset &&
+                std::abs(h.normal[0] * ps_.vx[i] + h.normal[1] * ps_.vy[i] + h.normal[2] * ps_.vz[i] - h.speed) <= 1e-4 * h.speed &&
+                ps_.rho[i] < 1.01 * cfg_.rho0)
+                held_[i] = 1;
+        });
 }
 
 // The copies' densities after the step go back to the static store.
@@ -829,9 +838,10 @@ void Solver::step() {
         const std::size_t i = active_[k];
         ps_.rho[i] = rho0_[i] + hdt * drho_[i];
         if (kind[i] == Kind::Fluid) {
-            ps_.vx[i] = vx0_[i] + hdt * ax_[i];
-            ps_.vy[i] = vy0_[i] + hdt * ay_[i];
-            ps_.vz[i] = vz0_[i] + hdt * az_[i];
+            const Real keep = i < held_.size() && held_[i] ? Real(0) : Real(1);  // an inlet's piston: no acceleration
+            ps_.vx[i] = vx0_[i] + keep * hdt * ax_[i];
+            ps_.vy[i] = vy0_[i] + keep * hdt * ay_[i];
+            ps_.vz[i] = vz0_[i] + keep * hdt * az_[i];
             ps_.x[i] = x0_[i] + hdt * vx0_[i];
             ps_.y[i] = y0_[i] + hdt * vy0_[i];
             ps_.z[i] = z0_[i] + hdt * vz0_[i];
@@ -855,9 +865,10 @@ void Solver::step() {
         const Real eps = -drho_[i] / ps_.rho[i] * fdt;
         ps_.rho[i] = rho0_[i] * (Real(2) - eps) / (Real(2) + eps);
         if (kind[i] == Kind::Fluid) {
-            ps_.vx[i] = vx0_[i] + fdt * ax_[i];
-            ps_.vy[i] = vy0_[i] + fdt * ay_[i];
-            ps_.vz[i] = vz0_[i] + fdt * az_[i];
+            const Real keep = i < held_.size() && held_[i] ? Real(0) : Real(1);
+            ps_.vx[i] = vx0_[i] + keep * fdt * ax_[i];
+            ps_.vy[i] = vy0_[i] + keep * fdt * ay_[i];
+            ps_.vz[i] = vz0_[i] + keep * fdt * az_[i];
             ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
             ps_.y[i] = y0_[i] + hdt * (ps_.vy[i] + vy0_[i]);
             ps_.z[i] = z0_[i] + hdt * (ps_.vz[i] + vz0_[i]);

@@ -264,6 +264,19 @@ void to_json(json& j, const RunSummary& s) {
                          {"started", g.started}});
         j["surges"] = a;
     }
+    if (!s.inflows.empty()) {
+        json a = json::array();
+        for (const InflowSummary& g : s.inflows)
+            a.push_back({{"name", g.name},
+                         {"hydrograph_volume_m3", g.hydrograph_volume_m3},
+                         {"due_volume_m3", g.due_volume_m3},
+                         {"injected_volume_m3", g.injected_volume_m3},
+                         {"peak_discharge_m3s", g.peak_discharge_m3s},
+                         {"velocity_ms", g.velocity_ms},
+                         {"slabs", g.slabs},
+                         {"particles", g.particles}});
+        j["inflows"] = a;
+    }
     if (s.injected_mass_kg) j["injected_mass_kg"] = *s.injected_mass_kg;
     if (s.outflow_mass_kg) j["outflow_mass_kg"] = *s.outflow_mass_kg;
     if (s.terrain) j["terrain"] = terrain_json(*s.terrain);
@@ -342,6 +355,19 @@ void from_json(const json& j, RunSummary& s) {
             get(e, "volume_m3", g.volume_m3);
             get(e, "started", g.started);
             s.surges.push_back(g);
+        }
+    if (j.contains("inflows"))
+        for (const auto& e : j["inflows"]) {
+            InflowSummary g;
+            get(e, "name", g.name);
+            get(e, "hydrograph_volume_m3", g.hydrograph_volume_m3);
+            get(e, "due_volume_m3", g.due_volume_m3);
+            get(e, "injected_volume_m3", g.injected_volume_m3);
+            get(e, "peak_discharge_m3s", g.peak_discharge_m3s);
+            get(e, "velocity_ms", g.velocity_ms);
+            get(e, "slabs", g.slabs);
+            get(e, "particles", g.particles);
+            s.inflows.push_back(g);
         }
     get_opt(j, "injected_mass_kg", s.injected_mass_kg);
     get_opt(j, "outflow_mass_kg", s.outflow_mass_kg);

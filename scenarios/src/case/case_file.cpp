@@ -140,13 +140,13 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     static const std::set<std::string> tables = {"case",  "domain", "physics", "material", "sound",     "numerics",
                                                  "fluid", "wall",   "output",  "terrain",  "release",   "check_dam",
                                                  "platform", "basin", "monitors", "section", "pressure_point", "maps", "loads",
-                                                 "basal_friction", "surge"};
+                                                 "basal_friction", "surge", "inflow"};
     for (const auto& [k, v] : root)
         if (!tables.count(std::string(k.str())))
             throw CaseError(file + ": unknown key '" + std::string(k.str()) +
                             "' (known tables: case, domain, physics, material, sound, numerics, fluid, wall, output, "
                             "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps, loads, "
-                            "basal_friction, surge)");
+                            "basal_friction, surge, inflow)");
     const bool on_terrain = root.contains("terrain");
     if (on_terrain)
         for (const char* t : {"domain", "fluid", "wall"})
@@ -154,7 +154,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
                 throw CaseError(file + ": key '" + t + "': not allowed in a terrain case (the domain comes from the area of "
                                 "interest, the fluid from [release], the walls from the structures)");
     if (!on_terrain)
-        for (const char* t : {"release", "surge", "check_dam", "platform", "basin"})
+        for (const char* t : {"release", "surge", "inflow", "check_dam", "platform", "basin"})
             if (root.contains(t)) throw CaseError(file + ": key '" + t + "': needs a [terrain] table");
 
     CaseDefinition c;
@@ -355,6 +355,8 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         if (c.terrain) {
             hmax = c.terrain->plan.max_height_m;
             for (const Surge& sg : c.terrain->surges) hmax = std::max(hmax, sg.plan.max_height_m);
+            for (const Inflow& in : c.terrain->inflows)  // the stream's depth at the peak
+                hmax = std::max(hmax, in.depth_m);
         }
         hmax = snd.number_or("h_max", hmax, 0.0, 1e5, "m", true);
         if (g <= 0.0) throw CaseError(file + ": key 'sound.speed': expected a sound speed when gravity is zero");
@@ -401,6 +403,41 @@ ParticleSet build_surge_particles(const CaseDefinition& c, std::size_t k) {
     ParticleSet ps;
     add_release_particles(ps, t.columns, t.surges.at(k).plan, c.solver.rho0, -c.solver.gravity[2], c.solver.sound_speed);
     for (std::size_t i = 0; i < ps.size(); ++i) ps.id[i] = static_cast<std::uint32_t>(first + i);
+    return ps;
+}
+
+std::pair<std::uint32_t, std::uint32_t> inflow_ids(const CaseDefinition& c, std::size_t i) {
+    const TerrainScene& ts = *c.terrain;
+    std::size_t first = ts.boundary_particles + ts.plan.particles;
+    for (const Surge& sg : ts.surges) first += sg.plan.particles;
+    for (std::size_t j = 0; j < i; ++j) first += ts.inflows[j].max_particles;
+    const std::size_t end = first + ts.inflows.at(i).max_particles;
+    if (end >= UINT32_MAX) throw CaseError(c.source + ": key 'inflow': more particles than the engine indexes (32-bit ids)");
+    return {static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(end)};
+}
+
+ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_t first, std::size_t count) {
+    const TerrainScene& ts = *c.terrain;
+    const Inflow& in = ts.inflows.at(i);
+    const ColumnGrid& cols = ts.columns;
+    const double dp = cols.dp;
+    ReleasePlan plan;  // the lowest `count` places, as counts per column (a column's layers come in order)
+    plan.count.assign(cols.ground.size(), 0);
+    for (std::size_t k = 0; k < std::min(count, in.slots.size()); ++k) ++plan.count[in.slots[k].first];
+    ParticleSet ps;
+    add_release_particles(ps, cols, plan, c.solver.rho0, -c.solver.gravity[2], c.solver.sound_speed);
+    // downstream at the stream's velocity, following the ground along the flow
+    const double u = in.velocity_ms, nx = in.downstream[0], ny = in.downstream[1];
+    const std::size_t id0 = inflow_ids(c, i).first + first;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        const double x = ps.x[p] + cols.frame.ox, y = ps.y[p] + cols.frame.oy;
+        const Raster::Sample up = ts.edited.sample(x - dp * nx, y - dp * ny), down = ts.edited.sample(x + dp * nx, y + dp * ny);
+        const double slope = up.ok && down.ok ? (down.value - up.value) / (2 * dp) : 0.0;
+        ps.vx[p] = static_cast<Real>(u * nx);
+        ps.vy[p] = static_cast<Real>(u * ny);
+        ps.vz[p] = static_cast<Real>(u * slope);
+        ps.id[p] = static_cast<std::uint32_t>(id0 + p);
+    }
     return ps;
 }
 

@@ -1,6 +1,9 @@
 #include "terrain_scene.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -221,6 +224,113 @@ ReadRelease read_release(Section& rel, const std::string& file, const Raster& de
 
 std::string label(const std::string& table, std::size_t k) { return table + "[" + std::to_string(k) + "]"; }
 
+// A hydrograph from a CSV file: the first two columns, time [s] and discharge [m3/s]; lines
+// that do not start with a number (a header, comments) are skipped.
+std::vector<std::array<double, 2>> read_hydrograph_csv(Section& s, const std::string& path) {
+    std::ifstream in(path);
+    if (!in) s.fail("hydrograph_file", "a readable CSV file of time [s], discharge [m3/s]: cannot open " + path);
+    std::vector<std::array<double, 2>> out;
+    std::string line;
+    for (int no = 1; std::getline(in, line); ++no) {
+        const auto first = line.find_first_not_of(" \t");
+        if (first == std::string::npos || !(std::isdigit(static_cast<unsigned char>(line[first])) || line[first] == '-' ||
+                                            line[first] == '+' || line[first] == '.'))
+            continue;
+        for (char& ch : line)
+            if (ch == ';' || ch == '\t') ch = ',';
+        std::istringstream row(line);
+        std::string a, b;
+        std::getline(row, a, ',');
+        std::getline(row, b, ',');
+        try {
+            std::size_t ua = 0, ub = 0;
+            const double t = std::stod(a, &ua), q = std::stod(b, &ub);
+            out.push_back({t, q});
+        } catch (const std::exception&) {
+            s.fail("hydrograph_file", "two numbers (time [s], discharge [m3/s]) per row in " + path + ": line " +
+                                          std::to_string(no) + " is \"" + line + "\"");
+        }
+    }
+    return out;
+}
+
+// The hydrograph's checks: at least two points, times from 0 up, strictly increasing, finite
+// discharges >= 0, some > 0.
+void check_hydrograph(Section& s, const std::string& key, const std::vector<std::array<double, 2>>& h) {
+    if (h.size() < 2) s.fail(key, "a hydrograph of at least two (time [s], discharge [m3/s]) points");
+    double peak = 0;
+    for (std::size_t k = 0; k < h.size(); ++k) {
+        const std::string at = "point " + std::to_string(k + 1) + " (" + Section::fmt(h[k][0]) + " s, " + Section::fmt(h[k][1]) + " m3/s)";
+        if (!std::isfinite(h[k][0]) || !std::isfinite(h[k][1])) s.fail(key, "finite numbers; " + at + " is not");
+        if (h[k][0] < 0) s.fail(key, "times from 0 s up; " + at + " has a negative time");
+        if (h[k][1] < 0) s.fail(key, "discharges >= 0 m3/s; " + at + " has a negative discharge");
+        if (k > 0 && !(h[k][0] > h[k - 1][0])) s.fail(key, "times in increasing order; " + at + " does not follow the point before");
+        peak = std::max(peak, h[k][1]);
+    }
+    if (!(peak > 0)) s.fail(key, "a hydrograph with some discharge > 0");
+}
+
+// The inflow's places (Inflow): the columns whose centres lie in the band one spacing wide just
+// upstream of the inlet's chord, their layers ground + dp, + 2 dp, ... lowest first; and the
+// velocity: given, or the peak discharge over the cross-section the places fill up to the
+// given depth above the band's lowest ground.
+void plan_inflow(Inflow& in, const ColumnGrid& cols, const Raster& ground, const std::vector<std::uint8_t>& blocked,
+                 const std::string& where) {
+    const double dp = cols.dp;
+    const Point2 p0 = in.line.front(), p1 = in.line.back();
+    const double len = std::hypot(p1.x - p0.x, p1.y - p0.y);
+    if (!(len > dp)) throw CaseError(where + ": an inlet line longer than dp = " + Section::fmt(dp) + " m");
+    const double tx = (p1.x - p0.x) / len, ty = (p1.y - p0.y) / len;
+    double nx = ty, ny = -tx;  // downstream: towards the lower ground
+    const Point2 mid{0.5 * (p0.x + p1.x), 0.5 * (p0.y + p1.y)};
+    const double probe = 5 * dp;
+    const Raster::Sample ahead = ground.sample(mid.x + probe * nx, mid.y + probe * ny);
+    const Raster::Sample behind = ground.sample(mid.x - probe * nx, mid.y - probe * ny);
+    if (ahead.ok && behind.ok && ahead.value > behind.value) {
+        nx = -nx;
+        ny = -ny;
+    }
+    in.downstream = {nx, ny};
+    std::vector<std::size_t> band;
+    for (int b = 0; b < cols.nj; ++b)
+        for (int a = 0; a < cols.ni; ++a) {
+            if (!cols.inside(a, b) || blocked[cols.index(a, b)]) continue;
+            const double dx = cols.map_x(a) - p0.x, dy = cols.map_y(b) - p0.y;
+            const double along = dx * tx + dy * ty, across = dx * nx + dy * ny;
+            if (along < 0 || along > len || across <= -dp || across > 0) continue;
+            band.push_back(cols.index(a, b));
+        }
+    if (band.empty())
+        throw CaseError(where + ": the inlet line crosses no column of the area of interest outside the structures at dp = " +
+                        Section::fmt(dp) + " m");
+    double low = 1e300;
+    for (std::size_t k : band) low = std::min(low, cols.ground[k]);
+    // the places up to 100 layers above the lowest ground, lowest first (ties: column order)
+    std::vector<std::pair<double, std::pair<std::size_t, std::uint32_t>>> places;
+    for (std::size_t k : band)
+        for (std::uint32_t l = 1; cols.ground[k] + l * dp <= low + 100 * dp; ++l) places.push_back({cols.ground[k] + l * dp, {k, l}});
+    std::stable_sort(places.begin(), places.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& p : places) in.slots.push_back(p.second);
+    in.min_slab = 0;
+    for (const auto& p : places) in.min_slab += p.first <= low + 2.5 * dp ? 1 : 0;
+    if (in.velocity_ms <= 0) {  // from the depth: the places below low + depth make the cross-section
+        std::size_t n = 0;
+        for (const auto& p : places) n += p.first <= low + in.depth_m + 0.5 * dp ? 1 : 0;
+        if (n == 0)
+            throw CaseError(where + ": a depth of " + Section::fmt(in.depth_m) + " m holds no particle at dp = " + Section::fmt(dp) +
+                            " m: give a depth of at least dp or the velocity");
+        in.velocity_ms = in.peak() / (static_cast<double>(n) * dp * dp);
+    }
+    const double per_slab = in.peak() * in.slab_interval_s(dp) / (dp * dp * dp);
+    if (per_slab > static_cast<double>(in.slots.size()))
+        throw CaseError(where + ": the peak discharge needs " + Section::fmt(per_slab) + " particles a slab, more than the " +
+                        std::to_string(in.slots.size()) + " places of the band: give a larger velocity");
+    // the stream's depth at the peak: the highest place a peak slab fills, above the lowest ground
+    const auto top = static_cast<std::size_t>(std::max(1.0, std::ceil(per_slab))) - 1;
+    in.depth_m = places[std::min(top, places.size() - 1)].first - low + 0.5 * dp;
+    in.max_particles = static_cast<std::size_t>(std::floor(in.volume() / (dp * dp * dp) + 0.5)) + 1;
+}
+
 }  // namespace
 
 void load_terrain_scene(const toml::table& root, const std::string& file, CaseDefinition& c, double memory_limit_bytes) {
@@ -361,6 +471,44 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         }
     }
 
+    // Inflows: an inlet line and a hydrograph
+    {
+        std::size_t k = 0;
+        for (const toml::table* t : array_of_tables(root, "inflow", file)) {
+            Section s(t, label("inflow", k), file);
+            Inflow in;
+            in.name = s.string_or("name", "inflow " + std::to_string(k + 1), {});
+            for (const Inflow& o : scene->inflows)
+                if (o.name == in.name) s.fail("name", "a name of its own (two inflows are called '" + in.name + "')");
+            const LayerPick pick = pick_feature(s, in.name, wkt);
+            in.line = read_line(s, pick, "line");
+            for (const Point2& p : in.line)
+                if (!contains_any(scene->aoi, p.x, p.y)) {
+                    std::ostringstream m;
+                    m.precision(10);
+                    m << "an inlet line inside the area of interest; its point (" << p.x << ", " << p.y << ") is outside";
+                    s.fail(s.has("file") ? "file" : "line", m.str());
+                }
+            if (s.has("hydrograph") == s.has("hydrograph_file"))
+                s.fail("hydrograph", "either hydrograph = [[t, Q], ...] or hydrograph_file (one of them)");
+            if (s.has("hydrograph")) {
+                for (const auto& p : s.points("hydrograph", 1)) in.hydrograph.push_back({p.x, p.y});
+                check_hydrograph(s, "hydrograph", in.hydrograph);
+            } else {
+                in.hydrograph = read_hydrograph_csv(s, resolve(file, s.string_or("hydrograph_file", "", {})));
+                check_hydrograph(s, "hydrograph_file", in.hydrograph);
+            }
+            if (s.has("velocity") == s.has("depth"))
+                s.fail("velocity", "either velocity [m/s] (of the stream) or depth [m] (at the peak discharge), one of them");
+            if (s.has("velocity")) in.velocity_ms = s.number("velocity", 0.0, 100.0, "m/s", nullptr, true);
+            else in.depth_m = s.number("depth", 0.0, 100.0, "m", nullptr, true);
+            s.reject_unknown();
+            release_volume += in.volume();
+            scene->inflows.push_back(in);
+            ++k;
+        }
+    }
+
     // Before anything grows with 1/dp^2 or 1/dp^3: the column grid, the terrain and release
     // particles and the maps it would take (flat-ground terrain layers; structures left out).
     {
@@ -423,6 +571,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
                 throw CaseError(file + ": key '" + label("surge", k) + "': " + e.what());
             }
         }
+        for (std::size_t k = 0; k < scene->inflows.size(); ++k)
+            plan_inflow(scene->inflows[k], scene->columns, scene->edited, blocked, file + ": key '" + label("inflow", k) + "'");
         std::stable_sort(scene->surges.begin(), scene->surges.end(),
                          [](const Surge& a, const Surge& b) { return a.start_s < b.start_s; });
         // A flow fewer than 4 particles deep has no resolved bed friction nor deposit depth

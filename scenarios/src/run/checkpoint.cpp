@@ -19,7 +19,7 @@ namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '0', '9'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '0'};
 
 // FNV-1a (64 bit) over every byte after the magic: the file's last 8 bytes, so flipped bits and
 // partial writes are found before a resume uses them.
@@ -161,6 +161,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         }
         put<std::uint64_t>(o, c.initial_fluid);
         put_vec(o, c.watch);
+        put_vec(o, c.inflows);
         put_string(o, c.monitors);
         put<std::uint64_t>(o, c.physics.size());
         for (const auto& line : c.physics) put_string(o, line);
@@ -231,6 +232,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     }
     c.initial_fluid = get<std::uint64_t>(in, path);
     get_vec(in, c.watch, path);
+    get_vec(in, c.inflows, path);
     c.monitors = get_string(in, path, 1ull << 36);
     const auto np = get<std::uint64_t>(in, path);
     if (np > 4096) throw std::runtime_error(path + ": corrupt checkpoint");

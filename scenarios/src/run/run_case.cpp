@@ -126,6 +126,9 @@ void describe_scene(const CaseDefinition& c, std::ostream& out) {
         << t.terrain.max_layers << " layers)\n";
     out << "  release: " << t.plan.particles << " particles, requested " << t.plan.requested_volume_m3
         << " m3, realised " << t.plan.realised_volume_m3 << " m3 (N dp^3)\n";
+    for (const Inflow& in : t.inflows)
+        out << "  inflow '" << in.name << "': " << in.volume() << " m3 over " << in.hydrograph.back()[0] << " s (peak "
+            << in.peak() << " m3/s) at " << in.velocity_ms << " m/s through a band of " << in.slots.size() << " places\n";
     for (const Surge& sg : t.surges)
         out << "  surge '" << sg.name << "' at t = " << sg.start_s << " s: " << sg.plan.particles << " particles, requested "
             << sg.plan.requested_volume_m3 << " m3, realised " << sg.plan.realised_volume_m3 << " m3\n";
@@ -234,7 +237,86 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                           << " particles, " << sg.plan.realised_volume_m3 << " m3)\n";
         }
     };
-    auto surges_pending = [&]() { return std::find(surge_started.begin(), surge_started.end(), 0) != surge_started.end(); };
+    // inflows: a slab every dp / u with the volume the hydrograph delivered since the last (to one
+    // particle), if the band is free of fluid (else the volume waits for the next slab)
+    const std::size_t n_inflows = c.terrain ? c.terrain->inflows.size() : 0;
+    struct InflowState {
+        std::size_t slabs = 0, particles = 0;
+    };
+    std::vector<InflowState> inflow_state(n_inflows);
+    const double particle_volume = c.solver.dp * c.solver.dp * c.solver.dp;
+    if (resuming) {
+        if (start.inflows.size() != 2 * n_inflows)
+            throw std::runtime_error(checkpoint_path + ": the checkpoint's inflows do not fit this case: run without --resume");
+        double injected = 0;
+        for (std::size_t i = 0; i < n_inflows; ++i) {
+            inflow_state[i] = {static_cast<std::size_t>(start.inflows[2 * i]), static_cast<std::size_t>(start.inflows[2 * i + 1])};
+            injected += static_cast<double>(inflow_state[i].particles) * build_inflow_slab(c, i, 0, 1).total_mass();
+        }
+        solver.set_injected_mass(solver.injected_mass() + injected);
+        res.mass_start -= injected;  // the mass at t = 0
+    }
+    {  // each inlet's band holds its slabs as a piston until they cross the inlet line
+        std::vector<Solver::InletHold> holds;
+        for (std::size_t i = 0; i < n_inflows; ++i) {
+            const Inflow& in = c.terrain->inflows[i];
+            const LocalFrame& f = c.terrain->columns.frame;
+            const auto [lo, hi] = inflow_ids(c, i);
+            const double nx = in.downstream[0], ny = in.downstream[1];
+            holds.push_back({lo, hi, {nx, ny, 0.0}, nx * (in.line.front().x - f.ox) + ny * (in.line.front().y - f.oy), in.velocity_ms});
+        }
+        solver.set_inlet_holds(holds);
+    }
+    auto inlet_free = [&](const ParticleSet& slab) {
+        const ParticleSet& ps = solver.particles();
+        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+        for (std::size_t p = 0; p < slab.size(); ++p) {
+            const double v[3] = {slab.x[p], slab.y[p], slab.z[p]};
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], v[a]);
+                hi[a] = std::max(hi[a], v[a]);
+            }
+        }
+        const double r = 0.5 * c.solver.dp, r2 = r * r;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Fluid) continue;
+            if (ps.x[i] < lo[0] - r || ps.x[i] > hi[0] + r || ps.y[i] < lo[1] - r || ps.y[i] > hi[1] + r ||
+                ps.z[i] < lo[2] - r || ps.z[i] > hi[2] + r)
+                continue;
+            for (std::size_t p = 0; p < slab.size(); ++p) {
+                const double dx = ps.x[i] - slab.x[p], dy = ps.y[i] - slab.y[p], dz = ps.z[i] - slab.z[p];
+                if (dx * dx + dy * dy + dz * dz < r2) return false;
+            }
+        }
+        return true;
+    };
+    auto feed_inflows = [&]() {
+        for (std::size_t i = 0; i < n_inflows; ++i) {
+            const Inflow& in = c.terrain->inflows[i];
+            InflowState& st = inflow_state[i];
+            const double interval = in.slab_interval_s(c.solver.dp), t0 = in.hydrograph.front()[0];
+            if (solver.time() < t0 + static_cast<double>(st.slabs + 1) * interval - 1e-12) continue;
+            ++st.slabs;  // this slab's time has come (at most one a step)
+            const double due = std::floor(in.volume_until(solver.time()) / particle_volume + 0.5);
+            const std::size_t target = std::min(in.max_particles, static_cast<std::size_t>(std::max(0.0, due)));
+            if (target <= st.particles) continue;
+            // at least the places of the band's two lowest layers (a film one particle thick is
+            // not resolved and sticks to the inlet), except for the hydrograph's last particles
+            const std::size_t least = std::min(in.min_slab, in.max_particles - 1 - std::min(st.particles, in.max_particles - 1));
+            if (target - st.particles < least) continue;
+            const std::size_t count = std::min(target - st.particles, in.slots.size());
+            ParticleSet slab = build_inflow_slab(c, i, st.particles, count);
+            if (!inlet_free(slab)) continue;  // the volume waits for the next slab
+            solver.add_fluid(slab);
+            st.particles += slab.size();
+        }
+    };
+    auto surges_pending = [&]() {
+        if (std::find(surge_started.begin(), surge_started.end(), 0) != surge_started.end()) return true;
+        for (std::size_t i = 0; i < n_inflows; ++i)
+            if (inflow_state[i].particles + 1 < c.terrain->inflows[i].max_particles) return true;
+        return false;
+    };
 
     RunWatch watch(c.output.rest, c.solver.sound_speed);
     if (resuming) {
@@ -287,6 +369,11 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.initial_fluid = res.fluid_particles;
         k.monitors = monitors.save();
         k.watch = watch.save();
+        k.inflows.clear();
+        for (const InflowState& st : inflow_state) {
+            k.inflows.push_back(static_cast<double>(st.slabs));
+            k.inflows.push_back(static_cast<double>(st.particles));
+        }
         k.physics = physics_fingerprint(c.solver);
         series.publish();  // the time series up to here survive a hard kill
         write_checkpoint(checkpoint_path, k);
@@ -333,6 +420,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             solver.step();
             monitors.after_step(solver);
             start_surges();
+            feed_inflows();
             {
                 const Diagnostics d = solver.diagnostics();
                 watch.after_step(solver.time(), d.kinetic_energy, d.max_speed, solver.density_deviation());
@@ -433,11 +521,35 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                                   sg.plan.realised_volume_m3, surge_started[k] != 0});
             *sum.release_volume_m3 += sg.plan.realised_volume_m3;
         }
-        sum.injected_mass_kg = solver.injected_mass();
     }
+    for (std::size_t i = 0; i < n_inflows; ++i) {
+        const Inflow& in = c.terrain->inflows[i];
+        InflowSummary g;
+        g.name = in.name;
+        g.hydrograph_volume_m3 = in.volume();
+        g.due_volume_m3 = in.volume_until(solver.time());
+        g.slabs = inflow_state[i].slabs;
+        g.particles = inflow_state[i].particles;
+        g.injected_volume_m3 = static_cast<double>(inflow_state[i].particles) * particle_volume;
+        g.peak_discharge_m3s = in.peak();
+        g.velocity_ms = in.velocity_ms;
+        *sum.release_volume_m3 += g.injected_volume_m3;
+        const double slab_volume = in.peak() * in.slab_interval_s(c.solver.dp);  // at the peak
+        if (g.due_volume_m3 - g.injected_volume_m3 > std::max(slab_volume, particle_volume) * (1 + 1e-9)) {
+            std::ostringstream w;
+            w.precision(4);
+            w << "inflow '" << in.name << "': " << g.injected_volume_m3 << " m3 entered of the " << g.due_volume_m3
+              << " m3 its hydrograph holds by t = " << solver.time()
+              << " s: the inlet band was still occupied by the flow (slower there than the stream's " << in.velocity_ms
+              << " m/s); give a larger velocity";
+            sum.warnings.push_back(w.str());
+        }
+        sum.inflows.push_back(g);
+    }
+    if (n_surges + n_inflows > 0) sum.injected_mass_kg = solver.injected_mass();
     if (c.terrain) {
         sum.terrain = terrain_summary(*c.terrain);
-        sum.warnings = c.terrain->warnings;
+        sum.warnings.insert(sum.warnings.begin(), c.terrain->warnings.begin(), c.terrain->warnings.end());
     }
     sum.warnings.insert(sum.warnings.end(), build_warnings.begin(), build_warnings.end());
     sum.at_rest = watch.at_rest();

@@ -155,6 +155,17 @@ public:
     /// Adds fluid particles now (a surge that starts, an inflow): after a step, before the next;
     /// they must hold the solver's fields and ids of their own. Their mass counts in injected_mass().
     void add_fluid(const ParticleSet& fluid);
+    /// An inlet's buffer: fluid particles with ids in [id_begin, id_end) that still move at the
+    /// speed they entered with along n (n . v = speed) keep their velocity (no acceleration: they
+    /// move as a piston) while n . x < offset, n a unit vector (the inlet's downstream normal), x
+    /// local coordinates, and while they are not compressed (density below 1% above rho0): a
+    /// piston that meets slower fluid ahead lets go rather than ram it. Once free, always free.
+    struct InletHold {
+        std::uint32_t id_begin = 0, id_end = 0;
+        std::array<double, 3> normal{1.0, 0.0, 0.0};
+        double offset = 0.0, speed = 0.0;
+    };
+    void set_inlet_holds(std::vector<InletHold> holds) { holds_ = std::move(holds); }
     /// Fluid mass added by add_fluid() so far [kg] (set on resume).
     double injected_mass() const { return injected_mass_; }
     void set_injected_mass(double m) { injected_mass_ = m; }
@@ -229,6 +240,8 @@ private:
     // against (the nearest bed particle's), for the bodies' forces
     std::array<RealArray, 3> basal_force_;
     std::vector<std::uint16_t> basal_body_;
+    std::vector<InletHold> holds_;
+    std::vector<std::uint8_t> held_;  // per fluid particle of the step: held by an inlet
     std::vector<std::array<double, 3>> body_force_;
 
     double mach_ = 0.0, density_deviation_ = 0.0;

@@ -112,6 +112,14 @@ struct SurgeSummary {
     bool started = false;                           // within the run
 };
 
+/// An inflow: its hydrograph's volume, the part due by the end of the run, what entered.
+struct InflowSummary {
+    std::string name;
+    double hydrograph_volume_m3 = 0, due_volume_m3 = 0, injected_volume_m3 = 0;
+    double peak_discharge_m3s = 0, velocity_ms = 0;  // the stream's velocity
+    std::size_t slabs = 0, particles = 0;
+};
+
 struct RunSummary {
     // the run
     std::string case_name, case_file;
@@ -131,7 +139,8 @@ struct RunSummary {
     std::optional<double> release_volume_m3;  // the fluid volume released (terrain: realised, every surge)
     std::optional<double> outflow_mass_kg;    // open domains
     std::vector<SurgeSummary> surges;         // terrain cases with [[surge]]: every release, in start order
-    std::optional<double> injected_mass_kg;   // fluid added during the run (surges)
+    std::vector<InflowSummary> inflows;       // terrain cases with [[inflow]]
+    std::optional<double> injected_mass_kg;   // fluid added during the run (surges, inflows)
     std::optional<TerrainSummary> terrain;
     std::vector<std::string> warnings;
     std::string end_reason;           // "end_time", "at_rest", "interrupted", "unstable"

@@ -25,6 +25,7 @@ struct Checkpoint {
     std::uint64_t initial_fluid = 0;  // fluid particles at the start of the run
     std::string monitors;             // the monitors' state (RunMonitors::save), saved with the particles
     std::vector<double> watch;        // the run watch's state (RunWatch::save)
+    std::vector<double> inflows;      // slabs each inflow has let in so far
     std::vector<std::string> physics; // "key = value" of the model it ran with (physics_fingerprint)
 };
 
