@@ -360,6 +360,44 @@ TEST(Matrix, GroupsEndWithTheirMatrixAndEachFolderHasOneWriter) {
     EXPECT_NE(group_status(group.string()), "completed");
 }
 
+// A matrix on a scenario with an inflow hydrograph and a further surge: the groups keep them
+// (only the structures change) and run like any scenario, their inflow entering in every group.
+TEST(Matrix, AcceptsScenariosWithInflowsAndSurges) {
+    const std::string dir = temp_dir("matrix_inflow");
+    std::string base = test::read_file(test::sample("catchment/hydrograph.toml"));
+    for (const char* f : {"catchment.tif", "aoi.geojson", "dams.geojson", "sections.geojson", "village.geojson", "hydrograph.csv"}) {
+        const std::string from = std::string("\"") + f + "\"", to = "\"" + test::sample(std::string("catchment/") + f) + "\"";
+        for (auto at = base.find(from); at != std::string::npos; at = base.find(from, at + to.size())) base.replace(at, from.size(), to);
+    }
+    base += "\n[[surge]]\nname = \"late\"\nstart = 3.0\ndepth = 4.0\n"
+            "polygon = [[600050.0, 5100140.0], [600070.0, 5100140.0], [600070.0, 5100160.0], [600050.0, 5100160.0]]\n";
+    write(dir, "base.toml", base);
+    const MatrixDefinition m = load_matrix(write(dir, "m.toml", "[matrix]\nbase = \"base.toml\"\n[subsets]\ncandidates = [\"Dam2\"]\n"),
+                                           {"numerics.dp=2.0", "output.end_time=15.0", "output.snapshots=false",
+                                            "output.stop_at_rest=false"},
+                                           false);
+    ASSERT_EQ(m.groups.size(), 2u);
+    for (const auto& g : m.groups) {
+        const CaseDefinition c = group_case(m, g);
+        EXPECT_EQ(c.terrain->inflows.size(), 1u) << g.name;
+        EXPECT_EQ(c.terrain->surges.size(), 1u) << g.name;
+    }
+    const std::string out = dir + "/out";
+    MatrixRunOptions o = runner(out);
+    o.jobs = 2;
+    ASSERT_EQ(run_matrix(m, o), 0);
+    for (const auto& g : m.groups) {
+        const RunSummary j = read_run_summary(out + "/" + g.name + "/summary.json");
+        ASSERT_EQ(j.inflows.size(), 1u) << g.name;
+        EXPECT_GT(j.inflows[0].particles, 0u) << g.name;  // by 15 s: 337 m3 of the hydrograph, 42 particles at dp = 2 m
+        ASSERT_EQ(j.surges.size(), 2u) << g.name;
+        EXPECT_TRUE(j.surges[1].started) << g.name;
+        ASSERT_TRUE(j.mass_error) << g.name;
+        EXPECT_LT(std::abs(*j.mass_error), 1e-6) << g.name;
+    }
+    EXPECT_TRUE(fs::exists(out + "/comparison.csv"));
+}
+
 TEST(Matrix, FlumeC0toC7RunsEndToEnd) {
     const std::string out = temp_dir("flume_matrix");
     const MatrixDefinition m = load_matrix(test::sample("flume/flume_C0-C7.toml"),

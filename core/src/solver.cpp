@@ -461,10 +461,13 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
                 }
                 dri += add_i;
                 b.add_to(c.drho, add_j);
-                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i (not
-                // across a free-slip bed: the rheology does not see it)
-                const RealV fs = c.slip ? f * (RealV(1) - b.load(c.slip)) : f;
-                const RealV du[3] = {dux, duy, duz}, gw[3] = {-fs * dx, -fs * dy, -fs * dz};
+                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i
+                const RealV du[3] = {dux, duy, duz};
+                RealV gw[3] = {-f * dx, -f * dy, -f * dz};
+                if (c.slip) {  // not across a free-slip bed: the rheology does not see it
+                    const RealV keep = RealV(1) - b.load(c.slip);
+                    for (auto& g : gw) g *= keep;
+                }
                 for (int r = 0; r < 3; ++r)
                     for (int q = 0; q < 3; ++q) {
                         const RealV t = du[r] * gw[q];
@@ -567,37 +570,26 @@ void Solver::pass_momentum(const Grad& grad) {
                     sum_yy += av;
                     sum_zz += av;
                 }
-                RealV px, py, pz, keep = 1;
-                if (!c.slip) {
-                    px = sum_xx * dx + sum_xy * dy + sum_xz * dz;
-                    py = sum_xy * dx + sum_yy * dy + sum_yz * dz;
-                    pz = sum_xz * dx + sum_yz * dy + sum_zz * dz;
-                } else {  // keep = 0 across a free-slip bed: the pressure term alone
-                    keep = RealV(1) - b.load(c.slip);
-                    const RealV iso = -(RealV(pi) + b.load(c.p));
-                    sum_xx = iso + keep * (sum_xx - iso);
-                    sum_yy = iso + keep * (sum_yy - iso);
-                    sum_zz = iso + keep * (sum_zz - iso);
-                    const RealV kxy = keep * sum_xy, kxz = keep * sum_xz, kyz = keep * sum_yz;
-                    px = sum_xx * dx + kxy * dy + kxz * dz;
-                    py = kxy * dx + sum_yy * dy + kyz * dz;
-                    pz = kxz * dx + kyz * dy + sum_zz * dz;
-                }
+                RealV px = sum_xx * dx + sum_xy * dy + sum_xz * dz;
+                RealV py = sum_xy * dx + sum_yy * dy + sum_yz * dz;
+                RealV pz = sum_xz * dx + sum_yz * dy + sum_zz * dz;
                 if (c.stabilise) {  // odd-even correction (viscous_stabilisation.hpp); the arrays hold L/2
                     auto lsum = [&](int a) DEBRISFLOW_INLINE { return li[a] + b.load(c.L[a]); };
                     const viscous_stabilisation::Vec3<RealV> h{lsum(0) * dx + lsum(1) * dy + lsum(2) * dz,
                                                                lsum(3) * dx + lsum(4) * dy + lsum(5) * dz,
                                                                lsum(6) * dx + lsum(7) * dy + lsum(8) * dz};
                     const auto v = viscous_stabilisation::pair_term(mui + b.load(c.mu), r2, c.eta2, {dux, duy, duz}, h);
-                    if (c.slip) {
-                        px += keep * v.x;
-                        py += keep * v.y;
-                        pz += keep * v.z;
-                    } else {
-                        px += v.x;
-                        py += v.y;
-                        pz += v.z;
-                    }
+                    px += v.x;
+                    py += v.y;
+                    pz += v.z;
+                }
+                // across a free-slip bed the pair keeps its pressure term alone (written as a
+                // correction after the full term, so the pairs without it round as before)
+                if (c.slip) {
+                    const RealV off = b.load(c.slip), iso = -(RealV(pi) + b.load(c.p));
+                    px += off * (iso * dx - px);
+                    py += off * (iso * dy - py);
+                    pz += off * (iso * dz - pz);
                 }
                 // rho_i a_i += V_j F P, rho_j a_j -= V_i F P
                 const RealV cj = f * b.load(fd.volume), ci = f * voli;
@@ -838,10 +830,15 @@ void Solver::step() {
         const std::size_t i = active_[k];
         ps_.rho[i] = rho0_[i] + hdt * drho_[i];
         if (kind[i] == Kind::Fluid) {
-            const Real keep = i < held_.size() && held_[i] ? Real(0) : Real(1);  // an inlet's piston: no acceleration
-            ps_.vx[i] = vx0_[i] + keep * hdt * ax_[i];
-            ps_.vy[i] = vy0_[i] + keep * hdt * ay_[i];
-            ps_.vz[i] = vz0_[i] + keep * hdt * az_[i];
+            if (i < held_.size() && held_[i]) {  // an inlet's piston: no acceleration
+                ps_.vx[i] = vx0_[i];
+                ps_.vy[i] = vy0_[i];
+                ps_.vz[i] = vz0_[i];
+            } else {
+                ps_.vx[i] = vx0_[i] + hdt * ax_[i];
+                ps_.vy[i] = vy0_[i] + hdt * ay_[i];
+                ps_.vz[i] = vz0_[i] + hdt * az_[i];
+            }
             ps_.x[i] = x0_[i] + hdt * vx0_[i];
             ps_.y[i] = y0_[i] + hdt * vy0_[i];
             ps_.z[i] = z0_[i] + hdt * vz0_[i];
@@ -865,10 +862,15 @@ void Solver::step() {
         const Real eps = -drho_[i] / ps_.rho[i] * fdt;
         ps_.rho[i] = rho0_[i] * (Real(2) - eps) / (Real(2) + eps);
         if (kind[i] == Kind::Fluid) {
-            const Real keep = i < held_.size() && held_[i] ? Real(0) : Real(1);
-            ps_.vx[i] = vx0_[i] + keep * fdt * ax_[i];
-            ps_.vy[i] = vy0_[i] + keep * fdt * ay_[i];
-            ps_.vz[i] = vz0_[i] + keep * fdt * az_[i];
+            if (i < held_.size() && held_[i]) {
+                ps_.vx[i] = vx0_[i];
+                ps_.vy[i] = vy0_[i];
+                ps_.vz[i] = vz0_[i];
+            } else {
+                ps_.vx[i] = vx0_[i] + fdt * ax_[i];
+                ps_.vy[i] = vy0_[i] + fdt * ay_[i];
+                ps_.vz[i] = vz0_[i] + fdt * az_[i];
+            }
             ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
             ps_.y[i] = y0_[i] + hdt * (ps_.vy[i] + vy0_[i]);
             ps_.z[i] = z0_[i] + hdt * (ps_.vz[i] + vz0_[i]);
