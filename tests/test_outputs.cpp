@@ -26,6 +26,7 @@
 #include "debrisflow/scenarios/run_case.hpp"
 #include "debrisflow/reporting/run_summary.hpp"
 #include "debrisflow/reporting/snapshots.hpp"
+#include "debrisflow/scenarios/run_watch.hpp"
 #include "test_support.hpp"
 
 #include <vtkDataArray.h>
@@ -332,6 +333,33 @@ TEST(Surges, ASecondSurgeStartsOnTimeCountsInTheBalanceAndResumesBitIdentically)
     EXPECT_EQ(*jb.mass_error, *j.mass_error);
     EXPECT_EQ(jb.mass_start_kg, j.mass_start_kg);
     EXPECT_EQ(j.sections.at(0).volume_m3, jb.sections.at(0).volume_m3);
+}
+
+// A surge placed on debris that is still there is run but said so; a run that is at rest does
+// not end before a surge still to come (its start before the end time) has started and settled.
+TEST(Surges, ASurgeOnDebrisWarnsAndARunAtRestWaitsForTheNextSurge) {
+    std::string text = test::read_file(test::sample("catchment/one_dam.toml"));
+    text += "\n[[surge]]\nname = \"on top\"\nstart = 0.2\ndepth = 2.0\nfile = \"release.geojson\"\n";
+    const CaseDefinition c = parse_case(text, test::sample("catchment/one_dam.toml"),
+                                        {"numerics.dp=2.0", "output.end_time=0.5", "output.interval=0.5"});
+    const std::string out = (fs::temp_directory_path() / "debrisflow_surge_on_debris").string();
+    fs::remove_all(out);
+    ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    const bool warned = std::any_of(j.warnings.begin(), j.warnings.end(), [](const std::string& w) {
+        return w.find("surge 'on top'") != std::string::npos && w.find("within dp/2 of debris") != std::string::npos;
+    });
+    EXPECT_TRUE(warned);
+    // the rest rule: restart() forgets the rest the run had reached
+    RestRule rule;
+    rule.stop = true;
+    rule.duration_s = 1.0;
+    RunWatch w(rule, 50.0);
+    w.after_step(0.0, 100.0, 1.0, 0.0);  // the peak
+    for (double t = 0.1; t < 3.0; t += 0.1) w.after_step(t, 0.0, 0.0, 0.0);
+    ASSERT_TRUE(w.should_stop());
+    w.restart();  // a surge starts
+    EXPECT_FALSE(w.should_stop());
 }
 
 TEST(Surges, ErrorsNameTheSurgeAndTheKey) {

@@ -148,7 +148,12 @@ void Solver::add_fluid(const ParticleSet& fluid) {
         if (fluid.kind[i] != Kind::Fluid) throw std::invalid_argument("solver: add_fluid with a boundary particle");
     if (fluid.size() == 0) return;
     drop_boundary_copies();  // their densities went back to the store at the end of the step
+    const std::size_t before = ps_.size();
     ps_.append(fluid);
+    for (RealArray* a : {&mu_, &gd_}) {  // the outputs: the fluid's values, 0 for the new particles
+        a->resize(before);
+        a->resize(ps_.size(), 0);
+    }
     const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
     for (std::size_t i = n_fluid_; i < ps_.size(); ++i) ps_.p[i] = static_cast<Real>(tait::pressure(ps_.rho[i], eos));
     n_fluid_ = ps_.size();

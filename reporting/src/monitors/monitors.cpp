@@ -440,6 +440,22 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
     }
 }
 
+void RunMonitors::added(const ParticleSet& ps) {
+    const auto& gv = case_.solver.gravity;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.kind[i] != Kind::Fluid || ps.id[i] < id_base_) continue;
+        const std::size_t id = ps.id[i] - id_base_;
+        if (id >= prev_.size()) {
+            prev_.resize(id + 1, {0, 0, 0});
+            seen_.resize(id + 1, 0);
+        }
+        prev_[id] = {ps.x[i], ps.y[i], ps.z[i]};
+        seen_[id] = 1;
+        energy0_ += ps.mass[i] * (0.5 * (double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]) -
+                                  (gv[0] * ps.x[i] + gv[1] * ps.y[i] + gv[2] * ps.z[i]));
+    }
+}
+
 void RunMonitors::after_step(const Solver& s) {
     const ParticleSet& ps = s.particles();
     const Domain& d = case_.solver.domain;
@@ -451,11 +467,7 @@ void RunMonitors::after_step(const Solver& s) {
             seen_.resize(static_cast<std::size_t>(id) + 1, 0);
         }
         std::array<Real, 3> cur{ps.x[i], ps.y[i], ps.z[i]};
-        if (!seen_[id]) {  // a surge's particle, seen for the first time: its energy joins the budget
-            const auto& gv = case_.solver.gravity;
-            energy0_ += ps.mass[i] * (0.5 * (double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]) -
-                                      (gv[0] * ps.x[i] + gv[1] * ps.y[i] + gv[2] * ps.z[i]));
-        } else {
+        if (seen_[id]) {
             std::array<double, 3> a{prev_[id][0], prev_[id][1], prev_[id][2]};
             for (int k = 0; k < 3; ++k)  // a jump across a periodic boundary is no motion
                 if (d.periodic[k]) {

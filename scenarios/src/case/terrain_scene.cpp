@@ -606,6 +606,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         if (std::isfinite(g)) ground_top = std::max(ground_top, g);
     double tallest = scene->plan.max_height_m;
     for (const Surge& sg : scene->surges) tallest = std::max(tallest, sg.plan.max_height_m);
+    for (const Inflow& in : scene->inflows) tallest = std::max(tallest, in.depth_m);
     zhi = std::max(zhi, ground_top - scene->columns.frame.oz + tallest);
     cfg.domain.lo = {0.0, 0.0, zlo - dp};
     cfg.domain.hi = {scene->columns.ni * dp, scene->columns.nj * dp, zhi + headroom};

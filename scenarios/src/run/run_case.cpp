@@ -152,6 +152,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     const bool resuming = opt.resume && fs::exists(checkpoint_path);
     Checkpoint start;
     std::vector<std::string> build_warnings;  // fluid left out of box cases
+    std::vector<std::string> run_warnings;    // found during the run (a surge on debris)
     if (resuming) {
         // the boundary as built from the case, the fluid as it was at the checkpoint
         start = read_checkpoint(checkpoint_path);
@@ -212,6 +213,32 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         }
     }
 
+    RunWatch watch(c.output.rest, c.solver.sound_speed);
+    // how many particles of `slab` lie within dp/2 of the fluid there
+    auto overlaps = [&](const ParticleSet& slab) {
+        const ParticleSet& ps = solver.particles();
+        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+        for (std::size_t p = 0; p < slab.size(); ++p) {
+            const double v[3] = {slab.x[p], slab.y[p], slab.z[p]};
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], v[a]);
+                hi[a] = std::max(hi[a], v[a]);
+            }
+        }
+        const double r = 0.5 * c.solver.dp, r2 = r * r;
+        std::vector<char> hit(slab.size(), 0);
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Fluid) continue;
+            if (ps.x[i] < lo[0] - r || ps.x[i] > hi[0] + r || ps.y[i] < lo[1] - r || ps.y[i] > hi[1] + r ||
+                ps.z[i] < lo[2] - r || ps.z[i] > hi[2] + r)
+                continue;
+            for (std::size_t p = 0; p < slab.size(); ++p) {
+                const double dx = ps.x[i] - slab.x[p], dy = ps.y[i] - slab.y[p], dz = ps.z[i] - slab.z[p];
+                if (dx * dx + dy * dy + dz * dz < r2) hit[p] = 1;
+            }
+        }
+        return static_cast<std::size_t>(std::count(hit.begin(), hit.end(), 1));
+    };
     // further surges start after the step that reaches their start time (so a checkpoint at t
     // holds exactly those with start <= t)
     const std::size_t n_surges = c.terrain ? c.terrain->surges.size() : 0;
@@ -230,7 +257,17 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         for (std::size_t k = 0; k < n_surges; ++k) {
             const Surge& sg = c.terrain->surges[k];
             if (surge_started[k] || solver.time() < sg.start_s - 1e-12) continue;
-            solver.add_fluid(build_surge_particles(c, k));
+            const ParticleSet fluid = build_surge_particles(c, k);
+            if (const std::size_t n = overlaps(fluid); n > 0) {
+                std::ostringstream w;
+                w << "surge '" << sg.name << "': " << n << " of its " << fluid.size() << " particles started within dp/2 of debris "
+                  << "already there (at t = " << solver.time() << " s): place surges where the flow has left";
+                run_warnings.push_back(w.str());
+                if (opt.progress) std::cerr << "warning: " << w.str() << "\n";
+            }
+            solver.add_fluid(fluid);
+            monitors.added(fluid);
+            watch.restart();
             surge_started[k] = 1;
             if (opt.progress)
                 std::cerr << "  t = " << solver.time() << " s: surge '" << sg.name << "' starts (" << sg.plan.particles
@@ -267,29 +304,6 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         }
         solver.set_inlet_holds(holds);
     }
-    auto inlet_free = [&](const ParticleSet& slab) {
-        const ParticleSet& ps = solver.particles();
-        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-        for (std::size_t p = 0; p < slab.size(); ++p) {
-            const double v[3] = {slab.x[p], slab.y[p], slab.z[p]};
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = std::min(lo[a], v[a]);
-                hi[a] = std::max(hi[a], v[a]);
-            }
-        }
-        const double r = 0.5 * c.solver.dp, r2 = r * r;
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps.kind[i] != Kind::Fluid) continue;
-            if (ps.x[i] < lo[0] - r || ps.x[i] > hi[0] + r || ps.y[i] < lo[1] - r || ps.y[i] > hi[1] + r ||
-                ps.z[i] < lo[2] - r || ps.z[i] > hi[2] + r)
-                continue;
-            for (std::size_t p = 0; p < slab.size(); ++p) {
-                const double dx = ps.x[i] - slab.x[p], dy = ps.y[i] - slab.y[p], dz = ps.z[i] - slab.z[p];
-                if (dx * dx + dy * dy + dz * dz < r2) return false;
-            }
-        }
-        return true;
-    };
     auto feed_inflows = [&]() {
         for (std::size_t i = 0; i < n_inflows; ++i) {
             const Inflow& in = c.terrain->inflows[i];
@@ -306,19 +320,26 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             if (target - st.particles < least) continue;
             const std::size_t count = std::min(target - st.particles, in.slots.size());
             ParticleSet slab = build_inflow_slab(c, i, st.particles, count);
-            if (!inlet_free(slab)) continue;  // the volume waits for the next slab
+            if (overlaps(slab) > 0) continue;  // the volume waits for the next slab
             solver.add_fluid(slab);
+            monitors.added(slab);
+            watch.restart();
             st.particles += slab.size();
         }
     };
+    // fluid still to come before the end time: a run does not end at rest before it
     auto surges_pending = [&]() {
-        if (std::find(surge_started.begin(), surge_started.end(), 0) != surge_started.end()) return true;
-        for (std::size_t i = 0; i < n_inflows; ++i)
-            if (inflow_state[i].particles + 1 < c.terrain->inflows[i].max_particles) return true;
+        const double end_t = c.output.end_time;
+        for (std::size_t k = 0; k < n_surges; ++k)
+            if (!surge_started[k] && c.terrain->surges[k].start_s < end_t) return true;
+        for (std::size_t i = 0; i < n_inflows; ++i) {
+            const Inflow& in = c.terrain->inflows[i];
+            const double due = std::floor(in.volume_until(end_t) / particle_volume + 0.5);
+            if (static_cast<double>(inflow_state[i].particles) + 1 < std::min(due, static_cast<double>(in.max_particles))) return true;
+        }
         return false;
     };
 
-    RunWatch watch(c.output.rest, c.solver.sound_speed);
     if (resuming) {
         try {
             watch.load(start.watch);
@@ -519,7 +540,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             const Surge& sg = t.surges[k];
             sum.surges.push_back({sg.name, sg.start_s, sg.plan.particles, sg.plan.requested_volume_m3,
                                   sg.plan.realised_volume_m3, surge_started[k] != 0});
-            *sum.release_volume_m3 += sg.plan.realised_volume_m3;
+            if (surge_started[k]) *sum.release_volume_m3 += sg.plan.realised_volume_m3;  // released within the run
         }
     }
     for (std::size_t i = 0; i < n_inflows; ++i) {
@@ -552,6 +573,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         sum.warnings.insert(sum.warnings.begin(), c.terrain->warnings.begin(), c.terrain->warnings.end());
     }
     sum.warnings.insert(sum.warnings.end(), build_warnings.begin(), build_warnings.end());
+    sum.warnings.insert(sum.warnings.end(), run_warnings.begin(), run_warnings.end());
     sum.at_rest = watch.at_rest();
     if (watch.rest_since() >= 0) sum.rest_since_s = watch.rest_since();
     sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() && !surges_pending() ? "at_rest" : "end_time");

@@ -66,6 +66,9 @@ public:
     void after_step(const Solver& s);
     /// Is a sample due at the solver's time?
     bool due(double t) const { return t >= next_sample_ - 1e-12; }
+    /// Fluid added during the run (Solver::add_fluid): its particles' positions for the
+    /// crossings and their energy into the budget, at once.
+    void added(const ParticleSet& fluid);
     /// Records one row of every series and one map sample.
     void sample(const Solver& s);
     /// Final values (hydrograph figures, loads, retained volumes, front, balance, map figures)

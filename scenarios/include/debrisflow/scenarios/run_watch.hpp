@@ -30,6 +30,8 @@ public:
     /// When the rest began [s], or a negative value.
     double rest_since() const { return rest_since_; }
     bool should_stop() const { return rule_.stop && at_rest(); }
+    /// Fluid was added (a surge, an inflow): the debris is not at rest until it has come to rest again.
+    void restart() { rest_since_ = -1; }
     double max_mach() const { return max_speed_ / cs_; }
     double max_density_deviation() const { return max_density_deviation_; }
     /// The warnings the figures call for (Mach above 0.3, density deviation above 3%).
