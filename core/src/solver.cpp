@@ -48,6 +48,28 @@ DEBRISFLOW_INLINE inline BlockPairs screen_block(const Block& b, Real qx, Real q
 // The skin of the boundary selection (Solver::sort_and_bin): a quarter of the support.
 double skin(const SolverConfig& c) { return 0.5 * c.h(); }
 
+// K of pass_basal_friction(): the sum over a column of fluid particles k dp above a flat bed
+// lattice (surface at 0, layers down through the support; fluid from dp up) of dp |dc/dz|,
+// c = sum_bed V W. The share of the bed's traction particle k takes is dp |grad c_k| / K, so
+// the shares of a column add to 1.
+double flat_bed_gradient_sum(const Kernel& kernel, double dp) {
+    const double support = kernel.support();
+    const int reach = static_cast<int>(std::ceil(support / dp)) + 1;
+    double sum = 0;
+    for (int k = 1; k <= reach; ++k) {
+        double dcdz = 0;
+        for (int l = 0; l <= reach; ++l)
+            for (int a = -reach; a <= reach; ++a)
+                for (int b = -reach; b <= reach; ++b) {
+                    const double dx = -a * dp, dy = -b * dp, dz = (k + l) * dp;
+                    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+                    if (r < support) dcdz += dp * dp * dp * kernel.grad_factor(r) * dz;
+                }
+        sum += dp * std::abs(dcdz);
+    }
+    return sum;
+}
+
 // Boundary particles within this distance of a fluid particle at the start of a step are
 // active: the support plus the largest predictor drift, 0.5 dt |v| <= 0.5 cfl h (the acoustic
 // limit dt <= cfl h / (Cs + |v|) bounds it whatever the speed).
@@ -100,24 +122,7 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     if (cfg_.basal.enabled()) {
         if (!(cfg_.basal.voellmy.xi > 0) || !(cfg_.basal.voellmy.mu >= 0))
             throw std::invalid_argument("solver: Voellmy friction needs xi > 0 and mu >= 0");
-        // K = sum over a column of fluid particles k dp above a flat bed lattice (surface at 0,
-        // layers down through the support; fluid from dp up) of dp |dc/dz|, c = sum_bed V W:
-        // the share of the bed's traction particle k takes is dp |grad c_k| / K (they add to 1)
-        const double dp = cfg_.dp, support = kernel_.support();
-        const int reach = static_cast<int>(std::ceil(support / dp)) + 1;
-        double k_sum = 0;
-        for (int k = 1; k <= reach; ++k) {
-            double dcdz = 0;
-            for (int l = 0; l <= reach; ++l)
-                for (int a = -reach; a <= reach; ++a)
-                    for (int b = -reach; b <= reach; ++b) {
-                        const double dx = -a * dp, dy = -b * dp, dz = (k + l) * dp;
-                        const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-                        if (r < support) dcdz += dp * dp * dp * kernel_.grad_factor(r) * dz;
-                    }
-            k_sum += dp * std::abs(dcdz);
-        }
-        basal_norm_ = k_sum;
+        basal_norm_ = flat_bed_gradient_sum(kernel_, cfg_.dp);
     }
     update_pressure();
 }
@@ -686,8 +691,8 @@ void Solver::pass_basal_friction() {
             const double height = std::max(0.0, nx0 * nx + ny0 * ny + nz0 * nz - 0.5 * dp);  // above the bed
             const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
             const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
-            const double fade = 1.0 - std::exp(-speed / 1e-3);
-            const double tau = law.mu * sigma_n * fade + rho0 * g * speed * speed / law.xi;
+            const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part, through sigma_n
+            const double tau = voellmy::bed_shear_stress(law, sigma_n * fade, speed, rho0, g);
             const double a = tau / ps_.rho[i] * gn / norm / speed;
             ax_[i] -= static_cast<Real>(a * tx);
             ay_[i] -= static_cast<Real>(a * ty);
@@ -829,21 +834,21 @@ void Solver::step() {
         throw SimulationError(msg.str(), steps_ + 1, time_, UINT32_MAX);
     }
     const Real hdt = static_cast<Real>(0.5 * dt_);
+    // a fluid particle's velocity from the start of the step over `span`; an inlet's piston
+    // (held) keeps its velocity
+    auto kick = [&](std::size_t i, Real span) DEBRISFLOW_INLINE {
+        const bool held = i < held_.size() && held_[i];
+        ps_.vx[i] = held ? vx0_[i] : vx0_[i] + span * ax_[i];
+        ps_.vy[i] = held ? vy0_[i] : vy0_[i] + span * ay_[i];
+        ps_.vz[i] = held ? vz0_[i] : vz0_[i] + span * az_[i];
+    };
     const Real rho_floor = static_cast<Real>(cfg_.rho0);
     const Kind* kind = ps_.kind.data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
         ps_.rho[i] = rho0_[i] + hdt * drho_[i];
         if (kind[i] == Kind::Fluid) {
-            if (i < held_.size() && held_[i]) {  // an inlet's piston: no acceleration
-                ps_.vx[i] = vx0_[i];
-                ps_.vy[i] = vy0_[i];
-                ps_.vz[i] = vz0_[i];
-            } else {
-                ps_.vx[i] = vx0_[i] + hdt * ax_[i];
-                ps_.vy[i] = vy0_[i] + hdt * ay_[i];
-                ps_.vz[i] = vz0_[i] + hdt * az_[i];
-            }
+            kick(i, hdt);
             ps_.x[i] = x0_[i] + hdt * vx0_[i];
             ps_.y[i] = y0_[i] + hdt * vy0_[i];
             ps_.z[i] = z0_[i] + hdt * vz0_[i];
@@ -867,15 +872,7 @@ void Solver::step() {
         const Real eps = -drho_[i] / ps_.rho[i] * fdt;
         ps_.rho[i] = rho0_[i] * (Real(2) - eps) / (Real(2) + eps);
         if (kind[i] == Kind::Fluid) {
-            if (i < held_.size() && held_[i]) {
-                ps_.vx[i] = vx0_[i];
-                ps_.vy[i] = vy0_[i];
-                ps_.vz[i] = vz0_[i];
-            } else {
-                ps_.vx[i] = vx0_[i] + fdt * ax_[i];
-                ps_.vy[i] = vy0_[i] + fdt * ay_[i];
-                ps_.vz[i] = vz0_[i] + fdt * az_[i];
-            }
+            kick(i, fdt);
             ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
             ps_.y[i] = y0_[i] + hdt * (ps_.vy[i] + vy0_[i]);
             ps_.z[i] = z0_[i] + hdt * (ps_.vz[i] + vz0_[i]);

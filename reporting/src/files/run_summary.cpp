@@ -9,6 +9,12 @@
 
 namespace debrisflow {
 
+// the releases and inflows of summary.json: keys = member names
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SurgeSummary, name, start_s, particles, requested_volume_m3, volume_m3, started)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(InflowSummary, name, hydrograph_volume_m3, due_volume_m3, injected_volume_m3,
+                                   peak_discharge_m3s, velocity_ms, slabs, particles)
+
+
 using nlohmann::json;
 
 namespace {
@@ -253,30 +259,8 @@ void to_json(json& j, const RunSummary& s) {
     j["peak_rss_bytes"] = s.peak_rss_bytes;
     j["bodies"] = s.bodies;
     if (s.release_volume_m3) j["release_volume_m3"] = *s.release_volume_m3;
-    if (!s.surges.empty()) {
-        json a = json::array();
-        for (const SurgeSummary& g : s.surges)
-            a.push_back({{"name", g.name},
-                         {"start_s", g.start_s},
-                         {"particles", g.particles},
-                         {"requested_volume_m3", g.requested_volume_m3},
-                         {"volume_m3", g.volume_m3},
-                         {"started", g.started}});
-        j["surges"] = a;
-    }
-    if (!s.inflows.empty()) {
-        json a = json::array();
-        for (const InflowSummary& g : s.inflows)
-            a.push_back({{"name", g.name},
-                         {"hydrograph_volume_m3", g.hydrograph_volume_m3},
-                         {"due_volume_m3", g.due_volume_m3},
-                         {"injected_volume_m3", g.injected_volume_m3},
-                         {"peak_discharge_m3s", g.peak_discharge_m3s},
-                         {"velocity_ms", g.velocity_ms},
-                         {"slabs", g.slabs},
-                         {"particles", g.particles}});
-        j["inflows"] = a;
-    }
+    if (!s.surges.empty()) j["surges"] = s.surges;
+    if (!s.inflows.empty()) j["inflows"] = s.inflows;
     if (s.injected_mass_kg) j["injected_mass_kg"] = *s.injected_mass_kg;
     if (s.outflow_mass_kg) j["outflow_mass_kg"] = *s.outflow_mass_kg;
     if (s.terrain) j["terrain"] = terrain_json(*s.terrain);
@@ -345,30 +329,8 @@ void from_json(const json& j, RunSummary& s) {
     get(j, "peak_rss_bytes", s.peak_rss_bytes);
     get(j, "bodies", s.bodies);
     get_opt(j, "release_volume_m3", s.release_volume_m3);
-    if (j.contains("surges"))
-        for (const auto& e : j["surges"]) {
-            SurgeSummary g;
-            get(e, "name", g.name);
-            get(e, "start_s", g.start_s);
-            get(e, "particles", g.particles);
-            get(e, "requested_volume_m3", g.requested_volume_m3);
-            get(e, "volume_m3", g.volume_m3);
-            get(e, "started", g.started);
-            s.surges.push_back(g);
-        }
-    if (j.contains("inflows"))
-        for (const auto& e : j["inflows"]) {
-            InflowSummary g;
-            get(e, "name", g.name);
-            get(e, "hydrograph_volume_m3", g.hydrograph_volume_m3);
-            get(e, "due_volume_m3", g.due_volume_m3);
-            get(e, "injected_volume_m3", g.injected_volume_m3);
-            get(e, "peak_discharge_m3s", g.peak_discharge_m3s);
-            get(e, "velocity_ms", g.velocity_ms);
-            get(e, "slabs", g.slabs);
-            get(e, "particles", g.particles);
-            s.inflows.push_back(g);
-        }
+    if (j.contains("surges")) s.surges = j["surges"].get<std::vector<SurgeSummary>>();
+    if (j.contains("inflows")) s.inflows = j["inflows"].get<std::vector<InflowSummary>>();
     get_opt(j, "injected_mass_kg", s.injected_mass_kg);
     get_opt(j, "outflow_mass_kg", s.outflow_mass_kg);
     if (j.contains("terrain") && j["terrain"].is_object()) s.terrain = terrain_of(j["terrain"]);

@@ -462,10 +462,7 @@ void RunMonitors::after_step(const Solver& s) {
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.kind[i] != Kind::Fluid || ps.id[i] < id_base_) continue;
         const std::uint32_t id = ps.id[i] - id_base_;
-        if (id >= prev_.size()) {  // fluid added during the run (a surge): no previous position yet
-            prev_.resize(static_cast<std::size_t>(id) + 1, {0, 0, 0});
-            seen_.resize(static_cast<std::size_t>(id) + 1, 0);
-        }
+        if (id >= prev_.size()) continue;  // (fluid added during the run comes through added())
         std::array<Real, 3> cur{ps.x[i], ps.y[i], ps.z[i]};
         if (seen_[id]) {
             std::array<double, 3> a{prev_[id][0], prev_[id][1], prev_[id][2]};
@@ -561,7 +558,10 @@ void RunMonitors::record_structures(const Solver& s, double dt) {
         // along the normal (the boundary holds a moving flow up to about 1.5 dp off, more than
         // at rest) and within 0.75 dp across it (so the face is wetted up to the flow height,
         // not a support above it); without a normal, fluid within 1.25 dp in any direction
-        const PointCloud wet_cloud(ps, fluid, 1.25 * dp, 2.0 * h);
+        const bool any_without_normal = std::any_of(bodies_.begin(), bodies_.end(), [](const Body& b) {
+            return std::abs(b.normal[0]) + std::abs(b.normal[1]) + std::abs(b.normal[2]) == 0;
+        });
+        const PointCloud wet_cloud(ps, any_without_normal ? fluid : std::vector<std::size_t>{}, 1.25 * dp, 2.0 * h);
         const PointCloud front_cloud(ps, fluid, 2.0 * h, 2.0 * h);
         auto wetted = [&](const std::array<Real, 3>& q, const std::array<double, 3>& n) {
             bool hit = false;

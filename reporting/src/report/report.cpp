@@ -417,9 +417,10 @@ std::string write_run_report(const std::string& run_dir) {
                   << num(p.peak_pressure_Pa / 1e3) << "</td><td>" << num(p.time_of_peak_s) << "</td><td></td></tr>";
         }
         h << "</table>\n";
-        bool sensors = false;
-        for (const auto& s : j.structures)
-            for (const auto& p : s.pressure_points) sensors = sensors || p.area_m2.has_value();
+        const bool sensors = std::any_of(j.structures.begin(), j.structures.end(), [](const StructureSummary& s) {
+            return std::any_of(s.pressure_points.begin(), s.pressure_points.end(),
+                               [](const PressurePointSummary& p) { return p.area_m2.has_value(); });
+        });
         if (sensors) {
             h << "<h2>Pressure sensors</h2><p>The mean pressure over the face particles within a disc of the sensor's "
                  "area (the area they cover is given: a sensor smaller than one particle's face reads one particle); "

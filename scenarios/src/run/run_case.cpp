@@ -243,16 +243,16 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     // holds exactly those with start <= t)
     const std::size_t n_surges = c.terrain ? c.terrain->surges.size() : 0;
     std::vector<char> surge_started(n_surges, 0);
-    if (resuming) {
-        double injected = 0;
+    // every added particle weighs rho0 dp^3 (in Real, as built): a count times it is the sum the
+    // uninterrupted run made, exactly (24-bit masses, counts far below 2^29)
+    const double particle_mass = static_cast<Real>(c.solver.rho0 * c.solver.dp * c.solver.dp * c.solver.dp);
+    std::size_t added_before = 0;  // on resume: particles the surges and inflows had added
+    if (resuming)
         for (std::size_t k = 0; k < n_surges; ++k)
             if (c.terrain->surges[k].start_s <= solver.time() + 1e-12) {
                 surge_started[k] = 1;
-                injected += build_surge_particles(c, k).total_mass();
+                added_before += c.terrain->surges[k].plan.particles;
             }
-        solver.set_injected_mass(injected);
-        res.mass_start -= injected;  // the mass at t = 0
-    }
     auto start_surges = [&]() {
         for (std::size_t k = 0; k < n_surges; ++k) {
             const Surge& sg = c.terrain->surges[k];
@@ -285,13 +285,12 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (resuming) {
         if (start.inflows.size() != 2 * n_inflows)
             throw std::runtime_error(checkpoint_path + ": the checkpoint's inflows do not fit this case: run without --resume");
-        double injected = 0;
         for (std::size_t i = 0; i < n_inflows; ++i) {
             inflow_state[i] = {static_cast<std::size_t>(start.inflows[2 * i]), static_cast<std::size_t>(start.inflows[2 * i + 1])};
-            injected += static_cast<double>(inflow_state[i].particles) * build_inflow_slab(c, i, 0, 1).total_mass();
+            added_before += inflow_state[i].particles;
         }
-        solver.set_injected_mass(solver.injected_mass() + injected);
-        res.mass_start -= injected;  // the mass at t = 0
+        solver.set_injected_mass(static_cast<double>(added_before) * particle_mass);
+        res.mass_start -= solver.injected_mass();  // the mass at t = 0
     }
     {  // each inlet's band holds its slabs as a piston until they cross the inlet line
         std::vector<Solver::InletHold> holds;
