@@ -10,6 +10,7 @@ add_library(debrisflow_scenarios
   src/case/monitor_spec_toml.cpp
   src/case/terrain_scene.cpp
   src/run/checkpoint.cpp
+  src/run/fluid_sources.cpp
   src/run/folder_lock.cpp
   src/run/run_case.cpp
   src/run/run_watch.cpp

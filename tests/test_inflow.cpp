@@ -1,10 +1,11 @@
-// Inflow hydrographs ([[inflow]], docs/case-file.md "Inflow hydrographs"): a trapezoidal
-// hydrograph of water into a uniform channel (a plane at 15 degrees with a trapezoidal channel
-// cut in it, written as an ASCII grid here). The volume that enters is the hydrograph's integral
-// to within one particle, and the volume through a section downstream is the same (mass is
-// conserved and the channel stores little). Not checked, because it does not hold yet: the
-// section's peak discharge. At dp = 0.25 m the stream is 1-2 particles deep and runs in pulses
-// (docs/verification.md "Inflow hydrographs").
+// Inflow hydrographs ([[inflow]], docs/case-file.md "Inflow hydrographs"): trapezoidal
+// hydrographs into uniform channels (a plane with a trapezoidal channel cut in it, written as
+// an ASCII grid here). The volume that enters is the hydrograph's integral to within one
+// particle, and the volume through a section downstream is the same (mass is conserved and the
+// channel stores little). The section's peak discharge is checked where the stream is resolved
+// (4-7 particles deep at the inlet, dp = 0.1 m), filtered over 1 s; on the coarse channel
+// (dp = 0.25 m) the stream is 1-2 particles deep and runs in pulses (docs/verification.md
+// "Inflow hydrographs").
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -29,11 +30,23 @@ namespace {
 
 constexpr double kX0 = 500000.0, kY0 = 4000000.0;
 
-// The channel: 32 m along +x falling at 15 degrees, 8 m across; bed 2 m wide at y = 4 m, banks
-// rising at 45 degrees. An inlet across it at x = 3 m, a section at x = 18 m.
-std::string write_channel(const std::string& dir, const std::string& hydrograph) {
-    const double cell = 0.25, L = 32.0, W = 8.0;
-    const int nx = static_cast<int>(L / cell) + 1, ny = static_cast<int>(W / cell) + 1;
+// A uniform channel along +x: a plane falling at `slope_deg`, a flat bed `bed` wide along its
+// middle, banks rising at 45 degrees; an inlet across it at inlet_x, a section at section_x, a
+// small release near the lower end (a terrain case needs one).
+struct Channel {
+    double dp, length, width, bed, slope_deg, inlet_x, section_x;
+    double release_x, release_depth;  // release: 1 m x 1 m from release_x, centred across
+    double depth;                     // the inflow's depth at its peak
+    double margin;                    // the inlet and the section end this far from the sides
+    double mu, u_max, end_time, headroom;
+};
+// The first channel: 32 m long at 15 degrees, bed 2 m wide, water at dp = 0.25 m (the stream
+// 1-2 particles deep).
+const Channel kCoarse{0.25, 32.0, 8.0, 2.0, 15.0, 3.0, 18.0, 28.0, 0.25, 0.5, 1.0, 0.01, 6.0, 16.0, 5.0};
+
+std::string write_channel(const std::string& dir, const std::string& hydrograph, const Channel& ch = kCoarse) {
+    const double cell = ch.dp, yc = 0.5 * ch.width;
+    const int nx = static_cast<int>(std::lround(ch.length / cell)) + 1, ny = static_cast<int>(std::lround(ch.width / cell)) + 1;
     {
         std::ofstream o(dir + "/channel.asc");
         o.precision(10);
@@ -42,24 +55,28 @@ std::string write_channel(const std::string& dir, const std::string& hydrograph)
         for (int j = ny - 1; j >= 0; --j) {  // rows from the north
             const double y = j * cell;
             for (int i = 0; i < nx; ++i)
-                o << 100.0 - i * cell * std::tan(15.0 * 3.14159265358979323846 / 180.0) + std::max(0.0, std::abs(y - 4.0) - 1.0)
+                o << 100.0 - i * cell * std::tan(ch.slope_deg * 3.14159265358979323846 / 180.0) +
+                         std::max(0.0, std::abs(y - yc) - 0.5 * ch.bed)
                   << ' ';
             o << '\n';
         }
     }
+    const double e = std::min(2 * ch.dp, 0.5 * ch.margin), rx = ch.release_x, m = ch.margin;
     std::ostringstream c;
     c.precision(10);
-    c << "[case]\nname = \"channel\"\n[terrain]\ndem = \"channel.asc\"\ncrs = \"EPSG:32633\"\naoi = [" << kX0 + 0.5 << ", "
-      << kY0 + 0.5 << ", " << kX0 + L - 0.5 << ", " << kY0 + W - 0.5 << "]\nheadroom = 5.0\n"
-      << "[release]\npolygon = [[" << kX0 + 28 << ", " << kY0 + 3.5 << "], [" << kX0 + 29 << ", " << kY0 + 3.5 << "], ["
-      << kX0 + 29 << ", " << kY0 + 4.5 << "], [" << kX0 + 28 << ", " << kY0 + 4.5 << "]]\ndepth = 0.25\n"
-      << "[[inflow]]\nname = \"torrent\"\nline = [[" << kX0 + 3 << ", " << kY0 + 1 << "], [" << kX0 + 3 << ", " << kY0 + 7
-      << "]]\ndepth = 0.5\n" << hydrograph << "\n"
-      << "[[section]]\nname = \"X\"\nline = [[" << kX0 + 18 << ", " << kY0 + 1 << "], [" << kX0 + 18 << ", " << kY0 + 7 << "]]\n"
+    c << "[case]\nname = \"channel\"\n[terrain]\ndem = \"channel.asc\"\ncrs = \"EPSG:32633\"\naoi = [" << kX0 + e << ", "
+      << kY0 + e << ", " << kX0 + ch.length - e << ", " << kY0 + ch.width - e << "]\nheadroom = " << ch.headroom << "\n"
+      << "[release]\npolygon = [[" << kX0 + rx << ", " << kY0 + yc - 0.5 << "], [" << kX0 + rx + 1 << ", " << kY0 + yc - 0.5
+      << "], [" << kX0 + rx + 1 << ", " << kY0 + yc + 0.5 << "], [" << kX0 + rx << ", " << kY0 + yc + 0.5 << "]]\ndepth = "
+      << ch.release_depth << "\n"
+      << "[[inflow]]\nname = \"torrent\"\nline = [[" << kX0 + ch.inlet_x << ", " << kY0 + m << "], [" << kX0 + ch.inlet_x
+      << ", " << kY0 + ch.width - m << "]]\ndepth = " << ch.depth << "\n" << hydrograph << "\n"
+      << "[[section]]\nname = \"X\"\nline = [[" << kX0 + ch.section_x << ", " << kY0 + m << "], [" << kX0 + ch.section_x
+      << ", " << kY0 + ch.width - m << "]]\n"
       << "[monitors]\ninterval = 0.1\n"
-      << "[material]\nrho0 = 1000.0\nrheology = \"newtonian\"\nmu = 0.01\n"
-      << "[sound]\nu_max = 6.0\n[numerics]\ndp = 0.25\n"
-      << "[output]\nend_time = 16.0\ninterval = 4.0\nsnapshots = false\n";
+      << "[material]\nrho0 = 1000.0\nrheology = \"newtonian\"\nmu = " << ch.mu << "\n"
+      << "[sound]\nu_max = " << ch.u_max << "\n[numerics]\ndp = " << ch.dp << "\n"
+      << "[output]\nend_time = " << ch.end_time << "\ninterval = 4.0\nsnapshots = false\n";
     std::ofstream(dir + "/channel.toml") << c.str();
     return dir + "/channel.toml";
 }
@@ -100,6 +117,48 @@ TEST(Inflow, ATrapezoidalHydrographEntersAndPassesASectionDownstream) {
                 100 * (x.volume_m3 / volume - 1), x.arrival_time_s.value_or(-1));
     EXPECT_NEAR(x.volume_m3, volume, 0.10 * volume);
     EXPECT_GT(*x.arrival_time_s, 15.0 / 10.0);  // after the travel time (the stream is slower than 10 m/s)
+    fs::remove_all(dir);
+}
+
+TEST(Inflow, AResolvedStreamCarriesTheHydrographsPeakToASectionDownstream) {
+    // A viscous stream (Newtonian, 20 Pa s) 4-7 particles deep at the inlet: a channel 12 m
+    // long at 10 degrees, bed 1 m wide, dp = 0.1 m; 0 -> 0.8 m3/s in 2 s, held 4 s, back to 0
+    // by 8 s (4.8 m3), 0.4 m deep at the inlet (1.43 m/s). The section 5.5 m downstream
+    // sees the hydrograph's plateau after the travel time: its discharge filtered over the
+    // load-cell-like window of 1 s (docs/model.md §11), within 10% of the peak, and the volume
+    // within 10% (the tolerances); Cs = 50 m/s keeps the Mach number below 0.15.
+    const Channel ch{0.1, 12.0, 3.2, 1.0, 10.0, 1.5, 7.0, 10.6, 0.1, 0.4, 0.2, 20.0, 5.0, 14.0, 2.0};
+    const double peak = 0.8, volume = 4.8;
+    const fs::path dir = fs::temp_directory_path() / ("debrisflow_inflow_resolved_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const CaseDefinition c = load_case(write_channel(dir.string(), "hydrograph = [[0.0, 0.0], [2.0, 0.8], [6.0, 0.8], [8.0, 0.0]]", ch));
+    const std::string out = (dir / "out").string();
+    const RunResult r = run_case(c, test::quiet(out));
+    ASSERT_TRUE(r.ok) << r.error;
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    ASSERT_EQ(j.inflows.size(), 1u);
+    const InflowSummary& g = j.inflows[0];
+    EXPECT_NEAR(g.injected_volume_m3, volume, 0.02 * volume);
+    ASSERT_EQ(j.sections.size(), 1u);
+    const SectionSummary& x = j.sections[0];
+    ASSERT_TRUE(x.filtered_peak_discharge_m3s && x.time_of_filtered_peak_s && x.arrival_time_s);
+    std::printf("inflow (resolved): %.3f m3 entered (%+.2f%%); at the section 5.5 m downstream Qm filtered over %.1f s %.3f "
+                "m3/s (hydrograph %.1f, %+.1f%%) at %.2f s, raw %.3f m3/s, volume %.3f m3 (%+.1f%%), arrival %.2f s, "
+                "deepest %.2f m; max Mach %.3f, max |rho/rho0 - 1| %.3f\n",
+                g.injected_volume_m3, 100 * (g.injected_volume_m3 / volume - 1), *x.discharge_window_s,
+                *x.filtered_peak_discharge_m3s, peak, 100 * (*x.filtered_peak_discharge_m3s / peak - 1),
+                *x.time_of_filtered_peak_s, x.peak_discharge_m3s, x.volume_m3, 100 * (x.volume_m3 / volume - 1),
+                *x.arrival_time_s, x.max_flow_depth_m, j.max_mach, j.max_density_deviation);
+    EXPECT_NEAR(*x.filtered_peak_discharge_m3s, peak, 0.10 * peak);
+    EXPECT_NEAR(x.volume_m3, volume, 0.10 * volume);
+    // after the travel time: the plateau (2-6 s at the inlet) reaches the section no sooner
+    // than the stream's speed allows (5.5 m at most at 10 m/s) and before the inflow ends
+    EXPECT_GT(*x.time_of_filtered_peak_s, 2.0 + 5.5 / 10.0);
+    EXPECT_LT(*x.time_of_filtered_peak_s, 8.0 + 5.5 / 1.0);
+    EXPECT_GT(*x.arrival_time_s, 5.5 / 10.0);
+    ASSERT_TRUE(j.mass_error);
+    EXPECT_LT(std::abs(*j.mass_error), 1e-6);
     fs::remove_all(dir);
 }
 

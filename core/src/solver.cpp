@@ -833,6 +833,17 @@ void Solver::step() {
             << " s fell below dt_min = " << cfg_.numerics.dt_min << " s";
         throw SimulationError(msg.str(), steps_ + 1, time_, UINT32_MAX);
     }
+    // An inlet's piston lets go when it rams slower fluid ahead: when what pushes it back
+    // decelerates it by more than g along the stream (it then keeps its acceleration, and its
+    // velocity no longer being the stream's, it stays free)
+    for (const InletHold& h : holds_) {
+        const double g = std::sqrt(cfg_.gravity[0] * cfg_.gravity[0] + cfg_.gravity[1] * cfg_.gravity[1] + cfg_.gravity[2] * cfg_.gravity[2]);
+        parallel_for(held_.size(), [&](std::size_t i) {
+            if (held_[i] && ps_.id[i] >= h.id_begin && ps_.id[i] < h.id_end &&
+                h.normal[0] * ax_[i] + h.normal[1] * ay_[i] + h.normal[2] * az_[i] < -g)
+                held_[i] = 0;
+        });
+    }
     const Real hdt = static_cast<Real>(0.5 * dt_);
     // a fluid particle's velocity from the start of the step over `span`; an inlet's piston
     // (held) keeps its velocity

@@ -77,6 +77,7 @@ void write_results_geopackage(const std::string& path, const RunMonitors& monito
         const bool found = s != sum.sections.end();
         const auto v = [&](double SectionSummary::*field) { return found ? std::optional<double>((*s).*field) : std::nullopt; };
         f.numbers = {{"Qm_m3s", v(&SectionSummary::peak_discharge_m3s)},
+                     {"Qm_filtered_m3s", found ? s->filtered_peak_discharge_m3s : std::nullopt},
                      {"t0_s", found ? s->arrival_time_s : std::nullopt},
                      {"time_of_peak_s", v(&SectionSummary::time_of_peak_s)},
                      {"volume_m3", v(&SectionSummary::volume_m3)},

@@ -54,7 +54,10 @@ json section_json(const SectionSummary& s) {
             {"threshold_m3s", s.threshold_m3s},
             {"max_flow_depth_m", s.max_flow_depth_m},
             {"max_velocity_ms", s.max_velocity_ms},
-            {"arrival_time_s", opt(s.arrival_time_s)}};
+            {"arrival_time_s", opt(s.arrival_time_s)},
+            {"filtered_peak_discharge_m3s", opt(s.filtered_peak_discharge_m3s)},
+            {"time_of_filtered_peak_s", opt(s.time_of_filtered_peak_s)},
+            {"discharge_window_s", opt(s.discharge_window_s)}};
 }
 SectionSummary section_of(const json& j) {
     SectionSummary s;
@@ -66,6 +69,9 @@ SectionSummary section_of(const json& j) {
     get(j, "max_flow_depth_m", s.max_flow_depth_m);
     get(j, "max_velocity_ms", s.max_velocity_ms);
     get_opt(j, "arrival_time_s", s.arrival_time_s);
+    get_opt(j, "filtered_peak_discharge_m3s", s.filtered_peak_discharge_m3s);
+    get_opt(j, "time_of_filtered_peak_s", s.time_of_filtered_peak_s);
+    get_opt(j, "discharge_window_s", s.discharge_window_s);
     return s;
 }
 

@@ -780,6 +780,12 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         e.volume_m3 = sections_[k].total_volume;
         e.threshold_m3s = h.threshold_m3s;
         if (h.arrival_s >= 0) e.arrival_time_s = h.arrival_s;
+        if (case_.spec.discharge_window_s > 0 && !q.empty()) {
+            const SeriesPeak f = filtered_peak(times, q, case_.spec.discharge_window_s);
+            e.filtered_peak_discharge_m3s = std::max(0.0, f.value);
+            e.time_of_filtered_peak_s = f.time_s;
+            e.discharge_window_s = case_.spec.discharge_window_s;
+        }
         for (double v : series_[0].column(e.name + "_flow_depth_m")) e.max_flow_depth_m = std::max(e.max_flow_depth_m, v);
         for (double v : series_[0].column(e.name + "_velocity_ms")) e.max_velocity_ms = std::max(e.max_velocity_ms, v);
         out.sections.push_back(e);

@@ -387,11 +387,12 @@ std::string write_run_report(const std::string& run_dir) {
     h << "</table>\n";
     if (!j.sections.empty()) {
         h << "<h2>Cross sections</h2><table><tr><th>section</th><th>peak discharge Qm [m3/s]</th><th>time of peak [s]</th>"
-             "<th>arrival t0 [s]</th><th>volume passed [m3]</th><th>largest flow depth [m]</th>"
+             "<th>Qm filtered [m3/s] (window [s])</th><th>arrival t0 [s]</th><th>volume passed [m3]</th><th>largest flow depth [m]</th>"
              "<th>largest mean velocity [m/s]</th><th>particles through the depth</th></tr>";
         for (const auto& s : j.sections)
             h << "<tr><td>" << html_escape(s.name) << "</td><td>" << num(s.peak_discharge_m3s) << "</td><td>"
-              << num(s.time_of_peak_s) << "</td><td>" << num(s.arrival_time_s) << "</td><td>" << num(s.volume_m3)
+              << num(s.time_of_peak_s) << "</td><td>" << num(s.filtered_peak_discharge_m3s) << " ("
+              << num(s.discharge_window_s) << ")</td><td>" << num(s.arrival_time_s) << "</td><td>" << num(s.volume_m3)
               << "</td><td>" << num(s.max_flow_depth_m) << "</td><td>" << num(s.max_velocity_ms) << "</td><td>"
               << num(j.dp_m > 0 ? s.max_flow_depth_m / j.dp_m : 0.0) << "</td></tr>";
         h << "</table>\n";

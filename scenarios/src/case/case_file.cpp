@@ -1,5 +1,6 @@
 #include "debrisflow/scenarios/case_file.hpp"
 
+#include "debrisflow/core/equation_of_state_tait.hpp"
 #include "debrisflow/core/hydrostatic_start.hpp"
 #include "debrisflow/scenarios/memory_limit.hpp"
 
@@ -416,16 +417,32 @@ std::pair<std::uint32_t, std::uint32_t> inflow_ids(const CaseDefinition& c, std:
     return {static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(end)};
 }
 
-ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_t first, std::size_t count) {
+std::array<double, 3> inflow_place(const CaseDefinition& c, std::size_t i, std::size_t place) {
+    const ColumnGrid& cols = c.terrain->columns;
+    const auto [k, l] = c.terrain->inflows.at(i).slots.at(place);
+    const int a = static_cast<int>(k % static_cast<std::size_t>(cols.ni)), b = static_cast<int>(k / static_cast<std::size_t>(cols.ni));
+    return {cols.map_x(a) - cols.frame.ox, cols.map_y(b) - cols.frame.oy, cols.ground[k] - cols.frame.oz + l * cols.dp};
+}
+
+ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_t first, const std::vector<std::size_t>& places) {
     const TerrainScene& ts = *c.terrain;
     const Inflow& in = ts.inflows.at(i);
     const ColumnGrid& cols = ts.columns;
-    const double dp = cols.dp;
-    ReleasePlan plan;  // the lowest `count` places, as counts per column (a column's layers come in order)
-    plan.count.assign(cols.ground.size(), 0);
-    for (std::size_t k = 0; k < std::min(count, in.slots.size()); ++k) ++plan.count[in.slots[k].first];
+    const double dp = cols.dp, rho0 = c.solver.rho0, g = -c.solver.gravity[2];
+    const tait::Params eos{rho0, c.solver.sound_speed};
+    // hydrostatic below the slab's top in each column (ground + (top layer + 1/2) dp)
+    std::map<std::size_t, std::uint32_t> top;
+    for (std::size_t p : places) {
+        const auto [k, l] = in.slots.at(p);
+        top[k] = std::max(top[k], l);
+    }
     ParticleSet ps;
-    add_release_particles(ps, cols, plan, c.solver.rho0, -c.solver.gravity[2], c.solver.sound_speed);
+    const double m = rho0 * dp * dp * dp;
+    for (std::size_t p : places) {
+        const auto [k, l] = in.slots[p];
+        const auto x = inflow_place(c, i, p);
+        ps.add(x[0], x[1], x[2], m, tait::density(rho0 * g * (top[k] - l + 0.5) * dp, eos), Kind::Fluid, 0);
+    }
     // downstream at the stream's velocity, following the ground along the flow
     const double u = in.velocity_ms, nx = in.downstream[0], ny = in.downstream[1];
     const std::size_t id0 = inflow_ids(c, i).first + first;

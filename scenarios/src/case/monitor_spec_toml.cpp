@@ -71,6 +71,7 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         check_inside(mon, "flow_path", m.flow_path, ext);
     }
     m.front_quantile = mon.number_or("front_quantile", 0.99, 0.5, 1.0, "");
+    m.discharge_window_s = mon.number_or("discharge_window", 1.0, 0.0, 1e6, "s");
     if (mon.has("protected_zone") && mon.has("protected_zone_file"))
         mon.fail("protected_zone", "either protected_zone or protected_zone_file, not both");
     m.protected_zone_name = mon.string_or("protected_zone_name", "protected zone", {});

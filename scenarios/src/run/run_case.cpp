@@ -18,6 +18,7 @@
 
 #include "debrisflow/core/parallel.hpp"
 #include "debrisflow/scenarios/checkpoint.hpp"
+#include "debrisflow/scenarios/fluid_sources.hpp"
 #include "debrisflow/scenarios/run_watch.hpp"
 #include "debrisflow/reporting/monitors.hpp"
 #include "debrisflow/reporting/run_files.hpp"
@@ -214,129 +215,20 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     }
 
     RunWatch watch(c.output.rest, c.solver.sound_speed);
-    // how many particles of `slab` lie within dp/2 of the fluid there
-    auto overlaps = [&](const ParticleSet& slab) {
-        const ParticleSet& ps = solver.particles();
-        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-        for (std::size_t p = 0; p < slab.size(); ++p) {
-            const double v[3] = {slab.x[p], slab.y[p], slab.z[p]};
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = std::min(lo[a], v[a]);
-                hi[a] = std::max(hi[a], v[a]);
-            }
-        }
-        const double r = 0.5 * c.solver.dp, r2 = r * r;
-        std::vector<char> hit(slab.size(), 0);
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps.kind[i] != Kind::Fluid) continue;
-            if (ps.x[i] < lo[0] - r || ps.x[i] > hi[0] + r || ps.y[i] < lo[1] - r || ps.y[i] > hi[1] + r ||
-                ps.z[i] < lo[2] - r || ps.z[i] > hi[2] + r)
-                continue;
-            for (std::size_t p = 0; p < slab.size(); ++p) {
-                const double dx = ps.x[i] - slab.x[p], dy = ps.y[i] - slab.y[p], dz = ps.z[i] - slab.z[p];
-                if (dx * dx + dy * dy + dz * dz < r2) hit[p] = 1;
-            }
-        }
-        return static_cast<std::size_t>(std::count(hit.begin(), hit.end(), 1));
-    };
-    // further surges start after the step that reaches their start time (so a checkpoint at t
-    // holds exactly those with start <= t)
-    const std::size_t n_surges = c.terrain ? c.terrain->surges.size() : 0;
-    std::vector<char> surge_started(n_surges, 0);
-    // every added particle weighs rho0 dp^3 (in Real, as built): a count times it is the sum the
-    // uninterrupted run made, exactly (24-bit masses, counts far below 2^29)
-    const double particle_mass = static_cast<Real>(c.solver.rho0 * c.solver.dp * c.solver.dp * c.solver.dp);
-    std::size_t added_before = 0;  // on resume: particles the surges and inflows had added
-    if (resuming)
-        for (std::size_t k = 0; k < n_surges; ++k)
-            if (c.terrain->surges[k].start_s <= solver.time() + 1e-12) {
-                surge_started[k] = 1;
-                added_before += c.terrain->surges[k].plan.particles;
-            }
-    auto start_surges = [&]() {
-        for (std::size_t k = 0; k < n_surges; ++k) {
-            const Surge& sg = c.terrain->surges[k];
-            if (surge_started[k] || solver.time() < sg.start_s - 1e-12) continue;
-            const ParticleSet fluid = build_surge_particles(c, k);
-            if (const std::size_t n = overlaps(fluid); n > 0) {
-                std::ostringstream w;
-                w << "surge '" << sg.name << "': " << n << " of its " << fluid.size() << " particles started within dp/2 of debris "
-                  << "already there (at t = " << solver.time() << " s): place surges where the flow has left";
-                run_warnings.push_back(w.str());
-                if (opt.progress) std::cerr << "warning: " << w.str() << "\n";
-            }
-            solver.add_fluid(fluid);
-            monitors.added(fluid);
-            watch.restart();
-            surge_started[k] = 1;
-            if (opt.progress)
-                std::cerr << "  t = " << solver.time() << " s: surge '" << sg.name << "' starts (" << sg.plan.particles
-                          << " particles, " << sg.plan.realised_volume_m3 << " m3)\n";
-        }
-    };
-    // inflows: a slab every dp / u with the volume the hydrograph delivered since the last (to one
-    // particle), if the band is free of fluid (else the volume waits for the next slab)
-    const std::size_t n_inflows = c.terrain ? c.terrain->inflows.size() : 0;
-    struct InflowState {
-        std::size_t slabs = 0, particles = 0;
-    };
-    std::vector<InflowState> inflow_state(n_inflows);
-    const double particle_volume = c.solver.dp * c.solver.dp * c.solver.dp;
+    FluidSources sources(c);  // further surges and inflow hydrographs
     if (resuming) {
-        if (start.inflows.size() != 2 * n_inflows)
-            throw std::runtime_error(checkpoint_path + ": the checkpoint's inflows do not fit this case: run without --resume");
-        for (std::size_t i = 0; i < n_inflows; ++i) {
-            inflow_state[i] = {static_cast<std::size_t>(start.inflows[2 * i]), static_cast<std::size_t>(start.inflows[2 * i + 1])};
-            added_before += inflow_state[i].particles;
-        }
-        solver.set_injected_mass(static_cast<double>(added_before) * particle_mass);
+        sources.resume(solver.time(), start.inflows, checkpoint_path);
+        // every added particle weighs rho0 dp^3 (in Real, as built): a count times it is the
+        // sum the uninterrupted run made, exactly (24-bit masses, counts far below 2^29)
+        const double particle_mass = static_cast<Real>(c.solver.rho0 * c.solver.dp * c.solver.dp * c.solver.dp);
+        solver.set_injected_mass(static_cast<double>(sources.added_particles()) * particle_mass);
         res.mass_start -= solver.injected_mass();  // the mass at t = 0
     }
-    {  // each inlet's band holds its slabs as a piston until they cross the inlet line
-        std::vector<Solver::InletHold> holds;
-        for (std::size_t i = 0; i < n_inflows; ++i) {
-            const Inflow& in = c.terrain->inflows[i];
-            const LocalFrame& f = c.terrain->columns.frame;
-            const auto [lo, hi] = inflow_ids(c, i);
-            const double nx = in.downstream[0], ny = in.downstream[1];
-            holds.push_back({lo, hi, {nx, ny, 0.0}, nx * (in.line.front().x - f.ox) + ny * (in.line.front().y - f.oy), in.velocity_ms});
-        }
-        solver.set_inlet_holds(holds);
-    }
-    auto feed_inflows = [&]() {
-        for (std::size_t i = 0; i < n_inflows; ++i) {
-            const Inflow& in = c.terrain->inflows[i];
-            InflowState& st = inflow_state[i];
-            const double interval = in.slab_interval_s(c.solver.dp), t0 = in.hydrograph.front()[0];
-            if (solver.time() < t0 + static_cast<double>(st.slabs + 1) * interval - 1e-12) continue;
-            ++st.slabs;  // this slab's time has come (at most one a step)
-            const double due = std::floor(in.volume_until(solver.time()) / particle_volume + 0.5);
-            const std::size_t target = std::min(in.max_particles, static_cast<std::size_t>(std::max(0.0, due)));
-            if (target <= st.particles) continue;
-            // at least the places of the band's two lowest layers (a film one particle thick is
-            // not resolved and sticks to the inlet), except for the hydrograph's last particles
-            const std::size_t least = std::min(in.min_slab, in.max_particles - 1 - std::min(st.particles, in.max_particles - 1));
-            if (target - st.particles < least) continue;
-            const std::size_t count = std::min(target - st.particles, in.slots.size());
-            ParticleSet slab = build_inflow_slab(c, i, st.particles, count);
-            if (overlaps(slab) > 0) continue;  // the volume waits for the next slab
-            solver.add_fluid(slab);
-            monitors.added(slab);
-            watch.restart();
-            st.particles += slab.size();
-        }
-    };
-    // fluid still to come before the end time: a run does not end at rest before it
-    auto surges_pending = [&]() {
-        const double end_t = c.output.end_time;
-        for (std::size_t k = 0; k < n_surges; ++k)
-            if (!surge_started[k] && c.terrain->surges[k].start_s < end_t) return true;
-        for (std::size_t i = 0; i < n_inflows; ++i) {
-            const Inflow& in = c.terrain->inflows[i];
-            const double due = std::floor(in.volume_until(end_t) / particle_volume + 0.5);
-            if (static_cast<double>(inflow_state[i].particles) + 1 < std::min(due, static_cast<double>(in.max_particles))) return true;
-        }
-        return false;
+    solver.set_inlet_holds(sources.inlet_holds());
+    const FluidSources::Add add_fluid = [&](const ParticleSet& fluid) {
+        solver.add_fluid(fluid);
+        monitors.added(fluid);
+        watch.restart();
     };
 
     if (resuming) {
@@ -389,11 +281,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.initial_fluid = res.fluid_particles;
         k.monitors = monitors.save();
         k.watch = watch.save();
-        k.inflows.clear();
-        for (const InflowState& st : inflow_state) {
-            k.inflows.push_back(static_cast<double>(st.slabs));
-            k.inflows.push_back(static_cast<double>(st.particles));
-        }
+        k.inflows = sources.save();
         k.physics = physics_fingerprint(c.solver);
         series.publish();  // the time series up to here survive a hard kill
         write_checkpoint(checkpoint_path, k);
@@ -439,8 +327,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         while (solver.time() < end - 1e-12) {
             solver.step();
             monitors.after_step(solver);
-            start_surges();
-            feed_inflows();
+            sources.after_step(solver.time(), solver.particles(), add_fluid, run_warnings, opt.progress ? &std::cerr : nullptr);
             {
                 const Diagnostics d = solver.diagnostics();
                 watch.after_step(solver.time(), d.kinetic_energy, d.max_speed, solver.density_deviation());
@@ -452,7 +339,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                 while (next_out <= solver.time() + 1e-12) next_out += c.output.interval;
                 checkpoint();
             }
-            if (watch.should_stop() && !surges_pending()) {  // the deposit is at rest: the run ends here
+            if (watch.should_stop() && !sources.pending(c.output.end_time)) {  // the deposit is at rest: the run ends here
                 if (c.output.snapshots && (pvd.empty() || pvd.back().first < solver.time())) write_snapshot();
                 checkpoint();
                 break;
@@ -532,41 +419,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     }
     sum.bodies = names;
     sum.release_volume_m3 = c.terrain ? c.terrain->plan.realised_volume_m3 : res.mass_start / c.solver.rho0;
-    if (n_surges > 0) {
-        const TerrainScene& t = *c.terrain;
-        sum.surges.push_back({"release", 0.0, t.plan.particles, t.plan.requested_volume_m3, t.plan.realised_volume_m3, true});
-        for (std::size_t k = 0; k < n_surges; ++k) {
-            const Surge& sg = t.surges[k];
-            sum.surges.push_back({sg.name, sg.start_s, sg.plan.particles, sg.plan.requested_volume_m3,
-                                  sg.plan.realised_volume_m3, surge_started[k] != 0});
-            if (surge_started[k]) *sum.release_volume_m3 += sg.plan.realised_volume_m3;  // released within the run
-        }
-    }
-    for (std::size_t i = 0; i < n_inflows; ++i) {
-        const Inflow& in = c.terrain->inflows[i];
-        InflowSummary g;
-        g.name = in.name;
-        g.hydrograph_volume_m3 = in.volume();
-        g.due_volume_m3 = in.volume_until(solver.time());
-        g.slabs = inflow_state[i].slabs;
-        g.particles = inflow_state[i].particles;
-        g.injected_volume_m3 = static_cast<double>(inflow_state[i].particles) * particle_volume;
-        g.peak_discharge_m3s = in.peak();
-        g.velocity_ms = in.velocity_ms;
-        *sum.release_volume_m3 += g.injected_volume_m3;
-        const double slab_volume = in.peak() * in.slab_interval_s(c.solver.dp);  // at the peak
-        if (g.due_volume_m3 - g.injected_volume_m3 > std::max(slab_volume, particle_volume) * (1 + 1e-9)) {
-            std::ostringstream w;
-            w.precision(4);
-            w << "inflow '" << in.name << "': " << g.injected_volume_m3 << " m3 entered of the " << g.due_volume_m3
-              << " m3 its hydrograph holds by t = " << solver.time()
-              << " s: the inlet band was still occupied by the flow (slower there than the stream's " << in.velocity_ms
-              << " m/s); give a larger velocity";
-            sum.warnings.push_back(w.str());
-        }
-        sum.inflows.push_back(g);
-    }
-    if (n_surges + n_inflows > 0) sum.injected_mass_kg = solver.injected_mass();
+    sources.summarise(solver.time(), sum);
+    if (c.terrain && (!c.terrain->surges.empty() || !c.terrain->inflows.empty())) sum.injected_mass_kg = solver.injected_mass();
     if (c.terrain) {
         sum.terrain = terrain_summary(*c.terrain);
         sum.warnings.insert(sum.warnings.begin(), c.terrain->warnings.begin(), c.terrain->warnings.end());
@@ -575,7 +429,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     sum.warnings.insert(sum.warnings.end(), run_warnings.begin(), run_warnings.end());
     sum.at_rest = watch.at_rest();
     if (watch.rest_since() >= 0) sum.rest_since_s = watch.rest_since();
-    sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() && !surges_pending() ? "at_rest" : "end_time");
+    sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() && !sources.pending(c.output.end_time) ? "at_rest" : "end_time");
     sum.max_mach = watch.max_mach();
     sum.max_density_deviation = watch.max_density_deviation();
     for (const auto& w : watch.warnings()) {

@@ -62,6 +62,7 @@ struct MapSpec {
 
 struct MonitorSpec {
     double interval_s = 0.0;          // sampling interval of series and maps; 0: default (see run)
+    double discharge_window_s = 1.0;  // the sections' filtered peak discharge: centred moving average [s]
     std::vector<SectionSpec> sections;
     Polyline flow_path;               // for the front; empty: a straight line down the mean slope
     double front_quantile = 0.99;     // the front is this quantile of the particles' path position

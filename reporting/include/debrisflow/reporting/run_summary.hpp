@@ -26,6 +26,9 @@ struct SectionSummary {
     double peak_discharge_m3s = 0, time_of_peak_s = 0, volume_m3 = 0, threshold_m3s = 0;
     double max_flow_depth_m = 0, max_velocity_ms = 0;  // largest flow depth and mean velocity across it
     std::optional<double> arrival_time_s;  // none: the front never reached the threshold
+    // the peak of Q filtered by a centred moving average over the window (the counts of
+    // particles crossing in one sampling interval are noisy; a gauge averages too)
+    std::optional<double> filtered_peak_discharge_m3s, time_of_filtered_peak_s, discharge_window_s;
 };
 
 /// A pressure point's peak (sampled); a sensor (a stated area) adds its area, the face area its

@@ -83,10 +83,12 @@ ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* w
 /// density, with ids after every particle of build_particles() and of the surges before it (the
 /// ground under it is not pre-loaded: it takes the load when the surge starts).
 ParticleSet build_surge_particles(const CaseDefinition& c, std::size_t k);
-/// A slab of terrain inflow i (TerrainScene::inflows): `count` particles in the lowest places of
-/// its band, hydrostatic, moving downstream at the stream's velocity along the ground, with ids
-/// from the inflow's range (inflow_ids()) + first.
-ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_t first, std::size_t count);
+/// The place `place` of terrain inflow i's band (Inflow::slots) in local coordinates.
+std::array<double, 3> inflow_place(const CaseDefinition& c, std::size_t i, std::size_t place);
+/// A slab of terrain inflow i (TerrainScene::inflows): a particle at each of `places` (indexes
+/// into Inflow::slots), hydrostatic below the slab's top in each column, moving downstream at
+/// the stream's velocity along the ground, with ids from the inflow's range (inflow_ids()) + first.
+ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_t first, const std::vector<std::size_t>& places);
 /// The ids [first, end) reserved for the slabs of inflow i.
 std::pair<std::uint32_t, std::uint32_t> inflow_ids(const CaseDefinition& c, std::size_t i);
 
