@@ -35,7 +35,7 @@ constexpr double kX0 = 500000.0, kY0 = 4000000.0;
 // small release near the lower end (a terrain case needs one).
 struct Channel {
     double dp, length, width, bed, slope_deg, inlet_x, section_x;
-    double release_x, release_depth;  // release: 1 m x 1 m from release_x, centred across
+    double release_x, release_depth;  // release: 1 m x 1 m from release_x, centred across (depth 0: none)
     double depth;                     // the inflow's depth at its peak
     double margin;                    // the inlet and the section end this far from the sides
     double mu, u_max, end_time, headroom;
@@ -66,10 +66,12 @@ std::string write_channel(const std::string& dir, const std::string& hydrograph,
     c.precision(10);
     c << "[case]\nname = \"channel\"\n[terrain]\ndem = \"channel.asc\"\ncrs = \"EPSG:32633\"\naoi = [" << kX0 + e << ", "
       << kY0 + e << ", " << kX0 + ch.length - e << ", " << kY0 + ch.width - e << "]\nheadroom = " << ch.headroom << "\n"
-      << "[release]\npolygon = [[" << kX0 + rx << ", " << kY0 + yc - 0.5 << "], [" << kX0 + rx + 1 << ", " << kY0 + yc - 0.5
-      << "], [" << kX0 + rx + 1 << ", " << kY0 + yc + 0.5 << "], [" << kX0 + rx << ", " << kY0 + yc + 0.5 << "]]\ndepth = "
-      << ch.release_depth << "\n"
-      << "[[inflow]]\nname = \"torrent\"\nline = [[" << kX0 + ch.inlet_x << ", " << kY0 + m << "], [" << kX0 + ch.inlet_x
+      ;
+    if (ch.release_depth > 0)
+        c << "[release]\npolygon = [[" << kX0 + rx << ", " << kY0 + yc - 0.5 << "], [" << kX0 + rx + 1 << ", " << kY0 + yc - 0.5
+          << "], [" << kX0 + rx + 1 << ", " << kY0 + yc + 0.5 << "], [" << kX0 + rx << ", " << kY0 + yc + 0.5 << "]]\ndepth = "
+          << ch.release_depth << "\n";
+    c << "[[inflow]]\nname = \"torrent\"\nline = [[" << kX0 + ch.inlet_x << ", " << kY0 + m << "], [" << kX0 + ch.inlet_x
       << ", " << kY0 + ch.width - m << "]]\ndepth = " << ch.depth << "\n" << hydrograph << "\n"
       << "[[section]]\nname = \"X\"\nline = [[" << kX0 + ch.section_x << ", " << kY0 + m << "], [" << kX0 + ch.section_x
       << ", " << kY0 + ch.width - m << "]]\n"
@@ -191,6 +193,42 @@ TEST(Inflow, AnInterruptedInflowResumesBitIdentically) {
         ASSERT_EQ(a.particles.rho[i], b.particles.rho[i]) << i;
     }
     EXPECT_EQ(read_run_summary(whole + "/summary.json").injected_mass_kg, read_run_summary(parts + "/summary.json").injected_mass_kg);
+    fs::remove_all(dir);
+}
+
+TEST(Inflow, ACaseWithoutAReleaseStartsDryAndTheHydrographBringsTheDebris) {
+    // no [release]: the run starts with no fluid; what the hydrograph delivers by 3 s enters
+    // (to one slab), the mass balance holds, and the release volume is the inflow's
+    const fs::path dir = fs::temp_directory_path() / ("debrisflow_inflow_dry_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    Channel dry = kCoarse;
+    dry.release_depth = 0;
+    CaseDefinition c = load_case(write_channel(dir.string(), "hydrograph = [[0.0, 0.0], [2.0, 2.4], [6.0, 2.4], [8.0, 0.0]]", dry));
+    EXPECT_EQ(c.terrain->plan.particles, 0u);
+    c.output.end_time = 3.0;
+    const std::string out = (dir / "out").string();
+    const RunResult r = run_case(c, test::quiet(out));
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.fluid_particles, 0u);
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    ASSERT_EQ(j.inflows.size(), 1u);
+    const double due = c.terrain->inflows[0].volume_until(3.0), slab = 2.4 * c.terrain->inflows[0].slab_interval_s(0.25);
+    std::printf("inflow (no release): %.3f m3 entered by 3 s of the %.3f m3 due\n", j.inflows[0].injected_volume_m3, due);
+    EXPECT_NEAR(j.inflows[0].injected_volume_m3, due, slab + 0.25 * 0.25 * 0.25);
+    ASSERT_TRUE(j.release_volume_m3 && j.mass_error);
+    EXPECT_NEAR(*j.release_volume_m3, j.inflows[0].injected_volume_m3, 1e-9);
+    EXPECT_LT(std::abs(*j.mass_error), 1e-6);
+    // neither a release nor an inflow nor a surge: the error says what is missing
+    std::string text = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [2.0, 1.0]]", dry));
+    text = text.substr(0, text.find("[[inflow]]")) + text.substr(text.find("[[section]]"));
+    try {
+        parse_case(text, (dir / "channel.toml").string());
+        ADD_FAILURE() << "a terrain case with no debris";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("[release]"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("channel.toml"), std::string::npos) << e.what();
+    }
     fs::remove_all(dir);
 }
 

@@ -447,8 +447,15 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     }
 
     // Release, and further surges with their start times
-    Section rel = section(root, "release", file, true);
-    const ReadRelease first = read_release(rel, file, dem, scene->aoi, wkt, scene->warnings);
+    // ([release] may be left out when the event comes as [[inflow]]s or later [[surge]]s)
+    const bool has_release = root.contains("release");
+    if (!has_release && !root.contains("inflow") && !root.contains("surge"))
+        throw CaseError(file + ": missing table [release] (the debris at the start; or give [[inflow]] hydrographs or [[surge]]s)");
+    ReadRelease first;
+    if (has_release) {
+        Section rel = section(root, "release", file, true);
+        first = read_release(rel, file, dem, scene->aoi, wkt, scene->warnings);
+    }
     scene->release = first.spec;
     const double raster_volume_inside = first.raster_volume_inside;
     double release_volume = first.volume_estimate();
@@ -557,7 +564,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             }
         }
         try {
-            scene->plan = plan_release(scene->columns, scene->release, blocked);
+            if (!has_release) scene->plan.count.assign(scene->columns.ground.size(), 0);  // no debris at the start
+            else scene->plan = plan_release(scene->columns, scene->release, blocked);
             if (scene->release.depth_raster) scene->plan.requested_volume_m3 = raster_volume_inside;  // what the raster holds
         } catch (const TerrainError& e) {
             throw CaseError(file + ": key 'release': " + e.what());
@@ -578,7 +586,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         // A flow fewer than 4 particles deep has no resolved bed friction nor deposit depth
         // (docs/verification.md: the slope study and the convergence study).
         const double layers = static_cast<double>(scene->plan.particles) / std::max<std::size_t>(1, scene->plan.columns);
-        if (layers < kMinReleaseLayers) {
+        if (has_release && layers < kMinReleaseLayers) {
             std::ostringstream w;
             w.precision(3);
             w << "the release is " << layers << " particles deep on average (numerics.dp = " << dp

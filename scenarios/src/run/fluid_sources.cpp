@@ -186,7 +186,8 @@ void FluidSources::summarise(double t, RunSummary& sum) const {
     if (!c_.terrain) return;
     const TerrainScene& ts = *c_.terrain;
     if (n_surges_ > 0) {
-        sum.surges.push_back({"release", 0.0, ts.plan.particles, ts.plan.requested_volume_m3, ts.plan.realised_volume_m3, true});
+        if (!ts.release.area.empty() || ts.release.depth_raster)  // [release] may be left out
+            sum.surges.push_back({"release", 0.0, ts.plan.particles, ts.plan.requested_volume_m3, ts.plan.realised_volume_m3, true});
         for (std::size_t k = 0; k < n_surges_; ++k) {
             const Surge& sg = ts.surges[k];
             sum.surges.push_back({sg.name, sg.start_s, sg.plan.particles, sg.plan.requested_volume_m3,

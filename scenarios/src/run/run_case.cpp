@@ -125,8 +125,11 @@ void describe_scene(const CaseDefinition& c, std::ostream& out) {
     out << "  terrain: " << t.dem_path << " in " << crs_label(t.dem.crs_wkt) << ", " << t.columns.active_columns()
         << " columns, " << t.terrain.particles << " terrain particles (" << t.terrain.min_layers << "-"
         << t.terrain.max_layers << " layers)\n";
-    out << "  release: " << t.plan.particles << " particles, requested " << t.plan.requested_volume_m3
-        << " m3, realised " << t.plan.realised_volume_m3 << " m3 (N dp^3)\n";
+    if (t.release.area.empty() && !t.release.depth_raster)
+        out << "  release: none at the start (the inflows and surges bring the debris)\n";
+    else
+        out << "  release: " << t.plan.particles << " particles, requested " << t.plan.requested_volume_m3
+            << " m3, realised " << t.plan.realised_volume_m3 << " m3 (N dp^3)\n";
     for (const Inflow& in : t.inflows)
         out << "  inflow '" << in.name << "': " << in.volume() << " m3 over " << in.hydrograph.back()[0] << " s (peak "
             << in.peak() << " m3/s) at " << in.velocity_ms << " m/s through a band of " << in.slots.size() << " places\n";
