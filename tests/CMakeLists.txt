@@ -44,6 +44,7 @@ target_compile_definitions(test_matrix PRIVATE DEBRISFLOW_EXE="$<TARGET_FILE:deb
 add_dependencies(test_matrix debrisflow)
 debrisflow_test(test_inflow verification LIBS debrisflow_scenarios SOURCES test_inflow.cpp)
 debrisflow_test(test_voellmy verification LIBS debrisflow_scenarios SOURCES test_voellmy.cpp)
+debrisflow_test(test_bed_rheology verification LIBS debrisflow_scenarios SOURCES test_bed_rheology.cpp)
 debrisflow_test(test_slope_friction validation LIBS debrisflow_scenarios SOURCES test_slope_friction.cpp)
 debrisflow_test(test_regression verification LIBS debrisflow_scenarios SOURCES test_regression.cpp)
 target_compile_definitions(test_regression PRIVATE DEBRISFLOW_TESTS="${CMAKE_CURRENT_SOURCE_DIR}")

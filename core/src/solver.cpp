@@ -120,7 +120,7 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
         slip_body_[static_cast<std::size_t>(b)] = 1;
     }
     if (cfg_.basal.enabled()) {
-        if (!(cfg_.basal.voellmy.xi > 0) || !(cfg_.basal.voellmy.mu >= 0))
+        if (cfg_.basal.law == BasalFriction::Law::Voellmy && (!(cfg_.basal.voellmy.xi > 0) || !(cfg_.basal.voellmy.mu >= 0)))
             throw std::invalid_argument("solver: Voellmy friction needs xi > 0 and mu >= 0");
         basal_norm_ = flat_bed_gradient_sum(kernel_, cfg_.dp);
     }
@@ -658,6 +658,8 @@ void Solver::pass_basal_friction() {
         NeighbourSearch::RowCache cache;
         for (std::size_t i = i0; i < i1; ++i) {
             double gx = 0, gy = 0, gz = 0, near2 = 1e300, nx0 = 0, ny0 = 0, nz0 = 0;
+            double px = 0, py = 0, pz = 0;  // sum of V_j (p_i + p_j) grad W: the bed's push on i, over -V_i
+            const double pi = ps_.p[i];
             std::uint16_t near_body = 0;
             wall_search_.for_each_range_at(search_.cell_coords(search_.cell_of_point(i)), x[i], y[i], z[i], cache,
                                            [&](std::uint32_t b, std::uint32_t e, Real qx, Real qy, Real qz) {
@@ -671,6 +673,10 @@ void Solver::pass_basal_friction() {
                                                    gx += f * dx;
                                                    gy += f * dy;
                                                    gz += f * dz;
+                                                   const double fp = f * (pi + ps_.p[j]);
+                                                   px += fp * dx;
+                                                   py += fp * dy;
+                                                   pz += fp * dz;
                                                    if (r2 < near2) {
                                                        near2 = r2;
                                                        nx0 = dx;
@@ -688,11 +694,23 @@ void Solver::pass_basal_friction() {
             const double tx = vx - un * nx, ty = vy - un * ny, tz = vz - un * nz;
             const double speed = std::sqrt(tx * tx + ty * ty + tz * tz);
             if (!(speed > 0)) continue;
-            const double height = std::max(0.0, nx0 * nx + ny0 * ny + nz0 * nz - 0.5 * dp);  // above the bed
-            const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
-            const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
-            const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part, through sigma_n
-            const double tau = voellmy::bed_shear_stress(law, sigma_n * fade, speed, rho0, g);
+            const double distance = nx0 * nx + ny0 * ny + nz0 * nz;  // from the no-slip plane (the bed's centres)
+            double tau;
+            if (cfg_.basal.law == BasalFriction::Law::Rheology) {
+                // the normal stress the bed carries under i: the normal part of the pressure pairs'
+                // push, N_i = -V_i (sum_j V_j (p_i + p_j) grad W) . n, over i's share of the bed
+                // area, dp^2 dp |G_i| / K (so that the yield's friction is sin(phi) N_i exactly)
+                const double push = -vol_[i] * (px * nx + py * ny + pz * nz);
+                const double sigma_bed = std::max(0.0, push) * norm / (dp * dp * dp * gn);
+                tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed,
+                                                     std::max(distance, 0.5 * dp));
+            } else {
+                const double height = std::max(0.0, distance - 0.5 * dp);  // above the bed
+                const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
+                const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
+                const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part, through sigma_n
+                tau = voellmy::bed_shear_stress(law, sigma_n * fade, speed, rho0, g);
+            }
             const double a = tau / ps_.rho[i] * gn / norm / speed;
             ax_[i] -= static_cast<Real>(a * tx);
             ay_[i] -= static_cast<Real>(a * ty);

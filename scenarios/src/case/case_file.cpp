@@ -314,11 +314,18 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         check_box_lattice(c);
     }
 
-    // [basal_friction]: a Voellmy-type bed on chosen bodies (default: the terrain)
+    // [basal_friction]: a Voellmy-type bed or the bulk law at the bed, on chosen bodies (default: the terrain)
     Section bf = section(root, "basal_friction", file, false);
-    if (bf.string_or("law", "none", {"none", "voellmy"}) == "voellmy") {
-        cfg.basal.voellmy.mu = bf.number("mu", 0.0, 10.0, "", nullptr);
-        cfg.basal.voellmy.xi = bf.number("xi", 0.0, 1e6, "m/s2", nullptr, true);
+    const std::string bed_law = bf.string_or("law", "none", {"none", "voellmy", "rheology"});
+    if (bed_law != "none") {
+        if (bed_law == "voellmy") {
+            cfg.basal.voellmy.mu = bf.number("mu", 0.0, 10.0, "", nullptr);
+            cfg.basal.voellmy.xi = bf.number("xi", 0.0, 1e6, "m/s2", nullptr, true);
+        } else {
+            cfg.basal.law = BasalFriction::Law::Rheology;
+            for (const char* k : {"mu", "xi"})
+                if (bf.has(k)) bf.fail(k, "only with law = \"voellmy\" (law = \"rheology\" takes the [material]'s law)");
+        }
         const auto names = c.body_names();
         const auto on = bf.strings("bodies", names, on_terrain ? std::vector<std::string>{"terrain"} : std::vector<std::string>{});
         if (on.empty()) bf.fail("bodies", "the walls the debris slides on (names of [[wall]] tables)");
@@ -326,7 +333,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
             cfg.basal.bodies.push_back(static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin()));
     } else {
         for (const char* k : {"mu", "xi", "bodies"})
-            if (bf.has(k)) bf.fail(k, "only with law = \"voellmy\"");
+            if (bf.has(k)) bf.fail(k, "only with law = \"voellmy\" or \"rheology\"");
     }
     bf.reject_unknown();
 

@@ -119,9 +119,13 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     add("numerics.dt_max", n.dt_max);
     add("material.mu_max", n.mu_max);
     if (s.basal.enabled()) {  // (absent without it: older checkpoints keep their fingerprint)
-        out.push_back("basal_friction.law = voellmy");
-        add("basal_friction.mu", s.basal.voellmy.mu);
-        add("basal_friction.xi", s.basal.voellmy.xi);
+        if (s.basal.law == BasalFriction::Law::Rheology) {
+            out.push_back("basal_friction.law = rheology");
+        } else {
+            out.push_back("basal_friction.law = voellmy");
+            add("basal_friction.mu", s.basal.voellmy.mu);
+            add("basal_friction.xi", s.basal.voellmy.xi);
+        }
         for (int b : s.basal.bodies) add("basal_friction body", b);
     }
     return out;

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "debrisflow/core/basal_friction_rheology.hpp"
 #include "debrisflow/core/basal_friction_voellmy.hpp"
 #include "debrisflow/core/density_diffusion.hpp"
 #include "debrisflow/core/domain.hpp"
@@ -45,11 +46,14 @@ struct NumericalOptions {
     double mu_max = std::numeric_limits<double>::infinity();  // cap on mu_eff [Pa s]
 };
 
-/// Basal friction of the Voellmy type on chosen boundary bodies (docs/model.md "Voellmy basal
-/// friction"): those bodies are free-slip for the bulk rheology (their pairs with the fluid keep
-/// only the pressure term) and the fluid next to them gets the traction of
-/// basal_friction_voellmy.hpp instead. No body: the bulk rheology meets every wall (no-slip).
+/// Basal friction on chosen boundary bodies (docs/model.md "Basal friction"): those bodies are
+/// free-slip for the bulk rheology (their pairs with the fluid keep only the pressure term) and
+/// the fluid next to them gets a bed traction instead: Voellmy's (basal_friction_voellmy.hpp) or
+/// the bulk law's own at the bed's slip rate (basal_friction_rheology.hpp). No body: the bulk
+/// rheology meets every wall (no-slip).
 struct BasalFriction {
+    enum class Law { Voellmy, Rheology };
+    Law law = Law::Voellmy;
     voellmy::Params voellmy;
     std::vector<int> bodies;  // body ids
     bool enabled() const { return !bodies.empty(); }
