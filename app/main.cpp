@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     bool resume = false;
     run->add_flag("--resume", resume, "Continue from OUT/checkpoint.bin (written at every snapshot and on Ctrl-C)");
     std::vector<std::string> overrides;
-    run->add_option("--set", overrides, "Override a case value: table.key=value (e.g. numerics.dp=0.01)");
+    run->add_option("--set", overrides, "Override a case value: table.key=value (e.g. numerics.dp=0.01; a single table the case leaves out, e.g. [basal_friction], is made)");
     std::string max_memory;  // the same option on run, check and matrix
     const char* max_memory_help =
         "Refuse a case whose estimated memory exceeds this (bytes, or with K/M/G/T, e.g. 8G; default: the memory available)";

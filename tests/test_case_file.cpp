@@ -168,6 +168,11 @@ TEST(CaseFile, OverridesAreAppliedAndValidated) {
     EXPECT_NE(err("numerics.dpp=0.01").find("unknown key 'numerics.dpp'"), std::string::npos);
     EXPECT_NE(err("dp=0.01").find("expected table.key=value"), std::string::npos);
     EXPECT_NE(err("nosuch.dp=0.01").find("no table [nosuch]"), std::string::npos);
+    // a single table the file leaves out is made, and its keys are checked as in a file
+    EXPECT_NEAR(parse_case(kGood, "good.toml", {"sound.u_max=15.0"}).solver.sound_speed, 150.0, 1e-9);
+    EXPECT_NE(err("sound.u_maxx=15.0").find("unknown key 'sound.u_maxx'"), std::string::npos);
+    // arrays of tables are not made
+    EXPECT_NE(err("check_dam.name=\"Dam1\"").find("no table [check_dam]"), std::string::npos);
 }
 
 // The sound speed from the expected flow speed: Cs = beta u_max (beta 10 unless given), against

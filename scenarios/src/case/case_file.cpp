@@ -133,6 +133,11 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         } catch (const toml::parse_error& e) {
             throw CaseError("--set '" + o + "': the value is not a TOML value (strings need quotes)");
         }
+        // a single table the file leaves out is made (its keys are checked like any); arrays of
+        // tables ([[fluid]], [[check_dam]], ...) and unknown tables are not
+        static const std::set<std::string> single = {"case",    "physics",  "material", "sound", "numerics", "output",
+                                                     "monitors", "maps", "loads",    "basal_friction"};
+        if (!root.contains(table) && single.count(table)) root.insert(table, toml::table{});
         toml::table* t = root[table].as_table();
         if (!t) throw CaseError("--set '" + o + "': " + file + " has no table [" + table + "]");
         t->insert_or_assign(key, *value.get("v"));
