@@ -654,6 +654,8 @@ void Solver::pass_basal_friction() {
     const Real *x = ps_.x.data(), *y = ps_.y.data(), *z = ps_.z.data();
     for (RealArray& f : basal_force_) f.assign(n_fluid_, 0);
     basal_body_.assign(n_fluid_, 0);
+    const bool rheology_bed = cfg_.basal.law == BasalFriction::Law::Rheology;
+    if (rheology_bed) basal_near_.assign(6 * n_fluid_, 0.0);
     parallel_blocks(n_fluid_, 256, [&](std::size_t i0, std::size_t i1) {
         NeighbourSearch::RowCache cache;
         for (std::size_t i = i0; i < i1; ++i) {
@@ -689,28 +691,28 @@ void Solver::pass_basal_friction() {
             const double gn = std::sqrt(gx * gx + gy * gy + gz * gz);
             if (!(gn > 0)) continue;
             const double nx = -gx / gn, ny = -gy / gn, nz = -gz / gn;  // out of the bed
+            const double distance = nx0 * nx + ny0 * ny + nz0 * nz;  // from the no-slip plane (the bed's centres)
+            if (rheology_bed) {  // applied in the second loop, once the columns' shares are known
+                double* b = &basal_near_[6 * i];
+                b[0] = gn;
+                b[1] = nx;
+                b[2] = ny;
+                b[3] = nz;
+                b[4] = -vol_[i] * (px * nx + py * ny + pz * nz);  // N_i, the bed's normal push on i
+                b[5] = distance;
+                basal_body_[i] = near_body;
+                continue;
+            }
             const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
             const double un = vx * nx + vy * ny + vz * nz;
             const double tx = vx - un * nx, ty = vy - un * ny, tz = vz - un * nz;
             const double speed = std::sqrt(tx * tx + ty * ty + tz * tz);
             if (!(speed > 0)) continue;
-            const double distance = nx0 * nx + ny0 * ny + nz0 * nz;  // from the no-slip plane (the bed's centres)
-            double tau;
-            if (cfg_.basal.law == BasalFriction::Law::Rheology) {
-                // the normal stress the bed carries under i: the normal part of the pressure pairs'
-                // push, N_i = -V_i (sum_j V_j (p_i + p_j) grad W) . n, over i's share of the bed
-                // area, dp^2 dp |G_i| / K (so that the yield's friction is sin(phi) N_i exactly)
-                const double push = -vol_[i] * (px * nx + py * ny + pz * nz);
-                const double sigma_bed = std::max(0.0, push) * norm / (dp * dp * dp * gn);
-                tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed,
-                                                     std::max(distance, 0.5 * dp));
-            } else {
-                const double height = std::max(0.0, distance - 0.5 * dp);  // above the bed
-                const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
-                const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
-                const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part, through sigma_n
-                tau = voellmy::bed_shear_stress(law, sigma_n * fade, speed, rho0, g);
-            }
+            const double height = std::max(0.0, distance - 0.5 * dp);  // above the bed
+            const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
+            const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
+            const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part, through sigma_n
+            const double tau = voellmy::bed_shear_stress(law, sigma_n * fade, speed, rho0, g);
             const double a = tau / ps_.rho[i] * gn / norm / speed;
             ax_[i] -= static_cast<Real>(a * tx);
             ay_[i] -= static_cast<Real>(a * ty);
@@ -720,6 +722,54 @@ void Solver::pass_basal_friction() {
             basal_force_[1][i] = static_cast<Real>(m * a * ty);
             basal_force_[2][i] = static_cast<Real>(m * a * tz);
             basal_body_[i] = near_body;
+        }
+    });
+    if (!rheology_bed) return;
+    // The bulk law at the bed (basal_friction_rheology.hpp): particle i takes the share
+    // |G_i| / sum |G_k| of the bed area dp^2 under its column, the sum over the fluid within
+    // the support whose offset from i across the bed normal is below dp/2 (i included): the
+    // shares of a column add to 1 whatever its particles' heights (a thin layer held off the
+    // bed by the boundary's repulsion keeps the whole traction; over a flat bed lattice the
+    // shares are those of K).
+    const double half2 = 0.25 * dp * dp;
+    parallel_blocks(n_fluid_, 256, [&](std::size_t i0, std::size_t i1) {
+        NeighbourSearch::RowCache cache;
+        for (std::size_t i = i0; i < i1; ++i) {
+            const double* b = &basal_near_[6 * i];
+            if (!(b[0] > 0)) continue;
+            const double nx = b[1], ny = b[2], nz = b[3];
+            const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
+            const double un = vx * nx + vy * ny + vz * nz;
+            const double tx = vx - un * nx, ty = vy - un * ny, tz = vz - un * nz;
+            const double speed = std::sqrt(tx * tx + ty * ty + tz * tz);
+            if (!(speed > 0)) continue;
+            double column = 0;
+            search_.for_each_range_at(search_.cell_coords(search_.cell_of_point(i)), x[i], y[i], z[i], cache,
+                                      [&](std::uint32_t jb, std::uint32_t je, Real qx, Real qy, Real qz) {
+                                          for (std::uint32_t k = jb; k < je; ++k) {
+                                              const double gk = basal_near_[6 * k];
+                                              if (!(gk > 0)) continue;
+                                              const double dx = x[k] - qx, dy = y[k] - qy, dz = z[k] - qz;
+                                              const double r2 = dx * dx + dy * dy + dz * dz;
+                                              if (r2 >= s2) continue;
+                                              const double along = dx * nx + dy * ny + dz * nz;
+                                              if (r2 - along * along < half2) column += gk;
+                                          }
+                                      });
+            const double area = dp * dp * b[0] / column;  // i's share of the bed under its column
+            // the normal stress the bed carries under i: its push N_i over that area (so that the
+            // yield's friction is sin(phi) N_i exactly)
+            const double sigma_bed = std::max(0.0, b[4]) / area;
+            const double tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed,
+                                                              std::max(b[5], 0.5 * dp));
+            const double a = tau * area / ps_.mass[i] / speed;
+            ax_[i] -= static_cast<Real>(a * tx);
+            ay_[i] -= static_cast<Real>(a * ty);
+            az_[i] -= static_cast<Real>(a * tz);
+            const double m = ps_.mass[i];
+            basal_force_[0][i] = static_cast<Real>(m * a * tx);
+            basal_force_[1][i] = static_cast<Real>(m * a * ty);
+            basal_force_[2][i] = static_cast<Real>(m * a * tz);
         }
     });
 }

@@ -244,6 +244,9 @@ private:
     // against (the nearest bed particle's), for the bodies' forces
     std::array<RealArray, 3> basal_force_;
     std::vector<std::uint16_t> basal_body_;
+    // per fluid particle, the bed law "rheology"'s first loop: |G|, the bed normal, the bed's
+    // normal push and the distance from the no-slip plane (6 numbers; |G| = 0: not near the bed)
+    std::vector<double> basal_near_;
     std::vector<InletHold> holds_;
     std::vector<std::uint8_t> held_;  // per fluid particle of the step: held by an inlet
     std::vector<std::array<double, 3>> body_force_;
