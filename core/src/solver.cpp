@@ -656,6 +656,23 @@ void Solver::pass_basal_friction() {
     basal_body_.assign(n_fluid_, 0);
     const bool rheology_bed = cfg_.basal.law == BasalFriction::Law::Rheology;
     if (rheology_bed) basal_near_.assign(6 * n_fluid_, 0.0);
+    // particle i's velocity along the bed of normal n: (tx, ty, tz, |t|)
+    auto along_bed = [&](std::size_t i, double nx, double ny, double nz) {
+        const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
+        const double un = vx * nx + vy * ny + vz * nz;
+        const double tx = vx - un * nx, ty = vy - un * ny, tz = vz - un * nz;
+        return std::array<double, 4>{tx, ty, tz, std::sqrt(tx * tx + ty * ty + tz * tz)};
+    };
+    // the traction -a t on i (a per unit slip velocity), its reaction on the bed kept for the bodies
+    auto apply = [&](std::size_t i, double a, const std::array<double, 4>& t) {
+        ax_[i] -= static_cast<Real>(a * t[0]);
+        ay_[i] -= static_cast<Real>(a * t[1]);
+        az_[i] -= static_cast<Real>(a * t[2]);
+        const double m = ps_.mass[i];
+        basal_force_[0][i] = static_cast<Real>(m * a * t[0]);  // on the bed: along the flow
+        basal_force_[1][i] = static_cast<Real>(m * a * t[1]);
+        basal_force_[2][i] = static_cast<Real>(m * a * t[2]);
+    };
     parallel_blocks(n_fluid_, 256, [&](std::size_t i0, std::size_t i1) {
         NeighbourSearch::RowCache cache;
         for (std::size_t i = i0; i < i1; ++i) {
@@ -703,24 +720,15 @@ void Solver::pass_basal_friction() {
                 basal_body_[i] = near_body;
                 continue;
             }
-            const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
-            const double un = vx * nx + vy * ny + vz * nz;
-            const double tx = vx - un * nx, ty = vy - un * ny, tz = vz - un * nz;
-            const double speed = std::sqrt(tx * tx + ty * ty + tz * tz);
+            const auto t = along_bed(i, nx, ny, nz);
+            const double speed = t[3];
             if (!(speed > 0)) continue;
             const double height = std::max(0.0, distance - 0.5 * dp);  // above the bed
             const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
             const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
             const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part, through sigma_n
             const double tau = voellmy::bed_shear_stress(law, sigma_n * fade, speed, rho0, g);
-            const double a = tau / ps_.rho[i] * gn / norm / speed;
-            ax_[i] -= static_cast<Real>(a * tx);
-            ay_[i] -= static_cast<Real>(a * ty);
-            az_[i] -= static_cast<Real>(a * tz);
-            const double m = ps_.mass[i];
-            basal_force_[0][i] = static_cast<Real>(m * a * tx);  // on the bed: along the flow
-            basal_force_[1][i] = static_cast<Real>(m * a * ty);
-            basal_force_[2][i] = static_cast<Real>(m * a * tz);
+            apply(i, tau / ps_.rho[i] * gn / norm / speed, t);
             basal_body_[i] = near_body;
         }
     });
@@ -738,10 +746,8 @@ void Solver::pass_basal_friction() {
             const double* b = &basal_near_[6 * i];
             if (!(b[0] > 0)) continue;
             const double nx = b[1], ny = b[2], nz = b[3];
-            const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
-            const double un = vx * nx + vy * ny + vz * nz;
-            const double tx = vx - un * nx, ty = vy - un * ny, tz = vz - un * nz;
-            const double speed = std::sqrt(tx * tx + ty * ty + tz * tz);
+            const auto t = along_bed(i, nx, ny, nz);
+            const double speed = t[3];
             if (!(speed > 0)) continue;
             double column = 0;
             search_.for_each_range_at(search_.cell_coords(search_.cell_of_point(i)), x[i], y[i], z[i], cache,
@@ -762,14 +768,7 @@ void Solver::pass_basal_friction() {
             const double sigma_bed = std::max(0.0, b[4]) / area;
             const double tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed,
                                                               std::max(b[5], 0.5 * dp));
-            const double a = tau * area / ps_.mass[i] / speed;
-            ax_[i] -= static_cast<Real>(a * tx);
-            ay_[i] -= static_cast<Real>(a * ty);
-            az_[i] -= static_cast<Real>(a * tz);
-            const double m = ps_.mass[i];
-            basal_force_[0][i] = static_cast<Real>(m * a * tx);
-            basal_force_[1][i] = static_cast<Real>(m * a * ty);
-            basal_force_[2][i] = static_cast<Real>(m * a * tz);
+            apply(i, tau * area / ps_.mass[i] / speed, t);
         }
     });
 }
