@@ -48,28 +48,6 @@ DEBRISFLOW_INLINE inline BlockPairs screen_block(const Block& b, Real qx, Real q
 // The skin of the boundary selection (Solver::sort_and_bin): a quarter of the support.
 double skin(const SolverConfig& c) { return 0.5 * c.h(); }
 
-// K of pass_basal_friction(): the sum over a column of fluid particles k dp above a flat bed
-// lattice (surface at 0, layers down through the support; fluid from dp up) of dp |dc/dz|,
-// c = sum_bed V W. The share of the bed's traction particle k takes is dp |grad c_k| / K, so
-// the shares of a column add to 1.
-double flat_bed_gradient_sum(const Kernel& kernel, double dp) {
-    const double support = kernel.support();
-    const int reach = static_cast<int>(std::ceil(support / dp)) + 1;
-    double sum = 0;
-    for (int k = 1; k <= reach; ++k) {
-        double dcdz = 0;
-        for (int l = 0; l <= reach; ++l)
-            for (int a = -reach; a <= reach; ++a)
-                for (int b = -reach; b <= reach; ++b) {
-                    const double dx = -a * dp, dy = -b * dp, dz = (k + l) * dp;
-                    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-                    if (r < support) dcdz += dp * dp * dp * kernel.grad_factor(r) * dz;
-                }
-        sum += dp * std::abs(dcdz);
-    }
-    return sum;
-}
-
 // Boundary particles within this distance of a fluid particle at the start of a step are
 // active: the support plus the largest predictor drift, 0.5 dt |v| <= 0.5 cfl h (the acoustic
 // limit dt <= cfl h / (Cs + |v|) bounds it whatever the speed).
@@ -122,7 +100,6 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     if (cfg_.basal.enabled()) {
         if (cfg_.basal.law == BasalFriction::Law::Voellmy && (!(cfg_.basal.voellmy.xi > 0) || !(cfg_.basal.voellmy.mu >= 0)))
             throw std::invalid_argument("solver: Voellmy friction needs xi > 0 and mu >= 0");
-        basal_norm_ = flat_bed_gradient_sum(kernel_, cfg_.dp);
     }
     update_pressure();
 }
@@ -649,13 +626,12 @@ void Solver::pass_basal_friction() {
     const double g = std::sqrt(cfg_.gravity[0] * cfg_.gravity[0] + cfg_.gravity[1] * cfg_.gravity[1] +
                                cfg_.gravity[2] * cfg_.gravity[2]);
     const voellmy::Params law = cfg_.basal.voellmy;
-    const double rho0 = cfg_.rho0, norm = basal_norm_;
+    const double rho0 = cfg_.rho0;
     const auto nf = static_cast<std::uint32_t>(n_fluid_);
     const Real *x = ps_.x.data(), *y = ps_.y.data(), *z = ps_.z.data();
     for (RealArray& f : basal_force_) f.assign(n_fluid_, 0);
     basal_body_.assign(n_fluid_, 0);
-    const bool rheology_bed = cfg_.basal.law == BasalFriction::Law::Rheology;
-    if (rheology_bed) basal_near_.assign(6 * n_fluid_, 0.0);
+    basal_near_.assign(6 * n_fluid_, 0.0);
     // particle i's velocity along the bed of normal n: (tx, ty, tz, |t|)
     auto along_bed = [&](std::size_t i, double nx, double ny, double nz) {
         const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
@@ -709,31 +685,17 @@ void Solver::pass_basal_friction() {
             if (!(gn > 0)) continue;
             const double nx = -gx / gn, ny = -gy / gn, nz = -gz / gn;  // out of the bed
             const double distance = nx0 * nx + ny0 * ny + nz0 * nz;  // from the no-slip plane (the bed's centres)
-            if (rheology_bed) {  // applied in the second loop, once the columns' shares are known
-                double* b = &basal_near_[6 * i];
-                b[0] = gn;
-                b[1] = nx;
-                b[2] = ny;
-                b[3] = nz;
-                b[4] = -vol_[i] * (px * nx + py * ny + pz * nz);  // N_i, the bed's normal push on i
-                b[5] = distance;
-                basal_body_[i] = near_body;
-                continue;
-            }
-            const auto t = along_bed(i, nx, ny, nz);
-            const double speed = t[3];
-            if (!(speed > 0)) continue;
-            const double height = std::max(0.0, distance - 0.5 * dp);  // above the bed
-            const double g_n = std::abs(cfg_.gravity[0] * nx + cfg_.gravity[1] * ny + cfg_.gravity[2] * nz);
-            const double sigma_n = std::max(0.0, static_cast<double>(ps_.p[i])) + rho0 * g_n * height;
-            const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part, through sigma_n
-            const double tau = voellmy::bed_shear_stress(law, sigma_n * fade, speed, rho0, g);
-            apply(i, tau / ps_.rho[i] * gn / norm / speed, t);
+            double* nb = &basal_near_[6 * i];  // applied in the second loop, once the columns' shares are known
+            nb[0] = gn;
+            nb[1] = nx;
+            nb[2] = ny;
+            nb[3] = nz;
+            nb[4] = -vol_[i] * (px * nx + py * ny + pz * nz);  // N_i, the bed's normal push on i
+            nb[5] = distance;
             basal_body_[i] = near_body;
         }
     });
-    if (!rheology_bed) return;
-    // The bulk law at the bed (basal_friction_rheology.hpp): particle i takes the share
+    // The traction: particle i takes the share
     // |G_i| / sum |G_k| of the bed area dp^2 under its column, the sum over the fluid within
     // the support whose offset from i across the bed normal is below dp/2 (i included): the
     // shares of a column add to 1 whatever its particles' heights (a thin layer held off the
@@ -766,8 +728,13 @@ void Solver::pass_basal_friction() {
             // the normal stress the bed carries under i: its push N_i over that area (so that the
             // yield's friction is sin(phi) N_i exactly)
             const double sigma_bed = std::max(0.0, b[4]) / area;
-            const double tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed,
-                                                              std::max(b[5], 0.5 * dp));
+            double tau;
+            if (cfg_.basal.law == BasalFriction::Law::Rheology) {
+                tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed, std::max(b[5], 0.5 * dp));
+            } else {
+                const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part
+                tau = voellmy::bed_shear_stress(law, sigma_bed * fade, speed, rho0, g);
+            }
             apply(i, tau * area / ps_.mass[i] / speed, t);
         }
     });

@@ -239,12 +239,11 @@ private:
     RealArray mu_, gd_, mu_dt_, vol_, fluid_;
     RealArray slip_;  // 1 for copies of basal-friction bodies (free-slip pairs), else 0
     std::vector<std::uint8_t> slip_body_;  // per body id: under basal friction
-    double basal_norm_ = 1.0;  // the flat-bed sum K of pass_basal_friction()
     // per fluid particle, the last basal-friction evaluation: its force [N] and the body it acts
     // against (the nearest bed particle's), for the bodies' forces
     std::array<RealArray, 3> basal_force_;
     std::vector<std::uint16_t> basal_body_;
-    // per fluid particle, the bed law "rheology"'s first loop: |G|, the bed normal, the bed's
+    // per fluid particle, pass_basal_friction()'s first loop: |G|, the bed normal, the bed's
     // normal push and the distance from the no-slip plane (6 numbers; |G| = 0: not near the bed)
     std::vector<double> basal_near_;
     std::vector<InletHold> holds_;
