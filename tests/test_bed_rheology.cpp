@@ -16,16 +16,10 @@ using namespace debrisflow;
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0, kG = 9.81;
 
-std::string gravity_at(double theta_deg) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "physics.gravity=[%.10g, 0.0, %.10g]", kG * std::sin(theta_deg * kDeg),
-                  -kG * std::cos(theta_deg * kDeg));
-    return buf;
-}
 
 // The layer's mean velocity along the slope every `every` s.
 std::vector<std::pair<double, double>> run_layer(double theta_deg, double end, double every) {
-    const CaseDefinition c = load_case(test::sample("verification/bed_rheology_slope.toml"), {gravity_at(theta_deg)});
+    const CaseDefinition c = load_case(test::sample("verification/bed_rheology_slope.toml"), {test::gravity_tilted(theta_deg)});
     const auto solver = test::make_solver(c);
     std::vector<std::pair<double, double>> u;
     double next = every;

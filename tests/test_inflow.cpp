@@ -83,6 +83,16 @@ std::string write_channel(const std::string& dir, const std::string& hydrograph,
     return dir + "/channel.toml";
 }
 
+// The message parse_case() refuses `text` with (as the case file `file`), or "" if it parses.
+std::string parse_error(const std::string& text, const fs::path& file) {
+    try {
+        parse_case(text, file.string());
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
+
 }  // namespace
 
 TEST(Inflow, ATrapezoidalHydrographEntersAndPassesASectionDownstream) {
@@ -222,13 +232,9 @@ TEST(Inflow, ACaseWithoutAReleaseStartsDryAndTheHydrographBringsTheDebris) {
     // neither a release nor an inflow nor a surge: the error says what is missing
     std::string text = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [2.0, 1.0]]", dry));
     text = text.substr(0, text.find("[[inflow]]")) + text.substr(text.find("[[section]]"));
-    try {
-        parse_case(text, (dir / "channel.toml").string());
-        ADD_FAILURE() << "a terrain case with no debris";
-    } catch (const std::exception& e) {
-        EXPECT_NE(std::string(e.what()).find("[release]"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("channel.toml"), std::string::npos) << e.what();
-    }
+    const std::string m = parse_error(text, dir / "channel.toml");
+    EXPECT_NE(m.find("[release]"), std::string::npos) << m;
+    EXPECT_NE(m.find("channel.toml"), std::string::npos) << m;
     fs::remove_all(dir);
 }
 
@@ -263,16 +269,11 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
     EXPECT_NE(m.find("inflow[0].velocity"), std::string::npos) << m;
     // the inlet outside the area of interest
     std::string text = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [2.0, 1.0]]"));
-    const std::string from = "line = [[" + std::to_string(static_cast<long long>(kX0 + 3));
     const auto at = text.find("line = [[500003");
     ASSERT_NE(at, std::string::npos);
     text.replace(at, std::string("line = [[500003").size(), "line = [[499990");
-    try {
-        parse_case(text, (dir / "channel.toml").string());
-        ADD_FAILURE() << "an inlet outside the area of interest";
-    } catch (const std::exception& e) {
-        EXPECT_NE(std::string(e.what()).find("inflow[0].line"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
-    }
+    m = parse_error(text, dir / "channel.toml");
+    EXPECT_NE(m.find("inflow[0].line"), std::string::npos) << m;
+    EXPECT_NE(m.find("outside"), std::string::npos) << m;
     fs::remove_all(dir);
 }

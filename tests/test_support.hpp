@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the tests of whole cases: load a case from data-samples/, override its
 // resolution, run it in-process.
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -28,6 +29,16 @@ inline CaseDefinition load_sample(const std::string& rel, double dp = 0.0) {
 
 inline std::unique_ptr<Solver> make_solver(const CaseDefinition& c) {
     return std::make_unique<Solver>(c.solver, build_particles(c), static_cast<int>(c.body_names().size()));
+}
+
+/// The override `physics.gravity=[...]` of 9.81 m/s2 tilted by theta_deg about y: a bed in the
+/// x-y plane then slopes down along +x at theta_deg (the periodic slope cases).
+inline std::string gravity_tilted(double theta_deg) {
+    const double t = theta_deg * 3.14159265358979323846 / 180.0;
+    std::ostringstream o;
+    o.precision(10);
+    o << "physics.gravity=[" << 9.81 * std::sin(t) << ", 0.0, " << -9.81 * std::cos(t) << "]";
+    return o.str();
 }
 
 /// Options of a run without progress output into `out`.

@@ -24,12 +24,6 @@ namespace fs = std::filesystem;
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0, kG = 9.81;
 
-std::string gravity_at(double theta_deg) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "physics.gravity=[%.10g, 0.0, %.10g]", kG * std::sin(theta_deg * kDeg),
-                  -kG * std::cos(theta_deg * kDeg));
-    return buf;
-}
 }  // namespace
 
 TEST(Voellmy, TheLawAndItsTerminalSpeed) {
@@ -55,7 +49,7 @@ struct BlockRun {
 };
 BlockRun run_block(double theta_deg, double end, double every) {
     const CaseDefinition c = load_case(test::sample("verification/voellmy_slope.toml"),
-                                       {"numerics.dp=0.125", gravity_at(theta_deg)});
+                                       {"numerics.dp=0.125", test::gravity_tilted(theta_deg)});
     const auto solver = test::make_solver(c);
     const double dp = c.solver.dp;
     BlockRun r;
