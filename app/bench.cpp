@@ -32,6 +32,8 @@ namespace {
 
 constexpr const char* kBox = "dam_break_3d";
 constexpr const char* kTerrain = "terrain_synth_cancia_scale";
+// the same case with the leapfrog integrator (one force evaluation per step, docs/model.md §9.5)
+constexpr const char* kTerrainLeapfrog = "terrain_synth_cancia_scale_leapfrog";
 
 // The classic 3D dam break with an obstacle: tank 1.6 x 0.67 x 0.4 m (4 layers of boundary
 // particles, open top), water column 0.4 x 0.67 x 0.3 m against x = 0, square column
@@ -79,20 +81,20 @@ CatchmentParams terrain_params() {
     return p;
 }
 
-std::string terrain_case(const std::string& dem_file) {
+std::string terrain_case(const std::string& dem_file, const std::string& name) {
     const CatchmentParams p = terrain_params();
     const double x0 = p.x0, yc = p.y0 + 0.5 * p.width;
     const double length = p.upper_length + p.middle_length + p.fan_length + p.village_length;
     std::ostringstream s;
     s.precision(12);
-    s << "# " << kTerrain << ": the terrain record of `debrisflow bench` (app/bench.cpp, docs/performance.md)\n"
-      << "[case]\nname = \"" << kTerrain << "\"\n"
+    s << "# " << name << ": a terrain record of `debrisflow bench` (app/bench.cpp, docs/performance.md)\n"
+      << "[case]\nname = \"" << name << "\"\n"
       << "[terrain]\ndem = \"" << dem_file << "\"\naoi = [" << x0 << ", " << yc - 80 << ", " << x0 + length << ", "
       << yc + 80 << "]\nheadroom = 30.0\noutflow = true\n"
       << "[release]\npolygon = [[" << x0 + 20 << ", " << yc - 20 << "], [" << x0 + 260 << ", " << yc - 20 << "], ["
       << x0 + 260 << ", " << yc + 20 << "], [" << x0 + 20 << ", " << yc + 20 << "]]\ndepth = 3.0\n"
       << "[material]\nrho0 = 2000.0\nrheology = \"modified_hbp\"\nmu = 97.0\nn = 1.05\nm = 0.15\nphi_deg = 20.0\nc = 4000.0\n"
-      << "[numerics]\ndp = 0.7\ndt_max = 0.02\n"
+      << "[numerics]\ndp = 0.7\ndt_max = 0.02\n" << (name == kTerrainLeapfrog ? "integrator = \"leapfrog\"\n" : "")
       << "[monitors]\ninterval = 1.0\n"
       << "[output]\nend_time = 450.0\ninterval = 10.0\nseries_every_steps = 10\n";
     return s.str();
@@ -129,23 +131,25 @@ std::vector<std::string> write_bench_cases(const std::string& dir) {
     const std::string dem = std::string(kTerrain) + ".tif";
     write_geotiff((fs::path(dir) / dem).string(), synthetic_catchment(terrain_params()), "elevation [m]");
     out.push_back((fs::path(dir) / dem).string());
-    const std::string path = (fs::path(dir) / (std::string(kTerrain) + ".toml")).string();
-    write_file_atomic(path, terrain_case(dem));
-    out.push_back(path);
+    for (const char* name : {kTerrain, kTerrainLeapfrog}) {
+        const std::string path = (fs::path(dir) / (std::string(name) + ".toml")).string();
+        write_file_atomic(path, terrain_case(dem, name));
+        out.push_back(path);
+    }
     return out;
 }
 
 BenchRecord run_bench_record(const std::string& name, double dp, const std::string& rheology, const BenchOptions& o) {
     set_thread_count(o.threads);
     const auto t_setup = std::chrono::steady_clock::now();
-    const bool terrain = name == kTerrain;
+    const bool terrain = name == kTerrain || name == kTerrainLeapfrog;
     if (!terrain && name != kBox) throw std::invalid_argument("bench: unknown record '" + name + "'");
     const std::string dir = bench_dir();
     CaseDefinition c;
     if (terrain) {
         const std::string dem = std::string(kTerrain) + ".tif";
         write_geotiff((fs::path(dir) / dem).string(), synthetic_catchment(terrain_params()), "elevation [m]");
-        c = parse_case(terrain_case(dem), (fs::path(dir) / (std::string(kTerrain) + ".toml")).string());
+        c = parse_case(terrain_case(dem, name), (fs::path(dir) / (name + ".toml")).string());
     } else {
         c = parse_case(box_case(dp, rheology), (fs::path(dir) / "box.toml").string());
     }
@@ -249,7 +253,8 @@ std::vector<BenchRecord> run_bench(const BenchOptions& o) {
     if (o.box)
         for (double dp : o.dps)
             for (const auto& rh : o.rheologies) jobs.push_back({kBox, rh, dp});
-    if (o.terrain) jobs.push_back({kTerrain, "modified_hbp", 0.7});
+    if (o.terrain)
+        for (const char* name : {kTerrain, kTerrainLeapfrog}) jobs.push_back({name, "modified_hbp", 0.7});
     std::vector<BenchRecord> out;
     for (const Job& job : jobs) {
         const std::string file = (fs::temp_directory_path() / ("debrisflow_bench_record_" + std::to_string(getpid()) + ".json")).string();

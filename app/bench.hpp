@@ -2,7 +2,9 @@
 // `debrisflow bench`: the engine's speed at stated sizes and threads (docs/performance.md).
 //   dam_break_3d      the classic 3D dam break with an obstacle, at each dp and rheology;
 //   terrain_synth_cancia_scale  a flow on a synthetic valley at the scale of the Cancia field
-//                     event (terrain_bench_params() and docs/performance.md), dp = 0.7 m.
+//                     event (terrain_bench_params() and docs/performance.md), dp = 0.7 m;
+//   terrain_synth_cancia_scale_leapfrog  the same with the leapfrog integrator (one force
+//                     evaluation per step, docs/model.md §9.5).
 // Each record runs in a process of its own (so its peak RSS is its own), times a window of the
 // flowing phase after an untimed warm-up, and reports per-second rates, memory and the wall time
 // 450 s of flow would take at the measured step rate and time step.
@@ -41,7 +43,8 @@ struct BenchOptions {
 /// Runs every record, each in a child process; prints a line per record.
 std::vector<BenchRecord> run_bench(const BenchOptions& o);
 
-/// Runs one record in this process: `name` is "dam_break_3d" or "terrain_synth_cancia_scale".
+/// Runs one record in this process: `name` is "dam_break_3d", "terrain_synth_cancia_scale" or
+/// "terrain_synth_cancia_scale_leapfrog".
 BenchRecord run_bench_record(const std::string& name, double dp, const std::string& rheology, const BenchOptions& o);
 
 /// Writes the bench geometries as case files (and the terrain record's DEM) into dir, so

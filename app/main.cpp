@@ -63,6 +63,7 @@ void print_models(std::ostream& o) {
     print_choices(o, kernels(), "[numerics] kernel");
     print_choices(o, density_diffusions(), "[numerics] density_diffusion");
     print_choices(o, viscous_limits(), "[numerics] viscous_limit");
+    print_choices(o, integrators(), "[numerics] integrator");
 }
 
 // A matrix file has a [matrix] table (scenarios do not).

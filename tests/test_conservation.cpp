@@ -49,29 +49,33 @@ end_time = 0.1
 }  // namespace
 
 TEST(Conservation, MassExactAndMomentumInPeriodicBox) {
-    CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
-    ParticleSet ps = build_particles(c);
-    // a shear wave on top of the drift, so the box is not in uniform motion
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        ps.vx[i] += static_cast<Real>(0.5 * std::sin(2 * M_PI * ps.z[i] / 0.1));
-        ps.vz[i] += static_cast<Real>(0.4 * std::cos(2 * M_PI * ps.x[i] / 0.1));
+    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
+        SCOPED_TRACE(test::name(integrator));
+        CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
+        c.solver.numerics.integrator = integrator;
+        ParticleSet ps = build_particles(c);
+        // a shear wave on top of the drift, so the box is not in uniform motion
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            ps.vx[i] += static_cast<Real>(0.5 * std::sin(2 * M_PI * ps.z[i] / 0.1));
+            ps.vz[i] += static_cast<Real>(0.4 * std::cos(2 * M_PI * ps.x[i] / 0.1));
+        }
+        Solver s(c.solver, ps, 0);
+        const Diagnostics d0 = s.diagnostics();
+        double scale = 0.0;  // sum m |u|: the size of the momentum roundoff can be measured against
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            scale += ps.mass[i] * std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]);
+        test::run_until(s, 0.03);
+        const Diagnostics d1 = s.diagnostics();
+        EXPECT_EQ(d1.fluid_mass, d0.fluid_mass);  // particle masses never change: exact
+        EXPECT_EQ(s.particles().size(), ps.size());
+        double err = 0.0;
+        for (int a = 0; a < 3; ++a) err = std::max(err, std::abs(d1.momentum[a] - d0.momentum[a]));
+        std::printf("periodic box (%s) after %zu steps: momentum drift %.3e kg m/s against sum m|u| = %.3e (%.1e); "
+                    "kinetic energy %.4f -> %.4f J\n",
+                    test::name(integrator), s.step_count(), err, scale, err / scale, d0.kinetic_energy, d1.kinetic_energy);
+        EXPECT_LT(err, 1e-5 * scale);
+        EXPECT_LT(d1.kinetic_energy, d0.kinetic_energy);  // viscous: energy only dissipates
     }
-    Solver s(c.solver, ps, 0);
-    const Diagnostics d0 = s.diagnostics();
-    double scale = 0.0;  // sum m |u|: the size of the momentum roundoff can be measured against
-    for (std::size_t i = 0; i < ps.size(); ++i)
-        scale += ps.mass[i] * std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]);
-    test::run_until(s, 0.03);
-    const Diagnostics d1 = s.diagnostics();
-    EXPECT_EQ(d1.fluid_mass, d0.fluid_mass);  // particle masses never change: exact
-    EXPECT_EQ(s.particles().size(), ps.size());
-    double err = 0.0;
-    for (int a = 0; a < 3; ++a) err = std::max(err, std::abs(d1.momentum[a] - d0.momentum[a]));
-    std::printf("periodic box after %zu steps: momentum drift %.3e kg m/s against sum m|u| = %.3e (%.1e); "
-                "kinetic energy %.4f -> %.4f J\n",
-                s.step_count(), err, scale, err / scale, d0.kinetic_energy, d1.kinetic_energy);
-    EXPECT_LT(err, 1e-5 * scale);
-    EXPECT_LT(d1.kinetic_energy, d0.kinetic_energy);  // viscous: energy only dissipates
 }
 
 TEST(Conservation, ResultsAreIdenticalForAFixedThreadCount) {

@@ -10,50 +10,54 @@
 using namespace debrisflow;
 
 TEST(Hydrostatic, PressureVelocityAndWallForceAfterSettling) {
-    const double dp = 0.02;
-    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", dp);
-    auto s = test::make_solver(c);
-    const auto names = c.body_names();
-    const std::size_t right = std::find(names.begin(), names.end(), "right_wall") - names.begin();
-    // average the wall force over the last 0.2 s (acoustic noise of the weakly compressible fluid)
-    double fx_sum = 0.0;
-    int fx_n = 0;
-    test::run_until(*s, 0.8, [&](const Solver& sv) {
-        if (sv.time() > 0.6) {
-            fx_sum += sv.body_forces()[right][0];
-            ++fx_n;
+    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
+        SCOPED_TRACE(test::name(integrator));
+        const double dp = 0.02;
+        CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", dp);
+        c.solver.numerics.integrator = integrator;
+        auto s = test::make_solver(c);
+        const auto names = c.body_names();
+        const std::size_t right = std::find(names.begin(), names.end(), "right_wall") - names.begin();
+        // average the wall force over the last 0.2 s (acoustic noise of the weakly compressible fluid)
+        double fx_sum = 0.0;
+        int fx_n = 0;
+        test::run_until(*s, 0.8, [&](const Solver& sv) {
+            if (sv.time() > 0.6) {
+                fx_sum += sv.body_forces()[right][0];
+                ++fx_n;
+            }
+        });
+        const auto& ps = s->particles();
+        const double g = 9.81, rho0 = c.solver.rho0, h = c.solver.h();
+        // free surface: the top fluid layer plus half a spacing
+        double ztop = 0.0, umax = 0.0;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.kind[i] == Kind::Fluid) {
+                ztop = std::max(ztop, double(ps.z[i]));
+                umax = std::max(umax, std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] +
+                                                double(ps.vz[i]) * ps.vz[i]));
+            }
+        const double surface = ztop + 0.5 * dp;
+        double worst = 0.0;
+        int checked = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Fluid) continue;
+            const double depth = surface - ps.z[i];
+            const bool away = ps.x[i] > 2 * h && ps.x[i] < 0.3 - 2 * h && ps.z[i] > 2 * h && depth > 2 * h;
+            if (!away) continue;
+            const double pa = rho0 * g * depth;
+            worst = std::max(worst, std::abs(ps.p[i] - pa) / pa);
+            ++checked;
         }
-    });
-    const auto& ps = s->particles();
-    const double g = 9.81, rho0 = c.solver.rho0, h = c.solver.h();
-    // free surface: the top fluid layer plus half a spacing
-    double ztop = 0.0, umax = 0.0;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-        if (ps.kind[i] == Kind::Fluid) {
-            ztop = std::max(ztop, double(ps.z[i]));
-            umax = std::max(umax, std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] +
-                                            double(ps.vz[i]) * ps.vz[i]));
-        }
-    const double surface = ztop + 0.5 * dp;
-    double worst = 0.0;
-    int checked = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (ps.kind[i] != Kind::Fluid) continue;
-        const double depth = surface - ps.z[i];
-        const bool away = ps.x[i] > 2 * h && ps.x[i] < 0.3 - 2 * h && ps.z[i] > 2 * h && depth > 2 * h;
-        if (!away) continue;
-        const double pa = rho0 * g * depth;
-        worst = std::max(worst, std::abs(ps.p[i] - pa) / pa);
-        ++checked;
+        const double depth = surface;  // the bottom wall is at z = 0
+        const double f_exact = 0.5 * rho0 * g * depth * depth * 0.2;
+        const double fx = fx_sum / fx_n;
+        std::printf("hydrostatic (%s): %d particles checked, worst pressure error %.2f%%, max speed %.4f m/s; "
+                    "wall force %.2f N vs 1/2 rho g h^2 w = %.2f N (h = %.4f m): %+.2f%%\n",
+                    test::name(integrator), checked, 100 * worst, umax, fx, f_exact, depth, 100 * (fx / f_exact - 1));
+        ASSERT_GT(checked, 20);
+        EXPECT_LT(worst, 0.03);
+        EXPECT_LT(umax, 0.01 * std::sqrt(g * 0.3));  // at rest: below 1% of the wave speed
+        EXPECT_NEAR(fx, f_exact, 0.05 * f_exact);
     }
-    const double depth = surface;  // the bottom wall is at z = 0
-    const double f_exact = 0.5 * rho0 * g * depth * depth * 0.2;
-    const double fx = fx_sum / fx_n;
-    std::printf("hydrostatic: %d particles checked, worst pressure error %.2f%%, max speed %.4f m/s; "
-                "wall force %.2f N vs 1/2 rho g h^2 w = %.2f N (h = %.4f m): %+.2f%%\n",
-                checked, 100 * worst, umax, fx, f_exact, depth, 100 * (fx / f_exact - 1));
-    ASSERT_GT(checked, 20);
-    EXPECT_LT(worst, 0.03);
-    EXPECT_LT(umax, 0.01 * std::sqrt(g * 0.3));  // at rest: below 1% of the wave speed
-    EXPECT_NEAR(fx, f_exact, 0.05 * f_exact);
 }

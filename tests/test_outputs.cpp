@@ -241,34 +241,39 @@ TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
 // one step each and resumed ends in the same state as the uninterrupted run, bit for bit: the
 // fluid, the densities of the boundary particles (kept in the static store; the checkpoint holds
 // those that changed) and the boundary selection (kept between selections: a resume that
-// selected anew would work on other copies in another order).
+// selected anew would work on other copies in another order). Under both integrators.
 TEST(Outputs, TerrainRunResumesBitIdenticallyAfterInterruptions) {
-    CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
-                                 {"numerics.dp=2.0", "output.end_time=1.5", "output.interval=0.5"});
-    const fs::path tmp = fs::temp_directory_path();
-    const std::string whole = (tmp / "debrisflow_terrain_whole").string(), parts = (tmp / "debrisflow_terrain_parts").string();
-    fs::remove_all(whole);
-    fs::remove_all(parts);
-    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
-    CaseDefinition early = c;
-    early.output.end_time = 0.7;  // the debris is moving by then
-    ASSERT_TRUE(run_case(early, test::quiet(parts)).ok);
-    std::atomic<bool> stop{true};
-    for (int k = 0; k < 5; ++k) ASSERT_TRUE(run_case(c, test::quiet(parts, true, &stop)).interrupted);
-    const RunResult last = run_case(c, test::quiet(parts, true));
-    ASSERT_TRUE(last.ok) << last.error;
-    const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
-    ASSERT_GT(a.particles.size(), 100u);
-    expect_same_state(a, b);
-    ASSERT_FALSE(a.boundary_density.empty());
-    EXPECT_EQ(a.boundary_density, b.boundary_density);
-    EXPECT_EQ(a.boundary_selection.ids, b.boundary_selection.ids);
-    EXPECT_EQ(a.boundary_selection.drift, b.boundary_selection.drift);
-    EXPECT_EQ(read_run_summary(whole + "/summary.json").sections.at(0).volume_m3,
-              read_run_summary(parts + "/summary.json").sections.at(0).volume_m3);
-    // the snapshots after the resumes, field by field (mu_eff and strain_rate of the wall copies too)
-    for (const char* snap : {"/snapshots/particles_00002.vtp", "/snapshots/particles_00003.vtp"})
-        expect_same_snapshot(whole + snap, parts + snap);
+    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
+        SCOPED_TRACE(test::name(integrator));
+        CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
+                                     {"numerics.dp=2.0", "output.end_time=1.5", "output.interval=0.5"});
+        c.solver.numerics.integrator = integrator;
+        const fs::path tmp = fs::temp_directory_path();
+        const std::string whole = (tmp / "debrisflow_terrain_whole").string(), parts = (tmp / "debrisflow_terrain_parts").string();
+        fs::remove_all(whole);
+        fs::remove_all(parts);
+        ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
+        CaseDefinition early = c;
+        early.output.end_time = 0.7;  // the debris is moving by then
+        ASSERT_TRUE(run_case(early, test::quiet(parts)).ok);
+        std::atomic<bool> stop{true};
+        for (int k = 0; k < 5; ++k) ASSERT_TRUE(run_case(c, test::quiet(parts, true, &stop)).interrupted);
+        const RunResult last = run_case(c, test::quiet(parts, true));
+        ASSERT_TRUE(last.ok) << last.error;
+        const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
+        ASSERT_GT(a.particles.size(), 100u);
+        expect_same_state(a, b);
+        ASSERT_FALSE(a.boundary_density.empty());
+        EXPECT_EQ(a.boundary_density, b.boundary_density);
+        EXPECT_EQ(a.boundary_selection.ids, b.boundary_selection.ids);
+        EXPECT_EQ(a.boundary_selection.drift, b.boundary_selection.drift);
+        EXPECT_EQ(a.last_dt, b.last_dt);  // the leapfrog's next step spans it
+        EXPECT_EQ(read_run_summary(whole + "/summary.json").sections.at(0).volume_m3,
+                  read_run_summary(parts + "/summary.json").sections.at(0).volume_m3);
+        // the snapshots after the resumes, field by field (mu_eff and strain_rate of the wall copies too)
+        for (const char* snap : {"/snapshots/particles_00002.vtp", "/snapshots/particles_00003.vtp"})
+            expect_same_snapshot(whole + snap, parts + snap);
+    }
 }
 
 // A second surge ([[surge]]) upstream of the release starts at 2 s: before, only the release

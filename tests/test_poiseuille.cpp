@@ -41,57 +41,65 @@ Profile fluid_profile(const Solver& s) {
 }  // namespace
 
 TEST(Poiseuille, NewtonianProfileWithin3PercentL2) {
-    CaseDefinition c = test::load_sample("verification/poiseuille_newtonian.toml");
-    auto s = test::make_solver(c);
-    test::run_until(*s, c.output.end_time);
-    const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0], mu = c.solver.rheology.mu;
-    const Profile p = fluid_profile(*s);
-    double num = 0.0, den = 0.0;
-    for (std::size_t k = 0; k < p.z.size(); ++k) {
-        const double ua = G / (2 * mu) * (H * H - p.z[k] * p.z[k]);
-        num += (p.u[k] - ua) * (p.u[k] - ua);
-        den += ua * ua;
+    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
+        SCOPED_TRACE(test::name(integrator));
+        CaseDefinition c = test::load_sample("verification/poiseuille_newtonian.toml");
+        c.solver.numerics.integrator = integrator;
+        auto s = test::make_solver(c);
+        test::run_until(*s, c.output.end_time);
+        const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0], mu = c.solver.rheology.mu;
+        const Profile p = fluid_profile(*s);
+        double num = 0.0, den = 0.0;
+        for (std::size_t k = 0; k < p.z.size(); ++k) {
+            const double ua = G / (2 * mu) * (H * H - p.z[k] * p.z[k]);
+            num += (p.u[k] - ua) * (p.u[k] - ua);
+            den += ua * ua;
+        }
+        const double l2 = std::sqrt(num / den);
+        std::printf("Newtonian Poiseuille (%s): L2 error %.2f%% (u_max analytic %.3f m/s)\n", test::name(integrator), 100 * l2, G * H * H / (2 * mu));
+        EXPECT_LT(l2, 0.03);
     }
-    const double l2 = std::sqrt(num / den);
-    std::printf("Newtonian Poiseuille: L2 error %.2f%% (u_max analytic %.3f m/s)\n", 100 * l2, G * H * H / (2 * mu));
-    EXPECT_LT(l2, 0.03);
 }
 
 TEST(Poiseuille, BinghamPlugWidthAndSpeedWithin5Percent) {
-    CaseDefinition c = test::load_sample("verification/poiseuille_bingham.toml", 0.005);
-    auto s = test::make_solver(c);
-    test::run_until(*s, c.output.end_time);
-    const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0];
-    const double mu = c.solver.rheology.mu, tau_y = c.solver.rheology.tau_y;
-    const double y0 = tau_y / G, up = G / (2 * mu) * (H - y0) * (H - y0);
-    const Profile p = fluid_profile(*s);
-    // The sheared zone is u = u_p - G/(2 mu) (|z| - y0)^2 = A + B|z| + C z^2: a least-squares fit
-    // away from the yield surface and the wall gives y0 = -B/(2C) and u_p = A - B^2/(4C).
-    std::vector<int> rows;
-    for (std::size_t k = 0; k < p.z.size(); ++k)
-        if (std::abs(p.z[k]) > 2.5 * y0 && std::abs(p.z[k]) < H - 1.5 * c.solver.dp) rows.push_back(static_cast<int>(k));
-    Eigen::MatrixXd A(rows.size(), 3);
-    Eigen::VectorXd b(rows.size());
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-        const double z = std::abs(p.z[rows[r]]);
-        A.row(r) << 1.0, z, z * z;
-        b(r) = p.u[rows[r]];
-    }
-    const Eigen::Vector3d coef = A.colPivHouseholderQr().solve(b);
-    const double y0_fit = -coef(1) / (2 * coef(2));
-    const double up_fit = coef(0) - coef(1) * coef(1) / (4 * coef(2));
-    double plug = 0.0;
-    int n_plug = 0;
-    for (std::size_t k = 0; k < p.z.size(); ++k)
-        if (std::abs(p.z[k]) < 0.5 * y0) {
-            plug += p.u[k];
-            ++n_plug;
+    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
+        SCOPED_TRACE(test::name(integrator));
+        CaseDefinition c = test::load_sample("verification/poiseuille_bingham.toml", 0.005);
+        c.solver.numerics.integrator = integrator;
+        auto s = test::make_solver(c);
+        test::run_until(*s, c.output.end_time);
+        const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0];
+        const double mu = c.solver.rheology.mu, tau_y = c.solver.rheology.tau_y;
+        const double y0 = tau_y / G, up = G / (2 * mu) * (H - y0) * (H - y0);
+        const Profile p = fluid_profile(*s);
+        // The sheared zone is u = u_p - G/(2 mu) (|z| - y0)^2 = A + B|z| + C z^2: a least-squares fit
+        // away from the yield surface and the wall gives y0 = -B/(2C) and u_p = A - B^2/(4C).
+        std::vector<int> rows;
+        for (std::size_t k = 0; k < p.z.size(); ++k)
+            if (std::abs(p.z[k]) > 2.5 * y0 && std::abs(p.z[k]) < H - 1.5 * c.solver.dp) rows.push_back(static_cast<int>(k));
+        Eigen::MatrixXd A(rows.size(), 3);
+        Eigen::VectorXd b(rows.size());
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+            const double z = std::abs(p.z[rows[r]]);
+            A.row(r) << 1.0, z, z * z;
+            b(r) = p.u[rows[r]];
         }
-    plug /= n_plug;
-    std::printf("Bingham Poiseuille: plug half-width %.5f m (analytic %.5f, %+.1f%%), plug speed fit %.4f / "
-                "centreline %.4f m/s (analytic %.4f, %+.1f%% / %+.1f%%)\n",
-                y0_fit, y0, 100 * (y0_fit / y0 - 1), up_fit, plug, up, 100 * (up_fit / up - 1), 100 * (plug / up - 1));
-    EXPECT_NEAR(y0_fit, y0, 0.05 * y0);
-    EXPECT_NEAR(up_fit, up, 0.05 * up);
-    EXPECT_NEAR(plug, up, 0.05 * up);
+        const Eigen::Vector3d coef = A.colPivHouseholderQr().solve(b);
+        const double y0_fit = -coef(1) / (2 * coef(2));
+        const double up_fit = coef(0) - coef(1) * coef(1) / (4 * coef(2));
+        double plug = 0.0;
+        int n_plug = 0;
+        for (std::size_t k = 0; k < p.z.size(); ++k)
+            if (std::abs(p.z[k]) < 0.5 * y0) {
+                plug += p.u[k];
+                ++n_plug;
+            }
+        plug /= n_plug;
+        std::printf("Bingham Poiseuille (%s): plug half-width %.5f m (analytic %.5f, %+.1f%%), plug speed fit %.4f / "
+                    "centreline %.4f m/s (analytic %.4f, %+.1f%% / %+.1f%%)\n", test::name(integrator),
+                    y0_fit, y0, 100 * (y0_fit / y0 - 1), up_fit, plug, up, 100 * (up_fit / up - 1), 100 * (plug / up - 1));
+        EXPECT_NEAR(y0_fit, y0, 0.05 * y0);
+        EXPECT_NEAR(up_fit, up, 0.05 * up);
+        EXPECT_NEAR(plug, up, 0.05 * up);
+    }
 }

@@ -71,6 +71,17 @@ const ChoiceRegistry<ViscousLimit>& viscous_limits() {
     return r;
 }
 
+const ChoiceRegistry<Integrator>& integrators() {
+    static const ChoiceRegistry<Integrator> r(
+        "integrator",
+        {{"symplectic", Integrator::Symplectic,
+          "symplectic position-Verlet predictor-corrector, two force evaluations per step (docs/model.md §9)"},
+         {"leapfrog", Integrator::Leapfrog,
+          "staggered leapfrog, one force evaluation per step: about half the cost per step at the same time step "
+          "(docs/model.md §9.5)"}});
+    return r;
+}
+
 Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count)
     : cfg_(config), static_(config.domain, active_reach(config), particles),
       // cells one support wide: a pair that comes within the support only through the predictor's
@@ -387,8 +398,8 @@ void Solver::for_each_pair_range(std::size_t i, PairCaches& cache, const Range& 
 // them and keeps them in registers. Read through the closure of the parallel loop, every one
 // of them is reloaded after every store.
 
-// Pass 1: continuity (with density diffusion) and the velocity gradient -> tau, for every
-// active particle.
+// Pass 1: continuity (with density diffusion) and the velocity gradient, for every active
+// particle (update_stress() turns the gradient into the stress).
 template <class Grad>
 void Solver::pass_strain_and_continuity(const Grad& grad) {
     const double h = kernel_.h;
@@ -468,15 +479,19 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         pairs += local_pairs;
     });
     interactions_ += pairs.load();
+}
 
+// The rheology of every active particle: from L (the pass-1 sum) and its pressure, mu_eff and
+// the stress sigma = tau - p I that the momentum pass uses; L is halved for pass 2.
+void Solver::update_stress() {
     const ViscosityEvaluator viscosity(cfg_.rheology, cfg_.numerics.mu_max);
     const bool rate_limited = cfg_.numerics.viscous_limit == ViscousLimit::RateDependent;
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
         double Li[9];
         for (int a = 0; a < 9; ++a) {
-            Li[a] = shared.L[a][i];
-            shared.L[a][i] = static_cast<Real>(0.5 * Li[a]);  // pass 2 uses L/2 (see there)
+            Li[a] = l_[a][i];
+            l_[a][i] = static_cast<Real>(0.5 * Li[a]);  // pass 2 uses L/2 (see there)
         }
         const SymTensor d = deviatoric_strain_rate(Li);
         const double gd = strain_rate_magnitude(d);
@@ -740,18 +755,25 @@ void Solver::pass_basal_friction() {
     });
 }
 
-void Solver::evaluate() {
-    parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
+template <class Between>
+void Solver::evaluate_passes(const Between& between) {
     if (kernel_.type == KernelType::WendlandC2) {
         const simd::WendlandC2Gradient g(kernel_.h);
         pass_strain_and_continuity(g);
+        between();
         pass_momentum(g);
     } else {
         const simd::CubicSplineGradient g(kernel_.h);
         pass_strain_and_continuity(g);
+        between();
         pass_momentum(g);
     }
     if (cfg_.basal.enabled()) pass_basal_friction();
+}
+
+void Solver::evaluate() {
+    parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
+    evaluate_passes([&] { update_stress(); });
 }
 
 BoundarySelection Solver::boundary_selection() const {
@@ -850,16 +872,23 @@ void Solver::step() {
     // operation on them ~100x. Every thread flushes them, whoever created it and whatever a
     // library did to its control word since.
     flush_denormals_on_every_thread();
-    sort_and_bin();
-    const std::size_t n = ps_.size();
-    parallel_for(n, [&](std::size_t i) {
+    if (cfg_.numerics.integrator == Integrator::Leapfrog) step_leapfrog();
+    else step_symplectic();
+}
+
+// docs/model.md §9 (30)-(32): forces at t^n give the step and the predictor to t^{n+1/2},
+// forces there the corrector.
+// The state at the start of the step, restored if the step fails (restore_start_of_step()).
+void Solver::save_start_of_step() {
+    parallel_for(ps_.size(), [&](std::size_t i) {
         x0_[i] = ps_.x[i]; y0_[i] = ps_.y[i]; z0_[i] = ps_.z[i];
         vx0_[i] = ps_.vx[i]; vy0_[i] = ps_.vy[i]; vz0_[i] = ps_.vz[i];
         rho0_[i] = ps_.rho[i];
     });
+}
 
-    // Forces at t^n give the step size and the predictor.
-    evaluate();
+// dt_ from the forces just evaluated (next_dt()); a run whose step falls below dt_min is unstable.
+void Solver::new_time_step() {
     dt_ = next_dt();
     if (!(dt_ >= cfg_.numerics.dt_min)) {
         std::ostringstream msg;
@@ -867,9 +896,12 @@ void Solver::step() {
             << " s fell below dt_min = " << cfg_.numerics.dt_min << " s";
         throw SimulationError(msg.str(), steps_ + 1, time_, UINT32_MAX);
     }
-    // An inlet's piston lets go when it rams slower fluid ahead: when what pushes it back
-    // decelerates it by more than g along the stream (it then keeps its acceleration, and its
-    // velocity no longer being the stream's, it stays free)
+}
+
+// An inlet's piston lets go when it rams slower fluid ahead: when what pushes it back
+// decelerates it by more than g along the stream (it then keeps its acceleration, and its
+// velocity no longer being the stream's, it stays free)
+void Solver::release_pistons() {
     for (const InletHold& h : holds_) {
         const double g = std::sqrt(cfg_.gravity[0] * cfg_.gravity[0] + cfg_.gravity[1] * cfg_.gravity[1] + cfg_.gravity[2] * cfg_.gravity[2]);
         parallel_for(held_.size(), [&](std::size_t i) {
@@ -878,15 +910,26 @@ void Solver::step() {
                 held_[i] = 0;
         });
     }
+}
+
+// A fluid particle's velocity from the start of the step over `span`; an inlet's piston (held)
+// keeps its velocity.
+inline void Solver::kick(std::size_t i, Real span) {
+    const bool held = i < held_.size() && held_[i];
+    ps_.vx[i] = held ? vx0_[i] : vx0_[i] + span * ax_[i];
+    ps_.vy[i] = held ? vy0_[i] : vy0_[i] + span * ay_[i];
+    ps_.vz[i] = held ? vz0_[i] : vz0_[i] + span * az_[i];
+}
+
+void Solver::step_symplectic() {
+    sort_and_bin();
+    save_start_of_step();
+
+    // Forces at t^n give the step size and the predictor.
+    evaluate();
+    new_time_step();
+    release_pistons();
     const Real hdt = static_cast<Real>(0.5 * dt_);
-    // a fluid particle's velocity from the start of the step over `span`; an inlet's piston
-    // (held) keeps its velocity
-    auto kick = [&](std::size_t i, Real span) DEBRISFLOW_INLINE {
-        const bool held = i < held_.size() && held_[i];
-        ps_.vx[i] = held ? vx0_[i] : vx0_[i] + span * ax_[i];
-        ps_.vy[i] = held ? vy0_[i] : vy0_[i] + span * ay_[i];
-        ps_.vz[i] = held ? vz0_[i] : vz0_[i] + span * az_[i];
-    };
     const Real rho_floor = static_cast<Real>(cfg_.rho0);
     const Kind* kind = ps_.kind.data();
     parallel_for(active_.size(), [&](std::size_t k) {
@@ -925,6 +968,56 @@ void Solver::step() {
             ps_.rho[i] = dynamic_boundary::density_floor(ps_.rho[i], rho_floor);
         }
     });
+    finish_step(2.0 * drift / std::max(dt_, 1e-300));
+}
+
+// docs/model.md §9.5 (31a)-(31c): the staggered leapfrog, one force evaluation per step. At the start
+// of step n the particles hold x^n, v^{n-1/2} and rho^{n-1}; dt_ is the last step's,
+// t^{n-1} -> t^n. Binned at x^n, pass 1 gives the density rates with v^{n-1/2} (the velocity
+// of that interval), which take rho^{n-1} to rho^n (the symplectic corrector's form); the
+// pressure, the stress and pass 2 then give a^n, the new step dt^n, the kick
+// v^{n+1/2} = v^{n-1/2} + (dt^{n-1} + dt^n)/2 a^n (a half kick at the first step) and the drift
+// x^{n+1} = x^n + dt^n v^{n+1/2}. The forces are evaluated where the particles were binned: no
+// drift in the cells.
+void Solver::step_leapfrog() {
+    sort_and_bin();
+    search_.set_drift(0);
+    wall_search_.set_drift(0);
+    save_start_of_step();
+    const Real last = static_cast<Real>(dt_);  // t^{n-1} -> t^n (0 at the first step)
+    const Real rho_floor = static_cast<Real>(cfg_.rho0);
+    const Kind* kind = ps_.kind.data();
+    parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
+    evaluate_passes([&] {
+        parallel_for(active_.size(), [&](std::size_t k) {
+            const std::size_t i = active_[k];
+            const Real eps = -drho_[i] / ps_.rho[i] * last;
+            ps_.rho[i] = rho0_[i] * (Real(2) - eps) / (Real(2) + eps);
+            if (kind[i] != Kind::Fluid) ps_.rho[i] = dynamic_boundary::density_floor(ps_.rho[i], rho_floor);
+            vol_[i] = ps_.mass[i] / ps_.rho[i];
+        });
+        update_pressure();
+        update_stress();
+    });
+    new_time_step();
+    release_pistons();
+    const Real span = static_cast<Real>(0.5 * (double(last) + dt_)), fdt = static_cast<Real>(dt_);
+    parallel_for(n_fluid_, [&](std::size_t i) {
+        kick(i, span);
+        ps_.x[i] = x0_[i] + fdt * ps_.vx[i];
+        ps_.y[i] = y0_[i] + fdt * ps_.vy[i];
+        ps_.z[i] = z0_[i] + fdt * ps_.vz[i];
+    });
+    finish_step(0.0);
+}
+
+// The end of a step, after the fluid moved: the periodic wrap, the state check, the pressure,
+// the forces on the bodies, the boundary's densities back to the store, the selection's drift
+// (v_start: the largest fluid speed the positions advanced with besides the end velocities),
+// the compressibility figures and the clock.
+void Solver::finish_step(double v_start) {
+    const std::size_t n = ps_.size();
+    const Kind* kind = ps_.kind.data();
     // Periodic wrap.
     const Domain& dom = cfg_.domain;
     Real* pos[3] = {ps_.x.data(), ps_.y.data(), ps_.z.data()};
@@ -959,7 +1052,7 @@ void Solver::step() {
     const double v1 = parallel_max(n_fluid_, 0.0, [&](std::size_t i) {
         return std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] + double(ps_.vz[i]) * ps_.vz[i]);
     });
-    selection_drift_ += dt_ * std::max(v1, 2.0 * drift / std::max(dt_, 1e-300));
+    selection_drift_ += dt_ * std::max(v1, v_start);
     // compressibility: the largest Mach number and density deviation of the fluid
     mach_ = v1 / cfg_.sound_speed;
     const double rho0 = cfg_.rho0;

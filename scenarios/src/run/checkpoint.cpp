@@ -19,7 +19,7 @@ namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '0'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '1'};
 
 // FNV-1a (64 bit) over every byte after the magic: the file's last 8 bytes, so flipped bits and
 // partial writes are found before a resume uses them.
@@ -115,6 +115,7 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     add("numerics.cfl", n.cfl);
     add("numerics.viscous_number", n.viscous_number);
     add("numerics.viscous_limit", static_cast<double>(static_cast<int>(n.viscous_limit)));
+    add("numerics.integrator", static_cast<double>(static_cast<int>(n.integrator)));
     add("numerics.viscous_stabilisation", n.viscous_stabilisation ? 1.0 : 0.0);
     add("numerics.dt_max", n.dt_max);
     add("material.mu_max", n.mu_max);
@@ -140,6 +141,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         HashedOut o{file, {}};
         put(o, c.time);
         put<std::uint64_t>(o, c.steps);
+        put(o, c.last_dt);
         put(o, c.next_output);
         put(o, c.outflow_mass);
         // every particle field by name, element size and values (ParticleSet::for_each_field)
@@ -191,6 +193,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     Checkpoint c;
     c.time = get<double>(in, path);
     c.steps = get<std::uint64_t>(in, path);
+    c.last_dt = get<double>(in, path);
     c.next_output = get<double>(in, path);
     c.outflow_mass = get<double>(in, path);
     // the fields by name: the built-in ones must all be there, others become extra fields

@@ -190,7 +190,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     }
     RunMonitors monitors(c.monitor_context(), start.particles);  // the faces of the bodies from every particle
     Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
-    solver.set_clock(start.time, start.steps);
+    solver.set_clock(start.time, start.steps, start.last_dt);
     solver.set_outflow_mass(start.outflow_mass);
     if (c.terrain && !resuming) {  // the edited terrain and the structures, for QGIS (once the solver has
         // accepted the case: a case it refuses leaves no file behind)
@@ -278,6 +278,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.boundary_selection = solver.boundary_selection();
         k.time = solver.time();
         k.steps = solver.step_count();
+        k.last_dt = solver.dt();
         k.next_output = next_out;
         k.outflow_mass = solver.outflow_mass();
         k.snapshots = pvd;

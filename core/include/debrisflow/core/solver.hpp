@@ -4,7 +4,9 @@
 //   shear-stress divergence (tau_i + tau_j)/(rho_i rho_j), gravity, Tait EoS, dynamic boundary
 //   particles (Crespo, Gomez-Gesteira & Dalrymple 2007, CMC 5:173), symplectic position-Verlet
 //   predictor-corrector (Leimkuhler & Matthews 2015; as in DualSPHysics, Dominguez et al. 2022,
-//   Comp. Part. Mech. 9:867, eqs. 21-23) with a variable time step.
+//   Comp. Part. Mech. 9:867, eqs. 21-23) with a variable time step, or a staggered leapfrog
+//   with one force evaluation per step (Störmer-Verlet; Hairer, Lubich & Wanner 2003, Acta
+//   Numerica 12:399; docs/model.md §9.5).
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -30,6 +32,11 @@ enum class ViscousLimit { RateDependent, Apparent };
 /// "rate_dependent" (default), "apparent": which viscosity the viscous time-step limit uses.
 const ChoiceRegistry<ViscousLimit>& viscous_limits();
 
+/// The time integration (docs/model.md §9, §9.5): "symplectic" (default; two force evaluations a
+/// step) or "leapfrog" (staggered, one force evaluation a step).
+enum class Integrator { Symplectic, Leapfrog };
+const ChoiceRegistry<Integrator>& integrators();
+
 struct NumericalOptions {
     KernelType kernel = KernelType::WendlandC2;
     double coef_h = 1.73;  // h = coef_h * dp
@@ -40,6 +47,7 @@ struct NumericalOptions {
     double viscous_number = 0.125;       // dt_v = viscous_number h^2 rho / mu (Morris et al. 1997)
     /// mu in dt_v: the rate-dependent part of mu_eff (default) or the whole apparent viscosity.
     ViscousLimit viscous_limit = ViscousLimit::RateDependent;
+    Integrator integrator = Integrator::Symplectic;
     bool viscous_stabilisation = true;   // pairwise odd-even correction of the tensor viscous term
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
     double dt_max = 1.0e-2;              // [s]
@@ -154,8 +162,9 @@ public:
     /// Throws std::runtime_error on an id the boundary does not hold.
     void set_boundary_selection(const BoundarySelection& b);
 
-    /// Restores time and step count (resume from a snapshot).
-    void set_clock(double time, std::size_t steps) { time_ = time; steps_ = steps; }
+    /// Restores time, step count and the last step's dt (resume from a snapshot; the leapfrog
+    /// integrator's first step after it needs that dt).
+    void set_clock(double time, std::size_t steps, double last_dt) { time_ = time; steps_ = steps; dt_ = last_dt; }
     /// Adds fluid particles now (a surge that starts, an inflow): after a step, before the next;
     /// they must hold the solver's fields and ids of their own. Their mass counts in injected_mass().
     void add_fluid(const ParticleSet& fluid);
@@ -196,6 +205,19 @@ private:
     void update_pressure();
     /// Forces at the current state.
     void evaluate();
+    /// The two pair passes with `between` run between them (after the pair loop of pass 1):
+    /// evaluate() puts the stress there, the leapfrog step the density update first.
+    template <class Between> void evaluate_passes(const Between& between);
+    /// The stress sigma = tau - p I of every active particle from its velocity gradient and
+    /// pressure (the rheology), for the momentum pass.
+    void update_stress();
+    void step_symplectic();
+    void step_leapfrog();
+    void save_start_of_step();
+    void new_time_step();
+    void release_pistons();
+    void kick(std::size_t i, Real span);
+    void finish_step(double v_start);
     void colour_groups();
     template <class Body> void for_each_group_parallel(const Body& body) const;
     template <class Grad> void pass_strain_and_continuity(const Grad& grad);

@@ -19,6 +19,7 @@ struct Checkpoint {
     BoundarySelection boundary_selection;  // the boundary particles the solver works on next to the fluid
     double time = 0.0;
     std::size_t steps = 0;
+    double last_dt = 0.0;  // the last step's dt (the leapfrog integrator's next step needs it)
     double next_output = 0.0;
     double outflow_mass = 0.0;  // fluid mass removed through open boundaries so far [kg]
     std::vector<std::pair<double, std::string>> snapshots;  // the .pvd entries so far
