@@ -208,7 +208,8 @@ TEST(Inflow, AnInterruptedInflowResumesBitIdentically) {
 
 TEST(Inflow, ACaseWithoutAReleaseStartsDryAndTheHydrographBringsTheDebris) {
     // no [release]: the run starts with no fluid; what the hydrograph delivers by 3 s enters
-    // (to one slab), the mass balance holds, and the release volume is the inflow's
+    // (to one slab), the mass balance holds, and the release volume is the inflow's; under both
+    // integrators
     const fs::path dir = fs::temp_directory_path() / ("debrisflow_inflow_dry_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -217,18 +218,24 @@ TEST(Inflow, ACaseWithoutAReleaseStartsDryAndTheHydrographBringsTheDebris) {
     CaseDefinition c = load_case(write_channel(dir.string(), "hydrograph = [[0.0, 0.0], [2.0, 2.4], [6.0, 2.4], [8.0, 0.0]]", dry));
     EXPECT_EQ(c.terrain->plan.particles, 0u);
     c.output.end_time = 3.0;
-    const std::string out = (dir / "out").string();
-    const RunResult r = run_case(c, test::quiet(out));
-    ASSERT_TRUE(r.ok) << r.error;
-    EXPECT_EQ(r.fluid_particles, 0u);
-    const RunSummary j = read_run_summary(out + "/summary.json");
-    ASSERT_EQ(j.inflows.size(), 1u);
-    const double due = c.terrain->inflows[0].volume_until(3.0), slab = 2.4 * c.terrain->inflows[0].slab_interval_s(0.25);
-    std::printf("inflow (no release): %.3f m3 entered by 3 s of the %.3f m3 due\n", j.inflows[0].injected_volume_m3, due);
-    EXPECT_NEAR(j.inflows[0].injected_volume_m3, due, slab + 0.25 * 0.25 * 0.25);
-    ASSERT_TRUE(j.release_volume_m3 && j.mass_error);
-    EXPECT_NEAR(*j.release_volume_m3, j.inflows[0].injected_volume_m3, 1e-9);
-    EXPECT_LT(std::abs(*j.mass_error), 1e-6);
+    for (const Integrator integrator : test::kIntegrators) {
+        SCOPED_TRACE(test::name(integrator));
+        c.solver.numerics.integrator = integrator;
+        const std::string out = (dir / "out").string();
+        fs::remove_all(out);
+        const RunResult r = run_case(c, test::quiet(out));
+        ASSERT_TRUE(r.ok) << r.error;
+        EXPECT_EQ(r.fluid_particles, 0u);
+        const RunSummary j = read_run_summary(out + "/summary.json");
+        ASSERT_EQ(j.inflows.size(), 1u);
+        const double due = c.terrain->inflows[0].volume_until(3.0), slab = 2.4 * c.terrain->inflows[0].slab_interval_s(0.25);
+        std::printf("inflow (no release, %s): %.3f m3 entered by 3 s of the %.3f m3 due\n", test::name(integrator),
+                    j.inflows[0].injected_volume_m3, due);
+        EXPECT_NEAR(j.inflows[0].injected_volume_m3, due, slab + 0.25 * 0.25 * 0.25);
+        ASSERT_TRUE(j.release_volume_m3 && j.mass_error);
+        EXPECT_NEAR(*j.release_volume_m3, j.inflows[0].injected_volume_m3, 1e-9);
+        EXPECT_LT(std::abs(*j.mass_error), 1e-6);
+    }
     // neither a release nor an inflow nor a surge: the error says what is missing
     std::string text = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [2.0, 1.0]]", dry));
     text = text.substr(0, text.find("[[inflow]]")) + text.substr(text.find("[[section]]"));

@@ -143,14 +143,19 @@ void FluidSources::feed_inflows(double t, const ParticleSet& now, const Add& add
         InflowState& st = inflow_[i];
         const double interval = in.slab_interval_s(c_.solver.dp), t0 = in.hydrograph.front()[0];
         if (t < t0 + static_cast<double>(st.slabs + 1) * interval - 1e-12) continue;
-        ++st.slabs;  // this slab's time has come (at most one a step)
         const double due = std::floor(in.volume_until(t) / particle_volume_ + 0.5);
         const std::size_t target = std::min(in.max_particles, static_cast<std::size_t>(std::max(0.0, due)));
-        if (target <= st.particles) continue;
+        if (target <= st.particles) {
+            ++st.slabs;  // this slab's time has come (at most one a step) and nothing is due
+            continue;
+        }
         // at least the places of the band's two lowest layers (a film one particle thick is
-        // not resolved and sticks to the inlet), except for the hydrograph's last particles
+        // not resolved and sticks to the inlet), except for the hydrograph's last particles:
+        // short of that, the slab keeps its time and waits for the next step (so what is due
+        // lags what entered by less than one slab)
         const std::size_t least = std::min(in.min_slab, in.max_particles - 1 - std::min(st.particles, in.max_particles - 1));
         if (target - st.particles < least) continue;
+        ++st.slabs;  // this slab's time has come (at most one a step)
         const Around a = around(places_[i], now, kOccupiedRadius * c_.solver.dp, 2.0 * c_.solver.h());
         std::vector<std::size_t> free;
         for (std::size_t p = 0; p < places_[i].size() && free.size() < target - st.particles; ++p)
