@@ -829,6 +829,21 @@ double Solver::next_dt() const {
     if (max_a > 0.0) dt = std::min(dt, num.cfl * std::sqrt(h / std::sqrt(max_a)));
     dt = std::min(dt, num.cfl * h / (cfg_.sound_speed + std::sqrt(max_u)));
     if (max_nu > 0.0) dt = std::min(dt, num.viscous_number * h * h / max_nu);
+    if (num.integrator == Integrator::Leapfrog) {
+        // The leapfrog's stability ends abruptly at omega dt = 2 (docs/model.md §9.5), so its
+        // acoustic limit takes the local sound speed of the Tait law (11a) where the fluid or
+        // the boundary is compressed (3.4 Cs at rho = 1.5 rho0, where a debris front rams a dam
+        // at high Mach).
+        const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
+        const double max_c = parallel_max(active_.size(), 0.0, [&](std::size_t k) {
+            const std::size_t i = active_[k];
+            const double c = tait::local_sound_speed(std::max(double(ps_.rho[i]), cfg_.rho0), eos);
+            return kind[i] == Kind::Fluid ? c + std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
+                                                          double(ps_.vz[i]) * ps_.vz[i])
+                                          : c;
+        });
+        dt = std::min(dt, num.cfl * h / max_c);
+    }
     return dt;
 }
 

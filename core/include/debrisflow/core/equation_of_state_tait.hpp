@@ -26,6 +26,13 @@ inline double pressure(double rho, const Params& prm) {
     return prm.b() * (r4 * r2 * r - 1.0);
 }
 
+/// The local speed of sound c = sqrt(dp/drho) = Cs (rho/rho0)^((gamma - 1)/2) (docs/model.md
+/// (11a)): 3.4 Cs at rho = 1.5 rho0.
+inline double local_sound_speed(double rho, const Params& prm) {
+    const double r = rho / prm.rho0;
+    return prm.cs * r * r * r;  // (gamma - 1)/2 = 3
+}
+
 /// Inverse of pressure(): the density at which the EoS gives p.
 inline double density(double p, const Params& prm) {
     return prm.rho0 * std::pow(1.0 + p / prm.b(), 1.0 / gamma);
