@@ -56,3 +56,26 @@ end_time = 4.0
     EXPECT_LT(std::hypot(dx, dz), 0.5 * 9.81 * 0.5 * t * t);
     EXPECT_NEAR(end[0], start[0], 1e-9 * start[0]);  // mass: nothing left the area yet
 }
+
+TEST(Catchment, UnderTheLeapfrogAFrontRammingADamAtHighMachStaysStable) {
+    // one_dam.toml with a 6 m release at dp = 1.5 m: the front reaches Dam2 at Mach 0.6-0.7 and
+    // the debris there compresses by 50-55% (under either integrator). Under the leapfrog
+    // (docs/model.md §9.5) the run stays stable to 15 s (it went unstable at 13.9 s before the
+    // leapfrog's step took the local speed of sound, (33a)) and keeps its mass with the outflow.
+    const CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
+                                       {"release.depth=6.0", "numerics.dp=1.5", "numerics.integrator=\"leapfrog\"",
+                                        "output.end_time=15.0"});
+    auto s = test::make_solver(c);
+    const double m0 = s->diagnostics().fluid_mass;
+    double deviation = 0, mach = 0;
+    test::run_until(*s, 15.0, [&](const Solver& sv) {
+        deviation = std::max(deviation, sv.density_deviation());
+        mach = std::max(mach, sv.mach());
+    });
+    std::printf("leapfrog, dam impact at dp 1.5 m: stable to t = %.2f s after %zu steps; largest Mach %.2f, density "
+                "deviation %.1f%%\n",
+                s->time(), s->step_count(), mach, 100 * deviation);
+    EXPECT_GT(deviation, 0.3);  // the violent case it is meant to be
+    EXPECT_GT(mach, 0.5);
+    EXPECT_NEAR(s->diagnostics().fluid_mass + s->outflow_mass(), m0, 1e-9 * m0);
+}

@@ -130,3 +130,14 @@ TEST(DensityDiffusion, HydrostaticDensityDifferenceMatchesTheInvertedTaitLaw) {
             << "dz = " << dz;
     }
 }
+
+TEST(Tait, LocalSoundSpeedIsTheSlopeOfThePressureLaw) {
+    // c^2 = dp/drho of (9), by a central difference: Cs at rho0, Cs (rho/rho0)^3 elsewhere
+    const tait::Params eos{2000.0, 60.0};
+    for (double r : {0.98, 1.0, 1.03, 1.5}) {
+        const double rho = r * eos.rho0, d = 1e-4 * eos.rho0;
+        const double slope = (tait::pressure(rho + d, eos) - tait::pressure(rho - d, eos)) / (2 * d);
+        EXPECT_NEAR(tait::local_sound_speed(rho, eos), std::sqrt(slope), 1e-6 * std::sqrt(slope)) << "rho/rho0 = " << r;
+    }
+    EXPECT_NEAR(tait::local_sound_speed(2000.0, eos), 60.0, 1e-12);
+}
