@@ -72,7 +72,7 @@ TEST(Conservation, MassExactAndMomentumInPeriodicBox) {
         for (int a = 0; a < 3; ++a) err = std::max(err, std::abs(d1.momentum[a] - d0.momentum[a]));
         std::printf("periodic box (%s) after %zu steps: momentum drift %.3e kg m/s against sum m|u| = %.3e (%.1e); "
                     "kinetic energy %.4f -> %.4f J\n",
-                    test::name(integrator), s.step_count(), err, scale, err / scale, d0.kinetic_energy, d1.kinetic_energy);
+                    test::name(integrator).c_str(), s.step_count(), err, scale, err / scale, d0.kinetic_energy, d1.kinetic_energy);
         EXPECT_LT(err, 1e-5 * scale);
         EXPECT_LT(d1.kinetic_energy, d0.kinetic_energy);  // viscous: energy only dissipates
     }

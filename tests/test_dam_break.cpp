@@ -87,7 +87,7 @@ TEST(DamBreak, SurgeFrontMatchesExperimentsUpToT3) {
         }
         for (const auto& set : sets) {
             const double rms = std::sqrt(set.sum2 / set.pts.size());
-            std::printf("%s (%s): RMS front error for T <= 3 = %.1f%% over %zu points\n", set.file, test::name(integrator), 100 * rms, set.pts.size());
+            std::printf("%s (%s): RMS front error for T <= 3 = %.1f%% over %zu points\n", set.file, test::name(integrator).c_str(), 100 * rms, set.pts.size());
             EXPECT_LT(rms, 0.10) << set.file;
         }
     }

@@ -54,7 +54,7 @@ TEST(Hydrostatic, PressureVelocityAndWallForceAfterSettling) {
         const double fx = fx_sum / fx_n;
         std::printf("hydrostatic (%s): %d particles checked, worst pressure error %.2f%%, max speed %.4f m/s; "
                     "wall force %.2f N vs 1/2 rho g h^2 w = %.2f N (h = %.4f m): %+.2f%%\n",
-                    test::name(integrator), checked, 100 * worst, umax, fx, f_exact, depth, 100 * (fx / f_exact - 1));
+                    test::name(integrator).c_str(), checked, 100 * worst, umax, fx, f_exact, depth, 100 * (fx / f_exact - 1));
         ASSERT_GT(checked, 20);
         EXPECT_LT(worst, 0.03);
         EXPECT_LT(umax, 0.01 * std::sqrt(g * 0.3));  // at rest: below 1% of the wave speed

@@ -229,7 +229,7 @@ TEST(Inflow, ACaseWithoutAReleaseStartsDryAndTheHydrographBringsTheDebris) {
         const RunSummary j = read_run_summary(out + "/summary.json");
         ASSERT_EQ(j.inflows.size(), 1u);
         const double due = c.terrain->inflows[0].volume_until(3.0), slab = 2.4 * c.terrain->inflows[0].slab_interval_s(0.25);
-        std::printf("inflow (no release, %s): %.3f m3 entered by 3 s of the %.3f m3 due\n", test::name(integrator),
+        std::printf("inflow (no release, %s): %.3f m3 entered by 3 s of the %.3f m3 due\n", test::name(integrator).c_str(),
                     j.inflows[0].injected_volume_m3, due);
         EXPECT_NEAR(j.inflows[0].injected_volume_m3, due, slab + 0.25 * 0.25 * 0.25);
         ASSERT_TRUE(j.release_volume_m3 && j.mass_error);

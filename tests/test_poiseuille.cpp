@@ -56,7 +56,7 @@ TEST(Poiseuille, NewtonianProfileWithin3PercentL2) {
             den += ua * ua;
         }
         const double l2 = std::sqrt(num / den);
-        std::printf("Newtonian Poiseuille (%s): L2 error %.2f%% (u_max analytic %.3f m/s)\n", test::name(integrator), 100 * l2, G * H * H / (2 * mu));
+        std::printf("Newtonian Poiseuille (%s): L2 error %.2f%% (u_max analytic %.3f m/s)\n", test::name(integrator).c_str(), 100 * l2, G * H * H / (2 * mu));
         EXPECT_LT(l2, 0.03);
     }
 }
@@ -96,7 +96,7 @@ TEST(Poiseuille, BinghamPlugWidthAndSpeedWithin5Percent) {
             }
         plug /= n_plug;
         std::printf("Bingham Poiseuille (%s): plug half-width %.5f m (analytic %.5f, %+.1f%%), plug speed fit %.4f / "
-                    "centreline %.4f m/s (analytic %.4f, %+.1f%% / %+.1f%%)\n", test::name(integrator),
+                    "centreline %.4f m/s (analytic %.4f, %+.1f%% / %+.1f%%)\n", test::name(integrator).c_str(),
                     y0_fit, y0, 100 * (y0_fit / y0 - 1), up_fit, plug, up, 100 * (up_fit / up - 1), 100 * (plug / up - 1));
         EXPECT_NEAR(y0_fit, y0, 0.05 * y0);
         EXPECT_NEAR(up_fit, up, 0.05 * up);

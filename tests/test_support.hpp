@@ -32,13 +32,13 @@ inline std::unique_ptr<Solver> make_solver(const CaseDefinition& c) {
     return std::make_unique<Solver>(c.solver, build_particles(c), static_cast<int>(c.body_names().size()));
 }
 
-/// The override `physics.gravity=[...]` of 9.81 m/s2 tilted by theta_deg about y: a bed in the
-/// x-y plane then slopes down along +x at theta_deg (the periodic slope cases).
 /// The time integrators (docs/model.md §9, §9.5): the verification tests that loop over them
 /// check the same references under both.
 inline constexpr std::array<Integrator, 2> kIntegrators{Integrator::Symplectic, Integrator::Leapfrog};
-inline const char* name(Integrator i) { return i == Integrator::Leapfrog ? "leapfrog" : "symplectic"; }
+inline std::string name(Integrator i) { return integrators().name_of(i); }
 
+/// The override `physics.gravity=[...]` of 9.81 m/s2 tilted by theta_deg about y: a bed in the
+/// x-y plane then slopes down along +x at theta_deg (the periodic slope cases).
 inline std::string gravity_tilted(double theta_deg) {
     const double t = theta_deg * 3.14159265358979323846 / 180.0;
     std::ostringstream o;

@@ -45,6 +45,13 @@ DEBRISFLOW_INLINE inline BlockPairs screen_block(const Block& b, Real qx, Real q
     return p;
 }
 
+// The density after dt from rho_start at the rate drho evaluated at density rho_at: the (1,1)
+// Padé form of rho_start exp(-eps), eps = -drho dt / rho_at (docs/model.md (32), (31a)).
+inline Real pade_density(Real rho_start, Real drho, Real rho_at, Real dt) {
+    const Real eps = -drho / rho_at * dt;
+    return rho_start * (Real(2) - eps) / (Real(2) + eps);
+}
+
 // The skin of the boundary selection (Solver::sort_and_bin): a quarter of the support.
 double skin(const SolverConfig& c) { return 0.5 * c.h(); }
 
@@ -626,16 +633,16 @@ void Solver::pass_momentum(const Grad& grad) {
     });
 }
 
-// Pass 3 (basal friction on): the Voellmy traction of the free-slip bed on the fluid next to it.
-// Per fluid particle, from the bed's boundary copies in its support: c = sum V_j W_ij (the
-// smoothed bed indicator), its gradient pointing into the bed, the bed normal n = -grad c / |grad c|;
-// the particle takes the share dp |grad c| / K of the traction of a bed area dp^2 under it (K:
-// the same sum over a column above a flat bed, so the shares of a column add to 1), the traction
-// tau_b (basal_friction_voellmy.hpp) opposing its velocity along the bed, with sigma_n its
-// pressure carried hydrostatically down to the bed (half a spacing beyond the nearest bed
-// particle). The Coulomb part fades below 1 mm/s (1 - exp(-|u_t| / 1 mm/s)), so that a layer at
-// rest is not pushed to and fro by an explicit step. Acceleration per particle:
-//   a = -(tau_b / rho) (|grad c| / K) u_t / |u_t|.
+// Pass 3 (basal friction on): the traction of the free-slip bed on the fluid next to it,
+// docs/model.md §8.7. Loop 1, per fluid particle, from the bed's boundary copies in its support:
+// G = grad c, c = sum V_j W_ij (the smoothed bed indicator), the bed normal n = -G / |G|, the
+// bed's normal push N_i = -V_i (sum_j V_j (p_i + p_j) grad W) . n and the distance from the bed's
+// centres (BedContact). Loop 2: the particle's share of the bed area dp^2 under its column,
+// A_i = dp^2 |G_i| / sum_column |G_k| (the shares of a column add to 1), the normal stress
+// sigma = N_i / A_i, the bed law's tau_b (Voellmy's, basal_friction_voellmy.hpp, its Coulomb part
+// fading below 1 mm/s so that a layer at rest is not pushed to and fro by an explicit step; or
+// the bulk law's, basal_friction_rheology.hpp), and the acceleration
+//   a = -(tau_b A_i / m_i) u_t / |u_t|.
 void Solver::pass_basal_friction() {
     const double dp = cfg_.dp, s2 = 4.0 * kernel_.h * kernel_.h;
     const double g = std::sqrt(cfg_.gravity[0] * cfg_.gravity[0] + cfg_.gravity[1] * cfg_.gravity[1] +
@@ -646,7 +653,7 @@ void Solver::pass_basal_friction() {
     const Real *x = ps_.x.data(), *y = ps_.y.data(), *z = ps_.z.data();
     for (RealArray& f : basal_force_) f.assign(n_fluid_, 0);
     basal_body_.assign(n_fluid_, 0);
-    basal_near_.assign(6 * n_fluid_, 0.0);
+    basal_near_.assign(n_fluid_, BedContact{});
     // particle i's velocity along the bed of normal n: (tx, ty, tz, |t|)
     auto along_bed = [&](std::size_t i, double nx, double ny, double nz) {
         const double vx = ps_.vx[i], vy = ps_.vy[i], vz = ps_.vz[i];
@@ -700,13 +707,8 @@ void Solver::pass_basal_friction() {
             if (!(gn > 0)) continue;
             const double nx = -gx / gn, ny = -gy / gn, nz = -gz / gn;  // out of the bed
             const double distance = nx0 * nx + ny0 * ny + nz0 * nz;  // from the no-slip plane (the bed's centres)
-            double* nb = &basal_near_[6 * i];  // applied in the second loop, once the columns' shares are known
-            nb[0] = gn;
-            nb[1] = nx;
-            nb[2] = ny;
-            nb[3] = nz;
-            nb[4] = -vol_[i] * (px * nx + py * ny + pz * nz);  // N_i, the bed's normal push on i
-            nb[5] = distance;
+            // applied in the second loop, once the columns' shares are known
+            basal_near_[i] = {gn, nx, ny, nz, -vol_[i] * (px * nx + py * ny + pz * nz), distance};
             basal_body_[i] = near_body;
         }
     });
@@ -720,9 +722,9 @@ void Solver::pass_basal_friction() {
     parallel_blocks(n_fluid_, 256, [&](std::size_t i0, std::size_t i1) {
         NeighbourSearch::RowCache cache;
         for (std::size_t i = i0; i < i1; ++i) {
-            const double* b = &basal_near_[6 * i];
-            if (!(b[0] > 0)) continue;
-            const double nx = b[1], ny = b[2], nz = b[3];
+            const BedContact& b = basal_near_[i];
+            if (!(b.grad > 0)) continue;
+            const double nx = b.nx, ny = b.ny, nz = b.nz;
             const auto t = along_bed(i, nx, ny, nz);
             const double speed = t[3];
             if (!(speed > 0)) continue;
@@ -730,7 +732,7 @@ void Solver::pass_basal_friction() {
             search_.for_each_range_at(search_.cell_coords(search_.cell_of_point(i)), x[i], y[i], z[i], cache,
                                       [&](std::uint32_t jb, std::uint32_t je, Real qx, Real qy, Real qz) {
                                           for (std::uint32_t k = jb; k < je; ++k) {
-                                              const double gk = basal_near_[6 * k];
+                                              const double gk = basal_near_[k].grad;
                                               if (!(gk > 0)) continue;
                                               const double dx = x[k] - qx, dy = y[k] - qy, dz = z[k] - qz;
                                               const double r2 = dx * dx + dy * dy + dz * dz;
@@ -739,13 +741,13 @@ void Solver::pass_basal_friction() {
                                               if (r2 - along * along < half2) column += gk;
                                           }
                                       });
-            const double area = dp * dp * b[0] / column;  // i's share of the bed under its column
+            const double area = dp * dp * b.grad / column;  // i's share of the bed under its column
             // the normal stress the bed carries under i: its push N_i over that area (so that the
             // yield's friction is sin(phi) N_i exactly)
-            const double sigma_bed = std::max(0.0, b[4]) / area;
+            const double sigma_bed = std::max(0.0, b.push) / area;
             double tau;
             if (cfg_.basal.law == BasalFriction::Law::Rheology) {
-                tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed, std::max(b[5], 0.5 * dp));
+                tau = bed_rheology::bed_shear_stress(cfg_.rheology, cfg_.numerics.mu_max, sigma_bed, speed, std::max(b.distance, 0.5 * dp));
             } else {
                 const double fade = 1.0 - std::exp(-speed / 1e-3);  // on the Coulomb part
                 tau = voellmy::bed_shear_stress(law, sigma_bed * fade, speed, rho0, g);
@@ -771,8 +773,12 @@ void Solver::evaluate_passes(const Between& between) {
     if (cfg_.basal.enabled()) pass_basal_friction();
 }
 
-void Solver::evaluate() {
+void Solver::update_volumes() {
     parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
+}
+
+void Solver::evaluate() {
+    update_volumes();
     evaluate_passes([&] { update_stress(); });
 }
 
@@ -827,23 +833,24 @@ double Solver::next_dt() const {
     const auto& num = cfg_.numerics;
     double dt = num.dt_max;
     if (max_a > 0.0) dt = std::min(dt, num.cfl * std::sqrt(h / std::sqrt(max_a)));
-    dt = std::min(dt, num.cfl * h / (cfg_.sound_speed + std::sqrt(max_u)));
-    if (max_nu > 0.0) dt = std::min(dt, num.viscous_number * h * h / max_nu);
+    // The acoustic limit's signal speed: Cs + max|u| (33); the leapfrog's stability ends
+    // abruptly at omega dt = 2 (docs/model.md §9.5), so it takes the local sound speed of the
+    // Tait law (11a) of every active particle, fluid and boundary, max(c_i + |u_i|) (33a): 3.4 Cs
+    // at rho = 1.5 rho0, where a debris front rams a dam at high Mach. (The predictor-corrector
+    // keeps (33): its stored regression figures are the one-dam run's with it.)
+    double signal = cfg_.sound_speed + std::sqrt(max_u);
     if (num.integrator == Integrator::Leapfrog) {
-        // The leapfrog's stability ends abruptly at omega dt = 2 (docs/model.md §9.5), so its
-        // acoustic limit takes the local sound speed of the Tait law (11a) where the fluid or
-        // the boundary is compressed (3.4 Cs at rho = 1.5 rho0, where a debris front rams a dam
-        // at high Mach).
         const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
-        const double max_c = parallel_max(active_.size(), 0.0, [&](std::size_t k) {
+        signal = parallel_max(active_.size(), 0.0, [&](std::size_t k) {
             const std::size_t i = active_[k];
             const double c = tait::local_sound_speed(std::max(double(ps_.rho[i]), cfg_.rho0), eos);
             return kind[i] == Kind::Fluid ? c + std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
                                                           double(ps_.vz[i]) * ps_.vz[i])
                                           : c;
         });
-        dt = std::min(dt, num.cfl * h / max_c);
     }
+    dt = std::min(dt, num.cfl * h / signal);
+    if (max_nu > 0.0) dt = std::min(dt, num.viscous_number * h * h / max_nu);
     return dt;
 }
 
@@ -972,8 +979,7 @@ void Solver::step_symplectic() {
     const Real fdt = static_cast<Real>(dt_);
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
-        const Real eps = -drho_[i] / ps_.rho[i] * fdt;
-        ps_.rho[i] = rho0_[i] * (Real(2) - eps) / (Real(2) + eps);
+        ps_.rho[i] = pade_density(rho0_[i], drho_[i], ps_.rho[i], fdt);
         if (kind[i] == Kind::Fluid) {
             kick(i, fdt);
             ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
@@ -995,19 +1001,17 @@ void Solver::step_symplectic() {
 // x^{n+1} = x^n + dt^n v^{n+1/2}. The forces are evaluated where the particles were binned: no
 // drift in the cells.
 void Solver::step_leapfrog() {
-    sort_and_bin();
-    search_.set_drift(0);
+    sort_and_bin();  // the fluid's grid built anew, its drift 0; the copies' grid may keep the last step's
     wall_search_.set_drift(0);
     save_start_of_step();
-    const Real last = static_cast<Real>(dt_);  // t^{n-1} -> t^n (0 at the first step)
+    const double last = dt_;  // t^{n-1} -> t^n (0 at the first step)
     const Real rho_floor = static_cast<Real>(cfg_.rho0);
     const Kind* kind = ps_.kind.data();
-    parallel_for(ps_.size(), [&](std::size_t i) { vol_[i] = ps_.mass[i] / ps_.rho[i]; });
+    update_volumes();
     evaluate_passes([&] {
         parallel_for(active_.size(), [&](std::size_t k) {
             const std::size_t i = active_[k];
-            const Real eps = -drho_[i] / ps_.rho[i] * last;
-            ps_.rho[i] = rho0_[i] * (Real(2) - eps) / (Real(2) + eps);
+            ps_.rho[i] = pade_density(rho0_[i], drho_[i], ps_.rho[i], static_cast<Real>(last));
             if (kind[i] != Kind::Fluid) ps_.rho[i] = dynamic_boundary::density_floor(ps_.rho[i], rho_floor);
             vol_[i] = ps_.mass[i] / ps_.rho[i];
         });
@@ -1016,7 +1020,7 @@ void Solver::step_leapfrog() {
     });
     new_time_step();
     release_pistons();
-    const Real span = static_cast<Real>(0.5 * (double(last) + dt_)), fdt = static_cast<Real>(dt_);
+    const Real span = static_cast<Real>(0.5 * (last + dt_)), fdt = static_cast<Real>(dt_);
     parallel_for(n_fluid_, [&](std::size_t i) {
         kick(i, span);
         ps_.x[i] = x0_[i] + fdt * ps_.vx[i];

@@ -203,6 +203,8 @@ private:
     /// bytes_per_particle().
     template <class Self> static auto work_arrays(Self& self);
     void update_pressure();
+    /// vol_ = m / rho of every particle of the step.
+    void update_volumes();
     /// Forces at the current state.
     void evaluate();
     /// The two pair passes with `between` run between them (after the pair loop of pass 1):
@@ -265,9 +267,14 @@ private:
     // against (the nearest bed particle's), for the bodies' forces
     std::array<RealArray, 3> basal_force_;
     std::vector<std::uint16_t> basal_body_;
-    // per fluid particle, pass_basal_friction()'s first loop: |G|, the bed normal, the bed's
-    // normal push and the distance from the no-slip plane (6 numbers; |G| = 0: not near the bed)
-    std::vector<double> basal_near_;
+    // per fluid particle, what pass_basal_friction()'s first loop finds of the bed next to it
+    struct BedContact {
+        double grad = 0;             // |G|, the bed indicator's gradient (0: not near the bed)
+        double nx = 0, ny = 0, nz = 0;  // the bed normal, out of the bed
+        double push = 0;             // N_i, the bed's normal push on the particle [N]
+        double distance = 0;         // from the no-slip plane (the bed's centres) [m]
+    };
+    std::vector<BedContact> basal_near_;
     std::vector<InletHold> holds_;
     std::vector<std::uint8_t> held_;  // per fluid particle of the step: held by an inlet
     std::vector<std::array<double, 3>> body_force_;
