@@ -321,6 +321,27 @@ TEST(Monitors, AFlowTwoParticlesDeepWarnsThatItsSectionIsNotResolved) {
     EXPECT_EQ(warned, 1);
 }
 
+// The largest flow depth at a section is of every step, not of the samples: a slug 4 layers deep
+// (0.2 m) and 0.3 m long crosses the section at 1 m/s between two samples 1 s apart (a periodic
+// box 1 m long: at both samples it sits at x = 0-0.3, away from the section at x = 0.5).
+TEST(Monitors, AFrontPassingBetweenTwoSamplesSetsTheLargestFlowDepth) {
+    std::string text = test::uniform_flow_case(1.0, 1.0);
+    const auto set = [&](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
+    set("min = [0.0, 0.0, 0.3]\nmax = [1.0, 0.6, 0.5]", "min = [0.0, 0.0, 0.3]\nmax = [0.3, 0.6, 0.5]");
+    set("[monitors]\ninterval = 0.1", "[monitors]\ninterval = 1.0");
+    const std::string out = temp_dir("slug_between_samples");
+    ASSERT_TRUE(run_case(parse_case(text, "slug.toml"), test::quiet(out)).ok);
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    const SectionSummary& sec = j.sections.at(0);
+    const auto h = read_series_csv(out + "/sections.csv").column("X_flow_depth_m");
+    const double sampled = *std::max_element(h.begin(), h.end());
+    std::printf("slug: largest flow depth %.4f m (samples: %zu, their largest %.4f m) vs 0.2 m; volume %.4f vs %.4f m3\n",
+                sec.max_flow_depth_m, h.size(), sampled, sec.volume_m3, 0.3 * 0.6 * 0.2);
+    EXPECT_LT(sampled, 0.05);  // the samples miss the slug
+    EXPECT_NEAR(sec.max_flow_depth_m, 0.2, 0.05 * 0.2);
+    EXPECT_NEAR(sec.volume_m3, 0.3 * 0.6 * 0.2, 0.05 * 0.3 * 0.6 * 0.2);  // it crossed once
+}
+
 TEST(Monitors, InterruptedRunResumesToTheSameSeries) {
     CaseDefinition c = parse_case(test::uniform_flow_case(1.0, 0.6), "uniform_flow.toml");
     c.output.end_time = 0.6;

@@ -147,7 +147,8 @@ struct RunMonitors::Section {
     double z_min, z_max;
     double threshold = -1;
     double interval_volume = 0, total_volume = 0;
-    std::vector<double> bins;  // fluid volume per dp of the line in the band (reused per sample)
+    std::vector<double> bins;  // fluid volume per dp of the line in the band (reused per step)
+    double max_depth = 0;      // the largest band depth over the run, of every step (not only the samples')
     bool approach = false;     // a check dam's approach section (in its design figures, not the summary's sections)
 };
 
@@ -486,31 +487,25 @@ void RunMonitors::after_step(const Solver& s) {
         prev_[id] = cur;
         seen_[id] = 1;
     }
+    // the largest flow depth at the sections: a front passes a section in less than a sample interval
+    if (!sections_.empty()) band_flow(ps);
     const auto& f = s.body_forces();
     for (Body& b : bodies_)
         if (b.body >= 0 && static_cast<std::size_t>(b.body) < f.size())
             for (int k = 0; k < 3; ++k) b.impulse[k] += f[static_cast<std::size_t>(b.body)][k] * s.dt();
 }
 
-void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
-    std::vector<double> row{t};
-    for (Section& s : sections_) {
-        row.push_back(dt > 0 ? s.interval_volume / dt : 0.0);
-        s.total_volume += s.interval_volume;
-        s.interval_volume = 0;
-    }
-    for (const Section& s : sections_) row.push_back(s.total_volume);
-    // flow depth and velocity at each section, from the fluid in a band 2 dp wide along its line:
-    // the depth is the fluid volume per unit area of the band over 3 dp of the line, its largest
-    // value across the section (a volume measure: splashed particles add little, air gaps
-    // nothing); the velocity is the volume-weighted mean velocity across the line (downstream
-    // positive) of all the fluid in the band
-    const ParticleSet& ps = solver.particles();
+// Flow depth and velocity at each section, from the fluid in a band 2 dp wide along its line:
+// the depth is the fluid volume per unit area of the band over 3 dp of the line, its largest
+// value across the section (a volume measure: splashed particles add little, air gaps
+// nothing); the velocity is the volume-weighted mean velocity across the line (downstream
+// positive) of all the fluid in the band. One pass over the particles for every section.
+RunMonitors::BandFlow RunMonitors::band_flow(const ParticleSet& ps) {
     const double dp = case_.solver.dp, half = dp;
     const std::size_t n = sections_.size();
-    std::vector<double> volume(n, 0.0), flux(n, 0.0), depth(n, 0.0), velocity(n, 0.0), width(n, 0.0);
+    BandFlow out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
     for (Section& sec : sections_) std::fill(sec.bins.begin(), sec.bins.end(), 0.0);
-    for (std::size_t i = 0; i < ps.size(); ++i) {  // one pass over the particles for every section
+    for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.kind[i] != Kind::Fluid) continue;
         const double v = ps.mass[i] * volume_per_mass_;
         for (std::size_t k = 0; k < n; ++k) {
@@ -523,8 +518,8 @@ void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
                 if (along < 0 || along > sec.length[j] || std::abs(across) > half) continue;
                 const auto bin = static_cast<std::size_t>((sec.arc0[j] + along) / dp);
                 sec.bins[std::min(bin, sec.bins.size() - 1)] += v;
-                volume[k] += v;
-                flux[k] += v * (ps.vx[i] * sec.normals[j].x + ps.vy[i] * sec.normals[j].y);
+                out.volume[k] += v;
+                out.flux[k] += v * (ps.vx[i] * sec.normals[j].x + ps.vy[i] * sec.normals[j].y);
                 break;
             }
         }
@@ -535,12 +530,29 @@ void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
         for (std::size_t b = 0; b + w <= bins.size(); ++b) {
             double v = 0;
             for (std::size_t c = b; c < b + w; ++c) v += bins[c];
-            depth[k] = std::max(depth[k], v / (static_cast<double>(w) * dp * 2 * half));
+            out.depth[k] = std::max(out.depth[k], v / (static_cast<double>(w) * dp * 2 * half));
         }
-        velocity[k] = volume[k] > 0 ? flux[k] / volume[k] : 0.0;
+        sections_[k].max_depth = std::max(sections_[k].max_depth, out.depth[k]);
+    }
+    return out;
+}
+
+void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
+    std::vector<double> row{t};
+    for (Section& s : sections_) {
+        row.push_back(dt > 0 ? s.interval_volume / dt : 0.0);
+        s.total_volume += s.interval_volume;
+        s.interval_volume = 0;
+    }
+    for (const Section& s : sections_) row.push_back(s.total_volume);
+    const BandFlow b = band_flow(solver.particles());
+    const std::vector<double>& depth = b.depth;
+    std::vector<double> velocity(b.depth.size(), 0.0), width(b.depth.size(), 0.0);
+    for (std::size_t k = 0; k < depth.size(); ++k) {
+        velocity[k] = b.volume[k] > 0 ? b.flux[k] / b.volume[k] : 0.0;
         // the effective width: the flow area across the line (the band's volume per unit band
         // width) over the largest depth, so that depth x width is the flow area
-        width[k] = depth[k] > 0 ? volume[k] / (2 * half) / depth[k] : 0.0;
+        width[k] = depth[k] > 0 ? b.volume[k] / (2 * case_.solver.dp) / depth[k] : 0.0;
     }
     row.insert(row.end(), depth.begin(), depth.end());
     row.insert(row.end(), velocity.begin(), velocity.end());
@@ -786,7 +798,7 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
             e.time_of_filtered_peak_s = f.time_s;
             e.discharge_window_s = case_.spec.discharge_window_s;
         }
-        for (double v : series_[0].column(e.name + "_flow_depth_m")) e.max_flow_depth_m = std::max(e.max_flow_depth_m, v);
+        e.max_flow_depth_m = sections_[k].max_depth;  // of every step, not only the samples
         for (double v : series_[0].column(e.name + "_velocity_ms")) e.max_velocity_ms = std::max(e.max_velocity_ms, v);
         out.sections.push_back(e);
         // a section's figures need the flow resolved through its depth (docs/verification.md:
@@ -924,6 +936,7 @@ std::string RunMonitors::save() const {
     for (const Section& s : sections_) {
         put(o, s.interval_volume);
         put(o, s.total_volume);
+        put(o, s.max_depth);
     }
     for (const Body& b : bodies_) {
         put(o, b.impulse);
@@ -957,6 +970,7 @@ void RunMonitors::load(const std::string& state) {
     for (Section& s : sections_) {
         get(i, s.interval_volume);
         get(i, s.total_volume);
+        get(i, s.max_depth);
     }
     for (Body& b : bodies_) {
         get(i, b.impulse);

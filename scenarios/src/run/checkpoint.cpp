@@ -19,7 +19,7 @@ namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '1'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '2'};
 
 // FNV-1a (64 bit) over every byte after the magic: the file's last 8 bytes, so flipped bits and
 // partial writes are found before a resume uses them.

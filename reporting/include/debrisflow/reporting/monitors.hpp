@@ -91,6 +91,10 @@ public:
 private:
     struct Body;
     struct PressurePoint;
+    struct BandFlow {
+        std::vector<double> volume, flux, depth;  // per section: in its band, volume x velocity across, largest depth
+    };
+    BandFlow band_flow(const ParticleSet& ps);  // also raises each section's largest depth
     void record_sections(const Solver& s, double t, double dt);
     void record_structures(const Solver& s, double dt);
     void record_front(const Solver& s, double t);
