@@ -2,8 +2,8 @@
 # The main job on the bundled sample: the dam-layout matrix G0..G7 (every subset of three
 # candidate check dams, with the platform and the basin) on the demo torrent
 # (data-samples/torrent/SOURCE.md) at dp = 1 m: 4 particles through the release, the flow at
-# the sections 3-4 particles deep. Every group runs until its debris is at rest (the samples'
-# stop_at_rest; END caps the simulated time, 300 s), 34-43 s of flow.
+# the sections 2.8-5 particles deep. Every group runs until its debris is at rest (the samples'
+# stop_at_rest; END caps the simulated time, 300 s), 30-42 s of flow.
 # It ends with the path of the matrix report. A finer run: DP=0.7 bash scripts/demo.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
