@@ -359,6 +359,30 @@ TEST(Monitors, InterruptedRunResumesToTheSameSeries) {
         for (std::size_t m = 0; m < a.rows[k].size(); ++m) EXPECT_NEAR(a.rows[k][m], b.rows[k][m], 1e-9) << k << "," << m;
 }
 
+// A run that reached its end_time is extended by --resume with a later one, to the series of
+// the longer run (the output interval, 0.5 s, is longer than the first end, 0.3 s: the only
+// checkpoint is the end's own; without it the resume started again at t = 0).
+TEST(Monitors, ACompletedRunIsExtendedByResumingWithALaterEnd) {
+    CaseDefinition c = parse_case(test::uniform_flow_case(1.0, 0.6), "uniform_flow.toml");
+    c.output.interval = 0.5;
+    const std::string whole = temp_dir("mon_long"), parts = temp_dir("mon_extended");
+    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
+    CaseDefinition shorter = c;
+    shorter.output.end_time = 0.3;
+    ASSERT_TRUE(run_case(shorter, test::quiet(parts)).ok);
+    ASSERT_TRUE(fs::exists(parts + "/checkpoint.bin"));
+    const RunResult rest = run_case(c, test::quiet(parts, true));
+    ASSERT_TRUE(rest.ok) << rest.error;
+    EXPECT_EQ(rest.steps, run_case(c, test::quiet(temp_dir("mon_long_again"))).steps);
+    const Series a = read_series_csv(whole + "/sections.csv"), b = read_series_csv(parts + "/sections.csv");
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    for (std::size_t k = 0; k < a.rows.size(); ++k)
+        for (std::size_t m = 0; m < a.rows[k].size(); ++m) EXPECT_NEAR(a.rows[k][m], b.rows[k][m], 1e-9) << k << "," << m;
+    const RunSummary ja = read_run_summary(whole + "/summary.json"), jb = read_run_summary(parts + "/summary.json");
+    EXPECT_NEAR(jb.simulated_time_s, ja.simulated_time_s, 1e-12);
+    EXPECT_NEAR(jb.sections.at(0).volume_m3, ja.sections.at(0).volume_m3, 1e-9);
+}
+
 TEST(Monitors, ForceAndPressureOnAWallFromAFluidColumnAtRest) {
     // the hydrostatic tank of data-samples/verification with the right wall monitored
     std::ifstream in(test::sample("verification/hydrostatic_tank.toml"));

@@ -187,6 +187,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         describe_scene(c, std::cerr);
         for (const auto& w : build_warnings) std::cerr << "  warning: " << w << "\n";
         if (resuming) std::cerr << "  resuming from " << checkpoint_path << " at t = " << start.time << " s\n";
+        else if (opt.resume) std::cerr << "  no checkpoint in " << opt.out_dir << " to resume from: the run starts at t = 0\n";
     }
     RunMonitors monitors(c.monitor_context(), start.particles);  // the faces of the bodies from every particle
     Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
@@ -271,7 +272,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     std::vector<std::pair<double, std::string>> pvd = start.snapshots;
     int snap = static_cast<int>(pvd.size());
     double next_out = resuming ? start.next_output : c.output.interval;
+    std::size_t checkpointed_step = SIZE_MAX;
     auto checkpoint = [&]() {
+        checkpointed_step = solver.step_count();
         Checkpoint k;
         k.particles = fluid_of(solver.particles());
         k.boundary_density = solver.boundary().changed_densities();
@@ -391,6 +394,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         res.error = e.what();
         write_snapshot();  // the solver restored the last good state
     }
+    // a run that reached its end keeps a checkpoint of it: `--resume` with a later end_time
+    // extends it (the debris still moving, say) as if it had run on
+    if (res.ok && checkpointed_step != solver.step_count()) checkpoint();
     res.steps = solver.step_count();
     res.time = solver.time();
     res.wall_seconds = elapsed();
