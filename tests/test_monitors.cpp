@@ -366,14 +366,15 @@ TEST(Monitors, ACompletedRunIsExtendedByResumingWithALaterEnd) {
     CaseDefinition c = parse_case(test::uniform_flow_case(1.0, 0.6), "uniform_flow.toml");
     c.output.interval = 0.5;
     const std::string whole = temp_dir("mon_long"), parts = temp_dir("mon_extended");
-    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
+    const RunResult full = run_case(c, test::quiet(whole));
+    ASSERT_TRUE(full.ok);
     CaseDefinition shorter = c;
     shorter.output.end_time = 0.3;
     ASSERT_TRUE(run_case(shorter, test::quiet(parts)).ok);
     ASSERT_TRUE(fs::exists(parts + "/checkpoint.bin"));
     const RunResult rest = run_case(c, test::quiet(parts, true));
     ASSERT_TRUE(rest.ok) << rest.error;
-    EXPECT_EQ(rest.steps, run_case(c, test::quiet(temp_dir("mon_long_again"))).steps);
+    EXPECT_EQ(rest.steps, full.steps);
     const Series a = read_series_csv(whole + "/sections.csv"), b = read_series_csv(parts + "/sections.csv");
     ASSERT_EQ(a.rows.size(), b.rows.size());
     for (std::size_t k = 0; k < a.rows.size(); ++k)

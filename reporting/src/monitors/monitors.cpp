@@ -488,7 +488,7 @@ void RunMonitors::after_step(const Solver& s) {
         seen_[id] = 1;
     }
     // the largest flow depth at the sections: a front passes a section in less than a sample interval
-    if (!sections_.empty()) band_flow(ps);
+    if (!sections_.empty()) band_flow(s);
     const auto& f = s.body_forces();
     for (Body& b : bodies_)
         if (b.body >= 0 && static_cast<std::size_t>(b.body) < f.size())
@@ -499,12 +499,18 @@ void RunMonitors::after_step(const Solver& s) {
 // the depth is the fluid volume per unit area of the band over 3 dp of the line, its largest
 // value across the section (a volume measure: splashed particles add little, air gaps
 // nothing); the velocity is the volume-weighted mean velocity across the line (downstream
-// positive) of all the fluid in the band. One pass over the particles for every section.
-RunMonitors::BandFlow RunMonitors::band_flow(const ParticleSet& ps) {
+// positive) of all the fluid in the band; the effective width the flow area across the line
+// (the band's volume per unit band width) over the largest depth, so that depth x width is the
+// flow area. One pass over the particles for every section, once per step.
+const RunMonitors::BandFlow& RunMonitors::band_flow(const Solver& s) {
+    if (band_step_ == s.step_count()) return band_;
+    band_step_ = s.step_count();
+    const ParticleSet& ps = s.particles();
     const double dp = case_.solver.dp, half = dp;
     const std::size_t n = sections_.size();
-    BandFlow out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
+    for (auto* v : {&band_.volume, &band_.velocity, &band_.depth, &band_.width}) v->assign(n, 0.0);  // no allocation after the first
     for (Section& sec : sections_) std::fill(sec.bins.begin(), sec.bins.end(), 0.0);
+    std::vector<double>& flux = band_.velocity;  // volume x velocity across, until divided below
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.kind[i] != Kind::Fluid) continue;
         const double v = ps.mass[i] * volume_per_mass_;
@@ -518,8 +524,8 @@ RunMonitors::BandFlow RunMonitors::band_flow(const ParticleSet& ps) {
                 if (along < 0 || along > sec.length[j] || std::abs(across) > half) continue;
                 const auto bin = static_cast<std::size_t>((sec.arc0[j] + along) / dp);
                 sec.bins[std::min(bin, sec.bins.size() - 1)] += v;
-                out.volume[k] += v;
-                out.flux[k] += v * (ps.vx[i] * sec.normals[j].x + ps.vy[i] * sec.normals[j].y);
+                band_.volume[k] += v;
+                flux[k] += v * (ps.vx[i] * sec.normals[j].x + ps.vy[i] * sec.normals[j].y);
                 break;
             }
         }
@@ -527,14 +533,18 @@ RunMonitors::BandFlow RunMonitors::band_flow(const ParticleSet& ps) {
     for (std::size_t k = 0; k < n; ++k) {
         const std::vector<double>& bins = sections_[k].bins;
         const std::size_t w = std::min<std::size_t>(3, bins.size());  // 3 dp along the line
+        double& depth = band_.depth[k];
         for (std::size_t b = 0; b + w <= bins.size(); ++b) {
             double v = 0;
             for (std::size_t c = b; c < b + w; ++c) v += bins[c];
-            out.depth[k] = std::max(out.depth[k], v / (static_cast<double>(w) * dp * 2 * half));
+            depth = std::max(depth, v / (static_cast<double>(w) * dp * 2 * half));
         }
-        sections_[k].max_depth = std::max(sections_[k].max_depth, out.depth[k]);
+        const double volume = band_.volume[k];
+        band_.velocity[k] = volume > 0 ? flux[k] / volume : 0.0;
+        band_.width[k] = depth > 0 ? volume / (2 * half) / depth : 0.0;
+        sections_[k].max_depth = std::max(sections_[k].max_depth, depth);
     }
-    return out;
+    return band_;
 }
 
 void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
@@ -545,18 +555,8 @@ void RunMonitors::record_sections(const Solver& solver, double t, double dt) {
         s.interval_volume = 0;
     }
     for (const Section& s : sections_) row.push_back(s.total_volume);
-    const BandFlow b = band_flow(solver.particles());
-    const std::vector<double>& depth = b.depth;
-    std::vector<double> velocity(b.depth.size(), 0.0), width(b.depth.size(), 0.0);
-    for (std::size_t k = 0; k < depth.size(); ++k) {
-        velocity[k] = b.volume[k] > 0 ? b.flux[k] / b.volume[k] : 0.0;
-        // the effective width: the flow area across the line (the band's volume per unit band
-        // width) over the largest depth, so that depth x width is the flow area
-        width[k] = depth[k] > 0 ? b.volume[k] / (2 * case_.solver.dp) / depth[k] : 0.0;
-    }
-    row.insert(row.end(), depth.begin(), depth.end());
-    row.insert(row.end(), velocity.begin(), velocity.end());
-    row.insert(row.end(), width.begin(), width.end());
+    const BandFlow& b = band_flow(solver);  // after_step's of this step
+    for (const std::vector<double>* v : {&b.depth, &b.velocity, &b.width}) row.insert(row.end(), v->begin(), v->end());
     series_[0].rows.push_back(row);
 }
 

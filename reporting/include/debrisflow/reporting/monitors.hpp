@@ -91,10 +91,14 @@ public:
 private:
     struct Body;
     struct PressurePoint;
+    /// Per section, of the fluid in its band: volume, mean velocity across the line, largest
+    /// depth, effective width (sized once, reused every step).
     struct BandFlow {
-        std::vector<double> volume, flux, depth;  // per section: in its band, volume x velocity across, largest depth
+        std::vector<double> volume, velocity, depth, width;
     };
-    BandFlow band_flow(const ParticleSet& ps);  // also raises each section's largest depth
+    /// The band figures at the solver's current step, computed once per step (they also raise
+    /// each section's largest depth).
+    const BandFlow& band_flow(const Solver& s);
     void record_sections(const Solver& s, double t, double dt);
     void record_structures(const Solver& s, double dt);
     void record_front(const Solver& s, double t);
@@ -109,6 +113,8 @@ private:
     double interval_ = 0.1, next_sample_ = 0.0, last_sample_ = 0.0;
     double volume_per_mass_ = 0.0;  // 1 / rho0
     std::vector<Section> sections_;
+    BandFlow band_;
+    std::size_t band_step_ = SIZE_MAX;  // the solver step band_ is of
     std::vector<Body> bodies_;
     std::vector<PressurePoint> points_;
     Polyline path_;  // local coordinates
