@@ -13,7 +13,9 @@
 // After a change that is meant to move the results, rewrite the stored figures of this width:
 //   DEBRISFLOW_WRITE_REGRESSION=1 build/tests/test_regression
 // (and of the other widths from builds with -DDEBRISFLOW_ARCH_FLAGS=-march=x86-64-v2 / -v3),
-// and say in the commit why they moved.
+// and say in the commit why they moved. The 16-lane figures need an AVX-512 machine: a build
+// whose RealV is std::experimental::fixed_size_simd<float, 16> on an AVX2 machine did not
+// reproduce them (tried 2026-12-18; docs/performance.md).
 #include <gtest/gtest.h>
 
 #include <cstdlib>

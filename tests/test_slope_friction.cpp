@@ -43,6 +43,14 @@ struct SlopeResult {
     std::vector<double> p_ratio;  // normal force on the terrain / weight normal to the slope
     std::vector<double> mu_eff;   // tangential / normal force on the terrain
     int fluid = 0;
+    // At the end: the middle particles by layer (their height above the lowest of them normal to
+    // the slope, in particle spacings): mean velocity along the slope and mean pressure against
+    // the overburden rho0 g cos(theta) (n_top - n), n_top half a spacing above the highest.
+    struct Layer {
+        int count = 0;
+        double u = 0, p = 0, overburden = 0;
+    };
+    std::vector<Layer> profile;
 };
 
 // A plane falling along +x at theta, (length + 24 m) x 8 m, in EPSG:32633 (an ASCII grid, 0.25 m
@@ -128,6 +136,32 @@ SlopeResult run_slope(const SlopeRun& r) {
         out.mu_eff.push_back(ft / fn);
         out.fluid = static_cast<int>(ps.count(Kind::Fluid));
     }
+    {
+        const auto& ps = s->particles();
+        auto normal = [&](std::size_t i) { return ps.x[i] * std::sin(th) + ps.z[i] * std::cos(th); };
+        double lo = 1e300, hi = -1e300;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.kind[i] == Kind::Fluid && middle.count(ps.id[i])) {
+                lo = std::min(lo, normal(i));
+                hi = std::max(hi, normal(i));
+            }
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            if (ps.kind[i] != Kind::Fluid || !middle.count(ps.id[i])) continue;
+            const auto k = static_cast<std::size_t>(std::lround((normal(i) - lo) / r.dp));
+            if (out.profile.size() <= k) out.profile.resize(k + 1);
+            auto& l = out.profile[k];
+            l.count += 1;
+            l.u += ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th);
+            l.p += ps.p[i];
+            l.overburden += 2000.0 * 9.81 * std::cos(th) * (hi + 0.5 * r.dp - normal(i));
+        }
+        for (auto& l : out.profile)
+            if (l.count) {
+                l.u /= l.count;
+                l.p /= l.count;
+                l.overburden /= l.count;
+            }
+    }
     fs::remove_all(dir);
     return out;
 }
@@ -202,6 +236,11 @@ TEST(SlopeFriction, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
         std::printf("slope 10 deg, %2d layers: middle %.2f mm/s at 4 s, %.2f mm/s at 5 s against the law's creep %.2f mm/s "
                     "(%.1fx); whole layer %.2f mm/s, largest particle speed %.3f m/s at 5 s\n",
                     layers, 1e3 * u4, 1e3 * u5, 1e3 * u_law, u5 / u_law, 1e3 * res.u.back(), at(res.umax, 5.0));
+        std::printf("  the middle at 5 s, from the bed up (layer: velocity along the slope, pressure / overburden):");
+        for (std::size_t k = 0; k < res.profile.size(); ++k)
+            if (res.profile[k].count)
+                std::printf(" %zu: %.2f mm/s %.2f;", k, 1e3 * res.profile[k].u, res.profile[k].p / res.profile[k].overburden);
+        std::printf(" the law's: %.2f mm/s per layer up\n", 1e3 * gd * dp * std::cos(theta * kDeg));
         EXPECT_LT(u5, 1.5 * u_law) << layers << " layers";
         EXPECT_LE(u5, u4 * 1.05) << layers << " layers";
     }
