@@ -32,7 +32,7 @@ struct SlopeRun {
     double length;   // of the release along the slope [m]
     double end_time;
     double width = 4.0;  // of the release across the slope [m]
-    std::string bed;     // extra case text: a [basal_friction] table (none: the bulk rheology meets the terrain)
+    std::string bed = {};  // extra case text: a [basal_friction] table (none: the bulk rheology meets the terrain)
 };
 
 struct SlopeResult {
