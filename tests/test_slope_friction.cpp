@@ -93,16 +93,22 @@ SlopeResult run_slope(const SlopeRun& r) {
     double next = 0.0;
     const double every = 0.05;
     std::unordered_set<std::uint32_t> middle;
+    const ParticleSet& ps = s->particles();
+    const auto& g = c.solver.gravity;
+    const double g_norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    // a particle's velocity along the slope and its height normal to it (up to a constant)
+    auto along = [&](std::size_t i) { return ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th); };
+    auto normal = [&](std::size_t i) { return ps.x[i] * std::sin(th) + ps.z[i] * std::cos(th); };
+    auto in_middle = [&](std::size_t i) { return ps.kind[i] == Kind::Fluid && middle.count(ps.id[i]) > 0; };
     while (s->time() < r.end_time) {
         s->step();
         if (s->time() + 1e-9 < next) continue;
         next += every;
-        const auto& ps = s->particles();
         double m = 0, mu = 0, umax = 0;
         for (std::size_t i = 0; i < ps.size(); ++i) {
             if (ps.kind[i] != Kind::Fluid) continue;
             m += ps.mass[i];
-            mu += ps.mass[i] * (ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th));
+            mu += ps.mass[i] * along(i);
             umax = std::max(umax, std::sqrt(double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i]));
         }
         if (middle.empty() && s->time() >= 0.2) {
@@ -120,8 +126,8 @@ SlopeResult run_slope(const SlopeRun& r) {
         double um = 0;
         int nm = 0;
         for (std::size_t i = 0; i < ps.size() && !middle.empty(); ++i)
-            if (ps.kind[i] == Kind::Fluid && middle.count(ps.id[i])) {
-                um += ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th);
+            if (in_middle(i)) {
+                um += along(i);
                 ++nm;
             }
         out.t.push_back(s->time());
@@ -132,36 +138,33 @@ SlopeResult run_slope(const SlopeRun& r) {
         // normal to the slope, its tangential part against the normal part
         const auto& f = s->body_forces()[0];
         const double fn = -(f[0] * std::sin(th) + f[2] * std::cos(th)), ft = f[0] * std::cos(th) - f[2] * std::sin(th);
-        out.p_ratio.push_back(fn / (m * 9.81 * std::cos(th)));
+        out.p_ratio.push_back(fn / (m * g_norm * std::cos(th)));
         out.mu_eff.push_back(ft / fn);
         out.fluid = static_cast<int>(ps.count(Kind::Fluid));
     }
-    {
-        const auto& ps = s->particles();
-        auto normal = [&](std::size_t i) { return ps.x[i] * std::sin(th) + ps.z[i] * std::cos(th); };
-        double lo = 1e300, hi = -1e300;
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            if (ps.kind[i] == Kind::Fluid && middle.count(ps.id[i])) {
-                lo = std::min(lo, normal(i));
-                hi = std::max(hi, normal(i));
-            }
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps.kind[i] != Kind::Fluid || !middle.count(ps.id[i])) continue;
-            const auto k = static_cast<std::size_t>(std::lround((normal(i) - lo) / r.dp));
-            if (out.profile.size() <= k) out.profile.resize(k + 1);
-            auto& l = out.profile[k];
-            l.count += 1;
-            l.u += ps.vx[i] * std::cos(th) - ps.vz[i] * std::sin(th);
-            l.p += ps.p[i];
-            l.overburden += 2000.0 * 9.81 * std::cos(th) * (hi + 0.5 * r.dp - normal(i));
+    // the middle by layer at the end
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (in_middle(i)) {
+            lo = std::min(lo, normal(i));
+            hi = std::max(hi, normal(i));
         }
-        for (auto& l : out.profile)
-            if (l.count) {
-                l.u /= l.count;
-                l.p /= l.count;
-                l.overburden /= l.count;
-            }
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (!in_middle(i)) continue;
+        const auto k = static_cast<std::size_t>(std::lround((normal(i) - lo) / r.dp));
+        if (out.profile.size() <= k) out.profile.resize(k + 1);
+        auto& l = out.profile[k];
+        l.count += 1;
+        l.u += along(i);
+        l.p += ps.p[i];
+        l.overburden += c.solver.rho0 * g_norm * std::cos(th) * (hi + 0.5 * r.dp - normal(i));
     }
+    for (auto& l : out.profile)
+        if (l.count) {
+            l.u /= l.count;
+            l.p /= l.count;
+            l.overburden /= l.count;
+        }
     fs::remove_all(dir);
     return out;
 }
