@@ -237,6 +237,59 @@ TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
     EXPECT_EQ(message(c), "");
 }
 
+// The checkpoint's model lines name the choices (kernel, diffusion, integrator, ...) as a case
+// file does; a checkpoint of the older format, which held their enum codes, still resumes, and
+// a changed choice is named in the refusal.
+TEST(Outputs, ACheckpointNamesItsChoicesAndOneWithTheOlderCodesStillResumes) {
+    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
+    c.output.end_time = 0.01;
+    c.output.interval = 0.004;
+    const std::string dir = (fs::temp_directory_path() / "debrisflow_resume_codes").string();
+    fs::remove_all(dir);
+    std::atomic<bool> stop{true};
+    ASSERT_TRUE(run_case(c, test::quiet(dir, false, &stop)).interrupted);
+    const std::string ck = dir + "/checkpoint.bin";
+    Checkpoint k = read_checkpoint(ck);
+    const auto has = [&](const std::string& line) {
+        return std::find(k.physics.begin(), k.physics.end(), line) != k.physics.end();
+    };
+    EXPECT_TRUE(has("numerics.kernel = wendland"));
+    EXPECT_TRUE(has("numerics.density_diffusion = " + density_diffusion_name(c.solver.numerics.diffusion)));
+    EXPECT_TRUE(has("numerics.integrator = " + integrators().name_of(c.solver.numerics.integrator)));
+    EXPECT_TRUE(has("numerics.viscous_limit = rate_dependent"));
+    // the older format: the same lines with the enum codes
+    for (std::string& line : k.physics) {
+        const auto code = [&](const std::string& key, int value) {
+            if (line.rfind(key + " = ", 0) == 0) line = key + " = " + std::to_string(value);
+        };
+        code("numerics.kernel", static_cast<int>(c.solver.numerics.kernel));
+        code("numerics.density_diffusion", static_cast<int>(c.solver.numerics.diffusion));
+        code("numerics.viscous_limit", static_cast<int>(c.solver.numerics.viscous_limit));
+        code("numerics.integrator", static_cast<int>(c.solver.numerics.integrator));
+        code("numerics.viscous_stabilisation", c.solver.numerics.viscous_stabilisation ? 1 : 0);
+    }
+    EXPECT_FALSE(has("numerics.kernel = wendland"));
+    write_checkpoint(ck, k);
+    const auto message = [&](const CaseDefinition& cc) -> std::string {
+        try {
+            const RunResult r = run_case(cc, test::quiet(dir, true));
+            return r.ok ? std::string() : r.error;
+        } catch (const std::exception& e) {
+            return e.what();
+        }
+    };
+    // a changed choice is named by its names on both sides (the old code read as its name)
+    CaseDefinition other = c;
+    other.solver.numerics.integrator =
+        c.solver.numerics.integrator == Integrator::Leapfrog ? Integrator::Symplectic : Integrator::Leapfrog;
+    const std::string changed = message(other);
+    EXPECT_NE(changed.find("numerics.integrator = " + integrators().name_of(c.solver.numerics.integrator) +
+                           " -> numerics.integrator = " + integrators().name_of(other.solver.numerics.integrator)),
+              std::string::npos)
+        << changed;
+    EXPECT_EQ(message(c), "");
+}
+
 // A terrain run stopped at t = 0.7 s (a run to that end time), then interrupted five times after
 // one step each and resumed ends in the same state as the uninterrupted run, bit for bit: the
 // fluid, the densities of the boundary particles (kept in the static store; the checkpoint holds

@@ -108,17 +108,18 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     add("material.m", r.m);
     add("material.phi", r.phi);
     add("material.c", r.c);
-    add("numerics.kernel", static_cast<double>(static_cast<int>(n.kernel)));
-    add("numerics.density_diffusion", static_cast<double>(static_cast<int>(n.diffusion)));
+    auto named = [&](const char* key, const std::string& name) { out.push_back(std::string(key) + " = " + name); };
+    named("numerics.kernel", kernel_name(n.kernel));
+    named("numerics.density_diffusion", density_diffusion_name(n.diffusion));
     add("numerics.delta", n.delta);
     add("numerics.artificial_viscosity", n.artificial_viscosity);
     add("numerics.cfl", n.cfl);
     add("numerics.viscous_number", n.viscous_number);
-    add("numerics.viscous_limit", static_cast<double>(static_cast<int>(n.viscous_limit)));
-    add("numerics.integrator", static_cast<double>(static_cast<int>(n.integrator)));
-    add("numerics.viscous_stabilisation", n.viscous_stabilisation ? 1.0 : 0.0);
+    named("numerics.viscous_limit", viscous_limits().name_of(n.viscous_limit));
+    named("numerics.integrator", integrators().name_of(n.integrator));
+    named("numerics.viscous_stabilisation", n.viscous_stabilisation ? "true" : "false");
     if (n.boundary != BoundaryModel::Dbc)  // (absent with DBC: older checkpoints keep their fingerprint)
-        add("numerics.boundary", static_cast<double>(static_cast<int>(n.boundary)));
+        named("numerics.boundary", boundary_models().name_of(n.boundary));
     add("numerics.dt_max", n.dt_max);
     add("material.mu_max", n.mu_max);
     if (s.basal.enabled()) {  // (absent without it: older checkpoints keep their fingerprint)
@@ -133,6 +134,32 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     }
     return out;
 }
+
+// Checkpoints written before 2026-12-18 held the named choices as their enum codes ("numerics.kernel
+// = 0"): their lines are read as the names the codes stood for, so such a checkpoint still resumes.
+namespace {
+
+std::string upgraded_fingerprint_line(const std::string& line) {
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) return line;
+    const std::string key = line.substr(0, eq), value = line.substr(eq + 3);
+    if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos) return line;
+    const int code = std::stoi(value);
+    auto as = [&](const auto& registry) {
+        for (const auto& choice : registry.choices())
+            if (static_cast<int>(choice.value) == code) return key + " = " + choice.name;
+        return line;  // an unknown code stays as it was and differs from any name
+    };
+    if (key == "numerics.kernel") return as(kernels());
+    if (key == "numerics.density_diffusion") return as(density_diffusions());
+    if (key == "numerics.viscous_limit") return as(viscous_limits());
+    if (key == "numerics.integrator") return as(integrators());
+    if (key == "numerics.boundary") return as(boundary_models());
+    if (key == "numerics.viscous_stabilisation") return key + (code ? " = true" : " = false");
+    return line;
+}
+
+}  // namespace
 
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
     const std::string tmp = path + ".tmp";
@@ -245,7 +272,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.monitors = get_string(in, path, 1ull << 36);
     const auto np = get<std::uint64_t>(in, path);
     if (np > 4096) throw std::runtime_error(path + ": corrupt checkpoint");
-    for (std::uint64_t k = 0; k < np; ++k) c.physics.push_back(get_string(in, path, 4096));
+    for (std::uint64_t k = 0; k < np; ++k) c.physics.push_back(upgraded_fingerprint_line(get_string(in, path, 4096)));
     const std::uint64_t computed = in.sum.h;
     std::uint64_t stored = 0;
     if (!file.read(reinterpret_cast<char*>(&stored), sizeof stored)) throw std::runtime_error(path + ": truncated checkpoint (no checksum)");
