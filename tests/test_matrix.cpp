@@ -274,7 +274,9 @@ TEST(Matrix, OverallEtaFallsAsTheGroupsRun) {
             ASSERT_TRUE(eta.has_value());
             const double left = 400 - (pair * T + t);
             EXPECT_NEAR(*eta, left, 1e-9) << "pair " << pair << ", t = " << t;
-            if (last) EXPECT_LT(*eta, *last);
+            if (last) {
+                EXPECT_LT(*eta, *last);
+            }
             last = eta;
         }
     }

@@ -665,7 +665,9 @@ TEST(FullDisk, ARunThatFillsTheDiskStopsCleanlyAndResumesToTheSameResult) {
         }
         EXPECT_EQ(leftovers(dir), std::vector<std::string>{}) << limit;
         for (const auto& e : fs::recursive_directory_iterator(dir))
-            if (e.is_regular_file() && e.path().filename() != ".lock") EXPECT_GT(fs::file_size(e.path()), 0u) << e.path();
+            if (e.is_regular_file() && e.path().filename() != ".lock") {
+                EXPECT_GT(fs::file_size(e.path()), 0u) << e.path();
+            }
         const RunResult resumed = run_case(c, test::quiet(dir, true));
         ASSERT_TRUE(resumed.ok) << limit << ": " << resumed.error;
         expect_same_state(a, read_checkpoint(dir + "/checkpoint.bin"));
@@ -674,7 +676,9 @@ TEST(FullDisk, ARunThatFillsTheDiskStopsCleanlyAndResumesToTheSameResult) {
         std::size_t wet = 0;
         for (std::size_t k = 0; k < da.size(); ++k) {
             wet += da[k] > 0;
-            if (!(std::isnan(da[k]) && std::isnan(db[k]))) ASSERT_EQ(da[k], db[k]) << "cell " << k;  // NaN: dry in both
+            if (!(std::isnan(da[k]) && std::isnan(db[k]))) {  // NaN: dry in both
+                ASSERT_EQ(da[k], db[k]) << "cell " << k;
+            }
         }
         EXPECT_GT(wet, 10u);
         fs::remove_all(dir);
@@ -709,7 +713,9 @@ TEST(GisFiles, ResultsGeoPackageStylesAndTheSnapshotsMapOrigin) {
         const StructureSummary* st = sum.structure(f.attribute("name"));
         ASSERT_TRUE(st) << f.attribute("name");
         ASSERT_EQ(f.polygons.size(), 1u);
-        if (st->peak_force_N) EXPECT_NEAR(std::stod(f.attribute("peak_force_kN")), *st->peak_force_N / 1000.0, 1e-9 * (1 + *st->peak_force_N));
+        if (st->peak_force_N) {
+            EXPECT_NEAR(std::stod(f.attribute("peak_force_kN")), *st->peak_force_N / 1000.0, 1e-9 * (1 + *st->peak_force_N));
+        }
     }
     // the inundation regions add up to the inundated area (regions above the minimum area)
     double area = 0;
