@@ -257,8 +257,22 @@ TEST(Outputs, ACheckpointNamesItsChoicesAndOneWithTheOlderCodesStillResumes) {
     EXPECT_TRUE(has("numerics.density_diffusion = " + density_diffusion_name(c.solver.numerics.diffusion)));
     EXPECT_TRUE(has("numerics.integrator = " + integrators().name_of(c.solver.numerics.integrator)));
     EXPECT_TRUE(has("numerics.viscous_limit = rate_dependent"));
-    // the older format: the same lines with the enum codes
+    EXPECT_TRUE(has("numerics.delta = 0.1"));  // the shortest text of the number, not 0.10000000000000001
+    const auto phi = std::find_if(k.physics.begin(), k.physics.end(),
+                                  [](const std::string& l) { return l.rfind("material.phi_deg = ", 0) == 0; });
+    ASSERT_NE(phi, k.physics.end());
+    EXPECT_NEAR(std::stod(phi->substr(19)), c.solver.rheology.phi * 180.0 / M_PI, 1e-12);
+    // the older format: the numbers with 17 digits, the friction angle in radians, the choices by
+    // their enum codes
     for (std::string& line : k.physics) {
+        const auto eq = line.find(" = ");
+        char* end = nullptr;
+        const double v = std::strtod(line.c_str() + eq + 3, &end);
+        if (*end == '\0') {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%.17g", line.rfind("material.phi_deg", 0) == 0 ? c.solver.rheology.phi : v);
+            line = (line.rfind("material.phi_deg", 0) == 0 ? std::string("material.phi") : line.substr(0, eq)) + " = " + buf;
+        }
         const auto code = [&](const std::string& key, int value) {
             if (line.rfind(key + " = ", 0) == 0) line = key + " = " + std::to_string(value);
         };
@@ -269,6 +283,7 @@ TEST(Outputs, ACheckpointNamesItsChoicesAndOneWithTheOlderCodesStillResumes) {
         code("numerics.viscous_stabilisation", c.solver.numerics.viscous_stabilisation ? 1 : 0);
     }
     EXPECT_FALSE(has("numerics.kernel = wendland"));
+    EXPECT_TRUE(has("numerics.delta = 0.10000000000000001"));
     write_checkpoint(ck, k);
     const auto message = [&](const CaseDefinition& cc) -> std::string {
         try {

@@ -1,6 +1,8 @@
 #include "debrisflow/scenarios/checkpoint.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdlib>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -85,13 +87,22 @@ std::string get_string(HashedIn& in, const std::string& path, std::uint64_t max)
 
 }  // namespace
 
+namespace {
+
+// The shortest text that reads back as the same double ("0.1", not "0.10000000000000001").
+std::string exact_text(double v) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+constexpr double kRadPerDeg = M_PI / 180.0;
+
+}  // namespace
+
 std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     std::vector<std::string> out;
-    auto add = [&](const char* key, double v) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.17g", v);
-        out.push_back(std::string(key) + " = " + buf);
-    };
+    auto add = [&](const char* key, double v) { out.push_back(std::string(key) + " = " + exact_text(v)); };
     const NumericalOptions& n = s.numerics;
     const RheologyParams& r = s.rheology;
     add("numerics.dp", s.dp);
@@ -106,7 +117,7 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     add("material.n", r.n);
     add("material.tau_y", r.tau_y);
     add("material.m", r.m);
-    add("material.phi", r.phi);
+    add("material.phi_deg", r.phi / kRadPerDeg);  // as the case file gives it
     add("material.c", r.c);
     auto named = [&](const char* key, const std::string& name) { out.push_back(std::string(key) + " = " + name); };
     named("numerics.kernel", kernel_name(n.kernel));
@@ -136,14 +147,19 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
 }
 
 // Checkpoints written before 2026-12-18 held the named choices as their enum codes ("numerics.kernel
-// = 0"): their lines are read as the names the codes stood for, so such a checkpoint still resumes.
+// = 0"), the friction angle in radians ("material.phi") and the numbers with 17 digits: their
+// lines are read as the lines of today's fingerprint, so such a checkpoint still resumes.
 namespace {
 
 std::string upgraded_fingerprint_line(const std::string& line) {
     const auto eq = line.find(" = ");
     if (eq == std::string::npos) return line;
     const std::string key = line.substr(0, eq), value = line.substr(eq + 3);
-    if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos) return line;
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size()) return line;  // a name
+    if (key == "material.phi") return "material.phi_deg = " + exact_text(number / kRadPerDeg);
+    if (value.find_first_not_of("0123456789") != std::string::npos) return key + " = " + exact_text(number);
     const int code = std::stoi(value);
     auto as = [&](const auto& registry) {
         for (const auto& choice : registry.choices())
@@ -156,7 +172,7 @@ std::string upgraded_fingerprint_line(const std::string& line) {
     if (key == "numerics.integrator") return as(integrators());
     if (key == "numerics.boundary") return as(boundary_models());
     if (key == "numerics.viscous_stabilisation") return key + (code ? " = true" : " = false");
-    return line;
+    return key + " = " + exact_text(number);
 }
 
 }  // namespace
