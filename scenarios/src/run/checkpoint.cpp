@@ -85,10 +85,6 @@ std::string get_string(HashedIn& in, const std::string& path, std::uint64_t max)
     return s;
 }
 
-}  // namespace
-
-namespace {
-
 // The shortest text that reads back as the same double ("0.1", not "0.10000000000000001").
 std::string exact_text(double v) {
     char buf[64];
@@ -160,7 +156,7 @@ std::string upgraded_fingerprint_line(const std::string& line) {
     if (value.empty() || end != value.c_str() + value.size()) return line;  // a name
     if (key == "material.phi") return "material.phi_deg = " + exact_text(number / kRadPerDeg);
     if (value.find_first_not_of("0123456789") != std::string::npos) return key + " = " + exact_text(number);
-    const int code = std::stoi(value);
+    const double code = number;  // (a digit string too long for an int is no code either)
     auto as = [&](const auto& registry) {
         for (const auto& choice : registry.choices())
             if (static_cast<int>(choice.value) == code) return key + " = " + choice.name;
@@ -171,7 +167,7 @@ std::string upgraded_fingerprint_line(const std::string& line) {
     if (key == "numerics.viscous_limit") return as(viscous_limits());
     if (key == "numerics.integrator") return as(integrators());
     if (key == "numerics.boundary") return as(boundary_models());
-    if (key == "numerics.viscous_stabilisation") return key + (code ? " = true" : " = false");
+    if (key == "numerics.viscous_stabilisation") return key + (code != 0 ? " = true" : " = false");
     return key + " = " + exact_text(number);
 }
 
