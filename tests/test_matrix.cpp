@@ -234,6 +234,78 @@ TEST(Matrix, ComparisonArithmeticOnSyntheticResults) {
     EXPECT_EQ(nlohmann::json(tied).get<Comparison>().tie_tolerance, tied.tie_tolerance);
 }
 
+// A resolution study on synthetic results (groups given out of dp order): the figures sorted from
+// the coarsest dp to the finest, the change between the two finest against hand-computed values,
+// the 10% tolerance, and the figure's resolution (one monitor interval for a time) as a second
+// way to converge.
+TEST(Matrix, ResolutionStudyOnSyntheticResults) {
+    MatrixDefinition m;
+    m.source = "synthetic";
+    m.name = "synthetic";
+    m.kind = "sweep";
+    m.groups = {{"dp_2", {}, {}, "numerics.dp = 2"}, {"dp_1", {}, {}, "numerics.dp = 1"}, {"dp_1.5", {}, {}, "numerics.dp = 1.5"}};
+    m.baseline = "dp_2";
+    auto summary = [](double dp, double qm, double t0_s1, double t0_s2, double area) {
+        RunSummary s;
+        s.status = "completed";
+        s.dp_m = dp;
+        s.smoothing_length_m = 1.73 * dp;
+        s.monitor_interval_s = 0.5;
+        SectionSummary s1, s2;
+        s1.name = "S1";
+        s1.peak_discharge_m3s = qm;
+        s1.arrival_time_s = t0_s1;
+        s1.volume_m3 = 100.0;
+        s2.name = "S2";
+        s2.peak_discharge_m3s = qm / 2;
+        s2.arrival_time_s = t0_s2;
+        s2.volume_m3 = 0.0;
+        s.sections = {s1, s2};
+        s.inundated_area_m2 = area;
+        return s;
+    };
+    const std::vector<RunSummary> sums{summary(2.0, 100, 10, 2.0, 5000), summary(1.0, 84, 13, 2.5, 2000),
+                                       summary(1.5, 90, 11, 2.0, 3000)};
+    const Comparison c = compare_groups(m, sums);
+    const Convergence study = convergence_study(c, {2.0, 1.0, 1.5}, {3.46, 1.73, 2.595}, {0.5, 0.5, 0.5});
+    EXPECT_EQ(study.groups, (std::vector<std::string>{"dp_2", "dp_1.5", "dp_1"}));
+    auto row = [&](const std::string& col) -> const ConvergenceRow& {
+        for (const auto& r : study.rows)
+            if (r.column == col) return r;
+        throw std::runtime_error("no row " + col);
+    };
+    // Qm at S1: 90 -> 84, -6.67%: within 10%
+    EXPECT_NEAR(*row("S1_Qm_m3s").values[1], 90.0, 1e-12);
+    EXPECT_NEAR(*row("S1_Qm_m3s").change_pct, -100.0 * 6.0 / 90.0, 1e-9);
+    EXPECT_TRUE(row("S1_Qm_m3s").converged);
+    // t0 at S1: 11 -> 13 s, +18% and 4 intervals: not converged
+    EXPECT_NEAR(*row("S1_t0_s").change_pct, 100.0 * 2.0 / 11.0, 1e-9);
+    EXPECT_FALSE(row("S1_t0_s").converged);
+    // t0 at S2: 2.0 -> 2.5 s, +25% but one interval (the resolution): converged
+    EXPECT_NEAR(*row("S2_t0_s").change_pct, 25.0, 1e-9);
+    EXPECT_TRUE(row("S2_t0_s").converged);
+    // the inundated area: 3000 -> 2000 m2, -33%: not converged; a volume 0 at both: converged, no %
+    EXPECT_FALSE(row("inundated_area_m2").converged);
+    EXPECT_FALSE(row("S2_volume_m3").change_pct);
+    EXPECT_TRUE(row("S2_volume_m3").converged);
+    // a figure no run has (the run-out: not in these summaries) is n/a, not counted, not listed
+    EXPECT_FALSE(row("runout_m").measured);
+    EXPECT_LT(study.measured(), study.rows.size());
+    const auto off = study.not_converged();
+    EXPECT_EQ(std::find(off.begin(), off.end(), "runout_m"), off.end());
+    EXPECT_NE(std::find(off.begin(), off.end(), "S1_t0_s"), off.end());
+    EXPECT_NE(std::find(off.begin(), off.end(), "inundated_area_m2"), off.end());
+    EXPECT_EQ(std::find(off.begin(), off.end(), "S1_Qm_m3s"), off.end());
+    // the CSV: the groups' dp first, then a row per figure
+    const std::string csv = convergence_csv(study);
+    EXPECT_NE(csv.find("figure,dp_2,dp_1.5,dp_1,change_pct_finest,converged\ndp_m,2,1.5,1,,\n"), std::string::npos) << csv;
+    EXPECT_NE(csv.find("\nS1_Qm_m3s,100,90,84,-6.6666667,yes\n"), std::string::npos) << csv;
+    EXPECT_NE(csv.find("\ninundated_area_m2,5000,3000,2000,-33.333333,no\n"), std::string::npos) << csv;
+    EXPECT_NE(csv.find("\nrunout_m,,,,,n/a\n"), std::string::npos) << csv;
+    // two runs at one dp are no resolution study
+    EXPECT_THROW(convergence_study(c, {2.0, 1.0, 1.0}, {3.46, 1.73, 1.73}, {0.5, 0.5, 0.5}), std::invalid_argument);
+}
+
 namespace {
 
 // Three quick groups (the uniform periodic flow at three sound speeds) for the runner tests.

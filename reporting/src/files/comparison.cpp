@@ -1,6 +1,8 @@
 #include "debrisflow/reporting/comparison.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -134,6 +136,74 @@ std::string comparison_csv(const Comparison& c) {
         for (const auto& k : c.columns) o << "," << number(r.change, k);
         for (const auto& k : c.columns) o << "," << number(r.change_pct, k);
         o << "\n";
+    }
+    return o.str();
+}
+
+Convergence convergence_study(const Comparison& c, const std::vector<double>& dp, const std::vector<double>& h,
+                              const std::vector<double>& interval, double tolerance) {
+    const std::size_t n = c.rows.size();
+    if (n < 2 || dp.size() != n || h.size() != n || interval.size() != n)
+        throw std::invalid_argument("convergence study: needs two or more runs, each with its dp, h and interval");
+    std::vector<std::size_t> order(n);
+    for (std::size_t k = 0; k < n; ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dp[a] > dp[b]; });
+    for (std::size_t k = 1; k < n; ++k)
+        if (!(dp[order[k]] < dp[order[k - 1]]))
+            throw std::invalid_argument("convergence study: two runs at the same dp (" + std::to_string(dp[order[k]]) + " m)");
+    Convergence s;
+    s.tolerance = tolerance;
+    for (std::size_t k : order) {
+        s.groups.push_back(c.rows[k].group);
+        s.dp.push_back(dp[k]);
+    }
+    const std::size_t fine = order[n - 1], next = order[n - 2];
+    for (const auto& col : c.columns) {
+        if (col == column::kMassError) continue;
+        ConvergenceRow r;
+        r.column = col;
+        for (std::size_t k : order) r.values.push_back(c.rows[k].value(col));
+        const std::optional<double> f = c.rows[fine].value(col), p = c.rows[next].value(col);
+        r.measured = f || p;
+        if (f && p) {
+            const double apart = std::abs(*f - *p);
+            if (*p != 0.0) r.change_pct = 100.0 * (*f - *p) / std::abs(*p);
+            r.converged = apart <= tolerance * std::abs(*p) || apart <= ranking_resolution(col, dp[next], h[next], interval[next]);
+        }
+        s.rows.push_back(r);
+    }
+    return s;
+}
+
+std::vector<std::string> Convergence::not_converged() const {
+    std::vector<std::string> out;
+    for (const auto& r : rows)
+        if (r.measured && !r.converged) out.push_back(r.column);
+    return out;
+}
+
+std::size_t Convergence::measured() const {
+    return static_cast<std::size_t>(std::count_if(rows.begin(), rows.end(), [](const ConvergenceRow& r) { return r.measured; }));
+}
+
+std::string convergence_csv(const Convergence& s) {
+    std::ostringstream o;
+    o.precision(8);
+    o << "figure";
+    for (const auto& g : s.groups) o << "," << g;
+    o << ",change_pct_finest,converged\n";
+    o << "dp_m";
+    for (double d : s.dp) o << "," << d;
+    o << ",,\n";
+    for (const auto& r : s.rows) {
+        o << r.column;
+        for (const auto& v : r.values) {
+            o << ",";
+            if (v) o << *v;
+        }
+        o << ",";
+        if (r.change_pct) o << *r.change_pct;
+        o << "," << (!r.measured ? "n/a" : r.converged ? "yes" : "no") << "\n";
     }
     return o.str();
 }

@@ -4,6 +4,7 @@
 
 #include "debrisflow/scenarios/exit_codes.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cerrno>
 #include <csignal>
@@ -294,6 +295,40 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
     return exit_code::kOk;
 }
 
+namespace {
+
+// A sweep whose groups differ in dp (a resolution study, docs/verification.md "Convergence
+// with dp"): convergence.csv, and a line naming the figures whose two finest runs lie more than
+// 10% (and more than the figure's resolution) apart.
+void write_resolution_study(const std::string& out_dir, const MatrixDefinition& m, const std::vector<RunSummary>& sums,
+                            const Comparison& cmp) {
+    if (m.kind != "sweep" || sums.size() < 2) return;
+    std::vector<double> dp, h, interval;
+    for (const auto& s : sums) {
+        if (s.status != "completed") return;
+        dp.push_back(s.dp_m);
+        h.push_back(s.smoothing_length_m);
+        interval.push_back(s.monitor_interval_s.value_or(0.0));
+    }
+    std::vector<double> sorted = dp;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return;  // not a sweep over dp
+    const Convergence study = convergence_study(cmp, dp, h, interval);
+    const fs::path file = fs::path(out_dir) / "convergence.csv";
+    write_file_atomic(file.string(), convergence_csv(study));
+    const std::vector<std::string> off = study.not_converged();
+    std::ostringstream line;
+    line << "resolution study (" << file.string() << "): " << study.measured() - off.size() << " of " << study.measured()
+         << " figures within 10% between dp = " << study.dp[study.dp.size() - 2] << " and " << study.dp.back() << " m";
+    if (!off.empty()) {
+        line << "; not converged:";
+        for (const auto& c : off) line << " " << c;
+    }
+    std::cerr << line.str() << "\n";
+}
+
+}  // namespace
+
 std::string collect_matrix(const std::string& out_dir) {
     const MatrixDefinition m = read_matrix_manifest(out_dir);
     std::vector<RunSummary> sums;
@@ -301,6 +336,7 @@ std::string collect_matrix(const std::string& out_dir) {
     const Comparison cmp = compare_groups(m, sums);
     write_file_atomic((fs::path(out_dir) / "comparison.json").string(), nlohmann::json(cmp).dump(2) + "\n");
     write_file_atomic((fs::path(out_dir) / "comparison.csv").string(), comparison_csv(cmp));
+    write_resolution_study(out_dir, m, sums, cmp);
     // difference maps against the baseline
     for (const char* field : {"deposit_depth", "max_depth"}) {
         const fs::path bp = fs::path(out_dir) / m.baseline / map_file_path(field);

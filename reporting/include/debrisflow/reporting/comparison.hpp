@@ -65,6 +65,34 @@ struct Comparison {
 /// a discharge one particle per interval, a time one interval, a length one dp; 0 otherwise.
 double ranking_resolution(const std::string& column, double dp, double h, double interval);
 
+/// A resolution study: the figures of groups that differ only in dp (a sweep over numerics.dp),
+/// from the coarsest dp to the finest, and how far the two finest lie apart. A figure is
+/// converged when the finest run's value lies within `tolerance` (a fraction) of the next finest
+/// run's, or no further from it than the figure's resolution there (ranking_resolution()).
+struct ConvergenceRow {
+    std::string column;
+    std::vector<std::optional<double>> values;  // per group, coarsest first
+    std::optional<double> change_pct;           // the finest against the next, % of the next (none where that is 0)
+    bool measured = false;                      // either of the two finest runs has the figure
+    bool converged = false;                     // false where only one of them has it
+};
+struct Convergence {
+    std::vector<std::string> groups;  // coarsest first
+    std::vector<double> dp;           // [m]
+    double tolerance = 0.1;
+    std::vector<ConvergenceRow> rows;  // the comparison's columns (the mass error left out)
+    std::vector<std::string> not_converged() const;  // measured and not converged
+    std::size_t measured() const;
+};
+/// The study of the rows of `c`, whose runs had spacing dp[k], smoothing length h[k] and monitor
+/// interval interval[k] (k the row). Needs at least two rows, all dp different.
+Convergence convergence_study(const Comparison& c, const std::vector<double>& dp, const std::vector<double>& h,
+                              const std::vector<double>& interval, double tolerance = 0.1);
+/// The study as CSV text: a row per figure (its value per group, the change between the two
+/// finest in %, converged yes/no, or n/a where neither of the two finest runs has the figure),
+/// after a row of the groups' dp.
+std::string convergence_csv(const Convergence& s);
+
 void to_json(nlohmann::json& j, const Comparison& c);
 void from_json(const nlohmann::json& j, Comparison& c);
 
