@@ -302,6 +302,16 @@ TEST(Matrix, ResolutionStudyOnSyntheticResults) {
     EXPECT_NE(csv.find("\nS1_Qm_m3s,100,90,84,-6.6666667,yes\n"), std::string::npos) << csv;
     EXPECT_NE(csv.find("\ninundated_area_m2,5000,3000,2000,-33.333333,no\n"), std::string::npos) << csv;
     EXPECT_NE(csv.find("\nrunout_m,,,,,n/a\n"), std::string::npos) << csv;
+    // the matrix report shows the study, the figures that have not converged marked
+    const std::string dir = (fs::temp_directory_path() / "debrisflow_resolution_report").string();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ifstream in(write_matrix_report(dir, c, &study));
+    const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(html.find("<h2>Convergence with dp</h2>"), std::string::npos);
+    EXPECT_NE(html.find("<td>inundated_area_m2</td>"), std::string::npos);
+    EXPECT_NE(html.find("class=\"warn\">no"), std::string::npos);
+    EXPECT_EQ(html.find("<td>runout_m</td>"), std::string::npos);  // n/a: left out
     // two runs at one dp are no resolution study
     EXPECT_THROW(convergence_study(c, {2.0, 1.0, 1.0}, {3.46, 1.73, 1.73}, {0.5, 0.5, 0.5}), std::invalid_argument);
 }

@@ -14,6 +14,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -300,19 +301,19 @@ namespace {
 // A sweep whose groups differ in dp (a resolution study, docs/verification.md "Convergence
 // with dp"): convergence.csv, and a line naming the figures whose two finest runs lie more than
 // 10% (and more than the figure's resolution) apart.
-void write_resolution_study(const std::string& out_dir, const MatrixDefinition& m, const std::vector<RunSummary>& sums,
-                            const Comparison& cmp) {
-    if (m.kind != "sweep" || sums.size() < 2) return;
+std::optional<Convergence> write_resolution_study(const std::string& out_dir, const MatrixDefinition& m,
+                                                  const std::vector<RunSummary>& sums, const Comparison& cmp) {
+    if (m.kind != "sweep" || sums.size() < 2) return std::nullopt;
     std::vector<double> dp, h, interval;
     for (const auto& s : sums) {
-        if (s.status != "completed") return;
+        if (s.status != "completed") return std::nullopt;
         dp.push_back(s.dp_m);
         h.push_back(s.smoothing_length_m);
         interval.push_back(s.monitor_interval_s.value_or(0.0));
     }
     std::vector<double> sorted = dp;
     std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return;  // not a sweep over dp
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return std::nullopt;  // not a sweep over dp
     const Convergence study = convergence_study(cmp, dp, h, interval);
     const fs::path file = fs::path(out_dir) / "convergence.csv";
     write_file_atomic(file.string(), convergence_csv(study));
@@ -325,6 +326,7 @@ void write_resolution_study(const std::string& out_dir, const MatrixDefinition& 
         for (const auto& c : off) line << " " << c;
     }
     std::cerr << line.str() << "\n";
+    return study;
 }
 
 }  // namespace
@@ -336,7 +338,7 @@ std::string collect_matrix(const std::string& out_dir) {
     const Comparison cmp = compare_groups(m, sums);
     write_file_atomic((fs::path(out_dir) / "comparison.json").string(), nlohmann::json(cmp).dump(2) + "\n");
     write_file_atomic((fs::path(out_dir) / "comparison.csv").string(), comparison_csv(cmp));
-    write_resolution_study(out_dir, m, sums, cmp);
+    const std::optional<Convergence> study = write_resolution_study(out_dir, m, sums, cmp);
     // difference maps against the baseline
     for (const char* field : {"deposit_depth", "max_depth"}) {
         const fs::path bp = fs::path(out_dir) / m.baseline / map_file_path(field);
@@ -357,7 +359,7 @@ std::string collect_matrix(const std::string& out_dir) {
                           r, std::string(field) + " of " + g.name + " minus " + m.baseline + " [m]");
         }
     }
-    return write_matrix_report(out_dir, cmp);
+    return write_matrix_report(out_dir, cmp, study ? &*study : nullptr);
 }
 
 std::string emit_slurm(const MatrixDefinition& m, const std::string& out_dir, const std::string& exe, int threads) {

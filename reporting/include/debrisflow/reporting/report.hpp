@@ -21,8 +21,9 @@ std::string write_run_report(const std::string& run_dir);
 
 /// The report of a scenario matrix (OUT/report/matrix.html): the comparison table, the
 /// hydrographs of all groups overlaid per section, the force curves per structure, the deposit
-/// maps side by side. Returns its path.
-std::string write_matrix_report(const std::string& out_dir, const Comparison& comparison);
+/// maps side by side; with `study` (a sweep over dp), the resolution study's table. Returns its path.
+std::string write_matrix_report(const std::string& out_dir, const Comparison& comparison,
+                                const Convergence* study = nullptr);
 
 /// Base64 of a file's bytes (for data: URIs).
 std::string base64_file(const std::string& path);
