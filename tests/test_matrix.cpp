@@ -267,7 +267,9 @@ TEST(Matrix, ResolutionStudyOnSyntheticResults) {
     const std::vector<RunSummary> sums{summary(2.0, 100, 10, 2.0, 5000), summary(1.0, 84, 13, 2.5, 2000),
                                        summary(1.5, 90, 11, 2.0, 3000)};
     const Comparison c = compare_groups(m, sums);
-    const Convergence study = convergence_study(c, {2.0, 1.0, 1.5}, {3.46, 1.73, 2.595}, {0.5, 0.5, 0.5});
+    const std::optional<Convergence> found = convergence_study(c, {2.0, 1.0, 1.5}, {3.46, 1.73, 2.595}, {0.5, 0.5, 0.5});
+    ASSERT_TRUE(found);
+    const Convergence& study = *found;
     EXPECT_EQ(study.groups, (std::vector<std::string>{"dp_2", "dp_1.5", "dp_1"}));
     auto row = [&](const std::string& col) -> const ConvergenceRow& {
         for (const auto& r : study.rows)
@@ -312,8 +314,12 @@ TEST(Matrix, ResolutionStudyOnSyntheticResults) {
     EXPECT_NE(html.find("<td>inundated_area_m2</td>"), std::string::npos);
     EXPECT_NE(html.find("class=\"warn\">no"), std::string::npos);
     EXPECT_EQ(html.find("<td>runout_m</td>"), std::string::npos);  // n/a: left out
-    // two runs at one dp are no resolution study
-    EXPECT_THROW(convergence_study(c, {2.0, 1.0, 1.0}, {3.46, 1.73, 1.73}, {0.5, 0.5, 0.5}), std::invalid_argument);
+    // measured: Qm, t0 and volume at S1 and S2 and the inundated area (7); not converged: S1 t0
+    // and the area
+    EXPECT_EQ(study.headline(), "5 of 7 figures within 10% (or the figure's resolution) between dp = 1.5 and 1 m");
+    // two runs at one dp are no resolution study; a dp missing for a run is a caller's error
+    EXPECT_FALSE(convergence_study(c, {2.0, 1.0, 1.0}, {3.46, 1.73, 1.73}, {0.5, 0.5, 0.5}));
+    EXPECT_THROW(convergence_study(c, {2.0, 1.0}, {3.46, 1.73}, {0.5, 0.5}), std::invalid_argument);
 }
 
 namespace {

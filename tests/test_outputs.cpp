@@ -173,23 +173,41 @@ TEST(Outputs, InterruptedRunResumesToTheSameResult) {
         expect_same_snapshot(whole + "/" + a.snapshots[k].second, parts + "/" + b.snapshots[k].second);
 }
 
-TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
+namespace {
+
+// The resume tests' run: the hydrostatic tank at dp = 0.02 m for 0.01 s.
+CaseDefinition small_tank() {
     CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
     c.output.end_time = 0.01;
     c.output.interval = 0.004;
-    const std::string dir = (fs::temp_directory_path() / "debrisflow_resume_checks").string();
+    return c;
+}
+
+// Runs c into a fresh dir and stops it after its first step (a checkpoint to resume from).
+bool interrupted_after_one_step(const CaseDefinition& c, const std::string& dir) {
     fs::remove_all(dir);
     std::atomic<bool> stop{true};
-    ASSERT_TRUE(run_case(c, test::quiet(dir, false, &stop)).interrupted);
+    return run_case(c, test::quiet(dir, false, &stop)).interrupted;
+}
+
+// What resuming c from dir says: "" when it completes, else the error (returned or thrown).
+std::string resume_message(const CaseDefinition& c, const std::string& dir) {
+    try {
+        const RunResult r = run_case(c, test::quiet(dir, true));
+        return r.ok ? std::string() : r.error;
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+}
+
+}  // namespace
+
+TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
+    const CaseDefinition c = small_tank();
+    const std::string dir = (fs::temp_directory_path() / "debrisflow_resume_checks").string();
+    ASSERT_TRUE(interrupted_after_one_step(c, dir));
     const std::string ck = dir + "/checkpoint.bin";
-    const auto message = [&](const CaseDefinition& cc) -> std::string {
-        try {
-            const RunResult r = run_case(cc, test::quiet(dir, true));
-            return r.ok ? std::string() : r.error;
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-    };
+    const auto message = [&](const CaseDefinition& cc) { return resume_message(cc, dir); };
     // the model changed: the message names what changed (mu) and the way out
     CaseDefinition other = c;
     other.solver.rheology.mu *= 2;
@@ -241,13 +259,9 @@ TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
 // file does; a checkpoint of the older format, which held their enum codes, still resumes, and
 // a changed choice is named in the refusal.
 TEST(Outputs, ACheckpointNamesItsChoicesAndOneWithTheOlderCodesStillResumes) {
-    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
-    c.output.end_time = 0.01;
-    c.output.interval = 0.004;
+    const CaseDefinition c = small_tank();
     const std::string dir = (fs::temp_directory_path() / "debrisflow_resume_codes").string();
-    fs::remove_all(dir);
-    std::atomic<bool> stop{true};
-    ASSERT_TRUE(run_case(c, test::quiet(dir, false, &stop)).interrupted);
+    ASSERT_TRUE(interrupted_after_one_step(c, dir));
     const std::string ck = dir + "/checkpoint.bin";
     Checkpoint k = read_checkpoint(ck);
     const auto has = [&](const std::string& line) {
@@ -285,14 +299,7 @@ TEST(Outputs, ACheckpointNamesItsChoicesAndOneWithTheOlderCodesStillResumes) {
     EXPECT_FALSE(has("numerics.kernel = wendland"));
     EXPECT_TRUE(has("numerics.delta = 0.10000000000000001"));
     write_checkpoint(ck, k);
-    const auto message = [&](const CaseDefinition& cc) -> std::string {
-        try {
-            const RunResult r = run_case(cc, test::quiet(dir, true));
-            return r.ok ? std::string() : r.error;
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-    };
+    const auto message = [&](const CaseDefinition& cc) { return resume_message(cc, dir); };
     // a changed choice is named by its names on both sides (the old code read as its name)
     CaseDefinition other = c;
     other.solver.numerics.integrator =

@@ -140,17 +140,18 @@ std::string comparison_csv(const Comparison& c) {
     return o.str();
 }
 
-Convergence convergence_study(const Comparison& c, const std::vector<double>& dp, const std::vector<double>& h,
-                              const std::vector<double>& interval, double tolerance) {
+std::optional<Convergence> convergence_study(const Comparison& c, const std::vector<double>& dp,
+                                             const std::vector<double>& h, const std::vector<double>& interval,
+                                             double tolerance) {
     const std::size_t n = c.rows.size();
-    if (n < 2 || dp.size() != n || h.size() != n || interval.size() != n)
-        throw std::invalid_argument("convergence study: needs two or more runs, each with its dp, h and interval");
+    if (dp.size() != n || h.size() != n || interval.size() != n)
+        throw std::invalid_argument("convergence study: each run needs its dp, h and interval");
+    if (n < 2) return std::nullopt;
     std::vector<std::size_t> order(n);
     for (std::size_t k = 0; k < n; ++k) order[k] = k;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dp[a] > dp[b]; });
     for (std::size_t k = 1; k < n; ++k)
-        if (!(dp[order[k]] < dp[order[k - 1]]))
-            throw std::invalid_argument("convergence study: two runs at the same dp (" + std::to_string(dp[order[k]]) + " m)");
+        if (!(dp[order[k]] < dp[order[k - 1]])) return std::nullopt;  // two runs at one dp
     Convergence s;
     s.tolerance = tolerance;
     for (std::size_t k : order) {
@@ -184,6 +185,13 @@ std::vector<std::string> Convergence::not_converged() const {
 
 std::size_t Convergence::measured() const {
     return static_cast<std::size_t>(std::count_if(rows.begin(), rows.end(), [](const ConvergenceRow& r) { return r.measured; }));
+}
+
+std::string Convergence::headline() const {
+    std::ostringstream o;
+    o << measured() - not_converged().size() << " of " << measured() << " figures within " << 100 * tolerance
+      << "% (or the figure's resolution) between dp = " << dp[dp.size() - 2] << " and " << dp.back() << " m";
+    return o.str();
 }
 
 std::string convergence_csv(const Convergence& s) {

@@ -539,11 +539,8 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
     h << "</table><p>Every column, the retained volumes, intensity areas and the change of each group against the "
          "baseline are in comparison.csv and comparison.json.</p>\n";
     if (study) {  // a sweep over dp: how far the two finest runs lie apart, figure by figure
-        const std::size_t n = study->dp.size();
-        h << "<h2>Convergence with dp</h2><p>" << study->measured() - study->not_converged().size() << " of "
-          << study->measured() << " figures within " << num(100 * study->tolerance, 0) << "% (or the figure's resolution) between dp = "
-          << num(study->dp[n - 2], 2) << " and " << num(study->dp[n - 1], 2)
-          << " m" << (study->not_converged().empty() ? "" : "; the others have not converged at this resolution")
+        h << "<h2>Convergence with dp</h2><p>" << html_escape(study->headline())
+          << (study->not_converged().empty() ? "" : "; the others have not converged at this resolution")
           << " (convergence.csv).</p><table><tr><th>figure</th>";
         for (double d : study->dp) h << "<th>dp " << num(d, 2) << " m</th>";
         h << "<th>finest vs next [%]</th><th>converged</th></tr>\n";

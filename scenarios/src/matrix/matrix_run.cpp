@@ -311,16 +311,13 @@ std::optional<Convergence> write_resolution_study(const std::string& out_dir, co
         h.push_back(s.smoothing_length_m);
         interval.push_back(s.monitor_interval_s.value_or(0.0));
     }
-    std::vector<double> sorted = dp;
-    std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return std::nullopt;  // not a sweep over dp
-    const Convergence study = convergence_study(cmp, dp, h, interval);
+    std::optional<Convergence> study = convergence_study(cmp, dp, h, interval);
+    if (!study) return std::nullopt;  // not a sweep over dp
     const fs::path file = fs::path(out_dir) / "convergence.csv";
-    write_file_atomic(file.string(), convergence_csv(study));
-    const std::vector<std::string> off = study.not_converged();
+    write_file_atomic(file.string(), convergence_csv(*study));
     std::ostringstream line;
-    line << "resolution study (" << file.string() << "): " << study.measured() - off.size() << " of " << study.measured()
-         << " figures within 10% between dp = " << study.dp[study.dp.size() - 2] << " and " << study.dp.back() << " m";
+    line << "resolution study (" << file.string() << "): " << study->headline();
+    const std::vector<std::string> off = study->not_converged();
     if (!off.empty()) {
         line << "; not converged:";
         for (const auto& c : off) line << " " << c;

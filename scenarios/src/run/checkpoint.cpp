@@ -92,13 +92,19 @@ std::string exact_text(double v) {
     return std::string(buf, r.ptr);
 }
 
-constexpr double kRadPerDeg = M_PI / 180.0;
+// The material parameter a fingerprint line of RheologyParams::phi and the like is written
+// from: "material." + the case file's key (phi_deg), in the case file's unit.
+const RheologyParameter& parameter_of(double RheologyParams::*field) {
+    for (const auto& p : rheology_parameters())
+        if (p.field == field) return p;
+    throw std::logic_error("checkpoint: a material field without a case-file parameter");
+}
 
 }  // namespace
 
 std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     std::vector<std::string> out;
-    auto add = [&](const char* key, double v) { out.push_back(std::string(key) + " = " + exact_text(v)); };
+    auto add = [&](const std::string& key, double v) { out.push_back(key + " = " + exact_text(v)); };
     const NumericalOptions& n = s.numerics;
     const RheologyParams& r = s.rheology;
     add("numerics.dp", s.dp);
@@ -109,13 +115,9 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     add("gravity y", s.gravity[1]);
     add("gravity z", s.gravity[2]);
     out.push_back(std::string("material.rheology = ") + rheology_name(r.law));
-    add("material.mu", r.mu);
-    add("material.n", r.n);
-    add("material.tau_y", r.tau_y);
-    add("material.m", r.m);
-    add("material.phi_deg", r.phi / kRadPerDeg);  // as the case file gives it
-    add("material.c", r.c);
-    auto named = [&](const char* key, const std::string& name) { out.push_back(std::string(key) + " = " + name); };
+    for (const auto& p : rheology_parameters())  // as the case file gives them (phi_deg in degrees)
+        add("material." + std::string(p.key), r.*p.field / p.to_si);
+    auto named = [&](const std::string& key, const std::string& name) { out.push_back(key + " = " + name); };
     named("numerics.kernel", kernel_name(n.kernel));
     named("numerics.density_diffusion", density_diffusion_name(n.diffusion));
     add("numerics.delta", n.delta);
@@ -154,7 +156,10 @@ std::string upgraded_fingerprint_line(const std::string& line) {
     char* end = nullptr;
     const double number = std::strtod(value.c_str(), &end);
     if (value.empty() || end != value.c_str() + value.size()) return line;  // a name
-    if (key == "material.phi") return "material.phi_deg = " + exact_text(number / kRadPerDeg);
+    if (key == "material.phi") {  // radians then
+        const RheologyParameter& phi = parameter_of(&RheologyParams::phi);
+        return "material." + std::string(phi.key) + " = " + exact_text(number / phi.to_si);
+    }
     if (value.find_first_not_of("0123456789") != std::string::npos) return key + " = " + exact_text(number);
     const double code = number;  // (a digit string too long for an int is no code either)
     auto as = [&](const auto& registry) {

@@ -83,11 +83,16 @@ struct Convergence {
     std::vector<ConvergenceRow> rows;  // the comparison's columns (the mass error left out)
     std::vector<std::string> not_converged() const;  // measured and not converged
     std::size_t measured() const;
+    /// "N of M figures within 10% (or the figure's resolution) between dp = a and b m"
+    std::string headline() const;
 };
 /// The study of the rows of `c`, whose runs had spacing dp[k], smoothing length h[k] and monitor
-/// interval interval[k] (k the row). Needs at least two rows, all dp different.
-Convergence convergence_study(const Comparison& c, const std::vector<double>& dp, const std::vector<double>& h,
-                              const std::vector<double>& interval, double tolerance = 0.1);
+/// interval interval[k] (k the row); none unless there are two rows or more, all at different dp
+/// (then they are a resolution study). Throws std::invalid_argument if a vector's size is not
+/// the rows'.
+std::optional<Convergence> convergence_study(const Comparison& c, const std::vector<double>& dp,
+                                             const std::vector<double>& h, const std::vector<double>& interval,
+                                             double tolerance = 0.1);
 /// The study as CSV text: a row per figure (its value per group, the change between the two
 /// finest in %, converged yes/no, or n/a where neither of the two finest runs has the figure),
 /// after a row of the groups' dp.
