@@ -256,11 +256,13 @@ int main(int argc, char** argv) {
             }
         } else if (*check) {
             const auto c = debrisflow::load_case(check_path, check_overrides, nullptr, max_memory_bytes);
-            const auto ps = debrisflow::build_particles(c);
+            std::vector<std::string> warnings;
+            const auto ps = debrisflow::build_particles(c, &warnings);
             const std::size_t fluid = ps.count(debrisflow::Kind::Fluid);
             std::cout << check_path << ": valid\n  " << fluid << " fluid + " << ps.size() - fluid
                       << " boundary particles at dp = " << c.solver.dp << " m, Cs = " << c.solver.sound_speed << " m/s\n";
             debrisflow::describe_scene(c, std::cout);
+            for (const auto& w : warnings) std::cout << "  warning: " << w << "\n";
             const auto m = debrisflow::estimate_memory(c, fluid, ps.size() - fluid);
             std::cout << "  estimated memory: " << debrisflow::format_bytes(m.run_bytes) << " while running, "
                       << debrisflow::format_bytes(m.setup_peak_bytes) << " at the peak of the set-up (limit "

@@ -108,7 +108,10 @@ TEST(CaseFile, BinghamNeedsACap) {
 TEST(CaseFile, FluidInsideWallsIsReportedAndNoFluidIsAnError) {
     // the fluid box 0.2 x 0.2 x 0.1 m at dp = 0.01 m: 4000 particles; a wall over its lower half
     // (z 0.00-0.05) comes first and keeps those sites: 2000 particles (0.002 m3) left out
-    const std::string good = edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]");
+    // (the stiff yield of kGood's m = 100 s is left out of the step's limit no more: it warns of
+    // nothing else, see AYieldStressTooStiffForTheStep... below)
+    const std::string good = edit(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]"),
+                                  "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\"");
     const std::string half = edit(good, "[[fluid]]", "[[wall]]\nname = \"block\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.05]\n[[fluid]]");
     std::vector<std::string> warnings;
     const ParticleSet ps = build_particles(parse_case(half, "half.toml"), &warnings);
@@ -131,6 +134,45 @@ TEST(CaseFile, FluidInsideWallsIsReportedAndNoFluidIsAnError) {
     warnings.clear();
     build_particles(parse_case(good, "good.toml"), &warnings);
     EXPECT_TRUE(warnings.empty());
+}
+
+// The yield stress at rest against the step (case_file.hpp, yield_stiffness()): kGood's column
+// (0.1 m of rho0 = 2650, phi = 19.8 deg, c = 0, m = 100 s, mu = 0) has at its bed the yield
+// tau_y = rho0 g H sin(phi) = 880.6 Pa, so mu_eff -> m tau_y = 8.8e4 Pa s at rest, whose explicit
+// limit 0.125 h^2 rho0 / mu_eff (1.13e-6 s at h = 1.73 dp) is about 310x below the acoustic step
+// cfl h / Cs (3.5e-4 s, Cs = 10 sqrt(g H)); the arithmetic here is independent of the code's.
+TEST(CaseFile, AYieldStressTooStiffForTheStepIsNamedWithItsCost) {
+    const CaseDefinition c = parse_case(kGood, "good.toml");
+    const double H = 0.1, g = 9.81, rho0 = 2650.0, m = 100.0, phi = 19.8 * M_PI / 180.0, h = 1.73 * 0.01;
+    const double mu_rest = m * rho0 * g * H * std::sin(phi);
+    const double dt_yield = 0.125 * h * h * rho0 / mu_rest;
+    const double dt_step = c.solver.numerics.cfl * h / (10.0 * std::sqrt(g * H));
+    const auto y = yield_stiffness(c);
+    ASSERT_TRUE(y.has_value());
+    EXPECT_NEAR(y->depth_m, H, 1e-9);
+    EXPECT_NEAR(y->mu_at_rest_pa_s, mu_rest, 1e-3 * mu_rest);
+    EXPECT_NEAR(y->dt_yield_s, dt_yield, 1e-3 * dt_yield);
+    EXPECT_NEAR(y->dt_step_s, dt_step, 1e-9 * dt_step);
+    EXPECT_NEAR(y->ratio, dt_step / dt_yield, 1e-3 * dt_step / dt_yield);
+    EXPECT_GT(y->ratio, 300.0);
+    // the case's warnings name it, what it does and what it costs to resolve
+    std::vector<std::string> warnings;
+    build_particles(parse_case(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]"),
+                               "good.toml"),
+                    &warnings);  // (the domain reaching down to the floor's particles)
+    ASSERT_EQ(warnings.size(), 1u);
+    for (const char* part : {"yield stress at rest", "viscous_limit = \"apparent\"", "creeps faster", "x the steps"})
+        EXPECT_NE(warnings[0].find(part), std::string::npos) << part << " in: " << warnings[0];
+    // nothing where the step holds it: the strict limit, a weak regularisation (m = 0.1 s: the
+    // ratio 0.31), a law without a yield stress
+    EXPECT_FALSE(yield_stiffness(parse_case(edit(kGood, "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\""), "a.toml")));
+    EXPECT_FALSE(yield_stiffness(parse_case(edit(kGood, "m = 100.0", "m = 0.1"), "m.toml")));
+    EXPECT_FALSE(yield_stiffness(parse_case(edit(kGood, "rheology = \"modified_hbp\"\nmu = 0.0\nm = 100.0\nphi_deg = 19.8",
+                                                 "rheology = \"newtonian\"\nmu = 1000.0"), "n.toml")));
+    // the depth under it grows the overburden and with it the ratio (as H / sqrt(H) = sqrt(H))
+    const auto deeper = yield_stiffness(parse_case(edit(kGood, "max = [0.2, 0.2, 0.1]", "max = [0.2, 0.2, 0.4]"), "d.toml"));
+    ASSERT_TRUE(deeper.has_value());
+    EXPECT_NEAR(deeper->ratio / y->ratio, 2.0, 0.01);
 }
 
 TEST(CaseFile, MissingFileIsNamed) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -356,24 +357,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         cfg.sound_speed = beta * snd.number("u_max", 0.0, 1e4, "m/s", nullptr, true);
     } else {
         const double beta = snd.number_or("beta", 10.0, 0.0, 1000.0, "", true);
-        double hmax = 0.0;  // tallest fluid block along -g
-        for (const auto& f : c.fluids) {
-            double top = -1e300, bot = 1e300;
-            for (int k = 0; k < 8; ++k) {
-                double hh = 0.0;
-                for (int a = 0; a < 3; ++a) hh -= cfg.gravity[a] / (g > 0 ? g : 1) * ((k >> a) & 1 ? f.box.hi[a] : f.box.lo[a]);
-                top = std::max(top, hh);
-                bot = std::min(bot, hh);
-            }
-            hmax = std::max(hmax, top - bot);
-        }
-        if (c.terrain) {
-            hmax = c.terrain->plan.max_height_m;
-            for (const Surge& sg : c.terrain->surges) hmax = std::max(hmax, sg.plan.max_height_m);
-            for (const Inflow& in : c.terrain->inflows)  // the stream's depth at the peak
-                hmax = std::max(hmax, in.depth_m);
-        }
-        hmax = snd.number_or("h_max", hmax, 0.0, 1e5, "m", true);
+        const double hmax = snd.number_or("h_max", expected_flow_depth(c), 0.0, 1e5, "m", true);
         if (g <= 0.0) throw CaseError(file + ": key 'sound.speed': expected a sound speed when gravity is zero");
         cfg.sound_speed = beta * std::sqrt(g * hmax);
     }
@@ -472,8 +456,67 @@ ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_
     return ps;
 }
 
+double expected_flow_depth(const CaseDefinition& c) {
+    const auto& gv = c.solver.gravity;
+    const double g = std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
+    if (c.terrain) {
+        double h = c.terrain->plan.max_height_m;
+        for (const Surge& sg : c.terrain->surges) h = std::max(h, sg.plan.max_height_m);
+        for (const Inflow& in : c.terrain->inflows) h = std::max(h, in.depth_m);  // the stream's depth at the peak
+        return h;
+    }
+    double h = 0.0;  // tallest fluid block along -g
+    for (const auto& f : c.fluids) {
+        double top = -1e300, bot = 1e300;
+        for (int k = 0; k < 8; ++k) {
+            double hh = 0.0;
+            for (int a = 0; a < 3; ++a) hh -= gv[a] / (g > 0 ? g : 1) * ((k >> a) & 1 ? f.box.hi[a] : f.box.lo[a]);
+            top = std::max(top, hh);
+            bot = std::min(bot, hh);
+        }
+        h = std::max(h, top - bot);
+    }
+    return h;
+}
+
+std::optional<YieldStiffness> yield_stiffness(const CaseDefinition& c) {
+    const SolverConfig& cfg = c.solver;
+    if (cfg.numerics.viscous_limit != ViscousLimit::RateDependent) return std::nullopt;
+    const auto& gv = cfg.gravity;
+    YieldStiffness y;
+    y.depth_m = expected_flow_depth(c);
+    const double p_bed = cfg.rho0 * std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]) * y.depth_m;
+    // mu_eff and its rate-dependent part as the strain rate goes to zero: the yield part's
+    // (1 - exp(-m gd)) / gd -> m is within 0.05% of m at gd = 1e-6 1/s for m <= 1000 s
+    constexpr double kAtRest = 1e-6;
+    const ViscosityEvaluator::Result v = ViscosityEvaluator(cfg.rheology, cfg.numerics.mu_max)(kAtRest, p_bed);
+    y.mu_at_rest_pa_s = v.mu_eff;
+    if (!(v.mu_eff > std::max(2.0 * v.rate_dependent, 0.0)) || !std::isfinite(v.mu_eff)) return std::nullopt;  // no yield part
+    const double h = cfg.h();
+    y.dt_yield_s = cfg.numerics.viscous_number * h * h * cfg.rho0 / v.mu_eff;
+    y.dt_step_s = std::min(cfg.numerics.dt_max, cfg.numerics.cfl * h / cfg.sound_speed);
+    y.ratio = y.dt_step_s / y.dt_yield_s;
+    if (!(y.ratio > 1.0)) return std::nullopt;
+    return y;
+}
+
+std::string yield_stiffness_warning(const YieldStiffness& y) {
+    std::ostringstream w;
+    w.precision(3);
+    w << "the yield stress at rest is " << y.ratio << "x stiffer than the time step integrates stably (mu_eff -> "
+      << y.mu_at_rest_pa_s << " Pa s as the strain rate goes to zero at the bed of a " << y.depth_m
+      << " m deep flow: explicit viscous limit " << y.dt_yield_s << " s against the step " << y.dt_step_s
+      << " s, which numerics.viscous_limit = \"rate_dependent\" leaves it out of): a deposit resting on a slope below its "
+         "yield threshold creeps faster than the law allows (2.5-13x the law's creep at 38-77x on a 10 deg slope, "
+         "docs/verification.md), so at_rest and the extent of such a deposit are approximate; viscous_limit = "
+         "\"apparent\" integrates it stably at about "
+      << y.ratio << "x the steps, a smaller material.m makes it less stiff";
+    return w.str();
+}
+
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings) {
     const SolverConfig& cfg = c.solver;
+    if (const auto y = yield_stiffness(c); y && warnings) warnings->push_back(yield_stiffness_warning(*y));
     if (c.terrain) {
         ParticleSet ps = scene_boundary_particles(*c.terrain);
         add_release_particles(ps, c.terrain->columns, c.terrain->plan, cfg.rho0, -cfg.gravity[2], cfg.sound_speed);

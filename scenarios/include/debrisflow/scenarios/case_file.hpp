@@ -4,6 +4,7 @@
 // is expected. See data-samples/verification/*.toml and docs/case-file.md.
 #include <array>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -76,6 +77,29 @@ CaseDefinition load_case(const std::string& path, const std::vector<std::string>
 CaseDefinition parse_case(const std::string& text, const std::string& source,
                           const std::vector<std::string>& overrides = {},
                           const std::vector<std::string>* without = nullptr, double max_memory_bytes = 0);
+
+/// The depth of flow a case expects: the tallest fluid block along -g, or on terrain the
+/// tallest release, surge or inflow column. It sets the default sound speed
+/// (Cs = beta sqrt(g h_max)) and the overburden of the yield-stiffness estimate below.
+double expected_flow_depth(const CaseDefinition& c);
+
+/// How far the time step leaves the yield stress at rest unresolved. With
+/// `numerics.viscous_limit = "rate_dependent"` the step leaves the yield part of mu_eff out of
+/// its viscous limit (docs/performance.md); at rest that part tends to tau_y m (HBP, modified
+/// HBP at the overburden rho0 |g| depth of the bed), and the explicit limit of that viscosity,
+/// viscous_number h^2 rho0 / mu_eff, can lie far below the acoustic step cfl h / Cs.
+struct YieldStiffness {
+    double depth_m = 0;           // expected_flow_depth()
+    double mu_at_rest_pa_s = 0;   // mu_eff as gd -> 0 at the bed's overburden (capped at mu_max)
+    double dt_yield_s = 0;        // its explicit viscous limit
+    double dt_step_s = 0;         // the step the run takes at rest: min(dt_max, cfl h / Cs)
+    double ratio = 0;             // dt_step / dt_yield
+};
+/// The estimate where the step exceeds the limit (ratio > 1) under the rate-dependent limit;
+/// nothing for laws without a yield stress, under viscous_limit = "apparent", or where it holds.
+std::optional<YieldStiffness> yield_stiffness(const CaseDefinition& c);
+/// The warning that names it, what it does to the figures and what would resolve it.
+std::string yield_stiffness_warning(const YieldStiffness& y);
 
 /// Builds the particles (walls first, fluid on free lattice points).
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings = nullptr);
