@@ -225,10 +225,10 @@ TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
 // slump: at 5 s no faster than 1.5 u_law, and not faster than at 4 s. With the bulk rheology
 // meeting the terrain; `numerics`: extra lines of the case's [numerics] table.
 namespace {
-void expect_creep_within_the_law(const std::string& numerics) {
+void expect_creep_within_the_law(const std::string& numerics, const std::vector<int>& depths = {3, 6, 12}) {
     const double theta = 10.0, phi = 20.0, dp = 0.2, m = 100.0;
     const double r = std::tan(theta * kDeg) / std::sin(phi * kDeg), gd = -std::log(1.0 - r) / m;
-    for (int layers : {3, 6, 12}) {
+    for (int layers : depths) {
         SlopeRun run{theta, phi, dp, layers, 8.0, 5.0, 16.0};
         run.numerics = numerics;
         const SlopeResult res = run_slope(run);
@@ -260,4 +260,11 @@ TEST(SlopeFriction, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) { e
 // The same under the modified dynamic boundary (docs/model.md §8.1a).
 TEST(SlopeFriction, BelowTheThresholdUnderMdbcTheLayerCreepsNoFasterThanTheLawAllows) {
     expect_creep_within_the_law("boundary = \"mdbc\"\n");
+}
+
+// The same, 3 layers, with the time step inside the explicit limit of the full apparent
+// viscosity (`viscous_limit = "apparent"`): the yield at rest, 38x stiffer than the acoustic
+// step here (docs/model.md §6.7), is integrated stably, at that many more steps.
+TEST(SlopeFriction, BelowTheThresholdWithTheStrictViscousLimitTheLayerCreepsNoFasterThanTheLawAllows) {
+    expect_creep_within_the_law("viscous_limit = \"apparent\"\n", {3});
 }

@@ -1,0 +1,56 @@
+// A yield-stress layer below its threshold with the time step inside the explicit limit of the
+// full apparent viscosity (`[numerics] viscous_limit = "apparent"`, docs/model.md §6.7): the
+// periodic layer of data-samples/verification/bed_rheology_slope.toml (modified HBP, phi = 20
+// deg, c = 0, m = 100 s; 3 particles deep at dp = 0.1 m) on the dynamic boundary's bed, tilted
+// by 10 deg, against the regularised law's own creep, docs/analytic.md (24):
+//   gd = -ln(1 - tan(theta)/sin(phi)) / m = 0.0072 1/s at every depth, u_law = gd H / 2,
+// 1.09 mm/s for H = 0.3 m. Under the default limit the yield at rest is 50x stiffer than the step
+// integrates stably and the same layer creeps at 2.3x the law (v_rms 2.9 mm/s, growing;
+// docs/verification.md "Friction on terrain slopes").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "debrisflow/scenarios/case_file.hpp"
+#include "test_support.hpp"
+
+using namespace debrisflow;
+
+TEST(YieldCreep, InsideItsExplicitLimitALayerBelowTheThresholdCreepsAtTheLawsRate) {
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    const double theta = 10.0, phi = 20.0, m = 100.0, H = 0.3;
+    std::string text = test::read_file(test::sample("verification/bed_rheology_slope.toml"));
+    const std::string bed = "[basal_friction]\nlaw = \"rheology\"\nbodies = [\"bed\"]\n";
+    const auto at = text.find(bed);
+    ASSERT_NE(at, std::string::npos);
+    text.erase(at, bed.size());  // the bulk law meets the dynamic boundary's bed
+    const CaseDefinition c = parse_case(text, test::sample("verification/bed_rheology_slope.toml"),
+                                        {test::gravity_tilted(theta), "numerics.viscous_limit=\"apparent\""});
+    const auto solver = test::make_solver(c);
+    const double gd = -std::log(1.0 - std::tan(theta * kDeg) / std::sin(phi * kDeg)) / m;
+    const double u_law = 0.5 * gd * H;
+    std::vector<std::pair<double, double>> u;  // the layer's mean velocity along the slope
+    double next = 1.0;
+    while (solver->time() < 3.0 - 1e-9) {
+        solver->step();
+        if (solver->time() < next) continue;
+        next += 0.5;
+        const ParticleSet& ps = solver->particles();
+        double mass = 0, mom = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.kind[i] == Kind::Fluid) {
+                mass += ps.mass[i];
+                mom += ps.mass[i] * ps.vx[i];
+            }
+        u.emplace_back(solver->time(), mom / mass);
+    }
+    ASSERT_GE(u.size(), 4u);
+    for (const auto& [t, v] : u) std::printf("t = %.2f s: %.3f mm/s (the law's %.3f mm/s: %.2fx)\n", t, 1e3 * v, 1e3 * u_law, v / u_law);
+    std::printf("%zu steps, dt %.3g s\n", solver->step_count(), solver->dt());
+    for (const auto& [t, v] : u) {
+        EXPECT_LT(v, 1.5 * u_law) << "t = " << t;
+        EXPECT_GT(v, 0.0) << "t = " << t;  // it creeps down the slope, as the law does
+    }
+    EXPECT_LE(u.back().second, 1.05 * u[u.size() / 2].second) << "the creep grows";
+}
