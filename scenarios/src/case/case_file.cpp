@@ -509,7 +509,7 @@ std::string yield_stiffness_warning(const YieldStiffness& y) {
       << " s, which numerics.viscous_limit = \"rate_dependent\" leaves it out of): a deposit resting on a slope below its "
          "yield threshold creeps faster than the law allows (2.5-13x the law's creep at 38-77x on a 10 deg slope, "
          "docs/verification.md), so at_rest and the extent of such a deposit are approximate; viscous_limit = "
-         "\"apparent\" integrates it stably at about "
+         "\"apparent\" integrates it stably at up to "
       << y.ratio << "x the steps, a smaller material.m makes it less stiff";
     return w.str();
 }
