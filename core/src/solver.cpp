@@ -257,6 +257,9 @@ void Solver::sort_and_bin() {
         origin_[i] = k;
     });
     if (reselect || !wall_grid_built_) wall_search_.build(ps_.x.data() + nf, ps_.y.data() + nf, ps_.z.data() + nf, nw);
+    // a resumed run's grid scans the window the uninterrupted run's kept grid would (BoundarySelection)
+    if (!reselect && restored_wall_drift_ >= 0) wall_search_.set_drift(restored_wall_drift_);
+    restored_wall_drift_ = -1;
     wall_grid_built_ = true;
     resize_work_arrays();
     active_.resize(n);
@@ -848,6 +851,7 @@ void Solver::evaluate() {
 BoundarySelection Solver::boundary_selection() const {
     BoundarySelection b;
     b.drift = selection_drift_;
+    b.wall_grid_drift = wall_search_.drift();
     if (selection_drift_ < skin(cfg_))
         for (std::uint32_t k : selected_) b.ids.push_back(static_.id[k]);
     return b;
@@ -858,6 +862,7 @@ void Solver::set_boundary_selection(const BoundarySelection& b) {
     if (selection_drift_ >= skin(cfg_)) return;  // the next step selects anew
     selected_ = static_.indices_of(b.ids);
     wall_grid_built_ = false;
+    restored_wall_drift_ = b.wall_grid_drift;
 }
 
 Rates Solver::evaluate_rates() {

@@ -21,7 +21,9 @@ namespace debrisflow {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '2'};
+constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '3'};
+// the format before the boundary grid's drift (BoundarySelection::wall_grid_drift): read with 0
+constexpr char kMagic12[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '2'};
 
 // FNV-1a (64 bit) over every byte after the magic: the file's last 8 bytes, so flipped bits and
 // partial writes are found before a resume uses them.
@@ -205,6 +207,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
             put(o, rho);
         }
         put(o, c.boundary_selection.drift);
+        put(o, c.boundary_selection.wall_grid_drift);
         put_vec(o, c.boundary_selection.ids);
         put<std::uint64_t>(o, c.snapshots.size());
         for (const auto& [t, f] : c.snapshots) {
@@ -233,7 +236,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     std::ifstream file(path, std::ios::binary);
     if (!file) throw std::runtime_error(path + ": cannot open the checkpoint");
     char magic[8];
-    if (!file.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
+    if (!file.read(magic, 8) || (std::memcmp(magic, kMagic, 8) != 0 && std::memcmp(magic, kMagic12, 8) != 0))
         throw std::runtime_error(path + ": not a debrisflow checkpoint (or another version)");
     HashedIn in{file, {}};
     Checkpoint c;
@@ -277,6 +280,7 @@ Checkpoint read_checkpoint(const std::string& path) {
         rho = get<Real>(in, path);
     }
     c.boundary_selection.drift = get<double>(in, path);
+    if (std::memcmp(magic, kMagic, 8) == 0) c.boundary_selection.wall_grid_drift = get<double>(in, path);
     get_vec(in, c.boundary_selection.ids, path);
     const auto ns = get<std::uint64_t>(in, path);
     for (std::uint64_t k = 0; k < ns; ++k) {

@@ -77,6 +77,7 @@ public:
     /// Points may have moved by up to `drift` since build() (e.g. the half step of a
     /// predictor-corrector); the x-window of each row is widened by it.
     void set_drift(double drift) { drift_ = static_cast<Real>(drift); }
+    double drift() const { return drift_; }
     /// Occupied cells (after sort_order()/build()), numbered 0.. in lattice-key order.
     std::size_t cell_count() const { return cells_.size(); }
     std::uint32_t cell_of_point(std::size_t i) const { return key_of_[i] >> nbin_log2_; }

@@ -112,6 +112,10 @@ struct Rates {
 struct BoundarySelection {
     std::vector<std::uint32_t> ids;
     double drift = std::numeric_limits<double>::infinity();  // >= the skin: select anew
+    // what the copies' grid was last widened by (set_drift: the symplectic corrector's drift):
+    // the grid is kept between selections, so the first evaluation of the next step scans that
+    // window, and a resume must scan the same one (the candidates' lanes, hence the sums)
+    double wall_grid_drift = 0;
 };
 
 struct Diagnostics {
@@ -256,6 +260,7 @@ private:
     std::vector<std::uint32_t> wall_order_;  // the copies' order in wall_search_ (of selected_)
     bool wall_grid_built_ = false;
     double selection_drift_ = std::numeric_limits<double>::infinity();  // see sort_and_bin()
+    double restored_wall_drift_ = -1;  // set_boundary_selection(): the grid drift to restore at the next build (< 0: none)
     Kernel kernel_;
     std::size_t n_fluid_ = 0;
     int body_count_ = 0;
