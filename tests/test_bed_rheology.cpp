@@ -27,14 +27,7 @@ std::vector<std::pair<double, double>> run_layer(double theta_deg, double end, d
         solver->step();
         if (solver->time() < next) continue;
         next += every;
-        const ParticleSet& ps = solver->particles();
-        double m = 0, mu = 0;
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            if (ps.kind[i] == Kind::Fluid) {
-                m += ps.mass[i];
-                mu += ps.mass[i] * ps.vx[i];
-            }
-        u.emplace_back(solver->time(), mu / m);
+        u.emplace_back(solver->time(), test::mean_fluid_velocity_x(solver->particles()));
     }
     return u;
 }

@@ -40,6 +40,18 @@ inline std::string name(Integrator i) { return integrators().name_of(i); }
 
 /// The override `physics.gravity=[...]` of 9.81 m/s2 tilted by theta_deg about y: a bed in the
 /// x-y plane then slopes down along +x at theta_deg (the periodic slope cases).
+/// The mass-weighted mean velocity of the fluid along x (a layer's speed along a slope whose
+/// gravity is tilted in the x-z plane).
+inline double mean_fluid_velocity_x(const ParticleSet& ps) {
+    double m = 0, mu = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == Kind::Fluid) {
+            m += ps.mass[i];
+            mu += ps.mass[i] * ps.vx[i];
+        }
+    return mu / m;
+}
+
 inline std::string gravity_tilted(double theta_deg) {
     const double t = theta_deg * 3.14159265358979323846 / 180.0;
     std::ostringstream o;

@@ -36,14 +36,7 @@ TEST(YieldCreep, InsideItsExplicitLimitALayerBelowTheThresholdCreepsAtTheLawsRat
         solver->step();
         if (solver->time() < next) continue;
         next += 0.5;
-        const ParticleSet& ps = solver->particles();
-        double mass = 0, mom = 0;
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            if (ps.kind[i] == Kind::Fluid) {
-                mass += ps.mass[i];
-                mom += ps.mass[i] * ps.vx[i];
-            }
-        u.emplace_back(solver->time(), mom / mass);
+        u.emplace_back(solver->time(), test::mean_fluid_velocity_x(solver->particles()));
     }
     ASSERT_GE(u.size(), 4u);
     for (const auto& [t, v] : u) std::printf("t = %.2f s: %.3f mm/s (the law's %.3f mm/s: %.2fx)\n", t, 1e3 * v, 1e3 * u_law, v / u_law);

@@ -21,6 +21,11 @@ namespace debrisflow {
 
 namespace {
 
+double gravity_norm(const SolverConfig& cfg) {
+    const auto& gv = cfg.gravity;
+    return std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
+}
+
 Box read_box(Section& s, const std::string& file) {
     Box b;
     b.lo = s.vec3("min", nullptr, "m");
@@ -195,8 +200,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         cfg.gravity = phys.vec3("gravity", &g_default, "m/s2");
     }
     phys.reject_unknown();
-    const double g = std::sqrt(cfg.gravity[0] * cfg.gravity[0] + cfg.gravity[1] * cfg.gravity[1] +
-                               cfg.gravity[2] * cfg.gravity[2]);
+    const double g = gravity_norm(cfg);
     if (g > 100.0) throw CaseError(file + ": key 'physics.gravity': expected |g| <= 100 m/s2 (units are m/s2)");
     if (on_terrain && (cfg.gravity[0] != 0.0 || cfg.gravity[1] != 0.0 || !(cfg.gravity[2] < 0.0)))
         throw CaseError(file + ": key 'physics.gravity': expected [0, 0, -g] on terrain (the DEM gives the slopes)");
@@ -458,7 +462,7 @@ ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_
 
 double expected_flow_depth(const CaseDefinition& c) {
     const auto& gv = c.solver.gravity;
-    const double g = std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
+    const double g = gravity_norm(c.solver);
     if (c.terrain) {
         double h = c.terrain->plan.max_height_m;
         for (const Surge& sg : c.terrain->surges) h = std::max(h, sg.plan.max_height_m);
@@ -482,16 +486,15 @@ double expected_flow_depth(const CaseDefinition& c) {
 std::optional<YieldStiffness> yield_stiffness(const CaseDefinition& c) {
     const SolverConfig& cfg = c.solver;
     if (cfg.numerics.viscous_limit != ViscousLimit::RateDependent) return std::nullopt;
-    const auto& gv = cfg.gravity;
     YieldStiffness y;
     y.depth_m = expected_flow_depth(c);
-    const double p_bed = cfg.rho0 * std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]) * y.depth_m;
+    const double p_bed = cfg.rho0 * gravity_norm(cfg) * y.depth_m;
     // mu_eff and its rate-dependent part as the strain rate goes to zero: the yield part's
     // (1 - exp(-m gd)) / gd -> m is within 0.05% of m at gd = 1e-6 1/s for m <= 1000 s
     constexpr double kAtRest = 1e-6;
     const ViscosityEvaluator::Result v = ViscosityEvaluator(cfg.rheology, cfg.numerics.mu_max)(kAtRest, p_bed);
     y.mu_at_rest_pa_s = v.mu_eff;
-    if (!(v.mu_eff > std::max(2.0 * v.rate_dependent, 0.0)) || !std::isfinite(v.mu_eff)) return std::nullopt;  // no yield part
+    if (!std::isfinite(v.mu_eff) || !(v.mu_eff > 2.0 * v.rate_dependent)) return std::nullopt;  // no yield part to speak of
     const double h = cfg.h();
     y.dt_yield_s = cfg.numerics.viscous_number * h * h * cfg.rho0 / v.mu_eff;
     y.dt_step_s = std::min(cfg.numerics.dt_max, cfg.numerics.cfl * h / cfg.sound_speed);
