@@ -268,3 +268,8 @@ TEST(SlopeFriction, BelowTheThresholdUnderMdbcTheLayerCreepsNoFasterThanTheLawAl
 TEST(SlopeFriction, BelowTheThresholdWithTheStrictViscousLimitTheLayerCreepsNoFasterThanTheLawAllows) {
     expect_creep_within_the_law("viscous_limit = \"apparent\"\n", {3});
 }
+
+// The same at 6 layers: the yield 54x stiffer than the acoustic step (about 2 h on one core).
+TEST(SlopeFriction, BelowTheThresholdWithTheStrictViscousLimitSixLayersCreepNoFasterThanTheLawAllows) {
+    expect_creep_within_the_law("viscous_limit = \"apparent\"\n", {6});
+}
