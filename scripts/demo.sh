@@ -1,16 +1,15 @@
 #!/usr/bin/env bash
 # The main job on the bundled sample: the dam-layout matrix G0..G7 (every subset of three
 # candidate check dams, with the platform and the basin) on the demo torrent
-# (data-samples/torrent/SOURCE.md) at dp = 0.65 m under the leapfrog integrator: 6 particles
-# through the release, the flow at least 4 particles deep at every section it reaches. Every
-# group runs until its debris is at rest (the samples' stop_at_rest; END caps the simulated
-# time, 300 s), 27-47 s of flow. It ends with the path of the matrix report.
-# A finer run: DP=0.5 bash scripts/demo.sh
+# (data-samples/torrent/SOURCE.md) at dp = 1 m: 4 particles through the release, the flow at
+# the sections 2.8-5 particles deep. Every group runs until its debris is at rest (the samples'
+# stop_at_rest; END caps the simulated time, 300 s), 30-42 s of flow.
+# It ends with the path of the matrix report. A finer run: DP=0.7 bash scripts/demo.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-DP="${DP:-0.65}"
+DP="${DP:-1.0}"
 END="${END:-300.0}"
 JOBS="${JOBS:-2}"
 out="out/demo_G0-G7_dp${DP}"
