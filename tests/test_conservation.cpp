@@ -177,5 +177,17 @@ TEST(Instability, TimeStepBelowDtMinIsReported) {
     } catch (const SimulationError& e) {
         EXPECT_NE(std::string(e.what()).find("below dt_min"), std::string::npos) << e.what();
         EXPECT_EQ(e.step, 1u);
+        // the message names the limit and the particle that set the step: at rest in a box the
+        // acoustic limit, cfl h / (Cs + |u|), of a fluid particle
+        const std::string what = e.what();
+        EXPECT_NE(what.find("the smallest limit is the acoustic limit"), std::string::npos) << what;
+        EXPECT_NE(what.find("set by particle "), std::string::npos) << what;
+        EXPECT_NE(e.particle, UINT32_MAX);
+        std::printf("%s\n", what.c_str());
+        // its value: cfl h / (Cs + |u|) = 0.2 x 0.015 m / (20 + |(0.3, -0.2, 0.1)|) m/s
+        const std::string key = "(c + |u|), ";
+        const std::size_t at = what.find(key);
+        ASSERT_NE(at, std::string::npos);
+        EXPECT_NEAR(std::stod(what.substr(at + key.size())), 0.2 * 0.015 / (20.0 + std::sqrt(0.14)), 1e-3 * 1.47e-4);
     }
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 
@@ -922,6 +923,38 @@ double Solver::next_dt() const {
     return dt;
 }
 
+// The limits of next_dt() per active particle, serially (only for the message of a failed
+// step): the smallest, what it is and the particle that sets it.
+std::string Solver::describe_step_limit(std::size_t& particle) const {
+    const double h = kernel_.h;
+    const auto& num = cfg_.numerics;
+    const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
+    const bool leapfrog = num.integrator == Integrator::Leapfrog;
+    double best = std::numeric_limits<double>::infinity();
+    const char* what = "dt_max";
+    particle = active_.empty() ? 0 : active_.front();
+    auto consider = [&](double dt, const char* name, std::size_t i) {
+        if (dt < best) best = dt, what = name, particle = i;
+    };
+    for (std::uint32_t i : active_) {
+        const bool fluid = ps_.kind[i] == Kind::Fluid;
+        if (!fluid && !leapfrog) continue;
+        const double u = fluid ? std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
+                                           double(ps_.vz[i]) * ps_.vz[i])
+                               : 0.0;
+        const double c = leapfrog ? tait::local_sound_speed(std::max(double(ps_.rho[i]), cfg_.rho0), eos) : cfg_.sound_speed;
+        consider(num.cfl * h / (c + u), "the acoustic limit cfl h / (c + |u|)", i);
+        if (!fluid) continue;
+        const double a = std::sqrt(double(ax_[i]) * ax_[i] + double(ay_[i]) * ay_[i] + double(az_[i]) * az_[i]);
+        if (a > 0.0) consider(num.cfl * std::sqrt(h / a), "the force limit cfl sqrt(h / |a|)", i);
+        const double nu = double(mu_dt_[i]) / ps_.rho[i];
+        if (nu > 0.0) consider(num.viscous_number * h * h / nu, "the viscous limit", i);
+    }
+    std::ostringstream s;
+    s << "the smallest limit is " << what << ", " << best << " s, set by " << describe_particle(ps_, particle);
+    return s.str();
+}
+
 void Solver::restore_start_of_step() {
     ps_.x = x0_; ps_.y = y0_; ps_.z = z0_;
     ps_.vx = vx0_; ps_.vy = vy0_; ps_.vz = vz0_;
@@ -982,9 +1015,10 @@ void Solver::new_time_step() {
     dt_ = next_dt();
     if (!(dt_ >= cfg_.numerics.dt_min)) {
         std::ostringstream msg;
+        std::size_t i = 0;
         msg << "unstable run at step " << steps_ + 1 << ", t = " << time_ << " s: time step " << dt_
-            << " s fell below dt_min = " << cfg_.numerics.dt_min << " s";
-        throw SimulationError(msg.str(), steps_ + 1, time_, UINT32_MAX);
+            << " s fell below dt_min = " << cfg_.numerics.dt_min << " s; " << describe_step_limit(i);
+        throw SimulationError(msg.str(), steps_ + 1, time_, ps_.id[i]);
     }
 }
 

@@ -247,6 +247,9 @@ private:
     template <class Grad> void pass_momentum(const Grad& grad);
     void pass_basal_friction();
     double next_dt() const;
+    /// Which limit of next_dt() is the smallest and the particle that sets it (for the message of
+    /// a step below dt_min); `particle` gets its index.
+    std::string describe_step_limit(std::size_t& particle) const;
     void check_state();
     const char* invalid_state(std::size_t i) const;
     void restore_start_of_step();
