@@ -269,7 +269,8 @@ TEST(SlopeFriction, BelowTheThresholdWithTheStrictViscousLimitTheLayerCreepsNoFa
     expect_creep_within_the_law("viscous_limit = \"apparent\"\n", {3});
 }
 
-// The same at 6 layers: the yield 54x stiffer than the acoustic step (about 2 h on one core).
+// The same at 6 layers: the yield 54x stiffer than the acoustic step (94 min on one core;
+// 2026-12-22: 5.79 mm/s at 4 and 5 s against the law's 4.28, 1.35x).
 TEST(SlopeFriction, BelowTheThresholdWithTheStrictViscousLimitSixLayersCreepNoFasterThanTheLawAllows) {
     expect_creep_within_the_law("viscous_limit = \"apparent\"\n", {6});
 }
