@@ -884,75 +884,45 @@ Rates Solver::evaluate_rates() {
     return r;
 }
 
-double Solver::next_dt() const {
-    const auto& kind = ps_.kind;
-    const double max_a = parallel_max(ps_.size(), 0.0, [&](std::size_t i) {
-        return kind[i] == Kind::Fluid ? double(ax_[i]) * ax_[i] + double(ay_[i]) * ay_[i] + double(az_[i]) * az_[i]
-                                      : 0.0;
-    });
-    const double max_u = parallel_max(ps_.size(), 0.0, [&](std::size_t i) {
-        return kind[i] == Kind::Fluid ? double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
-                                            double(ps_.vz[i]) * ps_.vz[i]
-                                      : 0.0;
-    });
-    const double max_nu = parallel_max(ps_.size(), 0.0, [&](std::size_t i) {
-        return kind[i] == Kind::Fluid ? double(mu_dt_[i]) / ps_.rho[i] : 0.0;
-    });
+// The limits of (33), per particle: the force limit cfl sqrt(h/|a|), the acoustic limit
+// cfl h / (c + |u|) and the viscous limit viscous_number h^2 / nu of a fluid particle. The
+// acoustic limit's signal speed is Cs + |u| (33); the leapfrog's stability ends abruptly at
+// omega dt = 2 (docs/model.md §9.5), so it takes the local sound speed of the Tait law (11a) of
+// every active particle, fluid and boundary, c_i + |u_i| (33a): 3.4 Cs at rho = 1.5 rho0, where a
+// debris front rams a dam at high Mach. (The predictor-corrector keeps (33): its stored
+// regression figures are the one-dam run's with it.) Every limit is monotone in the quantity it
+// bounds, so the least over the particles equals the limit of the largest |a|, |u|, nu.
+Solver::StepLimit Solver::step_limit(std::size_t i) const {
     const double h = kernel_.h;
     const auto& num = cfg_.numerics;
-    double dt = num.dt_max;
-    if (max_a > 0.0) dt = std::min(dt, num.cfl * std::sqrt(h / std::sqrt(max_a)));
-    // The acoustic limit's signal speed: Cs + max|u| (33); the leapfrog's stability ends
-    // abruptly at omega dt = 2 (docs/model.md §9.5), so it takes the local sound speed of the
-    // Tait law (11a) of every active particle, fluid and boundary, max(c_i + |u_i|) (33a): 3.4 Cs
-    // at rho = 1.5 rho0, where a debris front rams a dam at high Mach. (The predictor-corrector
-    // keeps (33): its stored regression figures are the one-dam run's with it.)
-    double signal = cfg_.sound_speed + std::sqrt(max_u);
-    if (num.integrator == Integrator::Leapfrog) {
-        const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
-        signal = parallel_max(active_.size(), 0.0, [&](std::size_t k) {
-            const std::size_t i = active_[k];
-            const double c = tait::local_sound_speed(std::max(double(ps_.rho[i]), cfg_.rho0), eos);
-            return kind[i] == Kind::Fluid ? c + std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
-                                                          double(ps_.vz[i]) * ps_.vz[i])
-                                          : c;
-        });
-    }
-    dt = std::min(dt, num.cfl * h / signal);
-    if (max_nu > 0.0) dt = std::min(dt, num.viscous_number * h * h / max_nu);
-    return dt;
+    const bool fluid = ps_.kind[i] == Kind::Fluid, leapfrog = num.integrator == Integrator::Leapfrog;
+    StepLimit out{std::numeric_limits<double>::infinity(), "dt_max"};
+    auto consider = [&](double dt, const char* name) {
+        if (dt < out.dt) out = {dt, name};
+    };
+    if (!fluid && !leapfrog) return out;
+    const double u = fluid ? std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
+                                       double(ps_.vz[i]) * ps_.vz[i])
+                           : 0.0;
+    const double c = leapfrog ? tait::local_sound_speed(std::max(double(ps_.rho[i]), cfg_.rho0),
+                                                        tait::Params{cfg_.rho0, cfg_.sound_speed})
+                              : cfg_.sound_speed;
+    consider(num.cfl * h / (c + u), "the acoustic limit cfl h / (c + |u|)");
+    if (!fluid) return out;
+    const double a2 = double(ax_[i]) * ax_[i] + double(ay_[i]) * ay_[i] + double(az_[i]) * az_[i];
+    if (a2 > 0.0) consider(num.cfl * std::sqrt(h / std::sqrt(a2)), "the force limit cfl sqrt(h / |a|)");
+    const double nu = double(mu_dt_[i]) / ps_.rho[i];
+    if (nu > 0.0) consider(num.viscous_number * h * h / nu, "the viscous limit viscous_number h^2 / nu");
+    return out;
 }
 
-// The limits of next_dt() per active particle, serially (only for the message of a failed
-// step): the smallest, what it is and the particle that sets it.
-std::string Solver::describe_step_limit(std::size_t& particle) const {
-    const double h = kernel_.h;
+// The least limit over the active particles (every fluid particle is active), at most dt_max;
+// under the predictor-corrector at most the acoustic limit of fluid at rest, cfl h / Cs.
+double Solver::next_dt() const {
     const auto& num = cfg_.numerics;
-    const tait::Params eos{cfg_.rho0, cfg_.sound_speed};
-    const bool leapfrog = num.integrator == Integrator::Leapfrog;
-    double best = std::numeric_limits<double>::infinity();
-    const char* what = "dt_max";
-    particle = active_.empty() ? 0 : active_.front();
-    auto consider = [&](double dt, const char* name, std::size_t i) {
-        if (dt < best) best = dt, what = name, particle = i;
-    };
-    for (std::uint32_t i : active_) {
-        const bool fluid = ps_.kind[i] == Kind::Fluid;
-        if (!fluid && !leapfrog) continue;
-        const double u = fluid ? std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] +
-                                           double(ps_.vz[i]) * ps_.vz[i])
-                               : 0.0;
-        const double c = leapfrog ? tait::local_sound_speed(std::max(double(ps_.rho[i]), cfg_.rho0), eos) : cfg_.sound_speed;
-        consider(num.cfl * h / (c + u), "the acoustic limit cfl h / (c + |u|)", i);
-        if (!fluid) continue;
-        const double a = std::sqrt(double(ax_[i]) * ax_[i] + double(ay_[i]) * ay_[i] + double(az_[i]) * az_[i]);
-        if (a > 0.0) consider(num.cfl * std::sqrt(h / a), "the force limit cfl sqrt(h / |a|)", i);
-        const double nu = double(mu_dt_[i]) / ps_.rho[i];
-        if (nu > 0.0) consider(num.viscous_number * h * h / nu, "the viscous limit", i);
-    }
-    std::ostringstream s;
-    s << "the smallest limit is " << what << ", " << best << " s, set by " << describe_particle(ps_, particle);
-    return s.str();
+    double dt = num.dt_max;
+    if (num.integrator != Integrator::Leapfrog) dt = std::min(dt, num.cfl * kernel_.h / cfg_.sound_speed);
+    return parallel_min(active_.size(), dt, [&](std::size_t k) { return step_limit(active_[k]).dt; });
 }
 
 void Solver::restore_start_of_step() {
@@ -1015,9 +985,14 @@ void Solver::new_time_step() {
     dt_ = next_dt();
     if (!(dt_ >= cfg_.numerics.dt_min)) {
         std::ostringstream msg;
-        std::size_t i = 0;
+        // the particle that sets the step (the first in storage order with the least limit)
+        std::size_t i = active_.empty() ? 0 : active_.front();
+        for (std::uint32_t k : active_)
+            if (step_limit(k).dt < step_limit(i).dt) i = k;
+        const StepLimit limit = step_limit(i);
         msg << "unstable run at step " << steps_ + 1 << ", t = " << time_ << " s: time step " << dt_
-            << " s fell below dt_min = " << cfg_.numerics.dt_min << " s; " << describe_step_limit(i);
+            << " s fell below dt_min = " << cfg_.numerics.dt_min << " s; the smallest limit is " << limit.name << ", "
+            << limit.dt << " s, set by " << describe_particle(ps_, i);
         throw SimulationError(msg.str(), steps_ + 1, time_, ps_.id[i]);
     }
 }

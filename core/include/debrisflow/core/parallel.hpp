@@ -1,6 +1,6 @@
 #pragma once
 // The one place OpenMP appears in debrisflow (cf. SPHinXsys' particle_for).
-// Every loop body writes only its own outputs, and reductions are order-independent (max), so
+// Every loop body writes only its own outputs, and reductions are order-independent (max, min), so
 // the results do not depend on the schedule or the thread count: parallel_for and parallel_max
 // use a static schedule, parallel_blocks a dynamic one over independent blocks.
 #include <cstddef>
@@ -45,6 +45,18 @@ double parallel_max(std::size_t n, double init, const F& f) {
     for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
         const double v = f(static_cast<std::size_t>(i));
         if (v > result) result = v;
+    }
+    return result;
+}
+
+/// Minimum of f(i) over [0, n) (returns init when n = 0). Min is order-independent.
+template <class F>
+double parallel_min(std::size_t n, double init, const F& f) {
+    double result = init;
+#pragma omp parallel for schedule(static) reduction(min : result)
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+        const double v = f(static_cast<std::size_t>(i));
+        if (v < result) result = v;
     }
     return result;
 }

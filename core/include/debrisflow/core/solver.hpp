@@ -247,9 +247,14 @@ private:
     template <class Grad> void pass_momentum(const Grad& grad);
     void pass_basal_friction();
     double next_dt() const;
-    /// Which limit of next_dt() is the smallest and the particle that sets it (for the message of
-    /// a step below dt_min); `particle` gets its index.
-    std::string describe_step_limit(std::size_t& particle) const;
+    /// The smallest of the time-step limits (33)/(33a) that active particle i sets [s] and its
+    /// name (infinity where none applies): next_dt() takes the least over the particles, the
+    /// message of a step below dt_min names the particle and the limit.
+    struct StepLimit {
+        double dt;
+        const char* name;
+    };
+    StepLimit step_limit(std::size_t i) const;
     void check_state();
     const char* invalid_state(std::size_t i) const;
     void restore_start_of_step();
