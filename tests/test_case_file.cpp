@@ -63,6 +63,10 @@ TEST(CaseFile, GoodCaseParsesWithUnitsConverted) {
     EXPECT_EQ(c.solver.numerics.boundary, BoundaryModel::Dbc);  // the default
     EXPECT_EQ(parse_case(edit(kGood, "dp = 0.01", "dp = 0.01\nboundary = \"mdbc\""), "good.toml").solver.numerics.boundary,
               BoundaryModel::Mdbc);
+    EXPECT_NEAR(c.solver.numerics.artificial_stress, 0.0, 1e-12);  // off unless asked for
+    EXPECT_NEAR(parse_case(edit(kGood, "dp = 0.01", "dp = 0.01\nartificial_stress = 0.2"), "good.toml")
+                    .solver.numerics.artificial_stress,
+                0.2, 1e-12);
 }
 
 TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
@@ -78,6 +82,7 @@ TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
         {"rheology = \"modified_hbp\"", "rheology = \"modifed_hbp\"", "key 'material.rheology': expected one of \"newtonian\""},
         {"dp = 0.01", "dp = 0.01\nkernel = \"gauss\"", "key 'numerics.kernel': expected one of \"wendland\", \"cubic_spline\""},
         {"dp = 0.01", "dp = 0.01\nboundary = \"ghost\"", "key 'numerics.boundary': expected one of \"dbc\", \"mdbc\""},
+        {"dp = 0.01", "dp = 0.01\nartificial_stress = 2.0", "key 'numerics.artificial_stress': expected a number in [0, 1]"},
         {"rheology = \"modified_hbp\"", "rheology = \"hbp2\"", "key 'material.rheology': expected one of"},
         {"dp = 0.01", "dp = -0.01", "key 'numerics.dp': expected a number > 0 [m]"},
         {"dp = 0.01", "dp = 2.0", "key 'numerics.dp': expected dp smaller than the domain extent"},

@@ -60,7 +60,7 @@ TEST(Kernel, GradientMatchesFiniteDifference) {
 // the whole support including r = 0 and both branches of the cubic spline. Single precision:
 // within 1e-6 of the kernel's largest |F| (at r = 0); near r = 2h, where F -> 0, 2 - q cancels
 // and only that absolute bound is meaningful.
-TEST(Kernel, SimdGradientFactorsMatchTheKernels) {
+TEST(Kernel, SimdGradientFactorsAndValuesMatchTheKernels) {
     const double h = 0.05;
     const simd::WendlandC2Gradient wendland(h);
     const simd::CubicSplineGradient cubic(h);
@@ -69,13 +69,17 @@ TEST(Kernel, SimdGradientFactorsMatchTheKernels) {
     for (double q0 = 0.0; q0 < 2.0; q0 += 0.1) {
         // lanes q0, q0 + 0.01, ... (all below 2)
         const simd::RealV r([&](auto l) { return static_cast<Real>(std::min(q0 + 0.01 * double(l), 1.999) * h); });
-        const simd::RealV gw = wendland(r), gc = cubic(r);
+        const simd::RealV gw = wendland(r), gc = cubic(r), vw = wendland.value(r), vc = cubic.value(r);
         for (std::size_t l = 0; l < simd::RealV::size(); ++l) {
             const double rl = double(r[l]);
             const double ew = Kernel{KernelType::WendlandC2, h}.grad_factor(rl);
             const double ec = Kernel{KernelType::CubicSpline, h}.grad_factor(rl);
             EXPECT_NEAR(double(gw[l]), ew, 1e-6 * scale_w) << "Wendland r=" << rl;
             EXPECT_NEAR(double(gc[l]), ec, 1e-6 * scale_c) << "cubic r=" << rl;
+            // the kernel values (the artificial stress's f = W(r)/W(dp)), within 1e-6 of W(0)
+            const Kernel kw{KernelType::WendlandC2, h}, kc{KernelType::CubicSpline, h};
+            EXPECT_NEAR(double(vw[l]), kw.w(rl), 1e-6 * kw.w(0.0)) << "Wendland W r=" << rl;
+            EXPECT_NEAR(double(vc[l]), kc.w(rl), 1e-6 * kc.w(0.0)) << "cubic W r=" << rl;
         }
     }
 }

@@ -1,5 +1,6 @@
 // The pass oracle: the solver's fused SIMD pair passes (continuity with density diffusion, the
-// velocity gradient, the momentum sums with artificial viscosity and the odd-even correction)
+// velocity gradient, the momentum sums with artificial viscosity, the artificial stress in
+// tension and the odd-even correction)
 // against a brute-force, double-precision all-pairs evaluation of the same sums as
 // docs/model.md states them (§3, §5, §7, §8.4), on a random cloud of fluid with two wall bodies,
 // with and without periodicity. scripts/test.sh runs it at the building machine's SIMD width and
@@ -111,6 +112,11 @@ Oracle brute_force(const SolverConfig& cfg, const ParticleSet& ps) {
             double s[6];
             for (int c = 0; c < 6; ++c) s[c] = sigma[i][c] + sigma[j][c];
             const double dot = du[0] * d[0] + du[1] * d[1] + du[2] * d[2];
+            auto tension = [&](double pk) { return pk < 0 ? -num.artificial_stress * pk : 0.0; };
+            if (const double rs = tension(p[i]) + tension(p[j]); rs > 0) {  // Monaghan (2000)
+                const double fw = k.w(std::sqrt(r2)) / k.w(cfg.dp);
+                for (int c = 0; c < 3; ++c) s[c] -= rs * fw * fw * fw * fw;
+            }
             if (num.artificial_viscosity > 0 && dot < 0) {  // Monaghan (1992)
                 const double av = num.artificial_viscosity * cfg.sound_speed * h * dot / (r2 + eta2) * 2.0 * ps.rho[i] *
                                   ps.rho[j] / (double(ps.rho[i]) + ps.rho[j]);
@@ -159,6 +165,7 @@ Cloud random_cloud(unsigned seed, bool periodic_x) {
     cfg.sound_speed = 15.0;
     cfg.gravity = {1.5, -0.5, -9.81};
     cfg.numerics.artificial_viscosity = 0.05;
+    cfg.numerics.artificial_stress = 0.2;  // half the cloud is in tension (rho0 (1 +- 1%))
     cfg.numerics.mu_max = 50.0;
     cfg.rheology.law = rheology_from_name("modified_hbp");
     cfg.rheology.mu = 0.5;
@@ -252,10 +259,11 @@ TEST(Passes, MatchBruteForceMolteniCubicSplineNewtonianPeriodic) {
     expect_passes_match(c, 1e-5);
 }
 
-TEST(Passes, MatchBruteForceWithoutStabilisationOrArtificialViscosity) {
+TEST(Passes, MatchBruteForceWithoutStabilisationOrArtificialViscosityOrStress) {
     Cloud c = random_cloud(13, false);
     c.cfg.numerics.viscous_stabilisation = false;
     c.cfg.numerics.artificial_viscosity = 0.0;
+    c.cfg.numerics.artificial_stress = 0.0;
     c.cfg.rheology.law = rheology_from_name("hbp");
     c.cfg.rheology.tau_y = 30.0;
     expect_passes_match(c, 1e-5);

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "debrisflow/core/artificial_stress_monaghan.hpp"
 #include "debrisflow/core/artificial_viscosity_monaghan.hpp"
 #include "debrisflow/core/boundary_density_floor.hpp"
 #include "debrisflow/core/boundary_mdbc.hpp"
@@ -559,6 +560,7 @@ void Solver::pass_momentum(const Grad& grad) {
         bool stabilise;
         const Real *p, *slip;  // pressure; free-slip partners (basal friction) or null
         bool no_wall_tension;  // mDBC: a wall pair's pressure term never pulls (see below)
+        Real epsilon, inv_w_dp;  // artificial stress (artificial_stress_monaghan.hpp); 1/W(dp)
     } shared{fields(),
              // The odd-even correction uses the rate-dependent viscosity only: the yield part of
              // mu_eff stands for a bounded stress and must not become a viscous Laplacian.
@@ -567,7 +569,8 @@ void Solver::pass_momentum(const Grad& grad) {
              static_cast<Real>(4.0 * h * h),  // support^2
              static_cast<Real>(0.01 * h * h),
              static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h),
-             cfg_.numerics.viscous_stabilisation, ps_.p.data(), cfg_.basal.enabled() ? slip_.data() : nullptr, mdbc_};
+             cfg_.numerics.viscous_stabilisation, ps_.p.data(), cfg_.basal.enabled() ? slip_.data() : nullptr, mdbc_,
+             static_cast<Real>(cfg_.numerics.artificial_stress), static_cast<Real>(1.0 / kernel_.w(cfg_.dp))};
     for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
@@ -583,6 +586,7 @@ void Solver::pass_momentum(const Grad& grad) {
         const Real voli = fd.volume[i];
         const Real sxx = c.sxx[i], syy = c.syy[i], szz = c.szz[i], sxy = c.sxy[i], sxz = c.sxz[i], syz = c.syz[i];
         const Real pi = c.p[i];
+        const Real ri = artificial_stress::own_stress(pi, c.epsilon);
         Real li[9];
         for (int a = 0; a < 9; ++a) li[a] = c.L[a][i];
         RealV fx = 0, fy = 0, fz = 0;
@@ -607,6 +611,15 @@ void Solver::pass_momentum(const Grad& grad) {
                     sum_xx += pull;
                     sum_yy += pull;
                     sum_zz += pull;
+                }
+                if (c.epsilon > 0) {  // artificial stress in tension (artificial_stress_monaghan.hpp)
+                    const RealV r_sum = RealV(ri) + artificial_stress::own_stress(b.load(c.p), c.epsilon);
+                    if (stdx::any_of(r_sum > Real(0))) {
+                        const RealV as = artificial_stress::pair_stress(r_sum, c.grad.value(simd::sqrt(r2)), c.inv_w_dp);
+                        sum_xx += as;
+                        sum_yy += as;
+                        sum_zz += as;
+                    }
                 }
                 if (c.alpha_ch > 0) {  // artificial viscosity (artificial_viscosity_monaghan.hpp)
                     const RealV av = artificial_viscosity::pair_stress(dux * dx + duy * dy + duz * dz, r2, RealV(rhoi),

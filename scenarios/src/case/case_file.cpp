@@ -213,6 +213,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         density_diffusion_from_name(num.string_or("density_diffusion", "fourtakas", density_diffusions().names()));
     cfg.numerics.delta = num.number_or("delta", 0.1, 0.0, 1.0, "");
     cfg.numerics.artificial_viscosity = num.number_or("artificial_viscosity", 0.0, 0.0, 10.0, "");
+    cfg.numerics.artificial_stress = num.number_or("artificial_stress", 0.0, 0.0, 1.0, "");
     cfg.numerics.cfl = num.number_or("cfl", 0.2, 0.0, 1.0, "", true);
     cfg.numerics.viscous_number = num.number_or("viscous_number", 0.125, 0.0, 1.0, "", true);
     cfg.numerics.viscous_limit =

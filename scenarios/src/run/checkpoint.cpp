@@ -124,6 +124,8 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     named("numerics.density_diffusion", density_diffusion_name(n.diffusion));
     add("numerics.delta", n.delta);
     add("numerics.artificial_viscosity", n.artificial_viscosity);
+    if (n.artificial_stress > 0)  // (absent when off: older checkpoints keep their fingerprint)
+        add("numerics.artificial_stress", n.artificial_stress);
     add("numerics.cfl", n.cfl);
     add("numerics.viscous_number", n.viscous_number);
     named("numerics.viscous_limit", viscous_limits().name_of(n.viscous_limit));

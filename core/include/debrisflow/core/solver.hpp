@@ -49,6 +49,7 @@ struct NumericalOptions {
     DensityDiffusion diffusion = DensityDiffusion::Fourtakas;
     double delta = 0.1;                  // density-diffusion coefficient
     double artificial_viscosity = 0.0;   // Monaghan alpha (0: physical viscosity only)
+    double artificial_stress = 0.0;      // Monaghan (2000) epsilon against clumping in tension (0: off)
     double cfl = 0.2;                    // force and acoustic limits
     double viscous_number = 0.125;       // dt_v = viscous_number h^2 rho / mu (Morris et al. 1997)
     /// mu in dt_v: the rate-dependent part of mu_eff (default) or the whole apparent viscosity.
