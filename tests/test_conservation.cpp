@@ -191,3 +191,56 @@ TEST(Instability, TimeStepBelowDtMinIsReported) {
         EXPECT_NEAR(std::stod(what.substr(at + key.size())), 0.2 * 0.015 / (20.0 + std::sqrt(0.14)), 1e-3 * 1.47e-4);
     }
 }
+
+// (33b), docs/model.md §9.5: under the leapfrog a wall particle's local sound speed holds the
+// step only as far as it touches the fluid. A floor whose densities are stuck 14.5% above rho0
+// (what the dynamic boundary leaves under a deposit, §9.5) under a layer of fluid at rest, with
+// no gravity: touching the floor (its first layer dp above the floor's top layer, the lattice)
+// the step is the wall's own, cfl h / (Cs 1.145^3); lifted so that its first layer is 1.8 h
+// above the floor's top layer (still within the support 2h, where grad W is 1% of its peak) it is
+// the fluid's, cfl h / Cs.
+TEST(Leapfrog, AWallHoldsTheStepOnlyAsFarAsItTouchesTheFluid) {
+    auto dt_with_fluid_at = [](double z0) {
+        const std::string text = R"(
+[domain]
+min = [0.0, 0.0, -0.05]
+max = [0.2, 0.2, 0.2]
+periodic = ["x", "y"]
+[physics]
+gravity = [0.0, 0.0, 0.0]
+[material]
+rho0 = 1000.0
+rheology = "newtonian"
+mu = 0.01
+[sound]
+speed = 20.0
+[numerics]
+dp = 0.01
+integrator = "leapfrog"
+[[wall]]
+name = "floor"
+type = "box"
+min = [0.0, 0.0, -0.04]
+max = [0.2, 0.2, 0.0]
+[[fluid]]
+min = [0.0, 0.0, )" + std::to_string(z0) + R"(]
+max = [0.2, 0.2, )" + std::to_string(z0 + 0.05) + R"(]
+[output]
+end_time = 0.1
+)";
+        CaseDefinition c = parse_case(text, "stuck_floor.toml");
+        ParticleSet ps = build_particles(c);
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.kind[i] != Kind::Fluid) ps.rho[i] = static_cast<Real>(1.145 * c.solver.rho0);
+        Solver s(c.solver, ps, static_cast<int>(c.body_names().size()));
+        s.step();
+        return s.dt();
+    };
+    const double h = 1.73 * 0.01, cfl = 0.2, cs = 20.0;
+    const double touching = dt_with_fluid_at(0.0), lifted = dt_with_fluid_at(1.8 * h - 0.01);
+    std::printf("stuck floor (rho 1.145 rho0) under fluid at rest: dt %.4e s touching (wall's %.4e), %.4e s lifted to 1.8 h "
+                "(fluid's %.4e)\n",
+                touching, cfl * h / (cs * std::pow(1.145, 3)), lifted, cfl * h / cs);
+    EXPECT_NEAR(touching, cfl * h / (cs * std::pow(1.145, 3)), 1e-3 * touching);
+    EXPECT_NEAR(lifted, cfl * h / cs, 1e-3 * lifted);
+}

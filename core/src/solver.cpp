@@ -112,6 +112,17 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
       search_(config.domain, 2.0 * config.h()), wall_search_(config.domain, 2.0 * config.h()), body_count_(body_count) {
     kernel_.type = cfg_.numerics.kernel;
     kernel_.h = cfg_.h();
+    {  // (33b): over the half lattice c >= 1 of spacing dp (a wall particle under fluid at rest), dp^6 |grad W|^2
+        const int n = static_cast<int>(std::ceil(2.0 * kernel_.h / cfg_.dp));
+        coupling_ref_ = 0.0;
+        for (int a = -n; a <= n; ++a)
+            for (int b = -n; b <= n; ++b)
+                for (int c = 1; c <= n; ++c) {
+                    const double r = cfg_.dp * std::sqrt(double(a * a + b * b + c * c));
+                    const double g = kernel_.grad_factor(r) * r;
+                    coupling_ref_ += std::pow(cfg_.dp, 6) * g * g;
+                }
+    }
     if (!(cfg_.dp > 0.0)) throw std::invalid_argument("solver: dp must be positive");
     if (!(cfg_.sound_speed > 0.0)) throw std::invalid_argument("solver: sound speed must be positive");
     // the ghost nodes once the configuration is known to be valid
@@ -905,7 +916,10 @@ Rates Solver::evaluate_rates() {
 // debris front rams a dam at high Mach. (The predictor-corrector keeps (33): its stored
 // regression figures are the one-dam run's with it.) Every limit is monotone in the quantity it
 // bounds, so the least over the particles equals the limit of the largest |a|, |u|, nu.
-Solver::StepLimit Solver::step_limit(std::size_t i) const {
+// A wall particle's limit is weighed by its contact with the fluid, w (33b, wall_contact()): its
+// density is stiff only towards the fluid it touches. Where its unweighted limit is at least
+// `bound` it cannot be the least, and is returned unweighted (next_dt() passes the fluid's least).
+Solver::StepLimit Solver::step_limit(std::size_t i, double bound) const {
     const double h = kernel_.h;
     const auto& num = cfg_.numerics;
     const bool fluid = ps_.kind[i] == Kind::Fluid, leapfrog = num.integrator == Integrator::Leapfrog;
@@ -920,8 +934,13 @@ Solver::StepLimit Solver::step_limit(std::size_t i) const {
     const double c = leapfrog ? tait::local_sound_speed(std::max(double(ps_.rho[i]), cfg_.rho0),
                                                         tait::Params{cfg_.rho0, cfg_.sound_speed})
                               : cfg_.sound_speed;
+    if (!fluid) {  // (33b): a wall particle's sound speed weighed by its contact with the fluid
+        const double dt = num.cfl * h / c;
+        if (dt >= bound) return {dt, "the acoustic limit cfl h / (c + |u|)"};  // not the least: no need to weigh
+        consider(num.cfl * h / (c * wall_contact(i)), "the acoustic limit cfl h / (w c) of a wall particle");
+        return out;
+    }
     consider(num.cfl * h / (c + u), "the acoustic limit cfl h / (c + |u|)");
-    if (!fluid) return out;
     const double a2 = double(ax_[i]) * ax_[i] + double(ay_[i]) * ay_[i] + double(az_[i]) * az_[i];
     if (a2 > 0.0) consider(num.cfl * std::sqrt(h / std::sqrt(a2)), "the force limit cfl sqrt(h / |a|)");
     const double nu = double(mu_dt_[i]) / ps_.rho[i];
@@ -935,7 +954,36 @@ double Solver::next_dt() const {
     const auto& num = cfg_.numerics;
     double dt = num.dt_max;
     if (num.integrator != Integrator::Leapfrog) dt = std::min(dt, num.cfl * kernel_.h / cfg_.sound_speed);
-    return parallel_min(active_.size(), dt, [&](std::size_t k) { return step_limit(active_[k]).dt; });
+    const Kind* kind = ps_.kind.data();
+    constexpr double none = std::numeric_limits<double>::infinity();
+    // the fluid first: a wall particle whose unweighted limit is above the fluid's need not be weighed
+    const double fluid_dt = parallel_min(active_.size(), dt, [&](std::size_t k) {
+        return kind[active_[k]] == Kind::Fluid ? step_limit(active_[k]).dt : none;
+    });
+    return parallel_min(active_.size(), fluid_dt, [&](std::size_t k) {
+        return kind[active_[k]] == Kind::Fluid ? none : step_limit(active_[k], fluid_dt).dt;
+    });
+}
+
+// (33b) The contact of wall particle b with the fluid, w = min(1, sqrt(V_b sum_j V_j |grad W_bj|^2 / S)),
+// V_b = m_b / rho0 (in the coupling below, the rho_b of its continuity rate and the 1/rho_b of its
+// volume cancel),
+// S = dp^6 sum |grad W|^2 over the half lattice of spacing dp above a point (coupling_ref_): the
+// wall's coupling to the fluid against that of a wall particle under fluid at rest on the
+// lattice. The sum is the linearised coupling (a fluid particle's displacement changes the wall's
+// density by rho V_j grad W, whose pressure pushes it back by V_b grad W; the squared acoustic
+// frequency is the sum over the pairs), so w is the ratio of the two frequencies. A wall in full
+// contact keeps its whole local sound speed (11a); one whose fluid has moved to the edge of its
+// support, where grad W vanishes, no longer holds the step (docs/model.md §9.5).
+double Solver::wall_contact(std::size_t b) const {
+    double s = 0.0;
+    search_.for_each_point_neighbour(ps_.x[b], ps_.y[b], ps_.z[b], ps_.x.data(), ps_.y.data(), ps_.z.data(),
+                                     [&](std::uint32_t j, Real, Real, Real, Real r2) {
+                                         const double r = std::sqrt(double(r2));
+                                         const double g = kernel_.grad_factor(r) * r;
+                                         s += double(vol_[j]) * g * g;
+                                     });
+    return std::min(1.0, std::sqrt(double(ps_.mass[b]) / cfg_.rho0 * s / coupling_ref_));
 }
 
 void Solver::restore_start_of_step() {

@@ -255,7 +255,9 @@ private:
         double dt;
         const char* name;
     };
-    StepLimit step_limit(std::size_t i) const;
+    StepLimit step_limit(std::size_t i, double bound = std::numeric_limits<double>::infinity()) const;
+    double wall_contact(std::size_t b) const;
+    double coupling_ref_ = 1.0;  // (33b): S, the half-lattice sum of dp^6 |grad W|^2
     void check_state();
     const char* invalid_state(std::size_t i) const;
     void restore_start_of_step();
