@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # The main job on the bundled sample: the dam-layout matrix G0..G7 (every subset of three
 # candidate check dams, with the platform and the basin) on the demo torrent
-# (data-samples/torrent/SOURCE.md) at dp = 1 m: 4 particles through the release, the flow at
-# the sections 2.8-5 particles deep. Every group runs until its debris is at rest (the samples'
-# stop_at_rest; END caps the simulated time, 300 s), 30-42 s of flow.
-# It ends with the path of the matrix report. A finer run: DP=0.7 bash scripts/demo.sh
+# (data-samples/torrent/SOURCE.md) at dp = 0.65 m: 6 particles through the release, the flow at
+# the sections at least 4 particles deep, under the leapfrog integrator. Every group runs until
+# its debris is at rest (the samples' stop_at_rest; END caps the simulated time, 300 s), 29-45 s
+# of flow; about 11 min on 2 cores once built. It ends with the path of the matrix report.
+# A coarser, quicker run: DP=1.0 bash scripts/demo.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-DP="${DP:-1.0}"
+DP="${DP:-0.65}"
 END="${END:-300.0}"
 JOBS="${JOBS:-2}"
 out="out/demo_G0-G7_dp${DP}"

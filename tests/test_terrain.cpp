@@ -354,15 +354,15 @@ TEST(SyntheticCatchment, TheDemoTorrentIsTheGeneratorsOutput) {
     CatchmentParams p;
     p.cell = 1.0;
     p.width = 150;
-    p.upper_length = 120;
+    p.upper_length = 90;
     p.upper_slope_deg = 16;
-    p.middle_length = 100;
+    p.middle_length = 75;
     p.middle_slope_deg = 9;
-    p.fan_length = 100;
+    p.fan_length = 75;
     p.fan_slope_deg = 5;
-    p.village_length = 80;
+    p.village_length = 60;
     p.village_slope_deg = 2;
-    p.transition = 20;
+    p.transition = 15;
     p.channel_half_width = 6;
     p.channel_depth = 5;
     const Raster dem = synthetic_catchment(p);
@@ -372,8 +372,8 @@ TEST(SyntheticCatchment, TheDemoTorrentIsTheGeneratorsOutput) {
     for (std::size_t k = 0; k < dem.z.size(); ++k) worst = std::max(worst, std::abs(sample.z[k] - dem.z[k]));
     EXPECT_LT(worst, 1e-3);  // float GeoTIFF around 1000 m
     // the upper channel falls at 16 degrees along the thalweg, away from the transitions
-    const double drop = catchment_thalweg(p, 20.0) - catchment_thalweg(p, 100.0);
-    EXPECT_NEAR(std::atan(drop / 80.0) * 180 / M_PI, 16.0, 0.1);
+    const double drop = catchment_thalweg(p, 10.0) - catchment_thalweg(p, 70.0);
+    EXPECT_NEAR(std::atan(drop / 60.0) * 180 / M_PI, 16.0, 0.1);
 }
 
 TEST(TerrainParticles, FollowTheSurfaceAndCoverTheSupport) {
