@@ -86,6 +86,12 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     ASSERT_EQ(s.groups.size(), 2u);
     EXPECT_EQ(s.groups[1].name, "phi_deg_20.5");
     EXPECT_EQ(s.groups[1].overrides, (std::vector<std::string>{"material.phi_deg=20.5"}));
+    // floats named by their shortest text (not 0.80000000000000004), integral ones with ".0"
+    const auto d = load_matrix(matrix("[sweep]\nkey = \"numerics.dp\"\nvalues = [1.0, 0.8, 0.65]\n"), {}, false);
+    ASSERT_EQ(d.groups.size(), 3u);
+    EXPECT_EQ(d.groups[0].name, "dp_1.0");
+    EXPECT_EQ(d.groups[1].name, "dp_0.8");
+    EXPECT_EQ(d.groups[2].overrides, (std::vector<std::string>{"numerics.dp=0.65"}));
     const auto e = load_matrix(matrix("[[group]]\nname = \"C0\"\n[[group]]\nname = \"C1\"\nstructures = [\"Dam2\"]\n"), {}, false);
     EXPECT_EQ(e.optional, (std::vector<std::string>{"Dam2"}));
 
@@ -129,6 +135,20 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     const std::string bad = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"material.phi_deg\"\nvalues = [20, 95]\n"), {"numerics.dp=4.0"}); });
     EXPECT_NE(bad.find("material.phi_deg"), std::string::npos) << bad;
     EXPECT_NE(bad.find("phi_deg_95"), std::string::npos) << bad;
+}
+
+// Every bundled matrix loads with every group's scenario checked (files, keys, structures on the
+// DEM), and the demo's and the torrent study's groups are the ones their docs name.
+TEST(Matrix, BundledMatricesLoadWithEveryGroupChecked) {
+    for (const char* f : {"torrent/dams_G0-G7.toml", "torrent/convergence_one_dam.toml", "catchment/dams_G0-G7.toml",
+                          "catchment/convergence_one_dam.toml", "flume/flume_C0-C7.toml"})
+        EXPECT_NO_THROW(load_matrix(test::sample(f))) << f;
+    const MatrixDefinition demo = load_matrix(test::sample("torrent/dams_G0-G7.toml"));
+    EXPECT_EQ(demo.groups.size(), 8u);
+    const MatrixDefinition study = load_matrix(test::sample("torrent/convergence_one_dam.toml"));
+    std::vector<std::string> names;
+    for (const auto& g : study.groups) names.push_back(g.name);
+    EXPECT_EQ(names, (std::vector<std::string>{"dp_1.0", "dp_0.8", "dp_0.65", "dp_0.5"}));
 }
 
 TEST(Matrix, GroupScenariosKeepOnlyTheirStructures) {

@@ -112,6 +112,8 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
       search_(config.domain, 2.0 * config.h()), wall_search_(config.domain, 2.0 * config.h()), body_count_(body_count) {
     kernel_.type = cfg_.numerics.kernel;
     kernel_.h = cfg_.h();
+    if (!(cfg_.dp > 0.0)) throw std::invalid_argument("solver: dp must be positive");
+    if (!(cfg_.sound_speed > 0.0)) throw std::invalid_argument("solver: sound speed must be positive");
     {  // (33b): over the half lattice c >= 1 of spacing dp (a wall particle under fluid at rest), dp^6 |grad W|^2
         const int n = static_cast<int>(std::ceil(2.0 * kernel_.h / cfg_.dp));
         coupling_ref_ = 0.0;
@@ -123,8 +125,6 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
                     coupling_ref_ += std::pow(cfg_.dp, 6) * g * g;
                 }
     }
-    if (!(cfg_.dp > 0.0)) throw std::invalid_argument("solver: dp must be positive");
-    if (!(cfg_.sound_speed > 0.0)) throw std::invalid_argument("solver: sound speed must be positive");
     // the ghost nodes once the configuration is known to be valid
     mdbc_ = cfg_.numerics.boundary == BoundaryModel::Mdbc;
     if (mdbc_) {
@@ -966,11 +966,10 @@ double Solver::next_dt() const {
 }
 
 // (33b) The contact of wall particle b with the fluid, w = min(1, sqrt(V_b sum_j V_j |grad W_bj|^2 / S)),
-// V_b = m_b / rho0 (in the coupling below, the rho_b of its continuity rate and the 1/rho_b of its
-// volume cancel),
-// S = dp^6 sum |grad W|^2 over the half lattice of spacing dp above a point (coupling_ref_): the
-// wall's coupling to the fluid against that of a wall particle under fluid at rest on the
-// lattice. The sum is the linearised coupling (a fluid particle's displacement changes the wall's
+// with V_b = m_b / rho0 (in the coupling below, the rho_b of its continuity rate and the 1/rho_b of
+// its volume cancel) and S = dp^6 sum |grad W|^2 over the half lattice of spacing dp above a point
+// (coupling_ref_): the wall's coupling to the fluid against that of a wall particle under fluid at
+// rest on the lattice. The sum is the linearised coupling (a fluid particle's displacement changes the wall's
 // density by rho V_j grad W, whose pressure pushes it back by V_b grad W; the squared acoustic
 // frequency is the sum over the pairs), so w is the ratio of the two frequencies. A wall in full
 // contact keeps its whole local sound speed (11a); one whose fluid has moved to the edge of its

@@ -1,6 +1,8 @@
 #include "debrisflow/scenarios/matrix.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -45,10 +47,21 @@ std::string resolve(const std::string& file, const std::string& rel) {
     return p.is_absolute() ? rel : (fs::path(file).parent_path() / p).lexically_normal().string();
 }
 
+// A swept value as the case file writes it: a float as its shortest text that reads back to the
+// same double (0.8, not 0.80000000000000004; 1.0 keeps its ".0"), so group names stay readable.
 std::string value_text(const toml::node& n) {
     std::ostringstream s;
-    if (n.is_string()) s << '"' << *n.value<std::string>() << '"';
-    else n.visit([&](auto&& v) { s << v; });
+    if (n.is_string()) {
+        s << '"' << *n.value<std::string>() << '"';
+    } else if (const auto d = n.value_exact<double>(); d && std::isfinite(*d)) {
+        char buf[32];
+        const auto r = std::to_chars(buf, buf + sizeof buf, *d);
+        std::string t(buf, r.ptr);
+        if (t.find_first_of(".e") == std::string::npos) t += ".0";
+        s << t;
+    } else {
+        n.visit([&](auto&& v) { s << v; });
+    }
     return s.str();
 }
 
