@@ -104,6 +104,26 @@ const ChoiceRegistry<BoundaryModel>& boundary_models() {
     return r;
 }
 
+namespace {
+
+// (33b)'s reference S: dp^6 sum |grad W|^2 over the half lattice c >= 1 of spacing dp, i.e. what
+// a wall particle under fluid at rest on the lattice sums (Solver::wall_contact()).
+double half_lattice_coupling(const Kernel& kernel, double dp) {
+    const int n = static_cast<int>(std::ceil(2.0 * kernel.h / dp));
+    const double dp6 = std::pow(dp, 6);
+    double sum = 0.0;
+    for (int a = -n; a <= n; ++a)
+        for (int b = -n; b <= n; ++b)
+            for (int c = 1; c <= n; ++c) {
+                const double r = dp * std::sqrt(double(a * a + b * b + c * c));
+                const double g = kernel.grad_factor(r) * r;
+                sum += dp6 * g * g;  // (the terms as the figures of docs/verification.md were summed)
+            }
+    return sum;
+}
+
+}  // namespace
+
 Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count)
     : cfg_(config), static_(config.domain, active_reach(config), particles),
       // cells one support wide: a pair that comes within the support only through the predictor's
@@ -114,17 +134,7 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     kernel_.h = cfg_.h();
     if (!(cfg_.dp > 0.0)) throw std::invalid_argument("solver: dp must be positive");
     if (!(cfg_.sound_speed > 0.0)) throw std::invalid_argument("solver: sound speed must be positive");
-    {  // (33b): over the half lattice c >= 1 of spacing dp (a wall particle under fluid at rest), dp^6 |grad W|^2
-        const int n = static_cast<int>(std::ceil(2.0 * kernel_.h / cfg_.dp));
-        coupling_ref_ = 0.0;
-        for (int a = -n; a <= n; ++a)
-            for (int b = -n; b <= n; ++b)
-                for (int c = 1; c <= n; ++c) {
-                    const double r = cfg_.dp * std::sqrt(double(a * a + b * b + c * c));
-                    const double g = kernel_.grad_factor(r) * r;
-                    coupling_ref_ += std::pow(cfg_.dp, 6) * g * g;
-                }
-    }
+    coupling_ref_ = half_lattice_coupling(kernel_, cfg_.dp);
     // the ghost nodes once the configuration is known to be valid
     mdbc_ = cfg_.numerics.boundary == BoundaryModel::Mdbc;
     if (mdbc_) {
@@ -607,7 +617,8 @@ void Solver::pass_momentum(const Grad& grad) {
                 if (stdx::none_of(p.m)) return;
                 local_pairs += static_cast<std::uint64_t>(stdx::popcount(p.m));
                 const RealV &dx = p.dx, &dy = p.dy, &dz = p.dz, &r2 = p.r2;
-                const RealV f = simd::select(p.m, c.grad(simd::sqrt(r2)));
+                const RealV r = simd::sqrt(r2);
+                const RealV f = simd::select(p.m, c.grad(r));
                 const RealV dux = vxi - b.load(fd.vx), duy = vyi - b.load(fd.vy), duz = vzi - b.load(fd.vz);
                 // (sigma_i + sigma_j) . grad W, sigma = tau - p I: the symmetric pressure term
                 // -(p_i + p_j) grad W and the shear stress (tau_i + tau_j) . grad W
@@ -626,7 +637,7 @@ void Solver::pass_momentum(const Grad& grad) {
                 if (c.epsilon > 0) {  // artificial stress in tension (artificial_stress_monaghan.hpp)
                     const RealV r_sum = RealV(ri) + artificial_stress::own_stress(b.load(c.p), c.epsilon);
                     if (stdx::any_of(r_sum > Real(0))) {
-                        const RealV as = artificial_stress::pair_stress(r_sum, c.grad.value(simd::sqrt(r2)), c.inv_w_dp);
+                        const RealV as = artificial_stress::pair_stress(r_sum, c.grad.value(r), c.inv_w_dp);
                         sum_xx += as;
                         sum_yy += as;
                         sum_zz += as;
@@ -1045,11 +1056,15 @@ void Solver::new_time_step() {
     dt_ = next_dt();
     if (!(dt_ >= cfg_.numerics.dt_min)) {
         std::ostringstream msg;
-        // the particle that sets the step (the first in storage order with the least limit)
+        // the particle that sets the step (the first in storage order with the least limit); a
+        // wall is weighed (33b) only where it could undercut the least so far
         std::size_t i = active_.empty() ? 0 : active_.front();
+        StepLimit limit{std::numeric_limits<double>::infinity(), "dt_max"};
         for (std::uint32_t k : active_)
-            if (step_limit(k).dt < step_limit(i).dt) i = k;
-        const StepLimit limit = step_limit(i);
+            if (const StepLimit l = step_limit(k, limit.dt); l.dt < limit.dt) {
+                limit = l;
+                i = k;
+            }
         msg << "unstable run at step " << steps_ + 1 << ", t = " << time_ << " s: time step " << dt_
             << " s fell below dt_min = " << cfg_.numerics.dt_min << " s; the smallest limit is " << limit.name << ", "
             << limit.dt << " s, set by " << describe_particle(ps_, i);

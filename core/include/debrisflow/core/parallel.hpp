@@ -49,16 +49,10 @@ double parallel_max(std::size_t n, double init, const F& f) {
     return result;
 }
 
-/// Minimum of f(i) over [0, n) (returns init when n = 0). Min is order-independent.
+/// Minimum of f(i) over [0, n) (returns init when n = 0): the maximum of -f, negated (exact).
 template <class F>
 double parallel_min(std::size_t n, double init, const F& f) {
-    double result = init;
-#pragma omp parallel for schedule(static) reduction(min : result)
-    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
-        const double v = f(static_cast<std::size_t>(i));
-        if (v < result) result = v;
-    }
-    return result;
+    return -parallel_max(n, -init, [&](std::size_t i) { return -f(i); });
 }
 
 }  // namespace debrisflow
