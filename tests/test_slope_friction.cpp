@@ -111,8 +111,9 @@ SlopeResult run_slope(const SlopeRun& r) {
         if (s->time() >= next_progress) {
             next_progress += 1.0;
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-            std::printf("  %d layers: t = %.2f / %.2f s, %llu steps, dt = %.3g s, %.0f s wall\n", r.layers, s->time(),
-                        r.end_time, static_cast<unsigned long long>(s->step_count()), s->dt(), wall);
+            std::printf("  %d layers: t = %.2f / %.2f s, %llu steps, dt = %.3g s, %.0f s wall, middle %.2f mm/s\n", r.layers,
+                        s->time(), r.end_time, static_cast<unsigned long long>(s->step_count()), s->dt(), wall,
+                        out.u_mid.empty() ? 0.0 : 1e3 * out.u_mid.back());
             std::fflush(stdout);
         }
         if (s->time() + 1e-9 < next) continue;
