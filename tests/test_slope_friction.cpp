@@ -229,7 +229,7 @@ TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
     std::printf("%d of 6 outside 10%%\n", failures);
 }
 
-// 10 deg with phi = 20 deg (threshold 18.9 deg), a release 8 m x 16 m. The regularised law
+// 10 deg with phi = 20 deg (threshold 18.9 deg), a release at least 8 m x 16 m. The regularised law
 // itself creeps below its yield: it holds the layer's shear stress, a fraction
 // r = tan(theta)/sin(phi) of the yield at every depth, at the strain rate
 // gd = -ln(1 - r)/m, so the layer's mean velocity is u_law = gd H_n / 2 (H_n the depth normal
@@ -237,13 +237,31 @@ TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
 // m = 100 s. The middle of the layer (its particles at t = 0.2 s) after the release's own
 // slump: at 5 s no faster than 1.5 u_law, and not faster than at 4 s. With the bulk rheology
 // meeting the terrain; `numerics`: extra lines of the case's [numerics] table.
+//
+// The release's vertical ends slump until the free surface nowhere stands steeper than the
+// law's threshold theta_c = atan(sin(phi)) (tan(theta_c) = sin(phi): the shear stress
+// rho g z sin(theta) against the yield rho g z cos(theta) sin(phi)). By area balance the
+// downslope end's surface, at theta_c - theta to the bed, takes a length H / (2 tan(theta_c -
+// theta)) of the release (H its depth), the sides H / (2 tan(theta_c)): 1.9, 3.8 and 7.7 m
+// downslope, 0.9, 1.8 and 3.5 m at the sides at 3, 6 and 12 layers. The middle (from 0.4 of the
+// length and 0.3 of the width) lies outside both where the release is at least 2.5 and 3.33
+// times as long and wide: 8 x 16 m, 9.6 x 16 m and 19.2 x 16 m. (At 8 m the 12-layer middle is
+// inside the slump: under the strict limit it ran at 160 and 329 mm/s at 1 and 2 s,
+// docs/verification.md.)
 namespace {
+SlopeRun creep_run(double theta, double phi, double dp, int layers) {
+    const double theta_c = std::atan(std::sin(phi * kDeg)), h = layers * dp;
+    const double end = h / (2.0 * std::tan(theta_c - theta * kDeg)), side = h / (2.0 * std::tan(theta_c));
+    return SlopeRun{theta, phi, dp, layers, std::max(8.0, 2.5 * end), 5.0, std::max(16.0, side / 0.3)};
+}
+
 void expect_creep_within_the_law(const std::string& numerics, const std::vector<int>& depths = {3, 6, 12}) {
     const double theta = 10.0, phi = 20.0, dp = 0.2, m = 100.0;
     const double r = std::tan(theta * kDeg) / std::sin(phi * kDeg), gd = -std::log(1.0 - r) / m;
     for (int layers : depths) {
-        SlopeRun run{theta, phi, dp, layers, 8.0, 5.0, 16.0};
+        SlopeRun run = creep_run(theta, phi, dp, layers);
         run.numerics = numerics;
+        std::printf("slope 10 deg, %2d layers: release %.1f m x %.1f m\n", layers, run.length, run.width);
         const SlopeResult res = run_slope(run);
         auto at = [&](const std::vector<double>& v, double t) {
             std::size_t k = 0;
@@ -279,7 +297,8 @@ TEST(SlopeFriction, BelowTheThresholdUnderMdbcTheLayerCreepsNoFasterThanTheLawAl
 // (`viscous_limit = "apparent"`): the yield at rest, 38x / 54x / 77x stiffer than the acoustic
 // step at 3 / 6 / 12 layers (docs/model.md §6.7), is integrated stably, at that many more steps.
 // Hours each: one at a time, e.g. --gtest_filter='*StrictViscousLimit*/Layers6' (94 min on one
-// core; 2026-12-22: 5.79 mm/s at 4 and 5 s against the law's 4.28, 1.35x). docs/verification.md.
+// core; 2026-12-22, on the 8 m release then: 5.79 mm/s at 4 and 5 s against the law's 4.28,
+// 1.35x). Layers12 on its 19.2 m release: about 7 h on 2 cores, not run yet. docs/verification.md.
 class StrictViscousLimit : public ::testing::TestWithParam<int> {};
 
 TEST_P(StrictViscousLimit, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
