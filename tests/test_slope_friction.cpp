@@ -27,6 +27,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
+// The middle of the layer that the studies measure: the fluid at t = 0.2 s between these
+// fractions of its extent along the slope and across it (the middle fifth along, two fifths across).
+constexpr double kMiddleAlong = 0.4, kMiddleAcross = 0.3;
 
 struct SlopeRun {
     double theta_deg, phi_deg, dp;
@@ -134,7 +137,8 @@ SlopeResult run_slope(const SlopeRun& r) {
                 }
             for (std::size_t i = 0; i < ps.size(); ++i) {
                 const double fx = (ps.x[i] - xlo) / (xhi - xlo), fy = (ps.y[i] - ylo) / (yhi - ylo);
-                if (ps.kind[i] == Kind::Fluid && fx > 0.4 && fx < 0.6 && fy > 0.3 && fy < 0.7) middle.insert(ps.id[i]);
+                if (ps.kind[i] == Kind::Fluid && fx > kMiddleAlong && fx < 1.0 - kMiddleAlong && fy > kMiddleAcross &&
+                    fy < 1.0 - kMiddleAcross) middle.insert(ps.id[i]);
             }
         }
         double um = 0;
@@ -243,16 +247,18 @@ TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
 // rho g z sin(theta) against the yield rho g z cos(theta) sin(phi)). By area balance the
 // downslope end's surface, at theta_c - theta to the bed, takes a length H / (2 tan(theta_c -
 // theta)) of the release (H its depth), the sides H / (2 tan(theta_c)): 1.9, 3.8 and 7.7 m
-// downslope, 0.9, 1.8 and 3.5 m at the sides at 3, 6 and 12 layers. The middle (from 0.4 of the
-// length and 0.3 of the width) lies outside both where the release is at least 2.5 and 3.33
-// times as long and wide: 8 x 16 m, 9.6 x 16 m and 19.2 x 16 m. (At 8 m the 12-layer middle is
+// downslope, 0.9, 1.8 and 3.5 m at the sides at 3, 6 and 12 layers. The middle (from
+// kMiddleAlong of the length and kMiddleAcross of the width) lies outside both where the release
+// is at least 1/kMiddleAlong and 1/kMiddleAcross times as long and wide: 8 x 16 m, 9.6 x 16 m and
+// 19.2 x 16 m. (At 8 m the 12-layer middle is
 // inside the slump: under the strict limit it ran at 160 and 329 mm/s at 1 and 2 s,
 // docs/verification.md.)
 namespace {
 SlopeRun creep_run(double theta, double phi, double dp, int layers) {
     const double theta_c = std::atan(std::sin(phi * kDeg)), h = layers * dp;
+    EXPECT_LT(theta * kDeg, theta_c) << "the slump's reach is for slopes below the threshold";
     const double end = h / (2.0 * std::tan(theta_c - theta * kDeg)), side = h / (2.0 * std::tan(theta_c));
-    return SlopeRun{theta, phi, dp, layers, std::max(8.0, 2.5 * end), 5.0, std::max(16.0, side / 0.3)};
+    return SlopeRun{theta, phi, dp, layers, std::max(8.0, end / kMiddleAlong), 5.0, std::max(16.0, side / kMiddleAcross)};
 }
 
 void expect_creep_within_the_law(const std::string& numerics, const std::vector<int>& depths = {3, 6, 12}) {
