@@ -11,6 +11,7 @@ add_library(debrisflow_core
   src/rheology.cpp
   src/solver.cpp
   src/static_boundary.cpp
+  src/viscous_implicit.cpp
 )
 target_include_directories(debrisflow_core PUBLIC include)
 target_link_libraries(debrisflow_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -82,6 +82,10 @@ TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
         {"rheology = \"modified_hbp\"", "rheology = \"modifed_hbp\"", "key 'material.rheology': expected one of \"newtonian\""},
         {"dp = 0.01", "dp = 0.01\nkernel = \"gauss\"", "key 'numerics.kernel': expected one of \"wendland\", \"cubic_spline\""},
         {"dp = 0.01", "dp = 0.01\nboundary = \"ghost\"", "key 'numerics.boundary': expected one of \"dbc\", \"mdbc\""},
+        {"dp = 0.01", "dp = 0.01\nviscous_integration = \"semi\"",
+         "key 'numerics.viscous_integration': expected one of \"explicit\", \"implicit\""},
+        {"dp = 0.01", "dp = 0.01\nviscous_tolerance = 0.0", "key 'numerics.viscous_tolerance'"},
+        {"dp = 0.01", "dp = 0.01\nviscous_max_iterations = 2.5", "key 'numerics.viscous_max_iterations': expected an integer"},
         {"dp = 0.01", "dp = 0.01\nartificial_stress = 2.0", "key 'numerics.artificial_stress': expected a number in [0, 1]"},
         {"rheology = \"modified_hbp\"", "rheology = \"hbp2\"", "key 'material.rheology': expected one of"},
         {"dp = 0.01", "dp = -0.01", "key 'numerics.dp': expected a number > 0 [m]"},
@@ -166,11 +170,13 @@ TEST(CaseFile, AYieldStressTooStiffForTheStepIsNamedWithItsCost) {
                                "good.toml"),
                     &warnings);  // (the domain reaching down to the floor's particles)
     ASSERT_EQ(warnings.size(), 1u);
-    for (const char* part : {"yield stress at rest", "viscous_limit = \"apparent\"", "creeps faster", "x the steps"})
+    for (const char* part : {"yield stress at rest", "viscous_limit = \"apparent\"", "creeps faster", "x the steps",
+                             "viscous_integration = \"implicit\""})
         EXPECT_NE(warnings[0].find(part), std::string::npos) << part << " in: " << warnings[0];
     // nothing where the step holds it: the strict limit, a weak regularisation (m = 0.1 s: the
     // ratio 0.31), a law without a yield stress
     EXPECT_FALSE(yield_stiffness(parse_case(edit(kGood, "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\""), "a.toml")));
+    EXPECT_FALSE(yield_stiffness(parse_case(edit(kGood, "dp = 0.01", "dp = 0.01\nviscous_integration = \"implicit\""), "i.toml")));
     EXPECT_FALSE(yield_stiffness(parse_case(edit(kGood, "m = 100.0", "m = 0.1"), "m.toml")));
     EXPECT_FALSE(yield_stiffness(parse_case(edit(kGood, "rheology = \"modified_hbp\"\nmu = 0.0\nm = 100.0\nphi_deg = 19.8",
                                                  "rheology = \"newtonian\"\nmu = 1000.0"), "n.toml")));

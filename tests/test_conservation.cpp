@@ -49,10 +49,14 @@ end_time = 0.1
 }  // namespace
 
 TEST(Conservation, MassExactAndMomentumInPeriodicBox) {
-    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
-        SCOPED_TRACE(test::name(integrator));
+    // under both integrators, and with the shear stress explicit and solved implicitly
+    for (const auto& [integrator, viscous] :
+         {std::pair{Integrator::Symplectic, ViscousIntegration::Explicit}, std::pair{Integrator::Leapfrog, ViscousIntegration::Explicit},
+          std::pair{Integrator::Symplectic, ViscousIntegration::Implicit}, std::pair{Integrator::Leapfrog, ViscousIntegration::Implicit}}) {
+        SCOPED_TRACE(test::name(integrator) + ", " + viscous_integrations().name_of(viscous));
         CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
         c.solver.numerics.integrator = integrator;
+        c.solver.numerics.viscous_integration = viscous;
         ParticleSet ps = build_particles(c);
         // a shear wave on top of the drift, so the box is not in uniform motion
         for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -70,9 +74,9 @@ TEST(Conservation, MassExactAndMomentumInPeriodicBox) {
         EXPECT_EQ(s.particles().size(), ps.size());
         double err = 0.0;
         for (int a = 0; a < 3; ++a) err = std::max(err, std::abs(d1.momentum[a] - d0.momentum[a]));
-        std::printf("periodic box (%s) after %zu steps: momentum drift %.3e kg m/s against sum m|u| = %.3e (%.1e); "
+        std::printf("periodic box (%s, %s) after %zu steps: momentum drift %.3e kg m/s against sum m|u| = %.3e (%.1e); "
                     "kinetic energy %.4f -> %.4f J\n",
-                    test::name(integrator).c_str(), s.step_count(), err, scale, err / scale, d0.kinetic_energy, d1.kinetic_energy);
+                    test::name(integrator).c_str(), viscous_integrations().name_of(viscous).c_str(), s.step_count(), err, scale, err / scale, d0.kinetic_energy, d1.kinetic_energy);
         EXPECT_LT(err, 1e-5 * scale);
         EXPECT_LT(d1.kinetic_energy, d0.kinetic_energy);  // viscous: energy only dissipates
     }
@@ -95,22 +99,27 @@ TEST(Conservation, ResultsAreIdenticalForAFixedThreadCount) {
 }
 
 TEST(Conservation, ResultsDoNotDependOnTheThreadCount) {
-    // pair sums follow a fixed slab order (solver.cpp), so 1 and 2 threads agree bit for bit
-    CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
-    auto run = [&](int threads) {
-        set_thread_count(threads);
-        auto s = test::make_solver(c);
-        test::run_until(*s, 0.01);
-        return s->particles();
-    };
-    const ParticleSet a = run(1), b = run(2);
-    set_thread_count(0);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        ASSERT_EQ(a.id[i], b.id[i]);
-        ASSERT_EQ(a.x[i], b.x[i]);
-        ASSERT_EQ(a.vx[i], b.vx[i]);
-        ASSERT_EQ(a.rho[i], b.rho[i]);
+    // pair sums follow a fixed slab order (solver.cpp), and the implicit solve's sums fixed blocks
+    // (parallel_sum), so 1 and 2 threads agree bit for bit
+    for (const ViscousIntegration viscous : {ViscousIntegration::Explicit, ViscousIntegration::Implicit}) {
+        SCOPED_TRACE(viscous_integrations().name_of(viscous));
+        CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
+        c.solver.numerics.viscous_integration = viscous;
+        auto run = [&](int threads) {
+            set_thread_count(threads);
+            auto s = test::make_solver(c);
+            test::run_until(*s, 0.01);
+            return s->particles();
+        };
+        const ParticleSet a = run(1), b = run(2);
+        set_thread_count(0);
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            ASSERT_EQ(a.id[i], b.id[i]);
+            ASSERT_EQ(a.x[i], b.x[i]);
+            ASSERT_EQ(a.vx[i], b.vx[i]);
+            ASSERT_EQ(a.rho[i], b.rho[i]);
+        }
     }
 }
 

@@ -141,36 +141,51 @@ TEST(Outputs, RunWritesSnapshotsSeriesAndSummary) {
 }
 
 TEST(Outputs, InterruptedRunResumesToTheSameResult) {
-    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
-    c.output.end_time = 0.01;
-    c.output.interval = 0.004;
-    const fs::path tmp = fs::temp_directory_path();
-    const std::string whole = (tmp / "debrisflow_whole").string(), parts = (tmp / "debrisflow_parts").string();
-    fs::remove_all(whole);
-    fs::remove_all(parts);
-    ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
-    // a stop request: the run ends after its current step with a checkpoint
-    std::atomic<bool> stop{true};
-    const RunResult first = run_case(c, test::quiet(parts, false, &stop));
-    ASSERT_TRUE(first.interrupted);
-    ASSERT_EQ(first.steps, 1u);
-    EXPECT_EQ(read_run_summary(parts + "/summary.json").status, "interrupted");
-    const RunResult second = run_case(c, test::quiet(parts, true));
-    ASSERT_TRUE(second.ok) << second.error;
-    const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
-    expect_same_state(a, b);
-    auto lines = [](const std::string& f) {
-        std::ifstream in(f);
-        std::string l;
-        std::size_t n = 0;
-        while (std::getline(in, l)) ++n;
-        return n;
-    };
-    EXPECT_EQ(lines(whole + "/timeseries.csv"), lines(parts + "/timeseries.csv"));
-    ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
-    // every snapshot after the resume, field by field (mu_eff and strain_rate included)
-    for (std::size_t k = 1; k < a.snapshots.size(); ++k)
-        expect_same_snapshot(whole + "/" + a.snapshots[k].second, parts + "/" + b.snapshots[k].second);
+    // with the shear stress explicit and solved implicitly (its solves carry no state of their own)
+    for (const ViscousIntegration viscous : {ViscousIntegration::Explicit, ViscousIntegration::Implicit}) {
+        const std::string scheme = viscous_integrations().name_of(viscous);
+        SCOPED_TRACE(scheme);
+        CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
+        c.output.end_time = 0.01;
+        c.output.interval = 0.004;
+        c.solver.numerics.viscous_integration = viscous;
+        const fs::path tmp = fs::temp_directory_path();
+        const std::string whole = (tmp / ("debrisflow_whole_" + scheme)).string(),
+                          parts = (tmp / ("debrisflow_parts_" + scheme)).string();
+        fs::remove_all(whole);
+        fs::remove_all(parts);
+        ASSERT_TRUE(run_case(c, test::quiet(whole)).ok);
+        // a stop request: the run ends after its current step with a checkpoint
+        std::atomic<bool> stop{true};
+        const RunResult first = run_case(c, test::quiet(parts, false, &stop));
+        ASSERT_TRUE(first.interrupted);
+        ASSERT_EQ(first.steps, 1u);
+        EXPECT_EQ(read_run_summary(parts + "/summary.json").status, "interrupted");
+        const RunResult second = run_case(c, test::quiet(parts, true));
+        ASSERT_TRUE(second.ok) << second.error;
+        const Checkpoint a = read_checkpoint(whole + "/checkpoint.bin"), b = read_checkpoint(parts + "/checkpoint.bin");
+        expect_same_state(a, b);
+        auto lines = [](const std::string& f) {
+            std::ifstream in(f);
+            std::string l;
+            std::size_t n = 0;
+            while (std::getline(in, l)) ++n;
+            return n;
+        };
+        EXPECT_EQ(lines(whole + "/timeseries.csv"), lines(parts + "/timeseries.csv"));
+        ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
+        // every snapshot after the resume, field by field (mu_eff and strain_rate included)
+        for (std::size_t k = 1; k < a.snapshots.size(); ++k)
+            expect_same_snapshot(whole + "/" + a.snapshots[k].second, parts + "/" + b.snapshots[k].second);
+        // the summary gives the solves (and round-trips them) only when they were made
+        const RunSummary j = read_run_summary(whole + "/summary.json");
+        EXPECT_EQ(j.viscous_solves.has_value(), viscous == ViscousIntegration::Implicit);
+        if (j.viscous_solves) {
+            EXPECT_EQ(j.viscous_solves->solves, 2 * j.steps);  // the predictor's and the corrector's
+            EXPECT_EQ(j.viscous_solves->unconverged, 0u);
+            EXPECT_EQ(nlohmann::json(nlohmann::json(j).get<RunSummary>()), nlohmann::json(j));
+        }
+    }
 }
 
 namespace {

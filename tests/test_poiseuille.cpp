@@ -23,6 +23,12 @@ using namespace debrisflow;
 
 namespace {
 
+// The figures under both integrators, and with the shear stress solved implicitly (docs/model.md
+// §9.6: the Bingham plug's capped mu_eff, 5x what the step integrates explicitly, solved at the step).
+const std::pair<Integrator, ViscousIntegration> kSchemes[] = {{Integrator::Symplectic, ViscousIntegration::Explicit},
+                                                               {Integrator::Leapfrog, ViscousIntegration::Explicit},
+                                                               {Integrator::Symplectic, ViscousIntegration::Implicit}};
+
 struct Profile {
     std::vector<double> z, u;
 };
@@ -41,10 +47,11 @@ Profile fluid_profile(const Solver& s) {
 }  // namespace
 
 TEST(Poiseuille, NewtonianProfileWithin3PercentL2) {
-    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
-        SCOPED_TRACE(test::name(integrator));
+    for (const auto& [integrator, viscous] : kSchemes) {
+        SCOPED_TRACE(test::name(integrator) + ", " + viscous_integrations().name_of(viscous));
         CaseDefinition c = test::load_sample("verification/poiseuille_newtonian.toml");
         c.solver.numerics.integrator = integrator;
+        c.solver.numerics.viscous_integration = viscous;
         auto s = test::make_solver(c);
         test::run_until(*s, c.output.end_time);
         const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0], mu = c.solver.rheology.mu;
@@ -56,16 +63,18 @@ TEST(Poiseuille, NewtonianProfileWithin3PercentL2) {
             den += ua * ua;
         }
         const double l2 = std::sqrt(num / den);
-        std::printf("Newtonian Poiseuille (%s): L2 error %.2f%% (u_max analytic %.3f m/s)\n", test::name(integrator).c_str(), 100 * l2, G * H * H / (2 * mu));
+        std::printf("Newtonian Poiseuille (%s, %s): L2 error %.2f%% (u_max analytic %.3f m/s)\n", test::name(integrator).c_str(),
+                    viscous_integrations().name_of(viscous).c_str(), 100 * l2, G * H * H / (2 * mu));
         EXPECT_LT(l2, 0.03);
     }
 }
 
 TEST(Poiseuille, BinghamPlugWidthAndSpeedWithin5Percent) {
-    for (const Integrator integrator : test::kIntegrators) {  // the figures under both integrators
-        SCOPED_TRACE(test::name(integrator));
+    for (const auto& [integrator, viscous] : kSchemes) {
+        SCOPED_TRACE(test::name(integrator) + ", " + viscous_integrations().name_of(viscous));
         CaseDefinition c = test::load_sample("verification/poiseuille_bingham.toml", 0.005);
         c.solver.numerics.integrator = integrator;
+        c.solver.numerics.viscous_integration = viscous;
         auto s = test::make_solver(c);
         test::run_until(*s, c.output.end_time);
         const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0];
@@ -95,8 +104,9 @@ TEST(Poiseuille, BinghamPlugWidthAndSpeedWithin5Percent) {
                 ++n_plug;
             }
         plug /= n_plug;
-        std::printf("Bingham Poiseuille (%s): plug half-width %.5f m (analytic %.5f, %+.1f%%), plug speed fit %.4f / "
+        std::printf("Bingham Poiseuille (%s, %s): plug half-width %.5f m (analytic %.5f, %+.1f%%), plug speed fit %.4f / "
                     "centreline %.4f m/s (analytic %.4f, %+.1f%% / %+.1f%%)\n", test::name(integrator).c_str(),
+                    viscous_integrations().name_of(viscous).c_str(),
                     y0_fit, y0, 100 * (y0_fit / y0 - 1), up_fit, plug, up, 100 * (up_fit / up - 1), 100 * (plug / up - 1));
         EXPECT_NEAR(y0_fit, y0, 0.05 * y0);
         EXPECT_NEAR(up_fit, up, 0.05 * up);

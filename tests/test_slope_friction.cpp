@@ -313,3 +313,15 @@ TEST_P(StrictViscousLimit, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllo
 
 INSTANTIATE_TEST_SUITE_P(SlopeFriction, StrictViscousLimit, ::testing::Values(3, 6, 12),
                          [](const ::testing::TestParamInfo<int>& p) { return "Layers" + std::to_string(p.param); });
+
+// The same at the default step with the shear stress solved implicitly
+// (`viscous_integration = "implicit"`, docs/model.md §9.6): the yield's stiffness no longer
+// limits the step nor feeds the creep.
+class ImplicitViscosity : public ::testing::TestWithParam<int> {};
+
+TEST_P(ImplicitViscosity, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
+    expect_creep_within_the_law("viscous_integration = \"implicit\"\n", {GetParam()});
+}
+
+INSTANTIATE_TEST_SUITE_P(SlopeFriction, ImplicitViscosity, ::testing::Values(3, 6, 12),
+                         [](const ::testing::TestParamInfo<int>& p) { return "Layers" + std::to_string(p.param); });

@@ -6,7 +6,8 @@
 //   gd = -ln(1 - tan(theta)/sin(phi)) / m = 0.0072 1/s at every depth, u_law = gd H / 2,
 // 1.09 mm/s for H = 0.3 m. Under the default limit the yield at rest is 50x stiffer than the step
 // integrates stably and the same layer creeps at 2.3x the law (v_rms 2.9 mm/s, growing;
-// docs/verification.md "Friction on terrain slopes").
+// docs/verification.md "Friction on terrain slopes"). The second test takes the default step and
+// solves the shear stress implicitly instead (`viscous_integration = "implicit"`, §9.6).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,7 +18,11 @@
 
 using namespace debrisflow;
 
-TEST(YieldCreep, InsideItsExplicitLimitALayerBelowTheThresholdCreepsAtTheLawsRate) {
+namespace {
+
+// The layer's mean velocity along the slope at 1, 1.5, ... 3 s, with the `numerics` overrides
+// given, checked against the law's creep: below 1.5x it and not growing, its layers in order.
+void expect_creep_at_the_laws_rate(const std::vector<std::string>& numerics) {
     constexpr double kDeg = 3.14159265358979323846 / 180.0;
     const double theta = 10.0, phi = 20.0, m = 100.0, H = 0.3;
     std::string text = test::read_file(test::sample("verification/bed_rheology_slope.toml"));
@@ -25,8 +30,12 @@ TEST(YieldCreep, InsideItsExplicitLimitALayerBelowTheThresholdCreepsAtTheLawsRat
     const auto at = text.find(bed);
     ASSERT_NE(at, std::string::npos);
     text.erase(at, bed.size());  // the bulk law meets the dynamic boundary's bed
-    const CaseDefinition c = parse_case(text, test::sample("verification/bed_rheology_slope.toml"),
-                                        {test::gravity_tilted(theta), "numerics.viscous_limit=\"apparent\""});
+    const CaseDefinition c =
+        parse_case(text, test::sample("verification/bed_rheology_slope.toml"), [&] {
+        std::vector<std::string> o{test::gravity_tilted(theta)};
+        o.insert(o.end(), numerics.begin(), numerics.end());
+        return o;
+    }());
     const auto solver = test::make_solver(c);
     const double gd = -std::log(1.0 - std::tan(theta * kDeg) / std::sin(phi * kDeg)) / m;
     const double u_law = 0.5 * gd * H;
@@ -39,11 +48,40 @@ TEST(YieldCreep, InsideItsExplicitLimitALayerBelowTheThresholdCreepsAtTheLawsRat
         u.emplace_back(solver->time(), test::mean_fluid_velocity_x(solver->particles()));
     }
     ASSERT_GE(u.size(), 4u);
+    // by layer at the end (fluid rows at z = 0.05, 0.15, 0.25 m): the law's creep is a shear
+    // rising from the bed, each layer faster than the one below (no odd-even zig-zag)
+    double sum[3] = {}, count[3] = {};
+    const auto& ps = solver->particles();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        const int k = static_cast<int>(std::floor(ps.z[i] / 0.1));
+        if (ps.kind[i] != Kind::Fluid || k < 0 || k > 2) continue;
+        sum[k] += ps.vx[i];
+        count[k] += 1;
+    }
+    std::printf("by layer from the bed up: %.3f, %.3f, %.3f mm/s\n", 1e3 * sum[0] / count[0], 1e3 * sum[1] / count[1],
+                1e3 * sum[2] / count[2]);
+    EXPECT_LT(sum[0] / count[0], sum[1] / count[1]);
+    EXPECT_LT(sum[1] / count[1], sum[2] / count[2]);
     for (const auto& [t, v] : u) std::printf("t = %.2f s: %.3f mm/s (the law's %.3f mm/s: %.2fx)\n", t, 1e3 * v, 1e3 * u_law, v / u_law);
-    std::printf("%zu steps, dt %.3g s\n", solver->step_count(), solver->dt());
+    const ViscousSolveStats& vs = solver->viscous_solves();
+    std::printf("%zu steps, dt %.3g s; %llu implicit solves, %.1f iterations each\n", solver->step_count(), solver->dt(),
+                static_cast<unsigned long long>(vs.solves), vs.solves ? double(vs.iterations) / double(vs.solves) : 0.0);
     for (const auto& [t, v] : u) {
         EXPECT_LT(v, 1.5 * u_law) << "t = " << t;
         EXPECT_GT(v, 0.0) << "t = " << t;  // it creeps down the slope, as the law does
     }
     EXPECT_LE(u.back().second, 1.05 * u[u.size() / 2].second) << "the creep grows";
+    EXPECT_EQ(vs.unconverged, 0u);
+}
+
+}  // namespace
+
+TEST(YieldCreep, InsideItsExplicitLimitALayerBelowTheThresholdCreepsAtTheLawsRate) {
+    expect_creep_at_the_laws_rate({"numerics.viscous_limit=\"apparent\""});
+}
+
+// The same layer at the default step (the yield 50x stiffer than it integrates explicitly), the
+// shear stress solved implicitly (docs/model.md §9.6).
+TEST(YieldCreep, SolvedImplicitlyAtTheAcousticStepALayerBelowTheThresholdCreepsAtTheLawsRate) {
+    expect_creep_at_the_laws_rate({"numerics.viscous_integration=\"implicit\""});
 }

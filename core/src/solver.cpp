@@ -19,34 +19,17 @@
 #include "debrisflow/core/simd.hpp"
 #include "debrisflow/core/strain_rate.hpp"
 #include "debrisflow/core/viscous_stabilisation.hpp"
+#include "solver_pair_loops.hpp"
 
 namespace debrisflow {
 
 namespace {
 
+using pair_loops::BlockPairs;
+using pair_loops::screen_block;
 using simd::MaskV;
 using simd::RealV;
 namespace stdx = simd::stdx;
-
-// One block of candidates, screened: the offsets x_i - x_j, r^2, the partner's fluid flag and
-// the lanes that make a pair (inside the support; every candidate is a partner of a kind the
-// scan wants, see for_each_pair_range()).
-struct BlockPairs {
-    RealV dx, dy, dz, r2, fluid_j;
-    MaskV m;
-};
-template <class Block>
-DEBRISFLOW_INLINE inline BlockPairs screen_block(const Block& b, Real qx, Real qy, Real qz, Real s2,
-                                                 const Real* x, const Real* y, const Real* z, const Real* fluid) {
-    BlockPairs p;
-    p.dx = qx - b.load(x);
-    p.dy = qy - b.load(y);
-    p.dz = qz - b.load(z);
-    p.r2 = p.dx * p.dx + p.dy * p.dy + p.dz * p.dz;
-    p.fluid_j = b.load(fluid);  // 1 fluid, 0 boundary
-    p.m = (p.r2 < s2) && b.valid();
-    return p;
-}
 
 // The density after dt from rho_start at the rate drho evaluated at density rho_at: the (1,1)
 // Padé form of rho_start exp(-eps), eps = -drho dt / rho_at (docs/model.md (32), (31a)).
@@ -78,6 +61,17 @@ const ChoiceRegistry<ViscousLimit>& viscous_limits() {
         {{"rate_dependent", ViscousLimit::RateDependent,
           "the viscous time-step limit uses the rate-dependent part of mu_eff (docs/model.md §9.1)"},
          {"apparent", ViscousLimit::Apparent, "the viscous time-step limit uses the whole apparent viscosity mu_eff"}});
+    return r;
+}
+
+const ChoiceRegistry<ViscousIntegration>& viscous_integrations() {
+    static const ChoiceRegistry<ViscousIntegration> r(
+        "viscous integration",
+        {{"explicit", ViscousIntegration::Explicit,
+          "the shear stress in the momentum pass, with the pressure (docs/model.md §9)"},
+         {"implicit", ViscousIntegration::Implicit,
+          "the shear stress by backward Euler in the velocities, mu_eff frozen at each stage: a symmetric "
+          "positive definite system per stage, solved by preconditioned conjugate gradients (docs/model.md §9.6)"}});
     return r;
 }
 
@@ -179,6 +173,7 @@ auto Solver::work_arrays(Self& s) {
 void Solver::resize_work_arrays() {
     const std::size_t n = ps_.size();
     for (RealArray* v : work_arrays(*this)) v->resize(n, 0);
+    if (implicit_viscosity()) ViscousWork::for_each(vw_, [&](RealArray& a) { a.resize(n, 0); });
 }
 
 // The copies of boundary particles (the particle set's tail) leave it; their density went back
@@ -420,33 +415,6 @@ void Solver::colour_groups() {
         if (start[q] < fluid_end[q]) group_colours_[static_cast<std::size_t>(groups.colour(q))].emplace_back(start[q], fluid_end[q]);
 }
 
-// body(i, cache): the RowCache holds the stencil rows of the cell last visited by this thread
-// (a group's particles come a cell at a time).
-template <class Body>
-void Solver::for_each_group_parallel(const Body& body) const {
-    for (const auto& colour : group_colours_)
-        parallel_blocks(colour.size(), 1, [&](std::size_t c0, std::size_t c1) {
-            PairCaches cache;
-            for (std::size_t c = c0; c < c1; ++c)
-                for (std::size_t k = colour[c].first; k < colour[c].second; ++k) body(active_[k], cache);
-        });
-}
-
-// The pairs of fluid particle i: its fluid partners in its half stencil of search_ (centre row:
-// j > i) and its boundary partners in its whole stencil of wall_search_. Over all fluid
-// particles every pair with a fluid particle comes once; boundary copies never scan
-// (boundary-boundary pairs add nothing: walls do not move). Each range holds one kind of
-// partner only. range(begin, end, qx, qy, qz) gets absolute indices.
-template <class Range>
-void Solver::for_each_pair_range(std::size_t i, PairCaches& cache, const Range& range) const {
-    const Real *x = ps_.x.data(), *y = ps_.y.data(), *z = ps_.z.data();
-    const auto nf = static_cast<std::uint32_t>(n_fluid_);
-    search_.for_each_half_range(i, x, y, z, cache.fluid, range);
-    wall_search_.for_each_range_at(search_.cell_coords(search_.cell_of_point(i)), x[i], y[i], z[i], cache.walls,
-                                   [&](std::uint32_t b, std::uint32_t e, Real qx, Real qy, Real qz)
-                                       DEBRISFLOW_INLINE { range(nf + b, nf + e, qx, qy, qz); });
-}
-
 // The pair loops read their constants and array pointers from a private copy made per particle
 // (PairContext below): the compiler then knows that the stores of the pair loop cannot change
 // them and keeps them in registers. Read through the closure of the parallel loop, every one
@@ -540,6 +508,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
 void Solver::update_stress() {
     const ViscosityEvaluator viscosity(cfg_.rheology, cfg_.numerics.mu_max);
     const bool rate_limited = cfg_.numerics.viscous_limit == ViscousLimit::RateDependent;
+    const bool implicit = implicit_viscosity();  // the shear stress left to solve_viscous()
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
         double Li[9];
@@ -551,7 +520,7 @@ void Solver::update_stress() {
         const double gd = strain_rate_magnitude(d);
         const ViscosityEvaluator::Result v = viscosity(gd, ps_.p[i]);
         const double mu = v.mu_eff;
-        const Real two_mu = static_cast<Real>(2.0 * mu);
+        const Real two_mu = implicit ? Real(0) : static_cast<Real>(2.0 * mu);
         mu_[i] = static_cast<Real>(mu);
         mu_dt_[i] = static_cast<Real>(rate_limited ? std::min(mu, v.rate_dependent) : mu);
         gd_[i] = static_cast<Real>(gd);
@@ -579,18 +548,20 @@ void Solver::pass_momentum(const Grad& grad) {
         Grad grad;
         Real s2, eta2, alpha_ch;
         bool stabilise;
+        Real stabilise_du;  // 1; 0 where the implicit solve takes the odd-even term's u_ij part
         const Real *p, *slip;  // pressure; free-slip partners (basal friction) or null
         bool no_wall_tension;  // mDBC: a wall pair's pressure term never pulls (see below)
         Real epsilon, inv_w_dp;  // artificial stress (artificial_stress_monaghan.hpp); 1/W(dp)
     } shared{fields(),
              // The odd-even correction uses the rate-dependent viscosity only: the yield part of
-             // mu_eff stands for a bounded stress and must not become a viscous Laplacian.
-             mu_dt_.data(), sxx_.data(), syy_.data(), szz_.data(), sxy_.data(), sxz_.data(),
+             // mu_eff stands for a bounded stress and must not become a viscous Laplacian. Solved
+             // implicitly, it takes the whole mu_eff (viscous_implicit.cpp).
+             implicit_viscosity() ? mu_.data() : mu_dt_.data(), sxx_.data(), syy_.data(), szz_.data(), sxy_.data(), sxz_.data(),
              syz_.data(), {}, ax_.data(), ay_.data(), az_.data(), grad,
              static_cast<Real>(4.0 * h * h),  // support^2
              static_cast<Real>(0.01 * h * h),
              static_cast<Real>(cfg_.numerics.artificial_viscosity * cfg_.sound_speed * h),
-             cfg_.numerics.viscous_stabilisation, ps_.p.data(), cfg_.basal.enabled() ? slip_.data() : nullptr, mdbc_,
+             cfg_.numerics.viscous_stabilisation, implicit_viscosity() ? Real(0) : Real(1), ps_.p.data(), cfg_.basal.enabled() ? slip_.data() : nullptr, mdbc_,
              static_cast<Real>(cfg_.numerics.artificial_stress), static_cast<Real>(1.0 / kernel_.w(cfg_.dp))};
     for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
@@ -658,7 +629,8 @@ void Solver::pass_momentum(const Grad& grad) {
                     const viscous_stabilisation::Vec3<RealV> h{lsum(0) * dx + lsum(1) * dy + lsum(2) * dz,
                                                                lsum(3) * dx + lsum(4) * dy + lsum(5) * dz,
                                                                lsum(6) * dx + lsum(7) * dy + lsum(8) * dz};
-                    const auto v = viscous_stabilisation::pair_term(mui + b.load(c.mu), r2, c.eta2, {dux, duy, duz}, h);
+                    const auto v = viscous_stabilisation::pair_term(
+                        mui + b.load(c.mu), r2, c.eta2, {c.stabilise_du * dux, c.stabilise_du * duy, c.stabilise_du * duz}, h);
                     px += v.x;
                     py += v.y;
                     pz += v.z;
@@ -1111,12 +1083,15 @@ void Solver::step_symplectic() {
         if (kind[i] == Kind::Fluid) {
             ps_.rho[i] = rho0_[i] + hdt * drho_[i];
             kick(i, hdt);
-            ps_.x[i] = x0_[i] + hdt * vx0_[i];
-            ps_.y[i] = y0_[i] + hdt * vy0_[i];
-            ps_.z[i] = z0_[i] + hdt * vz0_[i];
         } else if (integrates_density(i)) {
             ps_.rho[i] = dynamic_boundary::density_floor(rho0_[i] + hdt * drho_[i], rho_floor);
         }
+    });
+    if (implicit_viscosity()) solve_viscous(hdt);  // at x^n, where the pairs were found
+    parallel_for(n_fluid_, [&](std::size_t i) {
+        ps_.x[i] = x0_[i] + hdt * vx0_[i];
+        ps_.y[i] = y0_[i] + hdt * vy0_[i];
+        ps_.z[i] = z0_[i] + hdt * vz0_[i];
     });
     update_pressure();
     // fluid moved by hdt * v0 since the cells were built
@@ -1134,12 +1109,18 @@ void Solver::step_symplectic() {
         if (kind[i] == Kind::Fluid) {
             ps_.rho[i] = pade_density(rho0_[i], drho_[i], ps_.rho[i], fdt);
             kick(i, fdt);
-            ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
-            ps_.y[i] = y0_[i] + hdt * (ps_.vy[i] + vy0_[i]);
-            ps_.z[i] = z0_[i] + hdt * (ps_.vz[i] + vz0_[i]);
         } else if (integrates_density(i)) {
             ps_.rho[i] = dynamic_boundary::density_floor(pade_density(rho0_[i], drho_[i], ps_.rho[i], fdt), rho_floor);
         }
+    });
+    if (implicit_viscosity()) {  // at x^{n+1/2}, where the corrector's forces were evaluated
+        solve_viscous(fdt);
+        add_viscous_reaction();
+    }
+    parallel_for(n_fluid_, [&](std::size_t i) {
+        ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
+        ps_.y[i] = y0_[i] + hdt * (ps_.vy[i] + vy0_[i]);
+        ps_.z[i] = z0_[i] + hdt * (ps_.vz[i] + vz0_[i]);
     });
     finish_step(2.0 * drift / std::max(dt_, 1e-300));
 }
@@ -1175,8 +1156,12 @@ void Solver::step_leapfrog() {
     new_time_step();
     release_pistons();
     const Real span = static_cast<Real>(0.5 * (last + dt_)), fdt = static_cast<Real>(dt_);
+    parallel_for(n_fluid_, [&](std::size_t i) { kick(i, span); });
+    if (implicit_viscosity()) {  // at x^n, where the forces were evaluated
+        solve_viscous(span);
+        add_viscous_reaction();
+    }
     parallel_for(n_fluid_, [&](std::size_t i) {
-        kick(i, span);
         ps_.x[i] = x0_[i] + fdt * ps_.vx[i];
         ps_.y[i] = y0_[i] + fdt * ps_.vy[i];
         ps_.z[i] = z0_[i] + fdt * ps_.vz[i];
@@ -1255,6 +1240,7 @@ double Solver::bytes_per_particle() const {
     std::size_t bytes = ps_.bytes();
     auto add = [&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
     for (const RealArray* v : work_arrays(*this)) add(*v);
+    ViscousWork::for_each(vw_, add);
     add(active_);
     add(origin_);
     add(keep_);

@@ -279,6 +279,10 @@ void to_json(json& j, const RunSummary& s) {
     j["rest_since_s"] = opt(s.rest_since_s);
     j["max_mach"] = s.max_mach;
     j["max_density_deviation"] = s.max_density_deviation;
+    if (s.viscous_solves)
+        j["viscous_solves"] = {{"solves", s.viscous_solves->solves},
+                               {"iterations_per_solve", s.viscous_solves->iterations_per_solve},
+                               {"unconverged", s.viscous_solves->unconverged}};
     if (s.monitor_interval_s) {
         j["monitor_interval_s"] = *s.monitor_interval_s;
         json secs = json::array(), st = json::array();
@@ -349,6 +353,13 @@ void from_json(const json& j, RunSummary& s) {
     get_opt(j, "rest_since_s", s.rest_since_s);
     get(j, "max_mach", s.max_mach);
     get(j, "max_density_deviation", s.max_density_deviation);
+    if (j.contains("viscous_solves") && j["viscous_solves"].is_object()) {
+        ViscousSolveSummary v;
+        get(j["viscous_solves"], "solves", v.solves);
+        get(j["viscous_solves"], "iterations_per_solve", v.iterations_per_solve);
+        get(j["viscous_solves"], "unconverged", v.unconverged);
+        s.viscous_solves = v;
+    }
     get_opt(j, "monitor_interval_s", s.monitor_interval_s);
     if (j.contains("sections"))
         for (const auto& e : j["sections"]) s.sections.push_back(section_of(e));

@@ -218,6 +218,10 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     cfg.numerics.viscous_number = num.number_or("viscous_number", 0.125, 0.0, 1.0, "", true);
     cfg.numerics.viscous_limit =
         viscous_limits().from_name(num.string_or("viscous_limit", "rate_dependent", viscous_limits().names()));
+    cfg.numerics.viscous_integration = viscous_integrations().from_name(
+        num.string_or("viscous_integration", "explicit", viscous_integrations().names()));
+    cfg.numerics.viscous_tolerance = num.number_or("viscous_tolerance", 1e-4, 0.0, 0.1, "", true);
+    cfg.numerics.viscous_max_iterations = num.integer_or("viscous_max_iterations", 200, 1, 100000);
     cfg.numerics.integrator = integrators().from_name(num.string_or("integrator", "symplectic", integrators().names()));
     cfg.numerics.boundary = boundary_models().from_name(num.string_or("boundary", "dbc", boundary_models().names()));
     cfg.numerics.dt_min = num.number_or("dt_min", 1e-8, 0.0, kInf, "s", true);
@@ -487,6 +491,7 @@ double expected_flow_depth(const CaseDefinition& c) {
 std::optional<YieldStiffness> yield_stiffness(const CaseDefinition& c) {
     const SolverConfig& cfg = c.solver;
     if (cfg.numerics.viscous_limit != ViscousLimit::RateDependent) return std::nullopt;
+    if (cfg.numerics.viscous_integration == ViscousIntegration::Implicit) return std::nullopt;  // solved, any stiffness
     YieldStiffness y;
     y.depth_m = expected_flow_depth(c);
     const double p_bed = cfg.rho0 * gravity_norm(cfg) * y.depth_m;
@@ -514,7 +519,7 @@ std::string yield_stiffness_warning(const YieldStiffness& y) {
          "yield threshold creeps faster than the law allows (2.5-13x the law's creep at 38-77x on a 10 deg slope, "
          "docs/verification.md), so at_rest and the extent of such a deposit are approximate; viscous_limit = "
          "\"apparent\" integrates it stably at up to "
-      << y.ratio << "x the steps, a smaller material.m makes it less stiff";
+      << y.ratio << "x the steps, viscous_integration = \"implicit\" solves it at each step, a smaller material.m makes it less stiff";
     return w.str();
 }
 

@@ -133,6 +133,11 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
     named("numerics.viscous_stabilisation", n.viscous_stabilisation ? "true" : "false");
     if (n.boundary != BoundaryModel::Dbc)  // (absent with DBC: older checkpoints keep their fingerprint)
         named("numerics.boundary", boundary_models().name_of(n.boundary));
+    if (n.viscous_integration != ViscousIntegration::Explicit) {  // (absent when explicit: older checkpoints keep theirs)
+        named("numerics.viscous_integration", viscous_integrations().name_of(n.viscous_integration));
+        add("numerics.viscous_tolerance", n.viscous_tolerance);
+        add("numerics.viscous_max_iterations", n.viscous_max_iterations);
+    }
     add("numerics.dt_max", n.dt_max);
     add("material.mu_max", n.mu_max);
     if (s.basal.enabled()) {  // (absent without it: older checkpoints keep their fingerprint)

@@ -376,7 +376,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                          << std::setprecision(2) << solver.mach() << " (max " << watch.max_mach() << "), |rho/rho0 - 1| "
                          << std::setprecision(1) << 100 * solver.density_deviation() << "% (max "
                          << 100 * watch.max_density_deviation() << "%)"
-                         << (watch.rest_since() >= 0 ? ", coming to rest" : "") << "\n";
+                         << (watch.rest_since() >= 0 ? ", coming to rest" : "");
+                    if (c.solver.numerics.viscous_integration == ViscousIntegration::Implicit)
+                        line << ", viscous solve " << solver.viscous_solves().last_iterations << " iterations";
+                    line << "\n";
                     std::cerr << line.str();
                 }
                 if (!opt.progress_file.empty())
@@ -442,6 +445,20 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() && !sources.pending(c.output.end_time) ? "at_rest" : "end_time");
     sum.max_mach = watch.max_mach();
     sum.max_density_deviation = watch.max_density_deviation();
+    if (c.solver.numerics.viscous_integration == ViscousIntegration::Implicit) {
+        const ViscousSolveStats& v = solver.viscous_solves();
+        sum.viscous_solves = ViscousSolveSummary{
+            v.solves, v.unconverged, v.solves ? double(v.iterations) / double(v.solves) : 0.0};
+        if (v.unconverged > 0) {
+            std::ostringstream w;
+            w << v.unconverged << " of " << v.solves << " implicit viscous solves stopped at numerics.viscous_max_iterations = "
+              << c.solver.numerics.viscous_max_iterations << " before their residual reached numerics.viscous_tolerance = "
+              << c.solver.numerics.viscous_tolerance << " (the last at " << v.last_residual
+              << " of the velocities): the shear stress of those steps is approximate; raise viscous_max_iterations";
+            sum.warnings.push_back(w.str());
+            if (opt.progress) std::cerr << "warning: " << w.str() << "\n";
+        }
+    }
     for (const auto& w : watch.warnings()) {
         sum.warnings.push_back(w);
         if (opt.progress) std::cerr << "warning: " << w << "\n";

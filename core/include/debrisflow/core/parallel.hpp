@@ -1,6 +1,6 @@
 #pragma once
 // The one place OpenMP appears in debrisflow (cf. SPHinXsys' particle_for).
-// Every loop body writes only its own outputs, and reductions are order-independent (max, min), so
+// Every loop body writes only its own outputs, and reductions are order-independent (max, min) or summed in a fixed order (parallel_sum), so
 // the results do not depend on the schedule or the thread count: parallel_for and parallel_max
 // use a static schedule, parallel_blocks a dynamic one over independent blocks.
 #include <cstddef>
@@ -47,6 +47,24 @@ double parallel_max(std::size_t n, double init, const F& f) {
         if (v > result) result = v;
     }
     return result;
+}
+
+/// Sum of f(i) over [0, n) by fixed blocks of 4096, each summed in order and the blocks' sums
+/// added in order: the same bits whatever the schedule and the thread count. `partials` is the
+/// caller's scratch (it allocates only when it grows).
+template <class F>
+double parallel_sum(std::size_t n, std::vector<double>& partials, const F& f) {
+    constexpr std::size_t kBlock = 4096;
+    partials.resize((n + kBlock - 1) / kBlock);
+    parallel_for(partials.size(), [&](std::size_t b) {
+        const std::size_t end = (b + 1) * kBlock < n ? (b + 1) * kBlock : n;
+        double s = 0.0;
+        for (std::size_t i = b * kBlock; i < end; ++i) s += f(i);
+        partials[b] = s;
+    });
+    double s = 0.0;
+    for (double v : partials) s += v;
+    return s;
 }
 
 /// Minimum of f(i) over [0, n) (returns init when n = 0): the maximum of -f, negated (exact).

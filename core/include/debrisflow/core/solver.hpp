@@ -32,6 +32,13 @@ enum class ViscousLimit { RateDependent, Apparent };
 /// "rate_dependent" (default), "apparent": which viscosity the viscous time-step limit uses.
 const ChoiceRegistry<ViscousLimit>& viscous_limits();
 
+/// How the shear stress tau = 2 mu_eff D' is integrated (docs/model.md §9.6): "explicit"
+/// (default; in the momentum pass with the pressure) or "implicit" (backward Euler in the
+/// velocities with mu_eff frozen at the stage's evaluation: per stage a symmetric positive
+/// definite system, solved by preconditioned conjugate gradients; Weiler et al. 2018).
+enum class ViscousIntegration { Explicit, Implicit };
+const ChoiceRegistry<ViscousIntegration>& viscous_integrations();
+
 /// The time integration (docs/model.md §9, §9.5): "symplectic" (default; two force evaluations a
 /// step) or "leapfrog" (staggered, one force evaluation a step).
 enum class Integrator { Symplectic, Leapfrog };
@@ -55,6 +62,9 @@ struct NumericalOptions {
     /// mu in dt_v: the rate-dependent part of mu_eff (default) or the whole apparent viscosity.
     ViscousLimit viscous_limit = ViscousLimit::RateDependent;
     Integrator integrator = Integrator::Symplectic;
+    ViscousIntegration viscous_integration = ViscousIntegration::Explicit;
+    double viscous_tolerance = 1.0e-4;  // implicit: ||r||_M <= tol ||b||_M ends the iterations
+    int viscous_max_iterations = 200;   // implicit: at most this many per solve
     BoundaryModel boundary = BoundaryModel::Dbc;
     bool viscous_stabilisation = true;   // pairwise odd-even correction of the tensor viscous term
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
@@ -119,6 +129,14 @@ struct BoundarySelection {
     double wall_grid_drift = 0;
 };
 
+/// The implicit viscous solves so far (numerics.viscous_integration = "implicit").
+struct ViscousSolveStats {
+    std::uint64_t solves = 0, iterations = 0;
+    std::uint64_t unconverged = 0;  // solves that stopped at viscous_max_iterations
+    int last_iterations = 0;
+    double last_residual = 0.0;  // ||r||_M / ||b||_M at the end of the last solve
+};
+
 struct Diagnostics {
     double fluid_mass = 0.0;
     double kinetic_energy = 0.0;
@@ -155,6 +173,7 @@ public:
     /// Weakly compressible SPH assumes Mach <= 0.1 (density errors go as Mach^2).
     double mach() const { return mach_; }
     double density_deviation() const { return density_deviation_; }
+    const ViscousSolveStats& viscous_solves() const { return viscous_stats_; }
     std::size_t fluid_count() const { return n_fluid_; }
     std::size_t active_count() const { return active_.size(); }
     /// Pair interactions evaluated since construction (both passes), for the benchmark.
@@ -246,6 +265,22 @@ private:
     };
     template <class Range> void for_each_pair_range(std::size_t i, PairCaches& cache, const Range& range) const;
     template <class Grad> void pass_momentum(const Grad& grad);
+    // The implicit viscous solve (viscous_implicit.cpp, docs/model.md §9.6).
+    bool implicit_viscosity() const { return cfg_.numerics.viscous_integration == ViscousIntegration::Implicit; }
+    /// The fluid's velocities v of the stage (kicked without the shear stress) replaced by the
+    /// solution of v' - span a_tau(v') = v, a_tau the shear stress's acceleration with mu_eff of the
+    /// stage's evaluation; an inlet's held particles keep theirs.
+    void solve_viscous(Real span);
+    /// The shear stress's acceleration of the boundary copies at the fluid's velocities, added to
+    /// their ax_ (the bodies' forces).
+    void add_viscous_reaction();
+    /// out = a_tau(in): the velocity gradient of `in` (boundary rows 0), tau = 2 mu_eff D', its
+    /// divergence, plus the odd-even term's u_ij part; every active row of out is written.
+    void apply_viscous(const Real* const in[3], Real* const out[3]);
+    template <class Grad> void viscous_gradient(const Grad& grad, const Real* const in[3]);
+    template <class Grad> void viscous_divergence(const Grad& grad, const Real* const in[3], Real* const out[3]);
+    template <class Grad> void viscous_diagonal(const Grad& grad, Real span);
+    template <class F> void with_gradient(const F& f) const;
     void pass_basal_friction();
     double next_dt() const;
     /// The smallest of the time-step limits (33)/(33a) that active particle i sets [s] and its
@@ -292,6 +327,22 @@ private:
     RealArray l_[9];  // velocity gradient L_ab = du_a/dx_b, row-major (halved after the rheology)
     RealArray mu_, gd_, mu_dt_, vol_, fluid_;
     RealArray slip_;  // 1 for copies of basal-friction bodies (free-slip pairs), else 0
+    // the implicit viscous solve's work arrays (sized only when it is on): the operator's input and
+    // output, the conjugate gradients' residual, preconditioned residual and direction (3 rows
+    // each), the operator's velocity gradient and stress, the Jacobi preconditioner's diagonal
+    struct ViscousWork {
+        RealArray in[3], out[3], r[3], z[3], d[3];
+        RealArray L[9], tau[6], diag;
+        template <class Self, class F> static void for_each(Self& w, const F& f) {
+            for (auto* rows : {w.in, w.out, w.r, w.z, w.d})
+                for (int a = 0; a < 3; ++a) f(rows[a]);
+            for (auto& a : w.L) f(a);
+            for (auto& a : w.tau) f(a);
+            f(w.diag);
+        }
+    } vw_;
+    std::vector<double> sum_scratch_;
+    ViscousSolveStats viscous_stats_;
     std::vector<std::uint8_t> slip_body_;  // per body id: under basal friction
     // per fluid particle, the last basal-friction evaluation: its force [N] and the body it acts
     // against (the nearest bed particle's), for the bodies' forces

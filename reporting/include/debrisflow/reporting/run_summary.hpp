@@ -123,6 +123,12 @@ struct InflowSummary {
     std::size_t slabs = 0, particles = 0;
 };
 
+/// numerics.viscous_integration = "implicit": the solves of the run (since it last started).
+struct ViscousSolveSummary {
+    std::uint64_t solves = 0, unconverged = 0;  // unconverged: stopped at viscous_max_iterations
+    double iterations_per_solve = 0;
+};
+
 struct RunSummary {
     // the run
     std::string case_name, case_file;
@@ -150,6 +156,7 @@ struct RunSummary {
     bool at_rest = false;             // the debris was at rest at the end (RestRule)
     std::optional<double> rest_since_s;  // when it came to rest
     double max_mach = 0, max_density_deviation = 0;  // over the run
+    std::optional<ViscousSolveSummary> viscous_solves;  // the implicit viscous solve's, when on
     // the monitors (absent in an interrupted run)
     std::optional<double> monitor_interval_s;
     std::vector<SectionSummary> sections;

@@ -1,0 +1,327 @@
+// The shear stress integrated implicitly (numerics.viscous_integration = "implicit";
+// docs/model.md §9.6). At each stage of the step (the predictor's half step, the corrector's
+// full step; the leapfrog's one kick) the fluid's velocities b, kicked by every force but the
+// shear stress, are replaced by the solution v of
+//
+//     v - s a_tau(v) = b,    a_tau(v)_i = (1/rho_i) sum_j V_j (tau_i + tau_j) . grad_i W_ij,
+//     tau_i = 2 mu_i D'_i(v),  L_i(v) = sum_j V_j (v_j - v_i) (x) grad_i W_ij        (§3, (25))
+//
+// (s the stage's span, mu_i the apparent viscosity mu_eff of the stage's evaluation, frozen;
+// boundary copies at rest, v = 0: a Dirichlet condition; an inlet's held particles keep theirs):
+// backward Euler for the shear stress, the scheme of Takahashi et al. (2015) and Weiler et al.
+// (2018) with the two-step form (25) of the explicit code. With the pair sums of the explicit
+// passes, a_tau = -G^T diag(V 2 mu) P G in the inner products weighted by the masses (velocities)
+// and the volumes (tensors), G the gradient above and P the symmetric deviatoric projection, so
+// the matrix M (I - s a_tau) is symmetric positive definite: preconditioned conjugate gradients in
+// the mass-weighted inner product, Jacobi-preconditioned by an estimate of the diagonal
+// (viscous_diagonal()). The yield term's stiffness (mu_eff = tau_y m at rest, far above what the
+// explicit step allows, docs/model.md §6.7) then damps the velocity differences of a plug instead
+// of amplifying them.
+#include <algorithm>
+#include <cmath>
+
+#include "debrisflow/core/kernel_gradient_simd.hpp"
+#include "debrisflow/core/strain_rate.hpp"
+#include "solver_pair_loops.hpp"
+
+namespace debrisflow {
+
+using pair_loops::BlockPairs;
+using pair_loops::screen_block;
+using simd::RealV;
+namespace stdx = simd::stdx;
+
+template <class F>
+void Solver::with_gradient(const F& f) const {
+    if (kernel_.type == KernelType::WendlandC2) f(simd::WendlandC2Gradient(kernel_.h));
+    else f(simd::CubicSplineGradient(kernel_.h));
+}
+
+// vw_.L = L(in) for every active particle (the boundary copies' rows from their fluid partners,
+// in = 0 at the copies), as pass 1 sums it; not across a free-slip bed.
+template <class Grad>
+void Solver::viscous_gradient(const Grad& grad, const Real* const in[3]) {
+    const double h = kernel_.h;
+    struct PairContext {
+        Fields fd;
+        const Real* in[3];
+        Real* L[9];
+        Grad grad;
+        Real s2;
+        const Real* slip;
+    } shared{fields(), {in[0], in[1], in[2]}, {}, grad, static_cast<Real>(4.0 * h * h),
+             cfg_.basal.enabled() ? slip_.data() : nullptr};
+    for (int a = 0; a < 9; ++a) shared.L[a] = vw_.L[a].data();
+    parallel_for(ps_.size(), [&](std::size_t i) {
+        for (int a = 0; a < 9; ++a) shared.L[a][i] = 0;
+    });
+    for_each_group_parallel([&](std::size_t i, PairCaches& cache) DEBRISFLOW_INLINE {
+        const PairContext c = shared;
+        const Fields& fd = c.fd;
+        const Real ui[3] = {c.in[0][i], c.in[1][i], c.in[2][i]}, voli = fd.volume[i];
+        RealV li[9];
+        for (auto& v : li) v = 0;
+        for_each_pair_range(i, cache, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
+            simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
+                const BlockPairs p = screen_block(b, qx, qy, qz, c.s2, fd.x, fd.y, fd.z, fd.fluid);
+                if (stdx::none_of(p.m)) return;
+                const RealV f = simd::select(p.m, c.grad(simd::sqrt(p.r2)));
+                const RealV volj = b.load(fd.volume);
+                const RealV du[3] = {ui[0] - b.load(c.in[0]), ui[1] - b.load(c.in[1]), ui[2] - b.load(c.in[2])};
+                RealV gw[3] = {-f * p.dx, -f * p.dy, -f * p.dz};
+                if (c.slip) {
+                    const RealV keep = RealV(1) - b.load(c.slip);
+                    for (auto& g : gw) g *= keep;
+                }
+                for (int r = 0; r < 3; ++r)
+                    for (int q = 0; q < 3; ++q) {
+                        const RealV t = du[r] * gw[q];
+                        li[3 * r + q] += volj * t;
+                        b.add_to(c.L[3 * r + q], voli * t);
+                    }
+            });
+        });
+        for (int a = 0; a < 9; ++a) c.L[a][i] += stdx::reduce(li[a]);
+    });
+}
+
+// out = a_tau from vw_.tau for every active particle (the boundary copies' rows: the fluid's
+// shear force on them per unit mass, as pass 2 gives it), plus the u_ij part of the odd-even
+// term (27) of `in` with the whole mu_eff (its L part stays in the momentum pass, from the
+// stage's evaluation).
+template <class Grad>
+void Solver::viscous_divergence(const Grad& grad, const Real* const in[3], Real* const out[3]) {
+    const double h = kernel_.h;
+    struct PairContext {
+        Fields fd;
+        const Real* tau[6];
+        const Real* in[3];
+        const Real* mu;
+        Real* out[3];
+        Grad grad;
+        Real s2, eta2;
+        bool stabilise;
+        const Real* slip;
+    } shared{fields(), {}, {in[0], in[1], in[2]}, mu_.data(), {out[0], out[1], out[2]}, grad,
+             static_cast<Real>(4.0 * h * h), static_cast<Real>(0.01 * h * h), cfg_.numerics.viscous_stabilisation,
+             cfg_.basal.enabled() ? slip_.data() : nullptr};
+    for (int a = 0; a < 6; ++a) shared.tau[a] = vw_.tau[a].data();
+    parallel_for(ps_.size(), [&](std::size_t i) { out[0][i] = out[1][i] = out[2][i] = 0; });
+    for_each_group_parallel([&](std::size_t i, PairCaches& cache) DEBRISFLOW_INLINE {
+        const PairContext c = shared;
+        const Fields& fd = c.fd;
+        const Real voli = fd.volume[i], mui = c.mu[i];
+        const Real ui[3] = {c.in[0][i], c.in[1][i], c.in[2][i]};
+        Real ti[6];
+        for (int a = 0; a < 6; ++a) ti[a] = c.tau[a][i];
+        RealV fx = 0, fy = 0, fz = 0;
+        for_each_pair_range(i, cache, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
+            simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
+                const BlockPairs p = screen_block(b, qx, qy, qz, c.s2, fd.x, fd.y, fd.z, fd.fluid);
+                if (stdx::none_of(p.m)) return;
+                RealV f = simd::select(p.m, c.grad(simd::sqrt(p.r2)));
+                if (c.slip) f *= RealV(1) - b.load(c.slip);
+                // (tau_i + tau_j) . (x_i - x_j), stored as xx, yy, zz, xy, xz, yz
+                const RealV sxx = ti[0] + b.load(c.tau[0]), syy = ti[1] + b.load(c.tau[1]),
+                            szz = ti[2] + b.load(c.tau[2]), sxy = ti[3] + b.load(c.tau[3]),
+                            sxz = ti[4] + b.load(c.tau[4]), syz = ti[5] + b.load(c.tau[5]);
+                RealV px = sxx * p.dx + sxy * p.dy + sxz * p.dz;
+                RealV py = sxy * p.dx + syy * p.dy + syz * p.dz;
+                RealV pz = sxz * p.dx + syz * p.dy + szz * p.dz;
+                if (c.stabilise) {  // (mu_i + mu_j) r^2 / (r^2 + eta^2) u_ij, viscous_stabilisation.hpp
+                    const RealV k = (mui + b.load(c.mu)) * p.r2 / (p.r2 + c.eta2);
+                    px += k * (ui[0] - b.load(c.in[0]));
+                    py += k * (ui[1] - b.load(c.in[1]));
+                    pz += k * (ui[2] - b.load(c.in[2]));
+                }
+                const RealV cj = f * b.load(fd.volume), ci = f * voli;
+                fx += cj * px;
+                fy += cj * py;
+                fz += cj * pz;
+                b.add_to(c.out[0], -(ci * px));
+                b.add_to(c.out[1], -(ci * py));
+                b.add_to(c.out[2], -(ci * pz));
+            });
+        });
+        c.out[0][i] += stdx::reduce(fx);
+        c.out[1][i] += stdx::reduce(fy);
+        c.out[2][i] += stdx::reduce(fz);
+    });
+    const Real* rho = ps_.rho.data();
+    parallel_for(ps_.size(), [&](std::size_t i) {
+        const Real s = Real(1) / rho[i];
+        for (int a = 0; a < 3; ++a) out[a][i] *= s;
+    });
+}
+
+// The Jacobi preconditioner: 1 + s k_i, k_i an estimate of the diagonal of -a_tau. A unit
+// velocity e at particle i alone gives its partners j the gradient V_i e (x) grad_j W_ji and i
+// almost none (sum_j V_j grad W vanishes on a lattice), so
+//   k_i = (2 V_i / rho_i) sum_j V_j mu_j e.P(e (x) g_ij) g_ij  ~  (10/9) (V_i / rho_i) sum_j V_j mu_j |g_ij|^2
+// (P the symmetric deviatoric projection, e.P(e (x) g) g = |g|^2/2 + (e.g)^2/6, averaged over e),
+// and the odd-even term's u_ij part its own diagonal, (1/rho_i) sum_j V_j (-F) (mu_i + mu_j) r^2/(r^2 + eta^2).
+template <class Grad>
+void Solver::viscous_diagonal(const Grad& grad, Real span) {
+    const double h = kernel_.h;
+    struct PairContext {
+        Fields fd;
+        const Real* mu;
+        Real *diag, *laplacian;
+        Grad grad;
+        Real s2, eta2, stabilise;
+        const Real* slip;
+    } shared{fields(), mu_.data(), vw_.diag.data(), vw_.out[0].data(), grad, static_cast<Real>(4.0 * h * h),
+             static_cast<Real>(0.01 * h * h), cfg_.numerics.viscous_stabilisation ? Real(1) : Real(0),
+             cfg_.basal.enabled() ? slip_.data() : nullptr};
+    parallel_for(ps_.size(), [&](std::size_t i) { shared.diag[i] = shared.laplacian[i] = 0; });
+    for_each_group_parallel([&](std::size_t i, PairCaches& cache) DEBRISFLOW_INLINE {
+        const PairContext c = shared;
+        const Fields& fd = c.fd;
+        const Real voli = fd.volume[i], mui = c.mu[i];
+        RealV di = 0, li = 0;
+        for_each_pair_range(i, cache, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
+            simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
+                const BlockPairs p = screen_block(b, qx, qy, qz, c.s2, fd.x, fd.y, fd.z, fd.fluid);
+                if (stdx::none_of(p.m)) return;
+                const RealV f = simd::select(p.m, c.grad(simd::sqrt(p.r2)));
+                RealV g2 = f * f * p.r2;
+                RealV k = -f * c.stabilise * p.r2 / (p.r2 + c.eta2);
+                if (c.slip) {
+                    const RealV keep = RealV(1) - b.load(c.slip);
+                    g2 *= keep;
+                    k *= keep;
+                }
+                const RealV volj = b.load(fd.volume), muj = b.load(c.mu);
+                di += volj * muj * g2;
+                b.add_to(c.diag, voli * mui * g2);
+                li += volj * (mui + muj) * k;
+                b.add_to(c.laplacian, voli * (mui + muj) * k);
+            });
+        });
+        c.diag[i] += stdx::reduce(di);
+        c.laplacian[i] += stdx::reduce(li);
+    });
+    const Real* rho = ps_.rho.data();
+    const Real* vol = vol_.data();
+    parallel_for(n_fluid_, [&](std::size_t i) {
+        shared.diag[i] = Real(1) + span / rho[i] * (Real(10.0 / 9.0) * vol[i] * shared.diag[i] + shared.laplacian[i]);
+    });
+}
+
+void Solver::apply_viscous(const Real* const in[3], Real* const out[3]) {
+    with_gradient([&](const auto& g) { viscous_gradient(g, in); });
+    parallel_for(active_.size(), [&](std::size_t k) {
+        const std::size_t i = active_[k];
+        double Li[9];
+        for (int a = 0; a < 9; ++a) Li[a] = vw_.L[a][i];
+        const SymTensor d = deviatoric_strain_rate(Li);
+        const Real two_mu = Real(2) * mu_[i];
+        vw_.tau[0][i] = two_mu * d.xx; vw_.tau[1][i] = two_mu * d.yy; vw_.tau[2][i] = two_mu * d.zz;
+        vw_.tau[3][i] = two_mu * d.xy; vw_.tau[4][i] = two_mu * d.xz; vw_.tau[5][i] = two_mu * d.yz;
+    });
+    with_gradient([&](const auto& g) { viscous_divergence(g, in, out); });
+}
+
+void Solver::solve_viscous(Real span) {
+    const std::size_t nf = n_fluid_, n = ps_.size();
+    ViscousWork& w = vw_;
+    Real* v[3] = {ps_.vx.data(), ps_.vy.data(), ps_.vz.data()};
+    const Real* mass = ps_.mass.data();
+    auto free = [&](std::size_t i) { return !(i < held_.size() && held_[i]); };
+    auto dot = [&](RealArray* a, RealArray* b) {
+        return parallel_sum(nf, sum_scratch_, [&](std::size_t i) {
+            return double(mass[i]) * (double(a[0][i]) * b[0][i] + double(a[1][i]) * b[1][i] + double(a[2][i]) * b[2][i]);
+        });
+    };
+    const Real* in[3] = {w.in[0].data(), w.in[1].data(), w.in[2].data()};
+    Real* out[3] = {w.out[0].data(), w.out[1].data(), w.out[2].data()};
+    // the operator's input: the fluid rows set by the caller, the copies' rows 0 (at rest)
+    parallel_for(n - nf, [&](std::size_t k) { w.in[0][nf + k] = w.in[1][nf + k] = w.in[2][nf + k] = 0; });
+
+    with_gradient([&](const auto& g) { viscous_diagonal(g, span); });
+    // x0 = b: r0 = b - (b - s a_tau(b)) = s a_tau(b)
+    parallel_for(nf, [&](std::size_t i) {
+        for (int a = 0; a < 3; ++a) w.in[a][i] = v[a][i];
+    });
+    apply_viscous(in, out);
+    const double b_norm = std::sqrt(parallel_sum(nf, sum_scratch_, [&](std::size_t i) {
+        return double(mass[i]) * (double(v[0][i]) * v[0][i] + double(v[1][i]) * v[1][i] + double(v[2][i]) * v[2][i]);
+    }));
+    parallel_for(nf, [&](std::size_t i) {
+        const Real keep = free(i) ? Real(1) : Real(0);
+        for (int a = 0; a < 3; ++a) {
+            w.r[a][i] = keep * span * w.out[a][i];
+            w.z[a][i] = w.r[a][i] / w.diag[i];
+            w.d[a][i] = w.z[a][i];
+        }
+    });
+    double rz = dot(w.r, w.z), rr = dot(w.r, w.r);
+    const double target = cfg_.numerics.viscous_tolerance * b_norm;
+    int it = 0;
+    for (; it < cfg_.numerics.viscous_max_iterations && std::sqrt(rr) > target; ++it) {
+        // q = A d = d - s a_tau(d), into out
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) w.in[a][i] = w.d[a][i];
+        });
+        apply_viscous(in, out);
+        parallel_for(nf, [&](std::size_t i) {
+            const Real keep = free(i) ? Real(1) : Real(0);
+            for (int a = 0; a < 3; ++a) w.out[a][i] = keep * (w.d[a][i] - span * w.out[a][i]);
+        });
+        const double dq = dot(w.d, w.out);
+        if (!(dq > 0.0)) break;  // d = 0 (converged exactly) or lost positivity in single precision
+        const Real alpha = static_cast<Real>(rz / dq);
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) {
+                v[a][i] += alpha * w.d[a][i];
+                w.r[a][i] -= alpha * w.out[a][i];
+                w.z[a][i] = w.r[a][i] / w.diag[i];
+            }
+        });
+        const double rz_next = dot(w.r, w.z);
+        rr = dot(w.r, w.r);
+        const Real beta = static_cast<Real>(rz_next / rz);
+        rz = rz_next;
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) w.d[a][i] = w.z[a][i] + beta * w.d[a][i];
+        });
+    }
+    // The pair forces of the solve are equal and opposite, so the exact solution keeps the fluid's
+    // momentum sum m v = sum m b (plus the walls' shear); what the stopped iteration leaves,
+    // sum m r, is handed back to the free particles evenly: the momentum balance then holds
+    // exactly in a periodic box, not only to the tolerance.
+    const double free_mass = parallel_sum(nf, sum_scratch_, [&](std::size_t i) { return free(i) ? double(mass[i]) : 0.0; });
+    for (int a = 0; a < 3 && free_mass > 0.0; ++a) {
+        const Real shift = static_cast<Real>(
+            parallel_sum(nf, sum_scratch_, [&](std::size_t i) { return double(mass[i]) * w.r[a][i]; }) / free_mass);
+        parallel_for(nf, [&](std::size_t i) {
+            if (free(i)) v[a][i] += shift;
+        });
+    }
+    ++viscous_stats_.solves;
+    viscous_stats_.iterations += static_cast<std::uint64_t>(it);
+    viscous_stats_.last_iterations = it;
+    viscous_stats_.last_residual = b_norm > 0.0 ? std::sqrt(rr) / b_norm : 0.0;
+    if (std::sqrt(rr) > target) ++viscous_stats_.unconverged;
+}
+
+void Solver::add_viscous_reaction() {
+    const std::size_t nf = n_fluid_, n = ps_.size();
+    ViscousWork& w = vw_;
+    parallel_for(n, [&](std::size_t i) {
+        const bool fluid = i < nf;
+        w.in[0][i] = fluid ? ps_.vx[i] : Real(0);
+        w.in[1][i] = fluid ? ps_.vy[i] : Real(0);
+        w.in[2][i] = fluid ? ps_.vz[i] : Real(0);
+    });
+    const Real* in[3] = {w.in[0].data(), w.in[1].data(), w.in[2].data()};
+    Real* out[3] = {w.out[0].data(), w.out[1].data(), w.out[2].data()};
+    apply_viscous(in, out);
+    parallel_for(n - nf, [&](std::size_t k) {
+        ax_[nf + k] += w.out[0][nf + k];
+        ay_[nf + k] += w.out[1][nf + k];
+        az_[nf + k] += w.out[2][nf + k];
+    });
+}
+
+}  // namespace debrisflow
