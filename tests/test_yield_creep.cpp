@@ -85,3 +85,36 @@ TEST(YieldCreep, InsideItsExplicitLimitALayerBelowTheThresholdCreepsAtTheLawsRat
 TEST(YieldCreep, SolvedImplicitlyAtTheAcousticStepALayerBelowTheThresholdCreepsAtTheLawsRate) {
     expect_creep_at_the_laws_rate({"numerics.viscous_integration=\"implicit\""});
 }
+
+// Above the threshold (30 deg) the same layer, its bulk law meeting the dynamic boundary's bed,
+// slides as a plug on a yielded base at a = g (sin(theta) - cos(theta) sin(phi)) = 1.999 m/s2
+// (docs/analytic.md 7.2): the implicit solve, mu_eff frozen at each stage, resists no more than the
+// explicit step does. Least squares over 0.25-1 s; 5% as BedRheology's.
+TEST(YieldCreep, AboveTheThresholdTheLayerSlidesAtTheCoulombRateExplicitOrImplicit) {
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    const double theta = 30.0 * kDeg, phi = 20.0 * kDeg;
+    const double a_ref = 9.81 * (std::sin(theta) - std::cos(theta) * std::sin(phi));
+    std::string text = test::read_file(test::sample("verification/bed_rheology_slope.toml"));
+    const std::string bed = "[basal_friction]\nlaw = \"rheology\"\nbodies = [\"bed\"]\n";
+    const auto at = text.find(bed);
+    ASSERT_NE(at, std::string::npos);
+    text.erase(at, bed.size());
+    for (const char* scheme : {"explicit", "implicit"}) {
+        SCOPED_TRACE(scheme);
+        std::vector<std::string> o{test::gravity_tilted(30.0), std::string("numerics.viscous_integration=\"") + scheme + "\""};
+        const CaseDefinition c = parse_case(text, test::sample("verification/bed_rheology_slope.toml"), o);
+        const auto solver = test::make_solver(c);
+        double n = 0, st = 0, su = 0, stt = 0, stu = 0, next = 0.25;
+        while (solver->time() < 1.0 - 1e-9) {
+            solver->step();
+            if (solver->time() < next) continue;
+            next += 0.05;
+            const double t = solver->time(), v = test::mean_fluid_velocity_x(solver->particles());
+            n += 1; st += t; su += v; stt += t * t; stu += t * v;
+        }
+        const double a = (n * stu - st * su) / (n * stt - st * st);
+        std::printf("%s: 3 layers at 30 deg on the dynamic boundary: %.3f m/s2 against %.3f (%+.1f%%)\n", scheme, a, a_ref,
+                    100 * (a / a_ref - 1));
+        EXPECT_NEAR(a, a_ref, 0.05 * a_ref);
+    }
+}

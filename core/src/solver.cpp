@@ -503,6 +503,18 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     interactions_ += pairs.load();
 }
 
+// d tau / d gd of the law at gd and p, tau = mu_eff gd (capped as mu_eff is): how the shear
+// stress answers a small change of the strain rate. At rest (and in the regularisation's viscous
+// range, m gd < 1) it is about mu_eff; where the yield is reached it falls to the rate-dependent
+// part (the yield stress no longer grows with the rate). A central difference over 0.1% of gd
+// (at gd below 1e-6 1/s, tau(1e-6) / 1e-6).
+double tangent_viscosity(const ViscosityEvaluator& viscosity, double gd, double p) {
+    constexpr double kFloor = 1e-6;
+    if (gd < kFloor) return viscosity(kFloor, p).mu_eff;
+    const double lo = 0.999 * gd, hi = 1.001 * gd;
+    return (viscosity(hi, p).mu_eff * hi - viscosity(lo, p).mu_eff * lo) / (hi - lo);
+}
+
 // The rheology of every active particle: from L (the pass-1 sum) and its pressure, mu_eff and
 // the stress sigma = tau - p I that the momentum pass uses; L is halved for pass 2.
 void Solver::update_stress() {
@@ -522,6 +534,7 @@ void Solver::update_stress() {
         const double mu = v.mu_eff;
         const Real two_mu = implicit ? Real(0) : static_cast<Real>(2.0 * mu);
         mu_[i] = static_cast<Real>(mu);
+        if (implicit) vw_.mu_tangent[i] = static_cast<Real>(tangent_viscosity(viscosity, gd, ps_.p[i]));
         mu_dt_[i] = static_cast<Real>(rate_limited ? std::min(mu, v.rate_dependent) : mu);
         gd_[i] = static_cast<Real>(gd);
         // the stress sigma = tau - p I that the momentum pass uses
@@ -555,8 +568,8 @@ void Solver::pass_momentum(const Grad& grad) {
     } shared{fields(),
              // The odd-even correction uses the rate-dependent viscosity only: the yield part of
              // mu_eff stands for a bounded stress and must not become a viscous Laplacian. Solved
-             // implicitly, it takes the whole mu_eff (viscous_implicit.cpp).
-             implicit_viscosity() ? mu_.data() : mu_dt_.data(), sxx_.data(), syy_.data(), szz_.data(), sxy_.data(), sxz_.data(),
+             // implicitly, it takes the law's tangent viscosity (update_stress()).
+             implicit_viscosity() ? vw_.mu_tangent.data() : mu_dt_.data(), sxx_.data(), syy_.data(), szz_.data(), sxy_.data(), sxz_.data(),
              syz_.data(), {}, ax_.data(), ay_.data(), az_.data(), grad,
              static_cast<Real>(4.0 * h * h),  // support^2
              static_cast<Real>(0.01 * h * h),

@@ -102,7 +102,7 @@ void Solver::viscous_divergence(const Grad& grad, const Real* const in[3], Real*
         Real s2, eta2;
         bool stabilise;
         const Real* slip;
-    } shared{fields(), {}, {in[0], in[1], in[2]}, mu_.data(), {out[0], out[1], out[2]}, grad,
+    } shared{fields(), {}, {in[0], in[1], in[2]}, vw_.mu_tangent.data(), {out[0], out[1], out[2]}, grad,
              static_cast<Real>(4.0 * h * h), static_cast<Real>(0.01 * h * h), cfg_.numerics.viscous_stabilisation,
              cfg_.basal.enabled() ? slip_.data() : nullptr};
     for (int a = 0; a < 6; ++a) shared.tau[a] = vw_.tau[a].data();
@@ -165,19 +165,19 @@ void Solver::viscous_diagonal(const Grad& grad, Real span) {
     const double h = kernel_.h;
     struct PairContext {
         Fields fd;
-        const Real* mu;
+        const Real *mu, *mu_t;  // mu_eff (the shear stress), the tangent (the odd-even term)
         Real *diag, *laplacian;
         Grad grad;
         Real s2, eta2, stabilise;
         const Real* slip;
-    } shared{fields(), mu_.data(), vw_.diag.data(), vw_.out[0].data(), grad, static_cast<Real>(4.0 * h * h),
+    } shared{fields(), mu_.data(), vw_.mu_tangent.data(), vw_.diag.data(), vw_.out[0].data(), grad, static_cast<Real>(4.0 * h * h),
              static_cast<Real>(0.01 * h * h), cfg_.numerics.viscous_stabilisation ? Real(1) : Real(0),
              cfg_.basal.enabled() ? slip_.data() : nullptr};
     parallel_for(ps_.size(), [&](std::size_t i) { shared.diag[i] = shared.laplacian[i] = 0; });
     for_each_group_parallel([&](std::size_t i, PairCaches& cache) DEBRISFLOW_INLINE {
         const PairContext c = shared;
         const Fields& fd = c.fd;
-        const Real voli = fd.volume[i], mui = c.mu[i];
+        const Real voli = fd.volume[i], mui = c.mu[i], mu_ti = c.mu_t[i];
         RealV di = 0, li = 0;
         for_each_pair_range(i, cache, [&](std::uint32_t begin, std::uint32_t end, Real qx, Real qy, Real qz) DEBRISFLOW_INLINE {
             simd::for_each_block(begin, end, [&](const auto& b) DEBRISFLOW_INLINE {
@@ -194,8 +194,9 @@ void Solver::viscous_diagonal(const Grad& grad, Real span) {
                 const RealV volj = b.load(fd.volume), muj = b.load(c.mu);
                 di += volj * muj * g2;
                 b.add_to(c.diag, voli * mui * g2);
-                li += volj * (mui + muj) * k;
-                b.add_to(c.laplacian, voli * (mui + muj) * k);
+                const RealV mu_pair = mu_ti + b.load(c.mu_t);
+                li += volj * mu_pair * k;
+                b.add_to(c.laplacian, voli * mu_pair * k);
             });
         });
         c.diag[i] += stdx::reduce(di);

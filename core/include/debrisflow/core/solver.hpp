@@ -333,12 +333,14 @@ private:
     struct ViscousWork {
         RealArray in[3], out[3], r[3], z[3], d[3];
         RealArray L[9], tau[6], diag;
+        RealArray mu_tangent;  // the law's d tau / d gd at the stage's evaluation (the odd-even term's viscosity)
         template <class Self, class F> static void for_each(Self& w, const F& f) {
             for (auto* rows : {w.in, w.out, w.r, w.z, w.d})
                 for (int a = 0; a < 3; ++a) f(rows[a]);
             for (auto& a : w.L) f(a);
             for (auto& a : w.tau) f(a);
             f(w.diag);
+            f(w.mu_tangent);
         }
     } vw_;
     std::vector<double> sum_scratch_;
