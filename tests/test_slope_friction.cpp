@@ -315,8 +315,9 @@ INSTANTIATE_TEST_SUITE_P(SlopeFriction, StrictViscousLimit, ::testing::Values(3,
                          [](const ::testing::TestParamInfo<int>& p) { return "Layers" + std::to_string(p.param); });
 
 // The same at the default step with the shear stress solved implicitly
-// (`viscous_integration = "implicit"`, docs/model.md §9.6): the yield's stiffness no longer
-// limits the step nor feeds the creep.
+// (`viscous_integration = "implicit"`, docs/model.md §9.6). 2026-12-24, 2 threads: Layers3 passes
+// (3.10 mm/s at 4 and 5 s, 1.45x the law, 293 s); Layers6 fails at 1.7x, steady (7.28 / 7.25
+// mm/s, 869 s); Layers12 not run yet. docs/verification.md.
 class ImplicitViscosity : public ::testing::TestWithParam<int> {};
 
 TEST_P(ImplicitViscosity, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {

@@ -4,12 +4,13 @@
 // shear stress, are replaced by the solution v of
 //
 //     v - s a_tau(v) = b,    a_tau(v)_i = (1/rho_i) sum_j V_j (tau_i + tau_j) . grad_i W_ij,
-//     tau_i = 2 mu_i D'_i(v),  L_i(v) = sum_j V_j (v_j - v_i) (x) grad_i W_ij        (§3, (25))
+//     tau_i = 2 mu_i D'_i(v),  L_i(v) = sum_j V_j (v_j - v_i) (x) grad_i W_ij        (docs/model.md (12), (25))
 //
 // (s the stage's span, mu_i the apparent viscosity mu_eff of the stage's evaluation, frozen;
 // boundary copies at rest, v = 0: a Dirichlet condition; an inlet's held particles keep theirs):
 // backward Euler for the shear stress, the scheme of Takahashi et al. (2015) and Weiler et al.
-// (2018) with the two-step form (25) of the explicit code. With the pair sums of the explicit
+// (2018) with the two-step form (25) of the explicit code, and the u_ij part of the odd-even
+// term (27) with the law's tangent viscosity. With the pair sums of the explicit
 // passes, a_tau = -G^T diag(V 2 mu) P G in the inner products weighted by the masses (velocities)
 // and the volumes (tensors), G the gradient above and P the symmetric deviatoric projection, so
 // the matrix M (I - s a_tau) is symmetric positive definite: preconditioned conjugate gradients in
@@ -87,8 +88,8 @@ void Solver::viscous_gradient(const Grad& grad, const Real* const in[3]) {
 
 // out = a_tau from vw_.tau for every active particle (the boundary copies' rows: the fluid's
 // shear force on them per unit mass, as pass 2 gives it), plus the u_ij part of the odd-even
-// term (27) of `in` with the whole mu_eff (its L part stays in the momentum pass, from the
-// stage's evaluation).
+// term (27) of `in` with the law's tangent viscosity d tau / d gd (its L part stays in the
+// momentum pass, from the stage's evaluation; docs/model.md §9.6).
 template <class Grad>
 void Solver::viscous_divergence(const Grad& grad, const Real* const in[3], Real* const out[3]) {
     const double h = kernel_.h;
@@ -159,7 +160,7 @@ void Solver::viscous_divergence(const Grad& grad, const Real* const in[3], Real*
 // almost none (sum_j V_j grad W vanishes on a lattice), so
 //   k_i = (2 V_i / rho_i) sum_j V_j mu_j e.P(e (x) g_ij) g_ij  ~  (10/9) (V_i / rho_i) sum_j V_j mu_j |g_ij|^2
 // (P the symmetric deviatoric projection, e.P(e (x) g) g = |g|^2/2 + (e.g)^2/6, averaged over e),
-// and the odd-even term's u_ij part its own diagonal, (1/rho_i) sum_j V_j (-F) (mu_i + mu_j) r^2/(r^2 + eta^2).
+// and the odd-even term's u_ij part its own diagonal, (1/rho_i) sum_j V_j (-F) (mu_t,i + mu_t,j) r^2/(r^2 + eta^2).
 template <class Grad>
 void Solver::viscous_diagonal(const Grad& grad, Real span) {
     const double h = kernel_.h;
