@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "debrisflow/core/rheology.hpp"
 #include "debrisflow/core/rheology_bingham.hpp"
@@ -140,4 +141,25 @@ TEST(Rheology, EvaluatorMatchesThePureFunctions) {
                 else EXPECT_NEAR(v.rate_dependent, rate, 1e-12 * rate) << rheology_name(prm.law) << " gd " << gd;
             }
     }
+}
+
+// The tangent viscosity d tau / d gd (the odd-even term's under the implicit solve) against the
+// modified law's derivative by hand: tau = mu gd^n + tau_y (1 - exp(-m gd)), so
+// d tau / d gd = n mu gd^(n-1) + tau_y m exp(-m gd), tau_y = max(0, p) sin(phi) + c cos(phi):
+// about tau_y m at rest, the power term alone once the yield is reached.
+TEST(Rheology, TangentViscosityIsTheDerivativeOfTheStress) {
+    const double mu = 0.02, n = 1.05, m = 100.0, phi = 35.0 * M_PI / 180.0, c = 50.0;
+    const auto prm = params(&modified_hbp::law, mu, n, 0.0, m, 35.0, c);
+    const ViscosityEvaluator eval(prm, std::numeric_limits<double>::infinity());
+    for (double gd : {1e-4, 3e-3, 0.01, 0.05, 2.0, 40.0})
+        for (double p : {0.0, 1.2e4}) {
+            const double tau_y = p * std::sin(phi) + c * std::cos(phi);
+            const double by_hand = n * mu * std::pow(gd, n - 1) + tau_y * m * std::exp(-m * gd);
+            EXPECT_NEAR(tangent_viscosity(eval, gd, p), by_hand, 1e-5 * by_hand) << "gd " << gd << " p " << p;
+        }
+    // at rest: tau_y m (the limit of the yield part's secant and tangent alike), plus mu gd^(n-1) at 1e-6 1/s
+    const double tau_y = 1.2e4 * std::sin(phi) + c * std::cos(phi);
+    EXPECT_NEAR(tangent_viscosity(eval, 0.0, 1.2e4), tau_y * m, 1e-3 * tau_y * m);
+    // yielded (m gd = 4000): the yield part has no tangent left
+    EXPECT_NEAR(tangent_viscosity(eval, 40.0, 1.2e4), n * mu * std::pow(40.0, n - 1), 1e-4);
 }

@@ -503,18 +503,6 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
     interactions_ += pairs.load();
 }
 
-// d tau / d gd of the law at gd and p, tau = mu_eff gd (capped as mu_eff is): how the shear
-// stress answers a small change of the strain rate. At rest (and in the regularisation's viscous
-// range, m gd < 1) it is about mu_eff; where the yield is reached it falls to the rate-dependent
-// part (the yield stress no longer grows with the rate). A central difference over 0.1% of gd
-// (at gd below 1e-6 1/s, tau(1e-6) / 1e-6).
-double tangent_viscosity(const ViscosityEvaluator& viscosity, double gd, double p) {
-    constexpr double kFloor = 1e-6;
-    if (gd < kFloor) return viscosity(kFloor, p).mu_eff;
-    const double lo = 0.999 * gd, hi = 1.001 * gd;
-    return (viscosity(hi, p).mu_eff * hi - viscosity(lo, p).mu_eff * lo) / (hi - lo);
-}
-
 // The rheology of every active particle: from L (the pass-1 sum) and its pressure, mu_eff and
 // the stress sigma = tau - p I that the momentum pass uses; L is halved for pass 2.
 void Solver::update_stress() {

@@ -229,7 +229,7 @@ void Solver::solve_viscous(Real span) {
     ViscousWork& w = vw_;
     Real* v[3] = {ps_.vx.data(), ps_.vy.data(), ps_.vz.data()};
     const Real* mass = ps_.mass.data();
-    auto free = [&](std::size_t i) { return !(i < held_.size() && held_[i]); };
+    auto is_free = [&](std::size_t i) { return !(i < held_.size() && held_[i]); };
     auto dot = [&](RealArray* a, RealArray* b) {
         return parallel_sum(nf, sum_scratch_, [&](std::size_t i) {
             return double(mass[i]) * (double(a[0][i]) * b[0][i] + double(a[1][i]) * b[1][i] + double(a[2][i]) * b[2][i]);
@@ -250,7 +250,7 @@ void Solver::solve_viscous(Real span) {
         return double(mass[i]) * (double(v[0][i]) * v[0][i] + double(v[1][i]) * v[1][i] + double(v[2][i]) * v[2][i]);
     }));
     parallel_for(nf, [&](std::size_t i) {
-        const Real keep = free(i) ? Real(1) : Real(0);
+        const Real keep = is_free(i) ? Real(1) : Real(0);
         for (int a = 0; a < 3; ++a) {
             w.r[a][i] = keep * span * w.out[a][i];
             w.z[a][i] = w.r[a][i] / w.diag[i];
@@ -267,7 +267,7 @@ void Solver::solve_viscous(Real span) {
         });
         apply_viscous(in, out);
         parallel_for(nf, [&](std::size_t i) {
-            const Real keep = free(i) ? Real(1) : Real(0);
+            const Real keep = is_free(i) ? Real(1) : Real(0);
             for (int a = 0; a < 3; ++a) w.out[a][i] = keep * (w.d[a][i] - span * w.out[a][i]);
         });
         const double dq = dot(w.d, w.out);
@@ -292,12 +292,12 @@ void Solver::solve_viscous(Real span) {
     // momentum sum m v = sum m b (plus the walls' shear); what the stopped iteration leaves,
     // sum m r, is handed back to the free particles evenly: the momentum balance then holds
     // exactly in a periodic box, not only to the tolerance.
-    const double free_mass = parallel_sum(nf, sum_scratch_, [&](std::size_t i) { return free(i) ? double(mass[i]) : 0.0; });
+    const double free_mass = parallel_sum(nf, sum_scratch_, [&](std::size_t i) { return is_free(i) ? double(mass[i]) : 0.0; });
     for (int a = 0; a < 3 && free_mass > 0.0; ++a) {
         const Real shift = static_cast<Real>(
             parallel_sum(nf, sum_scratch_, [&](std::size_t i) { return double(mass[i]) * w.r[a][i]; }) / free_mass);
         parallel_for(nf, [&](std::size_t i) {
-            if (free(i)) v[a][i] += shift;
+            if (is_free(i)) v[a][i] += shift;
         });
     }
     ++viscous_stats_.solves;

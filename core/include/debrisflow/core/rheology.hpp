@@ -74,4 +74,17 @@ private:
     double mu_max_;
 };
 
+/// The tangent viscosity d tau / d gd of the law at strain rate gd and pressure p, tau = mu_eff gd
+/// (mu_eff capped as the evaluator caps it): how the shear stress answers a small change of the
+/// strain rate. At rest and in the regularisation's viscous range (m gd < 1) it is about mu_eff;
+/// where the yield is reached it falls to the rate-dependent part (modified HBP: n mu gd^(n-1) +
+/// tau_y m exp(-m gd)). The odd-even term's viscosity under the implicit viscous solve
+/// (docs/model.md §9.6). A central difference over 0.1% of gd; below gd = 1e-6 1/s, tau(1e-6)/1e-6.
+inline double tangent_viscosity(const ViscosityEvaluator& viscosity, double gd, double p) {
+    constexpr double kFloor = 1e-6;
+    if (gd < kFloor) return viscosity(kFloor, p).mu_eff;
+    const double lo = 0.999 * gd, hi = 1.001 * gd;
+    return (viscosity(hi, p).mu_eff * hi - viscosity(lo, p).mu_eff * lo) / (hi - lo);
+}
+
 }  // namespace debrisflow
