@@ -55,6 +55,7 @@ struct SlopeResult {
     struct Layer {
         int count = 0;
         double u = 0, p = 0, overburden = 0;
+        double gd = 0;  // mean strain-rate magnitude of the last evaluation [1/s]
     };
     std::vector<Layer> profile;
 };
@@ -175,12 +176,14 @@ SlopeResult run_slope(const SlopeRun& r) {
         l.count += 1;
         l.u += along(i);
         l.p += ps.p[i];
+        l.gd += s->strain_rate()[i];
         l.overburden += c.solver.rho0 * g_norm * std::cos(th) * (hi + 0.5 * r.dp - normal(i));
     }
     for (auto& l : out.profile)
         if (l.count) {
             l.u /= l.count;
             l.p /= l.count;
+            l.gd /= l.count;
             l.overburden /= l.count;
         }
     fs::remove_all(dir);
@@ -297,11 +300,13 @@ void expect_creep_within_the_law(const std::string& numerics, const std::vector<
         std::printf("slope 10 deg, %2d layers: middle %.2f mm/s at 4 s, %.2f mm/s at 5 s against the law's creep %.2f mm/s "
                     "(%.1fx); whole layer %.2f mm/s, largest particle speed %.3f m/s at 5 s\n",
                     layers, 1e3 * u4, 1e3 * u5, 1e3 * u_law, u5 / u_law, 1e3 * res.u.back(), at(res.umax, 5.0));
-        std::printf("  the middle at 5 s, from the bed up (layer: velocity along the slope, pressure / overburden):");
+        std::printf("  the middle at 5 s, from the bed up (layer: velocity along the slope, pressure / overburden, "
+                    "mean |gd|):");
         for (std::size_t k = 0; k < res.profile.size(); ++k)
             if (res.profile[k].count)
-                std::printf(" %zu: %.2f mm/s %.2f;", k, 1e3 * res.profile[k].u, res.profile[k].p / res.profile[k].overburden);
-        std::printf(" the law's: %.2f mm/s per layer up\n", 1e3 * gd * dp * std::cos(theta * kDeg));
+                std::printf(" %zu: %.2f mm/s %.2f %.4f/s;", k, 1e3 * res.profile[k].u, res.profile[k].p / res.profile[k].overburden,
+                            res.profile[k].gd);
+        std::printf(" the law's: %.2f mm/s per layer up, |gd| %.4f/s\n", 1e3 * gd * dp * std::cos(theta * kDeg), gd);
         EXPECT_LT(u5, 1.5 * u_law) << layers << " layers";
         EXPECT_LE(u5, u4 * 1.05) << layers << " layers";
     }
