@@ -71,6 +71,13 @@ void expect_creep_at_the_laws_rate(const std::vector<std::string>& numerics) {
         EXPECT_GT(v, 0.0) << "t = " << t;  // it creeps down the slope, as the law does
     }
     EXPECT_LE(u.back().second, 1.05 * u[u.size() / 2].second) << "the creep grows";
+    // at a steady creep the bed carries the layer's weight along the slope, by shear alone (its
+    // normal is z): the fluid's force on it along x is m g_x (the implicit solve's share of the
+    // bodies' forces comes from its own iterations)
+    const double gx = c.solver.gravity[0], weight_x = solver->diagnostics().fluid_mass * gx;
+    const double fx = solver->body_forces()[0][0];
+    std::printf("bed force along the slope %.2f N against the weight's %.2f N\n", fx, weight_x);
+    EXPECT_NEAR(fx, weight_x, 0.02 * weight_x);
     EXPECT_EQ(vs.unconverged, 0u);
 }
 

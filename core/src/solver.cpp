@@ -481,19 +481,8 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
                 }
                 dri += add_i;
                 b.add_to(c.drho, add_j);
-                // L_ab += V_j (u_j - u_i)_a (grad_i W)_b; for j the same tensor with V_i
                 const RealV du[3] = {dux, duy, duz};
-                RealV gw[3] = {-f * dx, -f * dy, -f * dz};
-                if (c.slip) {  // not across a free-slip bed: the rheology does not see it
-                    const RealV keep = RealV(1) - b.load(c.slip);
-                    for (auto& g : gw) g *= keep;
-                }
-                for (int r = 0; r < 3; ++r)
-                    for (int q = 0; q < 3; ++q) {
-                        const RealV t = du[r] * gw[q];
-                        li[3 * r + q] += volj * t;
-                        b.add_to(c.L[3 * r + q], voli * t);
-                    }
+                pair_loops::add_velocity_gradient(b, p, f, du, volj, voli, c.slip, li, c.L);
             });
         });
         c.drho[i] += stdx::reduce(dri);
@@ -1088,7 +1077,7 @@ void Solver::step_symplectic() {
             ps_.rho[i] = dynamic_boundary::density_floor(rho0_[i] + hdt * drho_[i], rho_floor);
         }
     });
-    if (implicit_viscosity()) solve_viscous(hdt);  // at x^n, where the pairs were found
+    if (implicit_viscosity()) solve_viscous(hdt, false);  // at x^n, where the pairs were found
     parallel_for(n_fluid_, [&](std::size_t i) {
         ps_.x[i] = x0_[i] + hdt * vx0_[i];
         ps_.y[i] = y0_[i] + hdt * vy0_[i];
@@ -1114,10 +1103,7 @@ void Solver::step_symplectic() {
             ps_.rho[i] = dynamic_boundary::density_floor(pade_density(rho0_[i], drho_[i], ps_.rho[i], fdt), rho_floor);
         }
     });
-    if (implicit_viscosity()) {  // at x^{n+1/2}, where the corrector's forces were evaluated
-        solve_viscous(fdt);
-        add_viscous_reaction();
-    }
+    if (implicit_viscosity()) solve_viscous(fdt, true);  // at x^{n+1/2}, where the corrector's forces were evaluated
     parallel_for(n_fluid_, [&](std::size_t i) {
         ps_.x[i] = x0_[i] + hdt * (ps_.vx[i] + vx0_[i]);
         ps_.y[i] = y0_[i] + hdt * (ps_.vy[i] + vy0_[i]);
@@ -1158,10 +1144,7 @@ void Solver::step_leapfrog() {
     release_pistons();
     const Real span = static_cast<Real>(0.5 * (last + dt_)), fdt = static_cast<Real>(dt_);
     parallel_for(n_fluid_, [&](std::size_t i) { kick(i, span); });
-    if (implicit_viscosity()) {  // at x^n, where the forces were evaluated
-        solve_viscous(span);
-        add_viscous_reaction();
-    }
+    if (implicit_viscosity()) solve_viscous(span, true);  // at x^n, where the forces were evaluated
     parallel_for(n_fluid_, [&](std::size_t i) {
         ps_.x[i] = x0_[i] + fdt * ps_.vx[i];
         ps_.y[i] = y0_[i] + fdt * ps_.vy[i];

@@ -35,6 +35,28 @@ DEBRISFLOW_INLINE inline BlockPairs screen_block(const Block& b, Real qx, Real q
     return p;
 }
 
+// The velocity gradient's pair terms (docs/model.md (12)) for a block: L_ab += V_j (u_j - u_i)_a
+// (grad_i W)_b into i's lanes li, and the same tensor with V_i into the partners' rows L (grad_j W
+// = -grad_i W and u_i - u_j flip together); du = u_i - u_j, f the kernel's gradient factor, not
+// across a free-slip bed (slip: 1 for its particles, or null). Pass 1 and the implicit solve's
+// gradient both sum it.
+template <class Block>
+DEBRISFLOW_INLINE inline void add_velocity_gradient(const Block& b, const BlockPairs& p, const RealV& f, const RealV (&du)[3],
+                                                    const RealV& volj, Real voli, const Real* slip, RealV (&li)[9],
+                                                    Real* const (&L)[9]) {
+    RealV gw[3] = {-f * p.dx, -f * p.dy, -f * p.dz};
+    if (slip) {  // not across a free-slip bed: the rheology does not see it
+        const RealV keep = RealV(1) - b.load(slip);
+        for (auto& g : gw) g *= keep;
+    }
+    for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) {
+            const RealV t = du[r] * gw[q];
+            li[3 * r + q] += volj * t;
+            b.add_to(L[3 * r + q], voli * t);
+        }
+}
+
 }  // namespace pair_loops
 
 // body(i, cache): the RowCache holds the stencil rows of the cell last visited by this thread

@@ -69,17 +69,7 @@ void Solver::viscous_gradient(const Grad& grad, const Real* const in[3]) {
                 const RealV f = simd::select(p.m, c.grad(simd::sqrt(p.r2)));
                 const RealV volj = b.load(fd.volume);
                 const RealV du[3] = {ui[0] - b.load(c.in[0]), ui[1] - b.load(c.in[1]), ui[2] - b.load(c.in[2])};
-                RealV gw[3] = {-f * p.dx, -f * p.dy, -f * p.dz};
-                if (c.slip) {
-                    const RealV keep = RealV(1) - b.load(c.slip);
-                    for (auto& g : gw) g *= keep;
-                }
-                for (int r = 0; r < 3; ++r)
-                    for (int q = 0; q < 3; ++q) {
-                        const RealV t = du[r] * gw[q];
-                        li[3 * r + q] += volj * t;
-                        b.add_to(c.L[3 * r + q], voli * t);
-                    }
+                pair_loops::add_velocity_gradient(b, p, f, du, volj, voli, c.slip, li, c.L);
             });
         });
         for (int a = 0; a < 9; ++a) c.L[a][i] += stdx::reduce(li[a]);
@@ -171,7 +161,9 @@ void Solver::viscous_diagonal(const Grad& grad, Real span) {
         Grad grad;
         Real s2, eta2, stabilise;
         const Real* slip;
-    } shared{fields(), mu_.data(), vw_.mu_tangent.data(), vw_.diag.data(), vw_.out[0].data(), grad, static_cast<Real>(4.0 * h * h),
+    } shared{fields(), mu_.data(), vw_.mu_tangent.data(), vw_.diag.data(),
+             vw_.out[0].data(),  // scratch for the odd-even part's sum (out is free before the solve applies a_tau)
+             grad, static_cast<Real>(4.0 * h * h),
              static_cast<Real>(0.01 * h * h), cfg_.numerics.viscous_stabilisation ? Real(1) : Real(0),
              cfg_.basal.enabled() ? slip_.data() : nullptr};
     parallel_for(ps_.size(), [&](std::size_t i) { shared.diag[i] = shared.laplacian[i] = 0; });
@@ -224,7 +216,7 @@ void Solver::apply_viscous(const Real* const in[3], Real* const out[3]) {
     with_gradient([&](const auto& g) { viscous_divergence(g, in, out); });
 }
 
-void Solver::solve_viscous(Real span) {
+void Solver::solve_viscous(Real span, bool body_forces) {
     const std::size_t nf = n_fluid_, n = ps_.size();
     ViscousWork& w = vw_;
     Real* v[3] = {ps_.vx.data(), ps_.vy.data(), ps_.vz.data()};
@@ -246,6 +238,14 @@ void Solver::solve_viscous(Real span) {
         for (int a = 0; a < 3; ++a) w.in[a][i] = v[a][i];
     });
     apply_viscous(in, out);
+    // The boundary copies' rows of a_tau at the solution, summed as the iterate is: a_tau is
+    // linear, so a_tau(x) = a_tau(b) + sum_k alpha_k a_tau(d_k), and the applications the
+    // iteration makes anyway give it (held in the copies' rows of r, which the iteration, over
+    // the fluid's rows, does not use).
+    Real* reaction[3] = {w.r[0].data() + nf, w.r[1].data() + nf, w.r[2].data() + nf};
+    parallel_for(n - nf, [&](std::size_t k) {
+        for (int a = 0; a < 3; ++a) reaction[a][k] = w.out[a][nf + k];
+    });
     const double b_norm = std::sqrt(parallel_sum(nf, sum_scratch_, [&](std::size_t i) {
         return double(mass[i]) * (double(v[0][i]) * v[0][i] + double(v[1][i]) * v[1][i] + double(v[2][i]) * v[2][i]);
     }));
@@ -273,6 +273,9 @@ void Solver::solve_viscous(Real span) {
         const double dq = dot(w.d, w.out);
         if (!(dq > 0.0)) break;  // d = 0 (converged exactly) or lost positivity in single precision
         const Real alpha = static_cast<Real>(rz / dq);
+        parallel_for(n - nf, [&](std::size_t k) {
+            for (int a = 0; a < 3; ++a) reaction[a][k] += alpha * w.out[a][nf + k];
+        });
         parallel_for(nf, [&](std::size_t i) {
             for (int a = 0; a < 3; ++a) {
                 v[a][i] += alpha * w.d[a][i];
@@ -300,30 +303,17 @@ void Solver::solve_viscous(Real span) {
             if (is_free(i)) v[a][i] += shift;
         });
     }
+    if (body_forces)  // the shear force on the copies, for their bodies (29)
+        parallel_for(n - nf, [&](std::size_t k) {
+            ax_[nf + k] += reaction[0][k];
+            ay_[nf + k] += reaction[1][k];
+            az_[nf + k] += reaction[2][k];
+        });
     ++viscous_stats_.solves;
     viscous_stats_.iterations += static_cast<std::uint64_t>(it);
     viscous_stats_.last_iterations = it;
     viscous_stats_.last_residual = b_norm > 0.0 ? std::sqrt(rr) / b_norm : 0.0;
     if (std::sqrt(rr) > target) ++viscous_stats_.unconverged;
-}
-
-void Solver::add_viscous_reaction() {
-    const std::size_t nf = n_fluid_, n = ps_.size();
-    ViscousWork& w = vw_;
-    parallel_for(n, [&](std::size_t i) {
-        const bool fluid = i < nf;
-        w.in[0][i] = fluid ? ps_.vx[i] : Real(0);
-        w.in[1][i] = fluid ? ps_.vy[i] : Real(0);
-        w.in[2][i] = fluid ? ps_.vz[i] : Real(0);
-    });
-    const Real* in[3] = {w.in[0].data(), w.in[1].data(), w.in[2].data()};
-    Real* out[3] = {w.out[0].data(), w.out[1].data(), w.out[2].data()};
-    apply_viscous(in, out);
-    parallel_for(n - nf, [&](std::size_t k) {
-        ax_[nf + k] += w.out[0][nf + k];
-        ay_[nf + k] += w.out[1][nf + k];
-        az_[nf + k] += w.out[2][nf + k];
-    });
 }
 
 }  // namespace debrisflow

@@ -269,11 +269,9 @@ private:
     bool implicit_viscosity() const { return cfg_.numerics.viscous_integration == ViscousIntegration::Implicit; }
     /// The fluid's velocities v of the stage (kicked without the shear stress) replaced by the
     /// solution of v' - span a_tau(v') = v, a_tau the shear stress's acceleration with mu_eff of the
-    /// stage's evaluation; an inlet's held particles keep theirs.
-    void solve_viscous(Real span);
-    /// The shear stress's acceleration of the boundary copies at the fluid's velocities, added to
-    /// their ax_ (the bodies' forces).
-    void add_viscous_reaction();
+    /// stage's evaluation; an inlet's held particles keep theirs. body_forces: the boundary
+    /// copies' a_tau at the solution added to their ax_ (the bodies' forces).
+    void solve_viscous(Real span, bool body_forces);
     /// out = a_tau(in): the velocity gradient of `in` (boundary rows 0), tau = 2 mu_eff D', its
     /// divergence, plus the odd-even term's u_ij part; every active row of out is written.
     void apply_viscous(const Real* const in[3], Real* const out[3]);
