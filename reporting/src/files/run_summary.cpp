@@ -9,7 +9,8 @@
 
 namespace debrisflow {
 
-// the releases and inflows of summary.json: keys = member names
+// the implicit viscous solves, the releases and the inflows of summary.json: keys = member names
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ViscousSolveSummary, solves, iterations_per_solve, unconverged)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SurgeSummary, name, start_s, particles, requested_volume_m3, volume_m3, started)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(InflowSummary, name, hydrograph_volume_m3, due_volume_m3, injected_volume_m3,
                                    peak_discharge_m3s, velocity_ms, slabs, particles)
@@ -279,10 +280,7 @@ void to_json(json& j, const RunSummary& s) {
     j["rest_since_s"] = opt(s.rest_since_s);
     j["max_mach"] = s.max_mach;
     j["max_density_deviation"] = s.max_density_deviation;
-    if (s.viscous_solves)
-        j["viscous_solves"] = {{"solves", s.viscous_solves->solves},
-                               {"iterations_per_solve", s.viscous_solves->iterations_per_solve},
-                               {"unconverged", s.viscous_solves->unconverged}};
+    if (s.viscous_solves) j["viscous_solves"] = *s.viscous_solves;
     if (s.monitor_interval_s) {
         j["monitor_interval_s"] = *s.monitor_interval_s;
         json secs = json::array(), st = json::array();
@@ -353,13 +351,7 @@ void from_json(const json& j, RunSummary& s) {
     get_opt(j, "rest_since_s", s.rest_since_s);
     get(j, "max_mach", s.max_mach);
     get(j, "max_density_deviation", s.max_density_deviation);
-    if (j.contains("viscous_solves") && j["viscous_solves"].is_object()) {
-        ViscousSolveSummary v;
-        get(j["viscous_solves"], "solves", v.solves);
-        get(j["viscous_solves"], "iterations_per_solve", v.iterations_per_solve);
-        get(j["viscous_solves"], "unconverged", v.unconverged);
-        s.viscous_solves = v;
-    }
+    if (j.contains("viscous_solves") && j["viscous_solves"].is_object()) s.viscous_solves = j["viscous_solves"].get<ViscousSolveSummary>();
     get_opt(j, "monitor_interval_s", s.monitor_interval_s);
     if (j.contains("sections"))
         for (const auto& e : j["sections"]) s.sections.push_back(section_of(e));
