@@ -12,6 +12,7 @@ add_library(debrisflow_core
   src/solver.cpp
   src/static_boundary.cpp
   src/viscous_implicit.cpp
+  src/wall_mirror.cpp
 )
 target_include_directories(debrisflow_core PUBLIC include)
 target_link_libraries(debrisflow_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -173,3 +173,52 @@ TEST(Mdbc, TankAtRestTheFloorCarriesTheFluidsHydrostaticPressure) {
         EXPECT_LT(umax, 0.01 * std::sqrt(g * 0.3));
     }
 }
+
+// Mirrored walls (numerics.wall_velocity = "mirrored", docs/model.md §8.1b): a linear shear
+// u_x = G z over the periodic box's floor (its surface at z = 0, half a spacing above the top
+// wall layer), 8 layers deep. Every wall particle takes the mirror image of the fluid's velocity
+// at its ghost, -u(-z_b) = G z_b: the profile runs on through the wall, so the fluid's velocity
+// gradient at the first layers is what it is in the interior (layer 4, out of reach of both the
+// floor and the free surface), 0.5% of G. With the walls at rest the first layer's gradient is
+// 0.71 G (2026-12-24).
+TEST(Mdbc, MirroredWallsCarryALinearShearThroughTheFloor) {
+    const double G = 0.5;  // [1/s]
+    std::string text = test::read_file(test::sample("verification/bed_rheology_slope.toml"));
+    const std::string shallow = "max = [1.5, 1.0, 0.3]";
+    ASSERT_NE(text.find(shallow), std::string::npos);
+    text.replace(text.find(shallow), shallow.size(), "max = [1.5, 1.0, 0.8]");
+    const std::string bed = "[basal_friction]\nlaw = \"rheology\"\nbodies = [\"bed\"]\n";
+    ASSERT_NE(text.find(bed), std::string::npos);
+    text.erase(text.find(bed), bed.size());  // the rheology meets the floor
+    double first[2] = {}, interior[2] = {};
+    for (const bool mirrored : {false, true}) {
+        const CaseDefinition c = parse_case(text, test::sample("verification/bed_rheology_slope.toml"),
+                                            {"numerics.viscous_integration=\"implicit\"",
+                                             std::string("numerics.wall_velocity=") + (mirrored ? "\"mirrored\"" : "\"at_rest\"")});
+        ParticleSet ps = build_particles(c);
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.kind[i] == Kind::Fluid) ps.vx[i] = static_cast<Real>(G * ps.z[i]);
+        Solver s(c.solver, std::move(ps), static_cast<int>(c.body_names().size()));
+        const Rates r = s.evaluate_rates();
+        const ParticleSet& p = s.particles();
+        double sum[8] = {}, n[8] = {};
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (p.kind[i] != Kind::Fluid) continue;
+            const int k = static_cast<int>(std::floor(p.z[i] / 0.1));
+            if (k < 0 || k > 7) continue;
+            sum[k] += r.L[2][i];  // du_x/dz
+            n[k] += 1;
+        }
+        first[mirrored] = sum[0] / n[0] / G;
+        interior[mirrored] = sum[4] / n[4] / G;
+        std::printf("walls %s: du_x/dz / G from the floor up:", mirrored ? "mirrored" : "at rest");
+        for (int k = 0; k < 8; ++k) std::printf(" %.5f", sum[k] / n[k] / G);
+        std::printf("\n");
+    }
+    // within 0.5% of G, as in the interior (the lattice's consistency and the hydrostatic start's
+    // volumes, 1 - 0.3% from the top of the checked layers to the floor)
+    EXPECT_NEAR(first[1], 1.0, 0.005);
+    EXPECT_NEAR(interior[1], 1.0, 0.005);
+    // the test can fail: at rest the first layer misses the part of its support below the floor
+    EXPECT_LT(first[0], 0.9);
+}

@@ -349,3 +349,15 @@ TEST_P(ImplicitViscosity, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllow
 
 INSTANTIATE_TEST_SUITE_P(SlopeFriction, ImplicitViscosity, ::testing::Values(3, 6, 12),
                          [](const ::testing::TestParamInfo<int>& p) { return "Layers" + std::to_string(p.param); });
+
+// The same with the walls taking the mirror image of the fluid's velocity in the viscous terms
+// (`wall_velocity = "mirrored"`, docs/model.md §8.1b): the no-slip plane on the terrain's
+// surface, half a spacing above the particles on the DEM, where the law's closed form puts it.
+class MirroredWalls : public ::testing::TestWithParam<int> {};
+
+TEST_P(MirroredWalls, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
+    expect_creep_within_the_law("viscous_integration = \"implicit\"\nwall_velocity = \"mirrored\"\n", {GetParam()});
+}
+
+INSTANTIATE_TEST_SUITE_P(SlopeFriction, MirroredWalls, ::testing::Values(3, 6, 12),
+                         [](const ::testing::TestParamInfo<int>& p) { return "Layers" + std::to_string(p.param); });

@@ -22,7 +22,10 @@ namespace {
 
 // The layer's mean velocity along the slope at 1, 1.5, ... 3 s, with the `numerics` overrides
 // given, checked against the law's creep: below 1.5x it and not growing, its layers in order.
-void expect_creep_at_the_laws_rate(const std::vector<std::string>& numerics) {
+// lo, hi: the band of u / u_law; bed: the bed layer's velocity checked against the law's at its
+// height above the no-slip plane on the floor's surface, gd dp / 2, within 20% (check_bed).
+void expect_creep_at_the_laws_rate(const std::vector<std::string>& numerics, double lo = 0.0, double hi = 1.5,
+                                   bool check_bed = false) {
     constexpr double kDeg = 3.14159265358979323846 / 180.0;
     const double theta = 10.0, phi = 20.0, m = 100.0, H = 0.3;
     std::string text = test::read_file(test::sample("verification/bed_rheology_slope.toml"));
@@ -62,13 +65,17 @@ void expect_creep_at_the_laws_rate(const std::vector<std::string>& numerics) {
                 1e3 * sum[2] / count[2]);
     EXPECT_LT(sum[0] / count[0], sum[1] / count[1]);
     EXPECT_LT(sum[1] / count[1], sum[2] / count[2]);
+    if (check_bed) {
+        EXPECT_NEAR(sum[0] / count[0], 0.5 * gd * 0.1, 0.2 * 0.5 * gd * 0.1) << "the bed layer slips";
+    }
     for (const auto& [t, v] : u) std::printf("t = %.2f s: %.3f mm/s (the law's %.3f mm/s: %.2fx)\n", t, 1e3 * v, 1e3 * u_law, v / u_law);
     const ViscousSolveStats& vs = solver->viscous_solves();
     std::printf("%zu steps, dt %.3g s; %llu implicit solves, %.1f iterations each\n", solver->step_count(), solver->dt(),
                 static_cast<unsigned long long>(vs.solves), vs.solves ? double(vs.iterations) / double(vs.solves) : 0.0);
     for (const auto& [t, v] : u) {
-        EXPECT_LT(v, 1.5 * u_law) << "t = " << t;
-        EXPECT_GT(v, 0.0) << "t = " << t;  // it creeps down the slope, as the law does
+        EXPECT_LT(v, hi * u_law) << "t = " << t;
+        EXPECT_GT(v, lo * u_law) << "t = " << t;  // it creeps down the slope, as the law does
+        EXPECT_GT(v, 0.0) << "t = " << t;
     }
     EXPECT_LE(u.back().second, 1.05 * u[u.size() / 2].second) << "the creep grows";
     // at a steady creep the bed carries the layer's weight along the slope, by shear alone (its
@@ -93,6 +100,16 @@ TEST(YieldCreep, SolvedImplicitlyAtTheAcousticStepALayerBelowTheThresholdCreepsA
     expect_creep_at_the_laws_rate({"numerics.viscous_integration=\"implicit\""});
 }
 
+// The same with the walls taking the mirror image of the fluid's velocity in the viscous terms
+// (`wall_velocity = "mirrored"`, docs/model.md §8.1b): the no-slip plane on the floor's surface,
+// where the law's closed form has it. The bed layer no longer slips (0.84 mm/s at rest against
+// the law's 0.36), and the layer creeps at the law's rate within 15% (2026-12-24: 0.96x, layers
+// 0.377, 1.057, 1.713 mm/s; 3.0 BiCGSTAB iterations per solve).
+TEST(YieldCreep, WithMirroredWallsALayerBelowTheThresholdCreepsAtTheLawsRateWithin15Percent) {
+    expect_creep_at_the_laws_rate({"numerics.viscous_integration=\"implicit\"", "numerics.wall_velocity=\"mirrored\""}, 0.85,
+                                  1.15, true);
+}
+
 // Above the threshold (30 deg) the same layer, its bulk law meeting the dynamic boundary's bed,
 // slides as a plug on a yielded base at a = g (sin(theta) - cos(theta) sin(phi)) = 1.999 m/s2
 // (docs/analytic.md 7.2): the implicit solve, mu_eff frozen at each stage, resists no more than the
@@ -106,9 +123,11 @@ TEST(YieldCreep, AboveTheThresholdTheLayerSlidesAtTheCoulombRateExplicitOrImplic
     const auto at = text.find(bed);
     ASSERT_NE(at, std::string::npos);
     text.erase(at, bed.size());
-    for (const char* scheme : {"explicit", "implicit"}) {
+    for (const std::string scheme : {"explicit", "implicit", "implicit, mirrored walls"}) {
         SCOPED_TRACE(scheme);
-        std::vector<std::string> o{test::gravity_tilted(30.0), std::string("numerics.viscous_integration=\"") + scheme + "\""};
+        std::vector<std::string> o{test::gravity_tilted(30.0),
+                                   std::string("numerics.viscous_integration=\"") + (scheme == "explicit" ? "explicit" : "implicit") + "\""};
+        if (scheme != "explicit" && scheme != "implicit") o.push_back("numerics.wall_velocity=\"mirrored\"");
         const CaseDefinition c = parse_case(text, test::sample("verification/bed_rheology_slope.toml"), o);
         const auto solver = test::make_solver(c);
         double n = 0, st = 0, su = 0, stt = 0, stu = 0, next = 0.25;
@@ -120,7 +139,7 @@ TEST(YieldCreep, AboveTheThresholdTheLayerSlidesAtTheCoulombRateExplicitOrImplic
             n += 1; st += t; su += v; stt += t * t; stu += t * v;
         }
         const double a = (n * stu - st * su) / (n * stt - st * st);
-        std::printf("%s: 3 layers at 30 deg on the dynamic boundary: %.3f m/s2 against %.3f (%+.1f%%)\n", scheme, a, a_ref,
+        std::printf("%s: 3 layers at 30 deg on the dynamic boundary: %.3f m/s2 against %.3f (%+.1f%%)\n", scheme.c_str(), a, a_ref,
                     100 * (a / a_ref - 1));
         EXPECT_NEAR(a, a_ref, 0.05 * a_ref);
     }

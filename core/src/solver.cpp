@@ -98,6 +98,19 @@ const ChoiceRegistry<BoundaryModel>& boundary_models() {
     return r;
 }
 
+const ChoiceRegistry<WallVelocity>& wall_velocities() {
+    static const ChoiceRegistry<WallVelocity> r(
+        "wall velocity",
+        {{"at_rest", WallVelocity::AtRest,
+          "the boundary particles at rest in the viscous terms: the no-slip plane through the outer layer's centres "
+          "(docs/model.md §8.1)"},
+         {"mirrored", WallVelocity::Mirrored,
+          "the boundary particles take the mirror image of the fluid's velocity at their ghost nodes in the viscous "
+          "terms: the no-slip plane on the boundary surface (Adami et al. 2012; needs viscous_integration = "
+          "\"implicit\"; docs/model.md §8.1b)"}});
+    return r;
+}
+
 namespace {
 
 // (33b)'s reference S: dp^6 sum |grad W|^2 over the half lattice c >= 1 of spacing dp, i.e. what
@@ -131,7 +144,9 @@ Solver::Solver(const SolverConfig& config, ParticleSet particles, int body_count
     coupling_ref_ = half_lattice_coupling(kernel_, cfg_.dp);
     // the ghost nodes once the configuration is known to be valid
     mdbc_ = cfg_.numerics.boundary == BoundaryModel::Mdbc;
-    if (mdbc_) {
+    if (mirrored_walls() && !implicit_viscosity())
+        throw std::invalid_argument("solver: numerics.wall_velocity = mirrored needs viscous_integration = implicit");
+    if (mdbc_ || mirrored_walls()) {
         const auto& g = cfg_.gravity;
         const double gn = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         static_.compute_ghosts(kernel_, cfg_.dp, cfg_.rho0,
@@ -174,6 +189,8 @@ void Solver::resize_work_arrays() {
     const std::size_t n = ps_.size();
     for (RealArray* v : work_arrays(*this)) v->resize(n, 0);
     if (implicit_viscosity()) ViscousWork::for_each(vw_, [&](RealArray& a) { a.resize(n, 0); });
+    if (mirrored_walls())
+        for (RealArray& a : wall_u_) a.resize(n, 0);
 }
 
 // The copies of boundary particles (the particle set's tail) leave it; their density went back
@@ -436,6 +453,7 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
         Real s2, eta2, diff_coef, gx, gy, gz, rho_ref;
         DensityDiffusion diffusion;
         const Real* slip;  // free-slip partners (basal friction) or null
+        const Real* wall_u[3];  // mirrored walls: the copies' viscous velocities (fluid rows 0), or null
     } shared{fields(), drho_.data(), {}, grad,
              static_cast<Real>(4.0 * h * h),  // support^2
              static_cast<Real>(0.01 * h * h),
@@ -443,7 +461,9 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
              static_cast<Real>(cfg_.gravity[0] * gb), static_cast<Real>(cfg_.gravity[1] * gb),
              static_cast<Real>(cfg_.gravity[2] * gb), static_cast<Real>(cfg_.rho0),
              cfg_.numerics.delta > 0.0 ? cfg_.numerics.diffusion : DensityDiffusion::None,
-             cfg_.basal.enabled() ? slip_.data() : nullptr};
+             cfg_.basal.enabled() ? slip_.data() : nullptr,
+             {mirrored_walls() ? wall_u_[0].data() : nullptr, mirrored_walls() ? wall_u_[1].data() : nullptr,
+              mirrored_walls() ? wall_u_[2].data() : nullptr}};
     for (int a = 0; a < 9; ++a) shared.L[a] = l_[a].data();
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
@@ -481,8 +501,13 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
                 }
                 dri += add_i;
                 b.add_to(c.drho, add_j);
-                const RealV du[3] = {dux, duy, duz};
-                pair_loops::add_velocity_gradient(b, p, f, du, volj, voli, c.slip, li, c.L);
+                if (c.wall_u[0]) {  // the copies' mirrored velocity: the gradient's only (not continuity's)
+                    const RealV dv[3] = {dux - b.load(c.wall_u[0]), duy - b.load(c.wall_u[1]), duz - b.load(c.wall_u[2])};
+                    pair_loops::add_velocity_gradient(b, p, f, dv, volj, voli, c.slip, li, c.L);
+                } else {
+                    const RealV du[3] = {dux, duy, duz};
+                    pair_loops::add_velocity_gradient(b, p, f, du, volj, voli, c.slip, li, c.L);
+                }
             });
         });
         c.drho[i] += stdx::reduce(dri);
@@ -843,7 +868,19 @@ void Solver::mdbc_boundary_density() {
 void Solver::evaluate() {
     update_volumes();
     if (mdbc_) mdbc_boundary_density();
+    mirror_walls();
     evaluate_passes([&] { update_stress(); });
+}
+
+// Mirrored walls: the ghosts' weights for the positions of this evaluation and the copies'
+// viscous velocities from the fluid's (pass 1; the implicit solve mirrors its own iterates).
+void Solver::mirror_walls() {
+    if (!mirrored_walls()) return;
+    mirror_weights();
+    const Real* v[3] = {ps_.vx.data(), ps_.vy.data(), ps_.vz.data()};
+    Real* u[3] = {wall_u_[0].data(), wall_u_[1].data(), wall_u_[2].data()};
+    parallel_for(n_fluid_, [&](std::size_t i) { u[0][i] = u[1][i] = u[2][i] = 0; });  // pass 1 subtracts every row
+    mirror_velocity(v, u);
 }
 
 BoundarySelection Solver::boundary_selection() const {
@@ -1128,6 +1165,7 @@ void Solver::step_leapfrog() {
     const Real rho_floor = static_cast<Real>(cfg_.rho0);
     const Kind* kind = ps_.kind.data();
     update_volumes();
+    mirror_walls();
     evaluate_passes([&] {
         parallel_for(active_.size(), [&](std::size_t k) {
             const std::size_t i = active_[k];

@@ -202,8 +202,10 @@ void Solver::viscous_diagonal(const Grad& grad, Real span) {
     });
 }
 
-void Solver::apply_viscous(const Real* const in[3], Real* const out[3]) {
-    with_gradient([&](const auto& g) { viscous_gradient(g, in); });
+void Solver::apply_viscous(Real* const in[3], Real* const out[3]) {
+    if (mirrored_walls()) mirror_velocity(in, in);  // the copies' rows: the mirror of the fluid's
+    const Real* const cin[3] = {in[0], in[1], in[2]};
+    with_gradient([&](const auto& g) { viscous_gradient(g, cin); });
     parallel_for(active_.size(), [&](std::size_t k) {
         const std::size_t i = active_[k];
         double Li[9];
@@ -213,21 +215,20 @@ void Solver::apply_viscous(const Real* const in[3], Real* const out[3]) {
         vw_.tau[0][i] = two_mu * d.xx; vw_.tau[1][i] = two_mu * d.yy; vw_.tau[2][i] = two_mu * d.zz;
         vw_.tau[3][i] = two_mu * d.xy; vw_.tau[4][i] = two_mu * d.xz; vw_.tau[5][i] = two_mu * d.yz;
     });
-    with_gradient([&](const auto& g) { viscous_divergence(g, in, out); });
+    with_gradient([&](const auto& g) { viscous_divergence(g, cin, out); });
 }
 
+// The solve shared by both iterations: the preconditioner, the residual of x0 = b, the copies'
+// reaction summed from the iterations' applications (a_tau is linear, so a_tau(x) = a_tau(b) +
+// sum_k alpha_k a_tau(d_k): held in the copies' rows of r, which the iteration, over the fluid's
+// rows, does not use), the momentum hand-back and the statistics.
 void Solver::solve_viscous(Real span, bool body_forces) {
     const std::size_t nf = n_fluid_, n = ps_.size();
     ViscousWork& w = vw_;
     Real* v[3] = {ps_.vx.data(), ps_.vy.data(), ps_.vz.data()};
     const Real* mass = ps_.mass.data();
     auto is_free = [&](std::size_t i) { return !(i < held_.size() && held_[i]); };
-    auto dot = [&](RealArray* a, RealArray* b) {
-        return parallel_sum(nf, sum_scratch_, [&](std::size_t i) {
-            return double(mass[i]) * (double(a[0][i]) * b[0][i] + double(a[1][i]) * b[1][i] + double(a[2][i]) * b[2][i]);
-        });
-    };
-    const Real* in[3] = {w.in[0].data(), w.in[1].data(), w.in[2].data()};
+    Real* in[3] = {w.in[0].data(), w.in[1].data(), w.in[2].data()};
     Real* out[3] = {w.out[0].data(), w.out[1].data(), w.out[2].data()};
     // the operator's input: the fluid rows set by the caller, the copies' rows 0 (at rest)
     parallel_for(n - nf, [&](std::size_t k) { w.in[0][nf + k] = w.in[1][nf + k] = w.in[2][nf + k] = 0; });
@@ -238,59 +239,21 @@ void Solver::solve_viscous(Real span, bool body_forces) {
         for (int a = 0; a < 3; ++a) w.in[a][i] = v[a][i];
     });
     apply_viscous(in, out);
-    // The boundary copies' rows of a_tau at the solution, summed as the iterate is: a_tau is
-    // linear, so a_tau(x) = a_tau(b) + sum_k alpha_k a_tau(d_k), and the applications the
-    // iteration makes anyway give it (held in the copies' rows of r, which the iteration, over
-    // the fluid's rows, does not use).
-    Real* reaction[3] = {w.r[0].data() + nf, w.r[1].data() + nf, w.r[2].data() + nf};
     parallel_for(n - nf, [&](std::size_t k) {
-        for (int a = 0; a < 3; ++a) reaction[a][k] = w.out[a][nf + k];
+        for (int a = 0; a < 3; ++a) w.r[a][nf + k] = w.out[a][nf + k];
     });
     const double b_norm = std::sqrt(parallel_sum(nf, sum_scratch_, [&](std::size_t i) {
         return double(mass[i]) * (double(v[0][i]) * v[0][i] + double(v[1][i]) * v[1][i] + double(v[2][i]) * v[2][i]);
     }));
     parallel_for(nf, [&](std::size_t i) {
         const Real keep = is_free(i) ? Real(1) : Real(0);
-        for (int a = 0; a < 3; ++a) {
-            w.r[a][i] = keep * span * w.out[a][i];
-            w.z[a][i] = w.r[a][i] / w.diag[i];
-            w.d[a][i] = w.z[a][i];
-        }
+        for (int a = 0; a < 3; ++a) w.r[a][i] = keep * span * w.out[a][i];
     });
-    double rz = dot(w.r, w.z), rr = dot(w.r, w.r);
     const double target = cfg_.numerics.viscous_tolerance * b_norm;
-    int it = 0;
-    for (; it < cfg_.numerics.viscous_max_iterations && std::sqrt(rr) > target; ++it) {
-        // q = A d = d - s a_tau(d), into out
-        parallel_for(nf, [&](std::size_t i) {
-            for (int a = 0; a < 3; ++a) w.in[a][i] = w.d[a][i];
-        });
-        apply_viscous(in, out);
-        parallel_for(nf, [&](std::size_t i) {
-            const Real keep = is_free(i) ? Real(1) : Real(0);
-            for (int a = 0; a < 3; ++a) w.out[a][i] = keep * (w.d[a][i] - span * w.out[a][i]);
-        });
-        const double dq = dot(w.d, w.out);
-        if (!(dq > 0.0)) break;  // d = 0 (converged exactly) or lost positivity in single precision
-        const Real alpha = static_cast<Real>(rz / dq);
-        parallel_for(n - nf, [&](std::size_t k) {
-            for (int a = 0; a < 3; ++a) reaction[a][k] += alpha * w.out[a][nf + k];
-        });
-        parallel_for(nf, [&](std::size_t i) {
-            for (int a = 0; a < 3; ++a) {
-                v[a][i] += alpha * w.d[a][i];
-                w.r[a][i] -= alpha * w.out[a][i];
-                w.z[a][i] = w.r[a][i] / w.diag[i];
-            }
-        });
-        const double rz_next = dot(w.r, w.z);
-        rr = dot(w.r, w.r);
-        const Real beta = static_cast<Real>(rz_next / rz);
-        rz = rz_next;
-        parallel_for(nf, [&](std::size_t i) {
-            for (int a = 0; a < 3; ++a) w.d[a][i] = w.z[a][i] + beta * w.d[a][i];
-        });
-    }
+    const int it = mirrored_walls() ? viscous_bicgstab(span, target, v) : viscous_cg(span, target, v);
+    const double rr = parallel_sum(nf, sum_scratch_, [&](std::size_t i) {
+        return double(mass[i]) * (double(w.r[0][i]) * w.r[0][i] + double(w.r[1][i]) * w.r[1][i] + double(w.r[2][i]) * w.r[2][i]);
+    });
     // The pair forces of the solve are equal and opposite, so the exact solution keeps the fluid's
     // momentum sum m v = sum m b (plus the walls' shear); what the stopped iteration leaves,
     // sum m r, is handed back to the free particles evenly: the momentum balance then holds
@@ -305,15 +268,152 @@ void Solver::solve_viscous(Real span, bool body_forces) {
     }
     if (body_forces)  // the shear force on the copies, for their bodies (29)
         parallel_for(n - nf, [&](std::size_t k) {
-            ax_[nf + k] += reaction[0][k];
-            ay_[nf + k] += reaction[1][k];
-            az_[nf + k] += reaction[2][k];
+            ax_[nf + k] += w.r[0][nf + k];
+            ay_[nf + k] += w.r[1][nf + k];
+            az_[nf + k] += w.r[2][nf + k];
         });
     ++viscous_stats_.solves;
     viscous_stats_.iterations += static_cast<std::uint64_t>(it);
     viscous_stats_.last_iterations = it;
     viscous_stats_.last_residual = b_norm > 0.0 ? std::sqrt(rr) / b_norm : 0.0;
     if (std::sqrt(rr) > target) ++viscous_stats_.unconverged;
+}
+
+// out = A d = d - s a_tau(d) over the fluid's rows (held particles 0); the copies' rows of out
+// keep a_tau(d), their share of the reaction.
+void Solver::viscous_system(Real span, const RealArray* d) {
+    const std::size_t nf = n_fluid_;
+    ViscousWork& w = vw_;
+    Real* in[3] = {w.in[0].data(), w.in[1].data(), w.in[2].data()};
+    Real* out[3] = {w.out[0].data(), w.out[1].data(), w.out[2].data()};
+    parallel_for(nf, [&](std::size_t i) {
+        for (int a = 0; a < 3; ++a) w.in[a][i] = d[a][i];
+    });
+    apply_viscous(in, out);
+    parallel_for(nf, [&](std::size_t i) {
+        const Real keep = i < held_.size() && held_[i] ? Real(0) : Real(1);
+        for (int a = 0; a < 3; ++a) w.out[a][i] = keep * (d[a][i] - span * w.out[a][i]);
+    });
+}
+
+// sum_i m_i a_i . b_i over the fluid, in a fixed order
+double Solver::mass_dot(const RealArray* a, const RealArray* b) {
+    const Real* mass = ps_.mass.data();
+    return parallel_sum(n_fluid_, sum_scratch_, [&](std::size_t i) {
+        return double(mass[i]) * (double(a[0][i]) * b[0][i] + double(a[1][i]) * b[1][i] + double(a[2][i]) * b[2][i]);
+    });
+}
+
+// Jacobi-preconditioned conjugate gradients in the mass-weighted inner product, from x = v = b
+// with the residual w.r (solve_viscous()); the copies' reaction accumulates in w.r's copy rows.
+int Solver::viscous_cg(Real span, double target, Real* const v[3]) {
+    const std::size_t nf = n_fluid_, n = ps_.size();
+    ViscousWork& w = vw_;
+    parallel_for(nf, [&](std::size_t i) {
+        for (int a = 0; a < 3; ++a) {
+            w.z[a][i] = w.r[a][i] / w.diag[i];
+            w.d[a][i] = w.z[a][i];
+        }
+    });
+    double rz = mass_dot(w.r, w.z), rr = mass_dot(w.r, w.r);
+    int it = 0;
+    for (; it < cfg_.numerics.viscous_max_iterations && std::sqrt(rr) > target; ++it) {
+        viscous_system(span, w.d);
+        const double dq = mass_dot(w.d, w.out);
+        if (!(dq > 0.0)) break;  // d = 0 (converged exactly) or lost positivity in single precision
+        const Real alpha = static_cast<Real>(rz / dq);
+        parallel_for(n - nf, [&](std::size_t k) {
+            for (int a = 0; a < 3; ++a) w.r[a][nf + k] += alpha * w.out[a][nf + k];
+        });
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) {
+                v[a][i] += alpha * w.d[a][i];
+                w.r[a][i] -= alpha * w.out[a][i];
+                w.z[a][i] = w.r[a][i] / w.diag[i];
+            }
+        });
+        const double rz_next = mass_dot(w.r, w.z);
+        rr = mass_dot(w.r, w.r);
+        const Real beta = static_cast<Real>(rz_next / rz);
+        rz = rz_next;
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) w.d[a][i] = w.z[a][i] + beta * w.d[a][i];
+        });
+    }
+    return it;
+}
+
+// BiCGSTAB (van der Vorst 1992, SIAM J. Sci. Stat. Comput. 13:631, Algorithm 3), right
+// preconditioned by the Jacobi diagonal: mirrored walls couple a fluid particle's gradient to
+// the fluid at the copies' ghosts without the transposed coupling, so A is not symmetric. From
+// x = v = b with the residual w.r; the shadow residual rhat = r0; p in w.d, A p in w.q, the
+// preconditioned vectors in w.z, A z in w.out.
+int Solver::viscous_bicgstab(Real span, double target, Real* const v[3]) {
+    const std::size_t nf = n_fluid_, n = ps_.size();
+    ViscousWork& w = vw_;
+    parallel_for(nf, [&](std::size_t i) {
+        for (int a = 0; a < 3; ++a) {
+            w.rhat[a][i] = w.r[a][i];
+            w.d[a][i] = w.r[a][i];
+        }
+    });
+    double rho = mass_dot(w.rhat, w.r), rr = mass_dot(w.r, w.r);
+    int it = 0;
+    for (; it < cfg_.numerics.viscous_max_iterations && std::sqrt(rr) > target; ++it) {
+        // z = M^-1 p, q = A z; x += alpha z, s = r - alpha q (into r)
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) w.z[a][i] = w.d[a][i] / w.diag[i];
+        });
+        viscous_system(span, w.z);
+        const double rq = mass_dot(w.rhat, w.out);
+        if (!(std::abs(rq) > 0.0)) break;  // breakdown (or r = 0)
+        const Real alpha = static_cast<Real>(rho / rq);
+        parallel_for(n - nf, [&](std::size_t k) {
+            for (int a = 0; a < 3; ++a) w.r[a][nf + k] += alpha * w.out[a][nf + k];
+        });
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) {
+                v[a][i] += alpha * w.z[a][i];
+                w.q[a][i] = w.out[a][i];
+                w.r[a][i] -= alpha * w.out[a][i];
+            }
+        });
+        rr = mass_dot(w.r, w.r);
+        if (std::sqrt(rr) <= target) {
+            ++it;
+            break;
+        }
+        // z = M^-1 s, t = A z (in out); omega = (t, s)/(t, t); x += omega z, r = s - omega t
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) w.z[a][i] = w.r[a][i] / w.diag[i];
+        });
+        viscous_system(span, w.z);
+        const double tt = mass_dot(w.out, w.out);
+        if (!(tt > 0.0)) break;
+        const Real omega = static_cast<Real>(mass_dot(w.out, w.r) / tt);
+        parallel_for(n - nf, [&](std::size_t k) {
+            for (int a = 0; a < 3; ++a) w.r[a][nf + k] += omega * w.out[a][nf + k];
+        });
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) {
+                v[a][i] += omega * w.z[a][i];
+                w.r[a][i] -= omega * w.out[a][i];
+            }
+        });
+        rr = mass_dot(w.r, w.r);
+        const double rho_next = mass_dot(w.rhat, w.r);
+        if (!(std::abs(rho_next) > 0.0) || omega == Real(0)) {
+            ++it;
+            break;
+        }
+        const Real beta = static_cast<Real>((rho_next / rho) * (double(alpha) / double(omega)));
+        rho = rho_next;
+        // p = r + beta (p - omega q)
+        parallel_for(nf, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) w.d[a][i] = w.r[a][i] + beta * (w.d[a][i] - omega * w.q[a][i]);
+        });
+    }
+    return it;
 }
 
 }  // namespace debrisflow

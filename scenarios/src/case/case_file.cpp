@@ -224,6 +224,12 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     cfg.numerics.viscous_max_iterations = num.integer_or("viscous_max_iterations", 200, 1, 100000);
     cfg.numerics.integrator = integrators().from_name(num.string_or("integrator", "symplectic", integrators().names()));
     cfg.numerics.boundary = boundary_models().from_name(num.string_or("boundary", "dbc", boundary_models().names()));
+    cfg.numerics.wall_velocity =
+        wall_velocities().from_name(num.string_or("wall_velocity", "at_rest", wall_velocities().names()));
+    if (cfg.numerics.wall_velocity == WallVelocity::Mirrored && cfg.numerics.viscous_integration != ViscousIntegration::Implicit)
+        throw CaseError(file + ": key 'numerics.wall_velocity': \"mirrored\" needs numerics.viscous_integration = "
+                        "\"implicit\" (explicitly, the mirrored walls' yield stiffness is unstable at the acoustic step; "
+                        "docs/model.md §8.1b)");
     cfg.numerics.dt_min = num.number_or("dt_min", 1e-8, 0.0, kInf, "s", true);
     cfg.numerics.dt_max = num.number_or("dt_max", 1e-2, 0.0, kInf, "s", true);
     num.reject_unknown();

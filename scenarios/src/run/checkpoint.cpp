@@ -138,6 +138,8 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
         add("numerics.viscous_tolerance", n.viscous_tolerance);
         add("numerics.viscous_max_iterations", n.viscous_max_iterations);
     }
+    if (n.wall_velocity != WallVelocity::AtRest)  // (absent at rest: older checkpoints keep theirs)
+        named("numerics.wall_velocity", wall_velocities().name_of(n.wall_velocity));
     add("numerics.dt_max", n.dt_max);
     add("material.mu_max", n.mu_max);
     if (s.basal.enabled()) {  // (absent without it: older checkpoints keep their fingerprint)

@@ -18,8 +18,8 @@
 // rho_g = sum m_j W / sum V_j W is used with no gradient; with no fluid at g, rho0. A boundary
 // at rest in still water thus carries the hydrostatic pressure of its mirror point instead of
 // the compression the fluid has to build against it (DBC), and the fluid's pressure at the wall
-// is continuous across it. The wall particles keep DBC's zero velocity (a mirrored no-slip
-// velocity was tried and is not kept: docs/model.md §8.1a).
+// is continuous across it. The wall particles keep DBC's zero velocity (the mirrored no-slip
+// velocity is an option of its own under the implicit viscous solve: wall_mirror.cpp, docs/model.md §8.1b).
 #include <Eigen/Dense>
 #include <cmath>
 

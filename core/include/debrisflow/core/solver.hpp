@@ -50,6 +50,15 @@ const ChoiceRegistry<Integrator>& integrators();
 enum class BoundaryModel { Dbc, Mdbc };
 const ChoiceRegistry<BoundaryModel>& boundary_models();
 
+/// The velocity the boundary particles take in the viscous terms (docs/model.md §8.1b):
+/// "at_rest" (default; zero, the no-slip plane through the outer boundary layer's centres) or
+/// "mirrored" (the mirror image -u_g of the fluid's velocity at the particle's ghost node,
+/// interpolated with first-order consistency: the no-slip plane on the boundary surface, half a
+/// spacing outside; Adami, Hu & Adams 2012, J. Comput. Phys. 231:7057, eq. 22-23, with the
+/// ghost nodes of English et al. 2021). "mirrored" needs viscous_integration = "implicit".
+enum class WallVelocity { AtRest, Mirrored };
+const ChoiceRegistry<WallVelocity>& wall_velocities();
+
 struct NumericalOptions {
     KernelType kernel = KernelType::WendlandC2;
     double coef_h = 1.73;  // h = coef_h * dp
@@ -66,6 +75,7 @@ struct NumericalOptions {
     double viscous_tolerance = 1.0e-4;  // implicit: ||r||_M <= tol ||b||_M ends the iterations
     int viscous_max_iterations = 200;   // implicit: at most this many per solve
     BoundaryModel boundary = BoundaryModel::Dbc;
+    WallVelocity wall_velocity = WallVelocity::AtRest;  // in the viscous terms
     bool viscous_stabilisation = true;   // pairwise odd-even correction of the tensor viscous term
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
     double dt_max = 1.0e-2;              // [s]
@@ -272,9 +282,23 @@ private:
     /// stage's evaluation; an inlet's held particles keep theirs. body_forces: the boundary
     /// copies' a_tau at the solution added to their ax_ (the bodies' forces).
     void solve_viscous(Real span, bool body_forces);
-    /// out = a_tau(in): the velocity gradient of `in` (boundary rows 0), tau = 2 mu_eff D', its
-    /// divergence, plus the odd-even term's u_ij part; every active row of out is written.
-    void apply_viscous(const Real* const in[3], Real* const out[3]);
+    /// out = a_tau(in): the velocity gradient of `in` (boundary rows 0, or under mirrored walls
+    /// the mirror of in's fluid rows, written into in), tau = 2 mu_eff D', its divergence, plus the
+    /// odd-even term's u_ij part; every active row of out is written.
+    void apply_viscous(Real* const in[3], Real* const out[3]);
+    /// The iterations of solve_viscous(): conjugate gradients (the symmetric operator of walls at
+    /// rest) or BiCGSTAB (mirrored walls make it unsymmetric); the number of iterations made.
+    int viscous_cg(Real span, double target, Real* const v[3]);
+    int viscous_bicgstab(Real span, double target, Real* const v[3]);
+    void viscous_system(Real span, const RealArray* d);  // out = A d = d - span a_tau(d)
+    double mass_dot(const RealArray* a, const RealArray* b);
+    // Mirrored walls (numerics.wall_velocity = "mirrored", docs/model.md §8.1b).
+    bool mirrored_walls() const { return cfg_.numerics.wall_velocity == WallVelocity::Mirrored; }
+    /// The interpolation weights of the fluid at every copy's ghost node, for the stage's positions.
+    void mirror_weights();
+    /// to's copy rows set to the mirror image -u_g of from's fluid rows at the copies' ghosts.
+    void mirror_velocity(const Real* const from[3], Real* const to[3]) const;
+    void mirror_walls();  // mirror_weights() and wall_u_ from the fluid's velocities (when on)
     template <class Grad> void viscous_gradient(const Grad& grad, const Real* const in[3]);
     template <class Grad> void viscous_divergence(const Grad& grad, const Real* const in[3], Real* const out[3]);
     template <class Grad> void viscous_diagonal(const Grad& grad, Real span);
@@ -330,10 +354,11 @@ private:
     // each), the operator's velocity gradient and stress, the Jacobi preconditioner's diagonal
     struct ViscousWork {
         RealArray in[3], out[3], r[3], z[3], d[3];
+        RealArray rhat[3], q[3];  // BiCGSTAB's shadow residual and its A p
         RealArray L[9], tau[6], diag;
         RealArray mu_tangent;  // the law's d tau / d gd at the stage's evaluation (the odd-even term's viscosity)
         template <class Self, class F> static void for_each(Self& w, const F& f) {
-            for (auto* rows : {w.in, w.out, w.r, w.z, w.d})
+            for (auto* rows : {w.in, w.out, w.r, w.z, w.d, w.rhat, w.q})
                 for (int a = 0; a < 3; ++a) f(rows[a]);
             for (auto& a : w.L) f(a);
             for (auto& a : w.tau) f(a);
@@ -343,6 +368,14 @@ private:
     } vw_;
     std::vector<double> sum_scratch_;
     ViscousSolveStats viscous_stats_;
+    // mirrored walls: per copy k (row n_fluid_ + k) the fluid's weights at its ghost node, u_g =
+    // sum weight u_j over [start[k], start[k + 1]) (rebuilt at each evaluation), and the copies'
+    // viscous velocities (fluid rows 0) that pass 1's velocity gradient uses
+    struct MirrorWeights {
+        std::vector<std::uint32_t> start, index;
+        std::vector<Real> weight;
+    } mirror_;
+    RealArray wall_u_[3];
     std::vector<std::uint8_t> slip_body_;  // per body id: under basal friction
     // per fluid particle, the last basal-friction evaluation: its force [N] and the body it acts
     // against (the nearest bed particle's), for the bodies' forces
