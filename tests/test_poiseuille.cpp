@@ -2,7 +2,8 @@
 // large m: plug half-width and plug speed within 5%.
 // Dynamic boundary particles hold the fluid at zero velocity at their own centres, so the
 // no-slip wall of the analytic solution is the first boundary layer, at |z| = H + dp/2 (the
-// fluid lattice fills |z| < H, the wall lattice starts half a spacing beyond it).
+// fluid lattice fills |z| < H, the wall lattice starts half a spacing beyond it); mirrored walls
+// (docs/model.md §8.1b) put it on the surface, |z| = H.
 #include <gtest/gtest.h>
 
 // GCC 12 warns -Wmaybe-uninitialized inside its own AVX-512 intrinsics (GCC bug 105593,
@@ -24,10 +25,29 @@ using namespace debrisflow;
 namespace {
 
 // The figures under both integrators, and with the shear stress solved implicitly (docs/model.md
-// §9.6: the Bingham plug's capped mu_eff, 5x what the step integrates explicitly, solved at the step).
-const std::pair<Integrator, ViscousIntegration> kSchemes[] = {{Integrator::Symplectic, ViscousIntegration::Explicit},
-                                                               {Integrator::Leapfrog, ViscousIntegration::Explicit},
-                                                               {Integrator::Symplectic, ViscousIntegration::Implicit}};
+// §9.6: the Bingham plug's capped mu_eff, 5x what the step integrates explicitly, solved at the
+// step), with the walls at rest and mirrored (§8.1b: the no-slip wall on the boundary surface,
+// |z| = H, half a spacing nearer than the first boundary layer).
+struct Scheme {
+    Integrator integrator;
+    ViscousIntegration viscous;
+    WallVelocity walls = WallVelocity::AtRest;
+    std::string name() const {
+        return test::name(integrator) + ", " + viscous_integrations().name_of(viscous) + ", walls " +
+               wall_velocities().name_of(walls);
+    }
+    void apply(CaseDefinition& c) const {
+        c.solver.numerics.integrator = integrator;
+        c.solver.numerics.viscous_integration = viscous;
+        c.solver.numerics.wall_velocity = walls;
+    }
+    // the analytic no-slip wall: the first boundary layer's centres, or the surface when mirrored
+    double wall(double dp) const { return 0.05 + (walls == WallVelocity::Mirrored ? 0.0 : 0.5 * dp); }
+};
+const Scheme kSchemes[] = {{Integrator::Symplectic, ViscousIntegration::Explicit},
+                           {Integrator::Leapfrog, ViscousIntegration::Explicit},
+                           {Integrator::Symplectic, ViscousIntegration::Implicit},
+                           {Integrator::Symplectic, ViscousIntegration::Implicit, WallVelocity::Mirrored}};
 
 struct Profile {
     std::vector<double> z, u;
@@ -47,14 +67,13 @@ Profile fluid_profile(const Solver& s) {
 }  // namespace
 
 TEST(Poiseuille, NewtonianProfileWithin3PercentL2) {
-    for (const auto& [integrator, viscous] : kSchemes) {
-        SCOPED_TRACE(test::name(integrator) + ", " + viscous_integrations().name_of(viscous));
+    for (const Scheme& scheme : kSchemes) {
+        SCOPED_TRACE(scheme.name());
         CaseDefinition c = test::load_sample("verification/poiseuille_newtonian.toml");
-        c.solver.numerics.integrator = integrator;
-        c.solver.numerics.viscous_integration = viscous;
+        scheme.apply(c);
         auto s = test::make_solver(c);
         test::run_until(*s, c.output.end_time);
-        const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0], mu = c.solver.rheology.mu;
+        const double H = scheme.wall(c.solver.dp), G = c.solver.rho0 * c.solver.gravity[0], mu = c.solver.rheology.mu;
         const Profile p = fluid_profile(*s);
         double num = 0.0, den = 0.0;
         for (std::size_t k = 0; k < p.z.size(); ++k) {
@@ -63,21 +82,20 @@ TEST(Poiseuille, NewtonianProfileWithin3PercentL2) {
             den += ua * ua;
         }
         const double l2 = std::sqrt(num / den);
-        std::printf("Newtonian Poiseuille (%s, %s): L2 error %.2f%% (u_max analytic %.3f m/s)\n", test::name(integrator).c_str(),
-                    viscous_integrations().name_of(viscous).c_str(), 100 * l2, G * H * H / (2 * mu));
+        std::printf("Newtonian Poiseuille (%s): L2 error %.2f%% (u_max analytic %.3f m/s)\n", scheme.name().c_str(), 100 * l2,
+                    G * H * H / (2 * mu));
         EXPECT_LT(l2, 0.03);
     }
 }
 
 TEST(Poiseuille, BinghamPlugWidthAndSpeedWithin5Percent) {
-    for (const auto& [integrator, viscous] : kSchemes) {
-        SCOPED_TRACE(test::name(integrator) + ", " + viscous_integrations().name_of(viscous));
+    for (const Scheme& scheme : kSchemes) {
+        SCOPED_TRACE(scheme.name());
         CaseDefinition c = test::load_sample("verification/poiseuille_bingham.toml", 0.005);
-        c.solver.numerics.integrator = integrator;
-        c.solver.numerics.viscous_integration = viscous;
+        scheme.apply(c);
         auto s = test::make_solver(c);
         test::run_until(*s, c.output.end_time);
-        const double H = 0.05 + 0.5 * c.solver.dp, G = c.solver.rho0 * c.solver.gravity[0];
+        const double H = scheme.wall(c.solver.dp), G = c.solver.rho0 * c.solver.gravity[0];
         const double mu = c.solver.rheology.mu, tau_y = c.solver.rheology.tau_y;
         const double y0 = tau_y / G, up = G / (2 * mu) * (H - y0) * (H - y0);
         const Profile p = fluid_profile(*s);
@@ -104,9 +122,8 @@ TEST(Poiseuille, BinghamPlugWidthAndSpeedWithin5Percent) {
                 ++n_plug;
             }
         plug /= n_plug;
-        std::printf("Bingham Poiseuille (%s, %s): plug half-width %.5f m (analytic %.5f, %+.1f%%), plug speed fit %.4f / "
-                    "centreline %.4f m/s (analytic %.4f, %+.1f%% / %+.1f%%)\n", test::name(integrator).c_str(),
-                    viscous_integrations().name_of(viscous).c_str(),
+        std::printf("Bingham Poiseuille (%s): plug half-width %.5f m (analytic %.5f, %+.1f%%), plug speed fit %.4f / "
+                    "centreline %.4f m/s (analytic %.4f, %+.1f%% / %+.1f%%)\n", scheme.name().c_str(),
                     y0_fit, y0, 100 * (y0_fit / y0 - 1), up_fit, plug, up, 100 * (up_fit / up - 1), 100 * (plug / up - 1));
         EXPECT_NEAR(y0_fit, y0, 0.05 * y0);
         EXPECT_NEAR(up_fit, up, 0.05 * up);

@@ -239,19 +239,20 @@ TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
 // Above the threshold with the shear stress solved implicitly (docs/model.md §9.6) and the bulk
 // law meeting the terrain (no [basal_friction]: the sliding base's velocity kink is in the bulk
 // law's odd-even term, which held a box layer back by 57% on the whole mu_eff): 30 deg, 3 and 6
-// layers, the middle within 10% of the plug's rate as above.
+// layers, the walls at rest and mirrored, the middle within 10% of the plug's rate as above.
 TEST(SlopeFriction, AboveTheThresholdSolvedImplicitlyTheLayerAcceleratesAtTheCoulombRate) {
     const double g = 9.81, phi = 20.0, theta = 30.0;
-    for (int layers : {3, 6}) {
-        SlopeRun run{theta, phi, 0.2, layers, 20.0, 1.0, 16.0};
-        run.numerics = "viscous_integration = \"implicit\"\n";
-        const SlopeResult res = run_slope(run);
-        const double a_ref = g * (std::sin(theta * kDeg) - std::cos(theta * kDeg) * std::sin(phi * kDeg));
-        const double a_mid = fitted_acceleration(res.t, res.u_mid, 0.25, 1.0);
-        std::printf("implicit, slope %.0f deg, %d layers, bulk law on the terrain: middle %.3f m/s2 against %.3f (%+.1f%%)\n",
-                    theta, layers, a_mid, a_ref, 100 * (a_mid / a_ref - 1));
-        EXPECT_NEAR(a_mid, a_ref, 0.1 * a_ref) << layers << " layers";
-    }
+    for (const char* walls : {"at_rest", "mirrored"})  // wall_velocity, docs/model.md §8.1b
+        for (int layers : {3, 6}) {
+            SlopeRun run{theta, phi, 0.2, layers, 20.0, 1.0, 16.0};
+            run.numerics = std::string("viscous_integration = \"implicit\"\nwall_velocity = \"") + walls + "\"\n";
+            const SlopeResult res = run_slope(run);
+            const double a_ref = g * (std::sin(theta * kDeg) - std::cos(theta * kDeg) * std::sin(phi * kDeg));
+            const double a_mid = fitted_acceleration(res.t, res.u_mid, 0.25, 1.0);
+            std::printf("implicit, walls %s, slope %.0f deg, %d layers, bulk law on the terrain: middle %.3f m/s2 against %.3f "
+                        "(%+.1f%%)\n", walls, theta, layers, a_mid, a_ref, 100 * (a_mid / a_ref - 1));
+            EXPECT_NEAR(a_mid, a_ref, 0.1 * a_ref) << walls << ", " << layers << " layers";
+        }
 }
 
 // 10 deg with phi = 20 deg (threshold 18.9 deg), a release at least 8 m x 16 m. The regularised law

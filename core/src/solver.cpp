@@ -71,7 +71,8 @@ const ChoiceRegistry<ViscousIntegration>& viscous_integrations() {
           "the shear stress in the momentum pass, with the pressure (docs/model.md §9)"},
          {"implicit", ViscousIntegration::Implicit,
           "the shear stress by backward Euler in the velocities, mu_eff frozen at each stage: a symmetric "
-          "positive definite system per stage, solved by preconditioned conjugate gradients (docs/model.md §9.6)"}});
+          "positive definite system per stage, solved by preconditioned conjugate gradients (BiCGSTAB with mirrored "
+          "walls; docs/model.md §9.6)"}});
     return r;
 }
 

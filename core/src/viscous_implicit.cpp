@@ -15,7 +15,10 @@
 // and the volumes (tensors), G the gradient above and P the symmetric deviatoric projection, so
 // the matrix M (I - s a_tau) is symmetric positive definite: preconditioned conjugate gradients in
 // the mass-weighted inner product, Jacobi-preconditioned by an estimate of the diagonal
-// (viscous_diagonal()). The yield term's stiffness (mu_eff = tau_y m at rest, far above what the
+// (viscous_diagonal()). Under mirrored walls (wall_mirror.cpp, docs/model.md §8.1b) the copies
+// take the mirror image of the iterate's fluid rows at their ghosts instead of 0: the operator
+// stays linear but is no longer symmetric, and BiCGSTAB replaces the conjugate gradients
+// (viscous_bicgstab()). The yield term's stiffness (mu_eff = tau_y m at rest, far above what the
 // explicit step allows, docs/model.md §6.7) then damps the velocity differences of a plug instead
 // of amplifying them.
 #include <algorithm>

@@ -35,7 +35,8 @@ const ChoiceRegistry<ViscousLimit>& viscous_limits();
 /// How the shear stress tau = 2 mu_eff D' is integrated (docs/model.md §9.6): "explicit"
 /// (default; in the momentum pass with the pressure) or "implicit" (backward Euler in the
 /// velocities with mu_eff frozen at the stage's evaluation: per stage a symmetric positive
-/// definite system, solved by preconditioned conjugate gradients; Weiler et al. 2018).
+/// definite system, solved by preconditioned conjugate gradients, or BiCGSTAB under mirrored
+/// walls; Weiler et al. 2018).
 enum class ViscousIntegration { Explicit, Implicit };
 const ChoiceRegistry<ViscousIntegration>& viscous_integrations();
 
