@@ -1272,6 +1272,10 @@ double Solver::bytes_per_particle() const {
     bytes += permute_scratch_.bytes();
     bytes += search_.bytes() + wall_search_.bytes();
     for (const RealArray& a : wall_scratch_) add(a);
+    for (const RealArray& a : wall_u_) add(a);  // mirrored walls (empty otherwise)
+    add(mirror_.start);
+    add(mirror_.index);
+    add(mirror_.weight);
     const double static_bytes = static_.bytes_per_particle() * double(static_.size());
     return (double(bytes) + static_bytes) / double(std::max<std::size_t>(1, n_fluid_ + static_.size()));
 }
