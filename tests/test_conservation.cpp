@@ -123,6 +123,39 @@ TEST(Conservation, ResultsDoNotDependOnTheThreadCount) {
     }
 }
 
+// The same with walls to mirror (wall_velocity = "mirrored", docs/model.md §8.1b): the box layer
+// of bed_rheology_slope.toml, its bulk law on the floor, tilted by 10 deg, under both integrators:
+// the ghosts' weights are summed per copy in a fixed order and BiCGSTAB's dots by parallel_sum.
+TEST(Conservation, MirroredWallsResultsDoNotDependOnTheThreadCount) {
+    std::string text = test::read_file(test::sample("verification/bed_rheology_slope.toml"));
+    const std::string bed = "[basal_friction]\nlaw = \"rheology\"\nbodies = [\"bed\"]\n";
+    ASSERT_NE(text.find(bed), std::string::npos);
+    text.erase(text.find(bed), bed.size());
+    for (const Integrator integrator : test::kIntegrators) {
+        SCOPED_TRACE(test::name(integrator));
+        CaseDefinition c = parse_case(text, test::sample("verification/bed_rheology_slope.toml"),
+                                      {test::gravity_tilted(10.0), "numerics.viscous_integration=\"implicit\"",
+                                       "numerics.wall_velocity=\"mirrored\""});
+        c.solver.numerics.integrator = integrator;
+        auto run = [&](int threads) {
+            set_thread_count(threads);
+            auto s = test::make_solver(c);
+            test::run_until(*s, 0.05);
+            return s->particles();
+        };
+        const ParticleSet a = run(1), b = run(2);
+        set_thread_count(0);
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            ASSERT_EQ(a.id[i], b.id[i]);
+            ASSERT_EQ(a.x[i], b.x[i]);
+            ASSERT_EQ(a.vx[i], b.vx[i]);
+            ASSERT_EQ(a.vz[i], b.vz[i]);
+            ASSERT_EQ(a.rho[i], b.rho[i]);
+        }
+    }
+}
+
 TEST(Instability, LeavingTheDomainStopsWithStepTimeAndParticleAndKeepsTheLastGoodState) {
     std::string text = kPeriodicBox;
     // non-periodic along x, fluid shot at 50 m/s towards the domain edge
