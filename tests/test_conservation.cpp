@@ -98,6 +98,29 @@ TEST(Conservation, ResultsAreIdenticalForAFixedThreadCount) {
     }
 }
 
+namespace {
+// c run to t_end on 1 and 2 threads: the particles' ids, positions, velocities and densities bit
+// for bit equal.
+void expect_same_on_one_and_two_threads(const CaseDefinition& c, double t_end) {
+    auto run = [&](int threads) {
+        set_thread_count(threads);
+        auto s = test::make_solver(c);
+        test::run_until(*s, t_end);
+        return s->particles();
+    };
+    const ParticleSet a = run(1), b = run(2);
+    set_thread_count(0);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a.id[i], b.id[i]);
+        ASSERT_EQ(a.x[i], b.x[i]);
+        ASSERT_EQ(a.vx[i], b.vx[i]);
+        ASSERT_EQ(a.vz[i], b.vz[i]);
+        ASSERT_EQ(a.rho[i], b.rho[i]);
+    }
+}
+}  // namespace
+
 TEST(Conservation, ResultsDoNotDependOnTheThreadCount) {
     // pair sums follow a fixed slab order (solver.cpp), and the implicit solve's sums fixed blocks
     // (parallel_sum), so 1 and 2 threads agree bit for bit
@@ -105,21 +128,7 @@ TEST(Conservation, ResultsDoNotDependOnTheThreadCount) {
         SCOPED_TRACE(viscous_integrations().name_of(viscous));
         CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
         c.solver.numerics.viscous_integration = viscous;
-        auto run = [&](int threads) {
-            set_thread_count(threads);
-            auto s = test::make_solver(c);
-            test::run_until(*s, 0.01);
-            return s->particles();
-        };
-        const ParticleSet a = run(1), b = run(2);
-        set_thread_count(0);
-        ASSERT_EQ(a.size(), b.size());
-        for (std::size_t i = 0; i < a.size(); ++i) {
-            ASSERT_EQ(a.id[i], b.id[i]);
-            ASSERT_EQ(a.x[i], b.x[i]);
-            ASSERT_EQ(a.vx[i], b.vx[i]);
-            ASSERT_EQ(a.rho[i], b.rho[i]);
-        }
+        expect_same_on_one_and_two_threads(c, 0.01);
     }
 }
 
@@ -137,22 +146,7 @@ TEST(Conservation, MirroredWallsResultsDoNotDependOnTheThreadCount) {
                                       {test::gravity_tilted(10.0), "numerics.viscous_integration=\"implicit\"",
                                        "numerics.wall_velocity=\"mirrored\""});
         c.solver.numerics.integrator = integrator;
-        auto run = [&](int threads) {
-            set_thread_count(threads);
-            auto s = test::make_solver(c);
-            test::run_until(*s, 0.05);
-            return s->particles();
-        };
-        const ParticleSet a = run(1), b = run(2);
-        set_thread_count(0);
-        ASSERT_EQ(a.size(), b.size());
-        for (std::size_t i = 0; i < a.size(); ++i) {
-            ASSERT_EQ(a.id[i], b.id[i]);
-            ASSERT_EQ(a.x[i], b.x[i]);
-            ASSERT_EQ(a.vx[i], b.vx[i]);
-            ASSERT_EQ(a.vz[i], b.vz[i]);
-            ASSERT_EQ(a.rho[i], b.rho[i]);
-        }
+        expect_same_on_one_and_two_threads(c, 0.05);
     }
 }
 

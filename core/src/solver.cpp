@@ -502,13 +502,10 @@ void Solver::pass_strain_and_continuity(const Grad& grad) {
                 }
                 dri += add_i;
                 b.add_to(c.drho, add_j);
-                if (c.wall_u[0]) {  // the copies' mirrored velocity: the gradient's only (not continuity's)
-                    const RealV dv[3] = {dux - b.load(c.wall_u[0]), duy - b.load(c.wall_u[1]), duz - b.load(c.wall_u[2])};
-                    pair_loops::add_velocity_gradient(b, p, f, dv, volj, voli, c.slip, li, c.L);
-                } else {
-                    const RealV du[3] = {dux, duy, duz};
-                    pair_loops::add_velocity_gradient(b, p, f, du, volj, voli, c.slip, li, c.L);
-                }
+                RealV du[3] = {dux, duy, duz};
+                if (c.wall_u[0])  // the copies' mirrored velocity: the gradient's only (not continuity's)
+                    for (int a = 0; a < 3; ++a) du[a] -= b.load(c.wall_u[a]);
+                pair_loops::add_velocity_gradient(b, p, f, du, volj, voli, c.slip, li, c.L);
             });
         });
         c.drho[i] += stdx::reduce(dri);

@@ -299,6 +299,16 @@ void Solver::viscous_system(Real span, const RealArray* d) {
     });
 }
 
+// The copies' reaction (held in w.r's copy rows) += coef a_tau(d), from the last application's
+// copy rows of out: a_tau is linear, so the iterate's steps give the solution's reaction.
+void Solver::add_reaction(Real coef) {
+    const std::size_t nf = n_fluid_;
+    ViscousWork& w = vw_;
+    parallel_for(ps_.size() - nf, [&](std::size_t k) {
+        for (int a = 0; a < 3; ++a) w.r[a][nf + k] += coef * w.out[a][nf + k];
+    });
+}
+
 // sum_i m_i a_i . b_i over the fluid, in a fixed order
 double Solver::mass_dot(const RealArray* a, const RealArray* b) {
     const Real* mass = ps_.mass.data();
@@ -310,7 +320,7 @@ double Solver::mass_dot(const RealArray* a, const RealArray* b) {
 // Jacobi-preconditioned conjugate gradients in the mass-weighted inner product, from x = v = b
 // with the residual w.r (solve_viscous()); the copies' reaction accumulates in w.r's copy rows.
 int Solver::viscous_cg(Real span, double target, Real* const v[3]) {
-    const std::size_t nf = n_fluid_, n = ps_.size();
+    const std::size_t nf = n_fluid_;
     ViscousWork& w = vw_;
     parallel_for(nf, [&](std::size_t i) {
         for (int a = 0; a < 3; ++a) {
@@ -325,9 +335,7 @@ int Solver::viscous_cg(Real span, double target, Real* const v[3]) {
         const double dq = mass_dot(w.d, w.out);
         if (!(dq > 0.0)) break;  // d = 0 (converged exactly) or lost positivity in single precision
         const Real alpha = static_cast<Real>(rz / dq);
-        parallel_for(n - nf, [&](std::size_t k) {
-            for (int a = 0; a < 3; ++a) w.r[a][nf + k] += alpha * w.out[a][nf + k];
-        });
+        add_reaction(alpha);
         parallel_for(nf, [&](std::size_t i) {
             for (int a = 0; a < 3; ++a) {
                 v[a][i] += alpha * w.d[a][i];
@@ -352,7 +360,7 @@ int Solver::viscous_cg(Real span, double target, Real* const v[3]) {
 // x = v = b with the residual w.r; the shadow residual rhat = r0; p in w.d, A p in w.q, the
 // preconditioned vectors in w.z, A z in w.out.
 int Solver::viscous_bicgstab(Real span, double target, Real* const v[3]) {
-    const std::size_t nf = n_fluid_, n = ps_.size();
+    const std::size_t nf = n_fluid_;
     ViscousWork& w = vw_;
     parallel_for(nf, [&](std::size_t i) {
         for (int a = 0; a < 3; ++a) {
@@ -371,9 +379,7 @@ int Solver::viscous_bicgstab(Real span, double target, Real* const v[3]) {
         const double rq = mass_dot(w.rhat, w.out);
         if (!(std::abs(rq) > 0.0)) break;  // breakdown (or r = 0)
         const Real alpha = static_cast<Real>(rho / rq);
-        parallel_for(n - nf, [&](std::size_t k) {
-            for (int a = 0; a < 3; ++a) w.r[a][nf + k] += alpha * w.out[a][nf + k];
-        });
+        add_reaction(alpha);
         parallel_for(nf, [&](std::size_t i) {
             for (int a = 0; a < 3; ++a) {
                 v[a][i] += alpha * w.z[a][i];
@@ -394,9 +400,7 @@ int Solver::viscous_bicgstab(Real span, double target, Real* const v[3]) {
         const double tt = mass_dot(w.out, w.out);
         if (!(tt > 0.0)) break;
         const Real omega = static_cast<Real>(mass_dot(w.out, w.r) / tt);
-        parallel_for(n - nf, [&](std::size_t k) {
-            for (int a = 0; a < 3; ++a) w.r[a][nf + k] += omega * w.out[a][nf + k];
-        });
+        add_reaction(omega);
         parallel_for(nf, [&](std::size_t i) {
             for (int a = 0; a < 3; ++a) {
                 v[a][i] += omega * w.z[a][i];

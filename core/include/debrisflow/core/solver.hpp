@@ -293,6 +293,7 @@ private:
     int viscous_bicgstab(Real span, double target, Real* const v[3]);
     void viscous_system(Real span, const RealArray* d);  // out = A d = d - span a_tau(d)
     double mass_dot(const RealArray* a, const RealArray* b);
+    void add_reaction(Real coef);  // the copies' reaction += coef a_tau of the last application
     // Mirrored walls (numerics.wall_velocity = "mirrored", docs/model.md §8.1b).
     bool mirrored_walls() const { return cfg_.numerics.wall_velocity == WallVelocity::Mirrored; }
     /// The interpolation weights of the fluid at every copy's ghost node, for the stage's positions.
