@@ -2,6 +2,7 @@
 // opposite), and the behaviour of a run that goes unstable.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -80,6 +81,41 @@ TEST(Conservation, MassExactAndMomentumInPeriodicBox) {
         EXPECT_LT(err, 1e-5 * scale);
         EXPECT_LT(d1.kinetic_energy, d0.kinetic_energy);  // viscous: energy only dissipates
     }
+}
+
+// What a run reports of the fluid's compressibility (Solver::density_deviation_detail(), the
+// progress lines and summary.json): the largest |rho/rho0 - 1| with its sign and place, and the
+// 99th percentile, against the same figures taken by sorting densities set by hand.
+TEST(Conservation, TheDensityDeviationsLargestAndPercentileAreThoseOfTheParticles) {
+    CaseDefinition c = parse_case(kPeriodicBox, "periodic_box.toml");
+    ParticleSet ps = build_particles(c);
+    const double rho0 = c.solver.rho0;
+    std::vector<double> dev;
+    std::size_t stretched = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        dev.push_back(0.04 * std::sin(0.7548776662 * double(i) * double(i)));  // spread over +-4%, no order
+        if (i == ps.size() / 3) {
+            dev.back() = -0.17;  // one particle in tension
+            stretched = i;
+        }
+        ps.rho[i] = static_cast<Real>(rho0 * (1.0 + dev.back()));
+    }
+    std::vector<double> expected;
+    for (std::size_t i = 0; i < ps.size(); ++i) expected.push_back(std::abs(double(ps.rho[i]) / rho0 - 1.0));
+    std::sort(expected.begin(), expected.end());
+    const double p99 = expected[static_cast<std::size_t>(std::ceil(0.99 * double(expected.size()))) - 1];
+    Solver s(c.solver, ps, 0);
+    const DensityDeviation d = s.density_deviation_detail();
+    std::printf("%zu particles: largest %.6f (signed %+.6f), 99th percentile %.6f against %.6f by sorting\n", ps.size(), d.largest,
+                d.at_largest, d.p99, p99);
+    EXPECT_NEAR(d.at_largest, double(ps.rho[stretched]) / rho0 - 1.0, 1e-12);
+    EXPECT_NEAR(d.largest, expected.back(), 1e-12);
+    EXPECT_NEAR(d.where[0], ps.x[stretched], 1e-6);
+    EXPECT_NEAR(d.where[1], ps.y[stretched], 1e-6);
+    EXPECT_NEAR(d.where[2], ps.z[stretched], 1e-6);
+    EXPECT_NEAR(d.p99, p99, 1e-12);
+    EXPECT_GT(d.p99, 0.035);  // the spread's, not the one stretched particle's
+    EXPECT_LT(d.p99, 0.0401);
 }
 
 TEST(Conservation, ResultsAreIdenticalForAFixedThreadCount) {

@@ -3,7 +3,9 @@
 // 1/2 rho0 g h^2 w (docs/analytic.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -48,6 +50,30 @@ TEST(Hydrostatic, PressureVelocityAndWallForceAfterSettling) {
         std::printf("hydrostatic (%s): %d particles checked, worst pressure error %.2f%%, max speed %.4f m/s; "
                     "wall force %.2f N vs 1/2 rho g h^2 w = %.2f N (h = %.4f m): %+.2f%%\n",
                     test::name(integrator).c_str(), checked, 100 * worst, umax, fx, f_exact, depth, 100 * (fx / f_exact - 1));
+        // The density deviation the run reports (Solver::density_deviation_detail()) against the
+        // Tait law inverted at each particle's depth, rho/rho0 - 1 = (1 + gamma g d / Cs^2)^(1/gamma) - 1:
+        // the largest is the deepest particle's, compressed; the 99th percentile that of the
+        // particles' own depths (sorted here, independently of the solver's selection).
+        const DensityDeviation dev = s->density_deviation_detail();
+        const double cs = c.solver.sound_speed, gamma = 7.0;
+        auto tait = [&](double d) { return std::pow(1.0 + gamma * g * d / (cs * cs), 1.0 / gamma) - 1.0; };
+        std::vector<double> expected;
+        double deepest = 0.0;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.kind[i] == Kind::Fluid) {
+                expected.push_back(tait(surface - ps.z[i]));
+                deepest = std::max(deepest, surface - ps.z[i]);
+            }
+        std::sort(expected.begin(), expected.end());
+        const double p99 = expected[static_cast<std::size_t>(std::ceil(0.99 * expected.size())) - 1];
+        std::printf("  density deviation: largest %.5f (signed %+.5f at z = %.3f m) against the deepest particle's %.5f; "
+                    "99th percentile %.5f against %.5f\n",
+                    dev.largest, dev.at_largest, dev.where[2], tait(deepest), dev.p99, p99);
+        EXPECT_GT(dev.at_largest, 0.0);  // compressed
+        EXPECT_NEAR(dev.largest, std::abs(dev.at_largest), 1e-15);
+        EXPECT_LT(dev.where[2], 2.0 * dp);  // at the bottom
+        EXPECT_NEAR(dev.largest, tait(deepest), 0.05 * tait(deepest));
+        EXPECT_NEAR(dev.p99, p99, 0.05 * p99);
         ASSERT_GT(checked, 20);
         EXPECT_LT(worst, 0.03);
         EXPECT_LT(umax, 0.01 * std::sqrt(g * 0.3));  // at rest: below 1% of the wave speed

@@ -450,8 +450,8 @@ TEST(Surges, ASurgeOnDebrisWarnsAndARunAtRestWaitsForTheNextSurge) {
     rule.stop = true;
     rule.duration_s = 1.0;
     RunWatch w(rule, 50.0);
-    w.after_step(0.0, 100.0, 1.0, 0.0);  // the peak
-    for (double t = 0.1; t < 3.0; t += 0.1) w.after_step(t, 0.0, 0.0, 0.0);
+    w.after_step(0.0, 100.0, 1.0, {0.0});  // the peak
+    for (double t = 0.1; t < 3.0; t += 0.1) w.after_step(t, 0.0, 0.0, {0.0});
     ASSERT_TRUE(w.should_stop());
     w.restart();  // a surge starts
     EXPECT_FALSE(w.should_stop());

@@ -1239,6 +1239,26 @@ void Solver::finish_step(double v_start) {
     ++steps_;
 }
 
+DensityDeviation Solver::density_deviation_detail() {
+    DensityDeviation d;
+    if (n_fluid_ == 0) return d;
+    const double rho0 = cfg_.rho0;
+    deviation_work_.resize(n_fluid_);
+    std::size_t worst = 0;
+    for (std::size_t i = 0; i < n_fluid_; ++i) {
+        deviation_work_[i] = std::abs(ps_.rho[i] / rho0 - 1.0);
+        if (deviation_work_[i] > deviation_work_[worst]) worst = i;
+    }
+    d.largest = deviation_work_[worst];
+    d.at_largest = ps_.rho[worst] / rho0 - 1.0;
+    d.where = {ps_.x[worst], ps_.y[worst], ps_.z[worst]};
+    // the smallest value that at least 99% of the particles do not exceed
+    const std::size_t k = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n_fluid_))) - 1;
+    std::nth_element(deviation_work_.begin(), deviation_work_.begin() + static_cast<std::ptrdiff_t>(k), deviation_work_.end());
+    d.p99 = deviation_work_[k];
+    return d;
+}
+
 Diagnostics Solver::diagnostics() const {
     Diagnostics d;
     for (std::size_t i = 0; i < n_fluid_; ++i) {  // the fluid is [0, n_fluid_)

@@ -11,6 +11,7 @@ namespace debrisflow {
 
 // the implicit viscous solves, the releases and the inflows of summary.json: keys = member names
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ViscousSolveSummary, solves, iterations_per_solve, unconverged)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DensityExtreme, t_s, deviation, where)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SurgeSummary, name, start_s, particles, requested_volume_m3, volume_m3, started)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(InflowSummary, name, hydrograph_volume_m3, due_volume_m3, injected_volume_m3,
                                    peak_discharge_m3s, velocity_ms, slabs, particles)
@@ -280,6 +281,8 @@ void to_json(json& j, const RunSummary& s) {
     j["rest_since_s"] = opt(s.rest_since_s);
     j["max_mach"] = s.max_mach;
     j["max_density_deviation"] = s.max_density_deviation;
+    j["max_density_deviation_p99"] = s.max_density_deviation_p99;
+    if (s.largest_density_deviation) j["largest_density_deviation"] = *s.largest_density_deviation;
     if (s.viscous_solves) j["viscous_solves"] = *s.viscous_solves;
     if (s.monitor_interval_s) {
         j["monitor_interval_s"] = *s.monitor_interval_s;
@@ -351,6 +354,9 @@ void from_json(const json& j, RunSummary& s) {
     get_opt(j, "rest_since_s", s.rest_since_s);
     get(j, "max_mach", s.max_mach);
     get(j, "max_density_deviation", s.max_density_deviation);
+    get(j, "max_density_deviation_p99", s.max_density_deviation_p99);
+    if (j.contains("largest_density_deviation") && j["largest_density_deviation"].is_object())
+        s.largest_density_deviation = j["largest_density_deviation"].get<DensityExtreme>();
     if (j.contains("viscous_solves") && j["viscous_solves"].is_object()) s.viscous_solves = j["viscous_solves"].get<ViscousSolveSummary>();
     get_opt(j, "monitor_interval_s", s.monitor_interval_s);
     if (j.contains("sections"))

@@ -365,7 +365,16 @@ std::string write_run_report(const std::string& run_dir) {
     row("wall time [s]", num(j.wall_time_s, 1));
     row("mass error (fluid + outflow vs start)", num(j.mass_error, 2));
     row("largest Mach number |u| / Cs (weakly compressible: <= 0.1)", num(j.max_mach, 3));
-    row("largest density deviation |rho / rho0 - 1|", num(j.max_density_deviation, 3));
+    {
+        std::string where = num(j.max_density_deviation, 3);
+        if (j.largest_density_deviation) {
+            const DensityExtreme& e = *j.largest_density_deviation;
+            where += std::string(e.deviation > 0 ? " (compressed" : " (expanded") + ", at t = " + num(e.t_s, 1) + " s at " +
+                     num(e.where[0], 1) + ", " + num(e.where[1], 1) + ", " + num(e.where[2], 1) + ")";
+        }
+        row("largest density deviation |rho / rho0 - 1|", where);
+    }
+    row("99% of the debris within |rho / rho0 - 1| (largest over the steps)", num(j.max_density_deviation_p99, 3));
     if (j.release_volume_m3) row("release volume [m3]", num(j.release_volume_m3));
     h << "</table>\n";
     h << "<h2>Key figures</h2><table>";

@@ -337,7 +337,9 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             sources.after_step(solver.time(), solver.particles(), add_fluid, run_warnings, opt.progress ? &std::cerr : nullptr);
             {
                 const Diagnostics d = solver.diagnostics();
-                watch.after_step(solver.time(), d.kinetic_energy, d.max_speed, solver.density_deviation());
+                DensityDeviation dev = solver.density_deviation_detail();
+                for (int k = 0; k < 3; ++k) dev.where[k] += map_origin[k];
+                watch.after_step(solver.time(), d.kinetic_energy, d.max_speed, dev);
             }
             if (monitors.due(solver.time())) monitors.sample(solver);
             if (solver.step_count() % static_cast<std::size_t>(c.output.series_every_steps) == 0) write_row();
@@ -375,7 +377,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                          << solver.dt() << " s, ETA " << std::fixed << std::setprecision(0) << eta << " s, Mach "
                          << std::setprecision(2) << solver.mach() << " (max " << watch.max_mach() << "), |rho/rho0 - 1| "
                          << std::setprecision(1) << 100 * solver.density_deviation() << "% (max "
-                         << 100 * watch.max_density_deviation() << "%)"
+                         << 100 * watch.max_density_deviation() << "%, 99% of the debris within "
+                         << 100 * watch.max_density_deviation_p99() << "%)"
                          << (watch.rest_since() >= 0 ? ", coming to rest" : "");
                     if (c.solver.numerics.viscous_integration == ViscousIntegration::Implicit)
                         line << ", viscous solve " << solver.viscous_solves().last_iterations << " iterations";
@@ -445,6 +448,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     sum.end_reason = !res.ok ? (res.interrupted ? "interrupted" : "unstable") : (watch.should_stop() && !sources.pending(c.output.end_time) ? "at_rest" : "end_time");
     sum.max_mach = watch.max_mach();
     sum.max_density_deviation = watch.max_density_deviation();
+    sum.max_density_deviation_p99 = watch.max_density_deviation_p99();
+    if (watch.max_density_deviation() > 0)
+        sum.largest_density_deviation = DensityExtreme{watch.largest_density_deviation_time(), watch.largest_density_deviation().at_largest,
+                                                       watch.largest_density_deviation().where};
     if (c.solver.numerics.viscous_integration == ViscousIntegration::Implicit) {
         const ViscousSolveStats& v = solver.viscous_solves();
         sum.viscous_solves = ViscousSolveSummary{

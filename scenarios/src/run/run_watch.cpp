@@ -1,13 +1,18 @@
 #include "debrisflow/scenarios/run_watch.hpp"
 
 #include <algorithm>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
 namespace debrisflow {
 
-void RunWatch::after_step(double t, double ke, double max_speed, double dev) {
-    max_density_deviation_ = std::max(max_density_deviation_, dev);
+void RunWatch::after_step(double t, double ke, double max_speed, const DensityDeviation& dev) {
+    if (dev.largest > worst_.largest) {
+        worst_ = dev;
+        worst_t_ = t;
+    }
+    max_p99_ = std::max(max_p99_, dev.p99);
     max_speed_ = std::max(max_speed_, max_speed);
     peak_ke_ = std::max(peak_ke_, ke);
     const bool quiet = (rule_.ke_fraction > 0 && ke <= rule_.ke_fraction * peak_ke_) ||
@@ -27,27 +32,48 @@ std::vector<std::string> RunWatch::warnings() const {
              "and speeds are not to be trusted; raise the sound speed ([sound] u_max, Cs = 10 u_max)";
         w.push_back(s.str());
     }
-    if (max_density_deviation_ > kDensityDeviationWarning) {
+    if (worst_.largest > kDensityDeviationWarning) {
         std::ostringstream s;
         s.precision(3);
-        s << "the density of the debris deviated by up to " << 100 * max_density_deviation_
-          << "% from rho0 (more than 3%): the flow was compressed; raise the sound speed ([sound] u_max or h_max)";
+        s << "the density of the debris deviated by up to " << 100 * worst_.largest << "% from rho0 (more than 3%), "
+          << (worst_.at_largest > 0 ? "compressed" : "expanded (in tension)") << ", at t = " << worst_t_ << " s at ("
+          << std::fixed << std::setprecision(1) << worst_.where[0] << ", " << worst_.where[1] << ", " << worst_.where[2]
+          << "); 99% of the debris stayed within " << std::defaultfloat << std::setprecision(2) << 100 * max_p99_ << "% at every step";
+        if (max_p99_ > kDensityDeviationWarning)
+            s << ": the bulk of the flow was compressed or stretched; raise the sound speed ([sound] u_max or h_max)";
+        else if (worst_.at_largest > 0)
+            s << ": the excess is local, an impact; where it is at a structure whose load you use, raise the sound "
+                 "speed ([sound] u_max or h_max)";
+        else
+            s << ": the excess is local and no compression: particles stretched apart (in tension), as at the thin edge "
+                 "of a flow or a deposit, where the pressures are not the flow's";
         w.push_back(s.str());
     }
     return w;
 }
 
 std::vector<double> RunWatch::save() const {
-    return {max_speed_, max_density_deviation_, peak_ke_, rest_since_, last_t_};
+    return {max_speed_, worst_.largest, peak_ke_, rest_since_, last_t_, worst_.at_largest,
+            worst_.where[0], worst_.where[1], worst_.where[2], worst_t_, max_p99_};
 }
 
 void RunWatch::load(const std::vector<double>& v) {
-    if (v.size() != 5) throw std::runtime_error("the checkpoint's run-watch state has " + std::to_string(v.size()) + " values, expected 5");
+    // 5 values: a checkpoint written before the deviation's place and percentile were kept
+    if (v.size() != 5 && v.size() != 11)
+        throw std::runtime_error("the checkpoint's run-watch state has " + std::to_string(v.size()) + " values, expected 11 (or 5)");
     max_speed_ = v[0];
-    max_density_deviation_ = v[1];
+    worst_ = DensityDeviation{};
+    worst_.largest = v[1];
     peak_ke_ = v[2];
     rest_since_ = v[3];
     last_t_ = v[4];
+    worst_t_ = max_p99_ = 0;
+    if (v.size() == 11) {
+        worst_.at_largest = v[5];
+        worst_.where = {v[6], v[7], v[8]};
+        worst_t_ = v[9];
+        max_p99_ = v[10];
+    }
 }
 
 }  // namespace debrisflow

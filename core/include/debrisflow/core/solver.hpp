@@ -148,6 +148,15 @@ struct ViscousSolveStats {
     double last_residual = 0.0;  // ||r||_M / ||b||_M at the end of the last solve
 };
 
+/// The fluid's density deviation rho/rho0 - 1 after a step, in detail (Solver::density_deviation_detail()).
+/// The largest alone can be one particle: the 99th percentile says what the bulk of the debris does.
+struct DensityDeviation {
+    double largest = 0.0;      // the largest |rho/rho0 - 1| over the fluid (= Solver::density_deviation())
+    double at_largest = 0.0;   // rho/rho0 - 1 of that particle: > 0 compressed, < 0 expanded (in tension)
+    std::array<double, 3> where{0.0, 0.0, 0.0};  // that particle's position [m, the solver's frame]
+    double p99 = 0.0;          // the 99th percentile of |rho/rho0 - 1|: all but 1% of the fluid lie within it
+};
+
 struct Diagnostics {
     double fluid_mass = 0.0;
     double kinetic_energy = 0.0;
@@ -184,6 +193,9 @@ public:
     /// Weakly compressible SPH assumes Mach <= 0.1 (density errors go as Mach^2).
     double mach() const { return mach_; }
     double density_deviation() const { return density_deviation_; }
+    /// After the last step: the largest deviation's sign and place, and the 99th percentile
+    /// (O(fluid): one scan and a selection on a work array that keeps its capacity).
+    DensityDeviation density_deviation_detail();
     const ViscousSolveStats& viscous_solves() const { return viscous_stats_; }
     std::size_t fluid_count() const { return n_fluid_; }
     std::size_t active_count() const { return active_.size(); }
@@ -396,6 +408,7 @@ private:
     std::vector<std::array<double, 3>> body_force_;
 
     double mach_ = 0.0, density_deviation_ = 0.0;
+    std::vector<double> deviation_work_;  // density_deviation_detail()'s |rho/rho0 - 1| per fluid particle
     double time_ = 0.0;
     double outflow_mass_ = 0.0, injected_mass_ = 0.0;
     double dt_ = 0.0;

@@ -129,6 +129,13 @@ struct ViscousSolveSummary {
     double iterations_per_solve = 0;
 };
 
+/// The step of a run's largest density deviation (RunSummary::max_density_deviation).
+struct DensityExtreme {
+    double t_s = 0;
+    double deviation = 0;  // rho/rho0 - 1 of the particle: > 0 compressed, < 0 expanded (in tension)
+    std::array<double, 3> where{0, 0, 0};  // its position [m, map coordinates on terrain]
+};
+
 struct RunSummary {
     // the run
     std::string case_name, case_file;
@@ -156,6 +163,8 @@ struct RunSummary {
     bool at_rest = false;             // the debris was at rest at the end (RestRule)
     std::optional<double> rest_since_s;  // when it came to rest
     double max_mach = 0, max_density_deviation = 0;  // over the run
+    double max_density_deviation_p99 = 0;  // the largest over the run of each step's 99th percentile of |rho/rho0 - 1|
+    std::optional<DensityExtreme> largest_density_deviation;  // when and where max_density_deviation was
     std::optional<ViscousSolveSummary> viscous_solves;  // the implicit viscous solve's, when on
     // the monitors (absent in an interrupted run)
     std::optional<double> monitor_interval_s;
