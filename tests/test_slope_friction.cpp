@@ -355,7 +355,8 @@ INSTANTIATE_TEST_SUITE_P(SlopeFriction, ImplicitViscosity, ::testing::Values(3, 
 // (`wall_velocity = "mirrored"`, docs/model.md §8.1b): the no-slip plane on the terrain's
 // surface, half a spacing above the particles on the DEM, where the law's closed form puts it.
 // 2026-12-24, 2 threads: Layers3 0.95x (2.03 mm/s at 4 and 5 s, 363 s), Layers6 1.37x (5.86 /
-// 5.85 mm/s, 1,367 s); Layers12 not run yet. docs/verification.md.
+// 5.85 mm/s, 1,367 s); Layers12 not run yet. On a 16 x 8 m release (a scratch run) the 6-layer
+// middle runs at 1.15x: the rest of the 9.6 m release's excess is its ends'. docs/verification.md.
 class MirroredWalls : public ::testing::TestWithParam<int> {};
 
 TEST_P(MirroredWalls, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
