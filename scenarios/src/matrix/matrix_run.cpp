@@ -265,16 +265,20 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             line << std::fixed << std::setprecision(1) << "  [" << done << "/" << m.groups.size() << " done, "
                  << running.size() << " running, " << todo.size() - next << " waiting]";
             std::vector<GroupPace> paces;
+            bool at_most = false;  // a group that ends once at rest may end well before its end_time
             for (const auto& [p, g] : running) {
                 const nlohmann::json pr = read_json_file(fs::path(o.out_dir) / g / kProgressFile);
                 if (!pr.is_object()) continue;
+                const bool stops = pr.value("stops_at_rest", false);
+                at_most = at_most || stops;
                 line << " " << g << ": t = " << pr["time_s"].get<double>() << "/" << pr["end_time_s"].get<double>()
-                     << " s, ETA " << std::setprecision(0) << pr["eta_s"].get<double>() << " s" << std::setprecision(1);
+                     << " s, ETA " << (stops ? "<= " : "") << std::setprecision(0) << pr["eta_s"].get<double>() << " s"
+                     << std::setprecision(1);
                 paces.push_back({elapsed() - started[g], pr["eta_s"].get<double>()});
             }
             // overall: what the running groups say they need, and the waiting ones at a group's pace
             if (const auto eta = matrix_eta(paces, todo.size() - next, finished_wall, jobs))
-                line << "; overall ETA " << std::setprecision(0) << *eta << " s";
+                line << "; overall ETA " << (at_most ? "<= " : "") << std::setprecision(0) << *eta << " s";
             std::cerr << line.str() << "\n";
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -374,7 +374,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                     std::ostringstream line;  // own stream: the format flags stay local
                     line << std::fixed << std::setprecision(4) << "  t = " << solver.time() << " / " << end << " s, "
                          << std::setprecision(1) << rate << " steps/s, dt = " << std::scientific << std::setprecision(2)
-                         << solver.dt() << " s, ETA " << std::fixed << std::setprecision(0) << eta << " s, Mach "
+                         << solver.dt() << " s, ETA " << (c.output.rest.stop ? "<= " : "") << std::fixed
+                         << std::setprecision(0) << eta << " s" << (c.output.rest.stop ? " (sooner once at rest)" : "") << ", Mach "
                          << std::setprecision(2) << solver.mach() << " (max " << watch.max_mach() << "), |rho/rho0 - 1| "
                          << std::setprecision(1) << 100 * solver.density_deviation() << "% (max "
                          << 100 * watch.max_density_deviation() << "%, 99% of the debris within "
@@ -390,6 +391,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
                                                                         {"end_time_s", end},
                                                                         {"steps_per_s", rate},
                                                                         {"eta_s", eta},
+                                                                        {"stops_at_rest", c.output.rest.stop},
                                                                         {"mach", solver.mach()},
                                                                         {"density_deviation", solver.density_deviation()}}
                                                              .dump() + "\n");
