@@ -525,6 +525,24 @@ TEST(Matrix, FlumeC0toC7RunsEndToEnd) {
     EXPECT_TRUE(fs::exists(out + "/comparison.csv"));
     EXPECT_TRUE(fs::exists(out + "/report/matrix.html"));
     EXPECT_TRUE(fs::exists(out + "/differences/C3_minus_C0_deposit_depth.tif"));
+    // the report's table of what each group's figures rest on: a row per group with its run's
+    // steps and the bulk's density deviation (summary.json's 99th percentile, in %)
+    const std::string html = test::read_file(out + "/report/matrix.html");
+    const std::size_t table = html.find("What the figures rest on");
+    ASSERT_NE(table, std::string::npos);
+    for (const auto& r : c["rows"]) {
+        const std::string g = r["group"].get<std::string>();
+        const RunSummary j = read_run_summary(out + "/" + g + "/summary.json");
+        const std::size_t row = html.find("<tr><td>" + g + "</td>", table);
+        ASSERT_NE(row, std::string::npos) << g;
+        const std::string line = html.substr(row, html.find("</tr>", row) - row);
+        char p99[32];
+        std::snprintf(p99, sizeof p99, "%.2f%%", 100 * j.max_density_deviation_p99);
+        EXPECT_NE(line.find("<td>" + std::to_string(j.steps) + "</td>"), std::string::npos) << line;
+        EXPECT_NE(line.find(p99), std::string::npos) << p99 << " in " << line;
+        EXPECT_GT(j.max_density_deviation_p99, 0.0) << g;
+        EXPECT_LE(j.max_density_deviation_p99, j.max_density_deviation) << g;
+    }
 }
 
 // The command line's exit codes and one-line messages for a full disk, a case above the

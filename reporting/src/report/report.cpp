@@ -547,6 +547,31 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
     }
     h << "</table><p>Every column, the retained volumes, intensity areas and the change of each group against the "
          "baseline are in comparison.csv and comparison.json.</p>\n";
+    // what each group's figures rest on (its summary.json): how it ended and how compressed it ran
+    h << "<h2>What the figures rest on</h2><table class=\"wide\"><tr><th>group</th><th>dp [m]</th><th>steps</th>"
+         "<th>end</th><th>largest Mach |u| / Cs</th><th>largest |rho / rho0 - 1| (sign, t)</th>"
+         "<th>99% of the debris within</th><th>warnings</th></tr>\n";
+    for (const ComparisonRow* r : by_rank) {
+        const fs::path f = dir / r->group / kSummaryFile;
+        if (!fs::exists(f)) continue;
+        const RunSummary j = read_run_summary(f.string());
+        std::string end = j.end_reason == "at_rest" && j.rest_since_s ? "at rest from " + num(*j.rest_since_s, 1) + " s"
+                                                                       : html_escape(j.end_reason);
+        if (j.end_reason == "end_time" && !j.at_rest) end += " (still moving)";
+        const auto pct = [](double v) { return num(100 * v, 2) + "%"; };
+        std::string dev = pct(j.max_density_deviation);
+        if (j.largest_density_deviation)
+            dev += std::string(j.largest_density_deviation->deviation > 0 ? " (compressed" : " (stretched") + ", " +
+                   num(j.largest_density_deviation->t_s, 1) + " s)";
+        const bool mach_warn = j.max_mach > 0.3, bulk_warn = j.max_density_deviation_p99 > 0.03;
+        h << "<tr><td>" << html_escape(r->group) << "</td><td>" << num(j.dp_m, 2) << "</td><td>" << num(j.steps)
+          << "</td><td>" << end << "</td><td" << (mach_warn ? " class=\"warn\"" : "") << ">" << num(j.max_mach, 2)
+          << "</td><td>" << dev << "</td><td" << (bulk_warn ? " class=\"warn\"" : "") << ">"
+          << pct(j.max_density_deviation_p99) << "</td><td>" << num(j.warnings.size()) << "</td></tr>\n";
+    }
+    h << "</table><p>Weakly compressible SPH wants Mach &le; 0.1 and the density within 3% of rho0; the runs warn above "
+         "0.3 and 3%. The largest deviation can be one particle's (an impact, or the stretched edge of the flow); the 99th "
+         "percentile is the bulk's. Each group's warnings are in its report and summary.json.</p>\n";
     if (study) {  // a sweep over dp: how far the two finest runs lie apart, figure by figure
         h << "<h2>Convergence with dp</h2><p>" << html_escape(study->headline())
           << (study->not_converged().empty() ? "" : "; the others have not converged at this resolution")
