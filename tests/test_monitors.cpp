@@ -463,6 +463,9 @@ TEST(Monitors, SurgeAgainstAWallCarriesTheReflectedBoresThrust) {
     fm /= n;
     pm /= n;
     const RunSummary j = read_run_summary(out + "/summary.json");
+    // the surge reaches the wall far below Mach 0.1: no warning on its loads
+    EXPECT_LT(j.max_mach, kLoadMachWarning);
+    EXPECT_FALSE(test::warned_of_loads(j)) << j.max_mach;
     ASSERT_TRUE(j.structures.at(0).design.has_value());
     const DesignLoadSummary& d = *j.structures[0].design;
     std::printf("surge: h2 %.4f m; plateau force %.1f N vs 1/2 rho g h2^2 w = %.1f N (%+.1f%%); filtered peak %.1f N at %.2f s; "

@@ -69,7 +69,12 @@ TEST(Regression, OneDamAtDp2MatchesTheStoredFigures) {
     fs::remove_all(out);
     const RunResult r = run_case(c, test::quiet(out));
     ASSERT_TRUE(r.ok) << r.error;
-    const auto now = key_figures(read_run_summary(out + "/summary.json"));
+    const RunSummary summary = read_run_summary(out + "/summary.json");
+    const auto now = key_figures(summary);
+    // at dp = 2 m the front rams Dam2 near Mach 1: the run says its loads come out low
+    std::printf("largest Mach %.2f; the loads warned of: %s\n", summary.max_mach, test::warned_of_loads(summary) ? "yes" : "no");
+    EXPECT_GT(summary.max_mach, kLoadMachWarning);
+    EXPECT_TRUE(test::warned_of_loads(summary));
     const std::string width = std::to_string(simd::kLanes);
 
     nlohmann::json stored;

@@ -11,10 +11,19 @@
 
 #include "debrisflow/core/solver.hpp"
 #include "debrisflow/scenarios/case_file.hpp"
+#include "debrisflow/reporting/run_summary.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
+#include "debrisflow/scenarios/run_watch.hpp"
 #include "test_paths.hpp"
 
 namespace debrisflow::test {
+
+/// Whether a run's summary warns that its structures' loads were computed above Mach
+/// kLoadMachWarning (it should exactly when the run went that fast and the flow pushed on one).
+inline bool warned_of_loads(const RunSummary& j) {
+    return std::any_of(j.warnings.begin(), j.warnings.end(),
+                       [](const std::string& w) { return w.find("the loads on ") != std::string::npos; });
+}
 
 /// Loads a case file; dp > 0 overrides numerics.dp the way `--set numerics.dp=...` does (the
 /// sound speed, wall layers and every check follow from the case).

@@ -479,6 +479,19 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (!res.interrupted) {
         monitors.finish(solver, sum);
         write_monitor_files(opt.out_dir, monitors, sum, structure_footprints(c));
+        std::string loaded;  // the structures the flow pushed on
+        for (const auto& st : sum.structures)
+            if (st.peak_force_N && *st.peak_force_N > 0) loaded += (loaded.empty() ? "" : ", ") + st.name;
+        if (!loaded.empty() && watch.max_mach() > kLoadMachWarning) {
+            std::ostringstream w;
+            w.precision(2);
+            w << "the loads on " << loaded << " were computed at a largest Mach number of " << watch.max_mach()
+              << ", above the 0.1 weakly compressible SPH assumes: the fluid's compressibility softens the impact and the "
+                 "peak forces come out low; for design loads raise the sound speed ([sound] u_max) until the peak force "
+                 "no longer changes";
+            sum.warnings.push_back(w.str());
+            if (opt.progress) std::cerr << "warning: " << w.str() << "\n";
+        }
     }
     write_run_summary((fs::path(opt.out_dir) / kSummaryFile).string(), sum);
     if (opt.progress)
