@@ -356,12 +356,14 @@ INSTANTIATE_TEST_SUITE_P(SlopeFriction, ImplicitViscosity, ::testing::Values(3, 
 // surface, half a spacing above the particles on the DEM, where the law's closed form puts it.
 // 2026-12-24, 2 threads: Layers3 0.95x (2.03 mm/s at 4 and 5 s, 363 s), Layers6 1.37x (5.86 /
 // 5.85 mm/s, 1,367 s); Layers12 not run yet. On a 16 x 8 m release (a scratch run) the 6-layer
-// middle runs at 1.15x: the rest of the 9.6 m release's excess is its ends'. docs/verification.md.
+// middle runs at 1.15x: the rest of the 9.6 m release's excess is its ends'. The thinnest layers,
+// 1 and 2 particles deep, hold too (a scratch run on 8 x 8 m: 1.12x and 0.90x the law; at rest,
+// the default, 5.8x and 2.5x). docs/verification.md.
 class MirroredWalls : public ::testing::TestWithParam<int> {};
 
 TEST_P(MirroredWalls, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
     expect_creep_within_the_law("viscous_integration = \"implicit\"\nwall_velocity = \"mirrored\"\n", {GetParam()});
 }
 
-INSTANTIATE_TEST_SUITE_P(SlopeFriction, MirroredWalls, ::testing::Values(3, 6, 12),
+INSTANTIATE_TEST_SUITE_P(SlopeFriction, MirroredWalls, ::testing::Values(1, 2, 3, 6, 12),
                          [](const ::testing::TestParamInfo<int>& p) { return "Layers" + std::to_string(p.param); });

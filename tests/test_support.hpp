@@ -13,7 +13,7 @@
 #include "debrisflow/scenarios/case_file.hpp"
 #include "debrisflow/reporting/run_summary.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
-#include "debrisflow/scenarios/run_watch.hpp"
+#include "debrisflow/reporting/design_loads.hpp"
 #include "test_paths.hpp"
 
 namespace debrisflow::test {

@@ -563,14 +563,17 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
         if (j.largest_density_deviation)
             dev += std::string(j.largest_density_deviation->deviation > 0 ? " (compressed" : " (stretched") + ", " +
                    num(j.largest_density_deviation->t_s, 1) + " s)";
-        const bool mach_warn = j.max_mach > 0.3, bulk_warn = j.max_density_deviation_p99 > 0.03;
+        const bool loaded = std::any_of(j.structures.begin(), j.structures.end(),
+                                        [](const StructureSummary& st) { return st.peak_force_N && *st.peak_force_N > 0; });
+        const bool mach_warn = j.max_mach > (loaded ? kLoadMachWarning : 0.3), bulk_warn = j.max_density_deviation_p99 > 0.03;
         h << "<tr><td>" << html_escape(r->group) << "</td><td>" << num(j.dp_m, 2) << "</td><td>" << num(j.steps)
           << "</td><td>" << end << "</td><td" << (mach_warn ? " class=\"warn\"" : "") << ">" << num(j.max_mach, 2)
           << "</td><td>" << dev << "</td><td" << (bulk_warn ? " class=\"warn\"" : "") << ">"
           << pct(j.max_density_deviation_p99) << "</td><td>" << num(j.warnings.size()) << "</td></tr>\n";
     }
     h << "</table><p>Weakly compressible SPH wants Mach &le; 0.1 and the density within 3% of rho0; the runs warn above "
-         "0.3 and 3%. The largest deviation can be one particle's (an impact, or the stretched edge of the flow); the 99th "
+         "0.3 and 3%, and above Mach 0.1 where the flow pushed on a structure: its peak forces come out low (marked "
+         "red). The largest deviation can be one particle's (an impact, or the stretched edge of the flow); the 99th "
          "percentile is the bulk's. Each group's warnings are in its report and summary.json.</p>\n";
     if (study) {  // a sweep over dp: how far the two finest runs lie apart, figure by figure
         h << "<h2>Convergence with dp</h2><p>" << html_escape(study->headline())

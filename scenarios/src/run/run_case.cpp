@@ -1,5 +1,7 @@
 #include "debrisflow/scenarios/run_case.hpp"
 
+#include "debrisflow/reporting/design_loads.hpp"
+
 #include "debrisflow/scenarios/folder_lock.hpp"
 
 #include <optional>

@@ -22,10 +22,7 @@ struct RestRule {
 /// The thresholds above which a run warns that its figures are not to be trusted.
 inline constexpr double kMachWarning = 0.3;
 inline constexpr double kDensityDeviationWarning = 0.03;
-/// Above this Mach number the loads on structures come out low: the impact is softened by the
-/// fluid's compressibility (on the demo torrent Dam3's filtered peak force was 17% below its
-/// value at Mach 0.08 when the run reached Mach 0.23; docs/verification.md, item 2).
-inline constexpr double kLoadMachWarning = 0.1;
+
 
 class RunWatch {
 public:
