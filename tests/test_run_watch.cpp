@@ -109,4 +109,7 @@ TEST(RunWatch, StateRoundTripsThroughACheckpoint) {
     old.load({20.0, 0.04, 100.0, -1.0, 2.0});
     EXPECT_EQ(old.max_density_deviation(), 0.04);
     EXPECT_EQ(old.max_density_deviation_p99(), 0.0);
+    ASSERT_EQ(old.warnings().size(), 2u);  // Mach 0.4, and the largest deviation, 4%, without a place it does not know
+    EXPECT_NE(old.warnings()[1].find("deviated by up to 4%"), std::string::npos) << old.warnings()[1];
+    EXPECT_EQ(old.warnings()[1].find(" at ("), std::string::npos) << old.warnings()[1];
 }

@@ -35,10 +35,16 @@ std::vector<std::string> RunWatch::warnings() const {
     if (worst_.largest > kDensityDeviationWarning) {
         std::ostringstream s;
         s.precision(3);
-        s << "the density of the debris deviated by up to " << 100 * worst_.largest << "% from rho0 (more than 3%), "
-          << (worst_.at_largest > 0 ? "compressed" : "expanded (in tension)") << ", at t = " << worst_t_ << " s at ("
+        s << "the density of the debris deviated by up to " << 100 * worst_.largest << "% from rho0 (more than 3%)";
+        if (worst_t_ <= 0) {  // resumed from a checkpoint of before 2026-12-24, which kept the largest only
+            s << ": raise the sound speed ([sound] u_max or h_max)";
+            w.push_back(s.str());
+            return w;
+        }
+        s << ", " << (worst_.at_largest > 0 ? "compressed" : "expanded (in tension)") << ", at t = " << worst_t_ << " s at ("
           << std::fixed << std::setprecision(1) << worst_.where[0] << ", " << worst_.where[1] << ", " << worst_.where[2]
-          << "); 99% of the debris stayed within " << std::defaultfloat << std::setprecision(2) << 100 * max_p99_ << "% at every step";
+          << "); 99% of the debris stayed within " << std::defaultfloat << std::setprecision(2) << 100 * max_p99_
+          << "% at every step";
         if (max_p99_ > kDensityDeviationWarning)
             s << ": the bulk of the flow was compressed or stretched; raise the sound speed ([sound] u_max or h_max)";
         else if (worst_.at_largest > 0)
