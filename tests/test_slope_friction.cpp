@@ -240,19 +240,41 @@ TEST(SlopeFriction, AboveTheThresholdTheLayerAcceleratesAtTheCoulombRate) {
 // law meeting the terrain (no [basal_friction]: the sliding base's velocity kink is in the bulk
 // law's odd-even term, which held a box layer back by 57% on the whole mu_eff): 30 deg, 3 and 6
 // layers, the walls at rest and mirrored, the middle within 10% of the plug's rate as above.
-TEST(SlopeFriction, AboveTheThresholdSolvedImplicitlyTheLayerAcceleratesAtTheCoulombRate) {
+namespace {
+// A 20 m x 16 m release at 30 deg, phi = 20 deg: the middle's acceleration within 10% of the
+// plug's g (sin(theta) - cos(theta) sin(phi)), fitted over 0.25-1.0 s as above.
+void expect_the_coulomb_rate(int layers, const std::string& bed, const std::string& numerics, const std::string& what) {
     const double g = 9.81, phi = 20.0, theta = 30.0;
+    SlopeRun run{theta, phi, 0.2, layers, 20.0, 1.0, 16.0};
+    run.bed = bed;
+    run.numerics = numerics;
+    const SlopeResult res = run_slope(run);
+    const double a_ref = g * (std::sin(theta * kDeg) - std::cos(theta * kDeg) * std::sin(phi * kDeg));
+    const double a_mid = fitted_acceleration(res.t, res.u_mid, 0.25, 1.0);
+    std::printf("%s, slope %.0f deg, %d layers: middle %.3f m/s2 against %.3f (%+.1f%%)\n", what.c_str(), theta, layers, a_mid,
+                a_ref, 100 * (a_mid / a_ref - 1));
+    EXPECT_NEAR(a_mid, a_ref, 0.1 * a_ref) << what << ", " << layers << " layers";
+}
+
+std::string implicit_with(const std::string& walls) {
+    return "viscous_integration = \"implicit\"\nwall_velocity = \"" + walls + "\"\n";
+}
+}  // namespace
+
+TEST(SlopeFriction, AboveTheThresholdSolvedImplicitlyTheLayerAcceleratesAtTheCoulombRate) {
     for (const char* walls : {"at_rest", "mirrored"})  // wall_velocity, docs/model.md §8.1b
-        for (int layers : {3, 6}) {
-            SlopeRun run{theta, phi, 0.2, layers, 20.0, 1.0, 16.0};
-            run.numerics = std::string("viscous_integration = \"implicit\"\nwall_velocity = \"") + walls + "\"\n";
-            const SlopeResult res = run_slope(run);
-            const double a_ref = g * (std::sin(theta * kDeg) - std::cos(theta * kDeg) * std::sin(phi * kDeg));
-            const double a_mid = fitted_acceleration(res.t, res.u_mid, 0.25, 1.0);
-            std::printf("implicit, walls %s, slope %.0f deg, %d layers, bulk law on the terrain: middle %.3f m/s2 against %.3f "
-                        "(%+.1f%%)\n", walls, theta, layers, a_mid, a_ref, 100 * (a_mid / a_ref - 1));
-            EXPECT_NEAR(a_mid, a_ref, 0.1 * a_ref) << walls << ", " << layers << " layers";
-        }
+        for (int layers : {3, 6})
+            expect_the_coulomb_rate(layers, "", implicit_with(walls),
+                                    std::string("implicit, walls ") + walls + ", bulk law on the terrain");
+}
+
+// The thinnest layers, 1 and 2 particles deep, above the threshold: the default scheme with the
+// bulk law at the bed (as the first test) and the implicit solve under mirrored walls.
+TEST(SlopeFriction, AboveTheThresholdThinLayersAccelerateAtTheCoulombRate) {
+    for (int layers : {1, 2}) {
+        expect_the_coulomb_rate(layers, "[basal_friction]\nlaw = \"rheology\"\n", "", "explicit, the bulk law at the bed");
+        expect_the_coulomb_rate(layers, "", implicit_with("mirrored"), "implicit, walls mirrored, bulk law on the terrain");
+    }
 }
 
 // 10 deg with phi = 20 deg (threshold 18.9 deg), a release at least 8 m x 16 m. The regularised law
