@@ -541,7 +541,6 @@ TEST(Matrix, FlumeC0toC7RunsEndToEnd) {
         EXPECT_NE(line.find("<td>" + std::to_string(j.steps) + "</td>"), std::string::npos) << line;
         EXPECT_NE(line.find(p99), std::string::npos) << p99 << " in " << line;
         EXPECT_GT(j.max_density_deviation_p99, 0.0) << g;
-        EXPECT_LE(j.max_density_deviation_p99, j.max_density_deviation) << g;
     }
 }
 

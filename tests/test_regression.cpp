@@ -75,6 +75,13 @@ TEST(Regression, OneDamAtDp2MatchesTheStoredFigures) {
     std::printf("largest Mach %.2f; the loads warned of: %s\n", summary.max_mach, test::warned_of_loads(summary) ? "yes" : "no");
     EXPECT_GT(summary.max_mach, kLoadMachWarning);
     EXPECT_TRUE(test::warned_of_loads(summary));
+    // the largest density deviation's place is in map coordinates: within the catchment's few
+    // hundred metres of the frame's origin (the solver's coordinates start at 0)
+    ASSERT_TRUE(summary.largest_density_deviation && summary.terrain);
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_GT(summary.largest_density_deviation->where[k], summary.terrain->origin_m[k] - 10.0) << k;
+        EXPECT_LT(summary.largest_density_deviation->where[k], summary.terrain->origin_m[k] + 2000.0) << k;
+    }
     const std::string width = std::to_string(simd::kLanes);
 
     nlohmann::json stored;

@@ -22,7 +22,7 @@ namespace debrisflow::test {
 /// kLoadMachWarning (it should exactly when the run went that fast and the flow pushed on one).
 inline bool warned_of_loads(const RunSummary& j) {
     return std::any_of(j.warnings.begin(), j.warnings.end(),
-                       [](const std::string& w) { return w.find("the loads on ") != std::string::npos; });
+                       [](const std::string& w) { return w.find("the flow pushed on ") != std::string::npos; });
 }
 
 /// Loads a case file; dp > 0 overrides numerics.dp the way `--set numerics.dp=...` does (the

@@ -369,8 +369,10 @@ std::string write_run_report(const std::string& run_dir) {
         std::string where = num(j.max_density_deviation, 3);
         if (j.largest_density_deviation) {
             const DensityExtreme& e = *j.largest_density_deviation;
-            where += std::string(e.deviation > 0 ? " (compressed" : " (expanded") + ", at t = " + num(e.t_s, 1) + " s at " +
-                     num(e.where[0], 1) + ", " + num(e.where[1], 1) + ", " + num(e.where[2], 1) + ")";
+            std::ostringstream at;
+            at << std::fixed << std::setprecision(1) << (e.deviation > 0 ? " (compressed" : " (expanded") << ", at t = " << e.t_s
+               << " s at " << e.where[0] << ", " << e.where[1] << ", " << e.where[2] << ")";
+            where += at.str();
         }
         row("largest density deviation |rho / rho0 - 1|", where);
     }
@@ -561,7 +563,7 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
         const auto pct = [](double v) { return num(100 * v, 2) + "%"; };
         std::string dev = pct(j.max_density_deviation);
         if (j.largest_density_deviation)
-            dev += std::string(j.largest_density_deviation->deviation > 0 ? " (compressed" : " (stretched") + ", " +
+            dev += std::string(j.largest_density_deviation->deviation > 0 ? " (compressed" : " (expanded") + ", " +
                    num(j.largest_density_deviation->t_s, 1) + " s)";
         const bool loaded = std::any_of(j.structures.begin(), j.structures.end(),
                                         [](const StructureSummary& st) { return st.peak_force_N && *st.peak_force_N > 0; });

@@ -278,7 +278,7 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             }
             // overall: what the running groups say they need, and the waiting ones at a group's pace
             if (const auto eta = matrix_eta(paces, todo.size() - next, finished_wall, jobs))
-                line << "; overall ETA " << (at_most ? "<= " : "") << std::setprecision(0) << *eta << " s";
+                line << "; overall ETA " << std::setprecision(0) << *eta << " s" << (at_most ? " (less where groups stop at rest)" : "");
             std::cerr << line.str() << "\n";
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -486,11 +486,11 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             if (st.peak_force_N && *st.peak_force_N > 0) loaded += (loaded.empty() ? "" : ", ") + st.name;
         if (!loaded.empty() && watch.max_mach() > kLoadMachWarning) {
             std::ostringstream w;
-            w.precision(2);
-            w << "the loads on " << loaded << " were computed at a largest Mach number of " << watch.max_mach()
-              << ", above the 0.1 weakly compressible SPH assumes: the fluid's compressibility softens the impact and the "
-                 "peak forces come out low; for design loads raise the sound speed ([sound] u_max) until the peak force "
-                 "no longer changes";
+            w << std::fixed << std::setprecision(2) << "the flow pushed on " << loaded
+              << " in a run whose largest Mach number was " << watch.max_mach() << ", above the " << kLoadMachWarning
+              << " weakly compressible SPH assumes: the fluid's compressibility softens an impact and the peak forces "
+                 "can come out low; for design loads raise the sound speed ([sound] u_max) until the peak force no "
+                 "longer changes";
             sum.warnings.push_back(w.str());
             if (opt.progress) std::cerr << "warning: " << w.str() << "\n";
         }

@@ -41,8 +41,8 @@ std::vector<std::string> RunWatch::warnings() const {
             w.push_back(s.str());
             return w;
         }
-        s << ", " << (worst_.at_largest > 0 ? "compressed" : "expanded (in tension)") << ", at t = " << worst_t_ << " s at ("
-          << std::fixed << std::setprecision(1) << worst_.where[0] << ", " << worst_.where[1] << ", " << worst_.where[2]
+        s << ", " << (worst_.at_largest > 0 ? "compressed" : "expanded (in tension)") << ", at t = " << std::fixed
+          << std::setprecision(1) << worst_t_ << " s at (" << worst_.where[0] << ", " << worst_.where[1] << ", " << worst_.where[2]
           << "); 99% of the debris stayed within " << std::defaultfloat << std::setprecision(2) << 100 * max_p99_
           << "% at every step";
         if (max_p99_ > kDensityDeviationWarning)

@@ -151,7 +151,7 @@ struct ViscousSolveStats {
 /// The fluid's density deviation rho/rho0 - 1 after a step, in detail (Solver::density_deviation_detail()).
 /// The largest alone can be one particle: the 99th percentile says what the bulk of the debris does.
 struct DensityDeviation {
-    double largest = 0.0;      // the largest |rho/rho0 - 1| over the fluid (= Solver::density_deviation())
+    double largest = 0.0;      // the largest |rho/rho0 - 1| over the fluid (density_deviation(), and fluid added since)
     double at_largest = 0.0;   // rho/rho0 - 1 of that particle: > 0 compressed, < 0 expanded (in tension)
     std::array<double, 3> where{0.0, 0.0, 0.0};  // that particle's position [m, the solver's frame]
     double p99 = 0.0;          // the 99th percentile of |rho/rho0 - 1|: all but 1% of the fluid lie within it
