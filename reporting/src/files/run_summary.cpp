@@ -242,6 +242,13 @@ TerrainSummary terrain_of(const json& j) {
 
 }  // namespace
 
+std::vector<std::string> RunSummary::loaded_structures() const {
+    std::vector<std::string> names;
+    for (const auto& st : structures)
+        if (st.peak_force_N && *st.peak_force_N > 0) names.push_back(st.name);
+    return names;
+}
+
 const StructureSummary* RunSummary::structure(const std::string& name) const {
     for (const auto& s : structures)
         if (s.name == name) return &s;

@@ -565,9 +565,7 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
         if (j.largest_density_deviation)
             dev += std::string(j.largest_density_deviation->deviation > 0 ? " (compressed" : " (expanded") + ", " +
                    num(j.largest_density_deviation->t_s, 1) + " s)";
-        const bool loaded = std::any_of(j.structures.begin(), j.structures.end(),
-                                        [](const StructureSummary& st) { return st.peak_force_N && *st.peak_force_N > 0; });
-        const bool mach_warn = j.max_mach > (loaded ? kLoadMachWarning : 0.3), bulk_warn = j.max_density_deviation_p99 > 0.03;
+        const bool mach_warn = j.max_mach > (j.loaded_structures().empty() ? 0.3 : kLoadMachWarning), bulk_warn = j.max_density_deviation_p99 > 0.03;
         h << "<tr><td>" << html_escape(r->group) << "</td><td>" << num(j.dp_m, 2) << "</td><td>" << num(j.steps)
           << "</td><td>" << end << "</td><td" << (mach_warn ? " class=\"warn\"" : "") << ">" << num(j.max_mach, 2)
           << "</td><td>" << dev << "</td><td" << (bulk_warn ? " class=\"warn\"" : "") << ">"

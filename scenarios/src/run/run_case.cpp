@@ -481,9 +481,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     if (!res.interrupted) {
         monitors.finish(solver, sum);
         write_monitor_files(opt.out_dir, monitors, sum, structure_footprints(c));
-        std::string loaded;  // the structures the flow pushed on
-        for (const auto& st : sum.structures)
-            if (st.peak_force_N && *st.peak_force_N > 0) loaded += (loaded.empty() ? "" : ", ") + st.name;
+        std::string loaded;
+        for (const std::string& name : sum.loaded_structures()) loaded += (loaded.empty() ? "" : ", ") + name;
         if (!loaded.empty() && watch.max_mach() > kLoadMachWarning) {
             std::ostringstream w;
             w << std::fixed << std::setprecision(2) << "the flow pushed on " << loaded

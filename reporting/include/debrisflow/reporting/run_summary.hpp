@@ -181,6 +181,8 @@ struct RunSummary {
     std::optional<ProtectedZoneSummary> protected_zone;
 
     const StructureSummary* structure(const std::string& name) const;
+    /// The structures the flow pushed on (a peak force above zero), in summary order.
+    std::vector<std::string> loaded_structures() const;
 };
 
 void to_json(nlohmann::json& j, const RunSummary& s);

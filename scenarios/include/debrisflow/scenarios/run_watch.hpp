@@ -23,7 +23,6 @@ struct RestRule {
 inline constexpr double kMachWarning = 0.3;
 inline constexpr double kDensityDeviationWarning = 0.03;
 
-
 class RunWatch {
 public:
     RunWatch(RestRule rule, double sound_speed) : rule_(rule), cs_(sound_speed) {}
