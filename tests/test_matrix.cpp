@@ -536,11 +536,12 @@ TEST(Matrix, FlumeC0toC7RunsEndToEnd) {
         const std::size_t row = html.find("<tr><td>" + g + "</td>", table);
         ASSERT_NE(row, std::string::npos) << g;
         const std::string line = html.substr(row, html.find("</tr>", row) - row);
+        ASSERT_TRUE(j.max_density_deviation_p99) << g;
         char p99[32];
-        std::snprintf(p99, sizeof p99, "%.2f%%", 100 * j.max_density_deviation_p99);
+        std::snprintf(p99, sizeof p99, "%.2f%%", 100 * *j.max_density_deviation_p99);
         EXPECT_NE(line.find("<td>" + std::to_string(j.steps) + "</td>"), std::string::npos) << line;
         EXPECT_NE(line.find(p99), std::string::npos) << p99 << " in " << line;
-        EXPECT_GT(j.max_density_deviation_p99, 0.0) << g;
+        EXPECT_GT(*j.max_density_deviation_p99, 0.0) << g;
     }
 }
 

@@ -17,6 +17,7 @@
 
 #include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/plot.hpp"
+#include "debrisflow/reporting/report.hpp"
 #include "debrisflow/reporting/results_hdf5.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/qgis_style.hpp"
@@ -137,6 +138,24 @@ TEST(Outputs, RunWritesSnapshotsSeriesAndSummary) {
     // the JSON mapping round-trips
     const RunSummary back = nlohmann::json(j).get<RunSummary>();
     EXPECT_EQ(nlohmann::json(back), nlohmann::json(j));
+    // the density's 99th percentile: in the report as the summary has it; a summary written before
+    // it was kept, or a run resumed from a checkpoint that did not keep it, says so
+    ASSERT_TRUE(j.max_density_deviation_p99);
+    EXPECT_FALSE(j.density_deviation_p99_since_s);
+    auto report_with = [&](const std::function<void(nlohmann::json&)>& edit) {
+        nlohmann::json s = nlohmann::json(j);
+        edit(s);
+        std::ofstream(out + "/summary.json") << s.dump();
+        return test::read_file(write_run_report(out));
+    };
+    const std::string p99_row = "99% of the debris within";
+    const std::string now = report_with([](nlohmann::json&) {});
+    EXPECT_EQ(now.find("not recorded"), std::string::npos);
+    const std::string old = report_with([](nlohmann::json& s) { s.erase("max_density_deviation_p99"); });
+    EXPECT_NE(old.find("not recorded (a summary of before 2026-12-24)", old.find(p99_row)), std::string::npos);
+    const std::string resumed = report_with([](nlohmann::json& s) { s["density_deviation_p99_since_s"] = 1.5; });
+    EXPECT_NE(resumed.find("(from t = 1.5 s: resumed from a checkpoint that did not keep it)", resumed.find(p99_row)),
+              std::string::npos);
     for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
 }
 

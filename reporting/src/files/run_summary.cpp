@@ -288,7 +288,8 @@ void to_json(json& j, const RunSummary& s) {
     j["rest_since_s"] = opt(s.rest_since_s);
     j["max_mach"] = s.max_mach;
     j["max_density_deviation"] = s.max_density_deviation;
-    j["max_density_deviation_p99"] = s.max_density_deviation_p99;
+    if (s.max_density_deviation_p99) j["max_density_deviation_p99"] = *s.max_density_deviation_p99;
+    if (s.density_deviation_p99_since_s) j["density_deviation_p99_since_s"] = *s.density_deviation_p99_since_s;
     if (s.largest_density_deviation) j["largest_density_deviation"] = *s.largest_density_deviation;
     if (s.viscous_solves) j["viscous_solves"] = *s.viscous_solves;
     if (s.monitor_interval_s) {
@@ -361,7 +362,8 @@ void from_json(const json& j, RunSummary& s) {
     get_opt(j, "rest_since_s", s.rest_since_s);
     get(j, "max_mach", s.max_mach);
     get(j, "max_density_deviation", s.max_density_deviation);
-    get(j, "max_density_deviation_p99", s.max_density_deviation_p99);
+    get_opt(j, "max_density_deviation_p99", s.max_density_deviation_p99);
+    get_opt(j, "density_deviation_p99_since_s", s.density_deviation_p99_since_s);
     if (j.contains("largest_density_deviation") && j["largest_density_deviation"].is_object())
         s.largest_density_deviation = j["largest_density_deviation"].get<DensityExtreme>();
     if (j.contains("viscous_solves") && j["viscous_solves"].is_object()) s.viscous_solves = j["viscous_solves"].get<ViscousSolveSummary>();

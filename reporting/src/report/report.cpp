@@ -86,6 +86,16 @@ std::string num(double d, int prec = 3) {
 std::string num(const std::optional<double>& v, int prec = 3) { return v ? num(*v, prec) : "&ndash;"; }
 std::string num(std::size_t v) { return std::to_string(v); }
 
+// A run's 99th percentile of |rho/rho0 - 1| as `fmt` writes it, or why it is missing or partial.
+template <class Fmt>
+std::string density_p99(const RunSummary& j, Fmt fmt) {
+    if (!j.max_density_deviation_p99) return "not recorded (a summary of before 2026-12-24)";
+    std::string s = fmt(*j.max_density_deviation_p99);
+    if (j.density_deviation_p99_since_s)
+        s += " (from t = " + num(*j.density_deviation_p99_since_s, 1) + " s: resumed from a checkpoint that did not keep it)";
+    return s;
+}
+
 double robust_max(const Raster& r, double q = 0.99) {
     std::vector<double> v;
     for (double z : r.z)
@@ -376,7 +386,7 @@ std::string write_run_report(const std::string& run_dir) {
         }
         row("largest density deviation |rho / rho0 - 1|", where);
     }
-    row("99% of the debris within |rho / rho0 - 1| (largest over the steps)", num(j.max_density_deviation_p99, 3));
+    row("99% of the debris within |rho / rho0 - 1| (largest over the steps)", density_p99(j, [](double v) { return num(v, 3); }));
     if (j.release_volume_m3) row("release volume [m3]", num(j.release_volume_m3));
     h << "</table>\n";
     h << "<h2>Key figures</h2><table>";
@@ -565,11 +575,11 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
         if (j.largest_density_deviation)
             dev += std::string(j.largest_density_deviation->deviation > 0 ? " (compressed" : " (expanded") + ", " +
                    num(j.largest_density_deviation->t_s, 1) + " s)";
-        const bool mach_warn = j.max_mach > (j.loaded_structures().empty() ? 0.3 : kLoadMachWarning), bulk_warn = j.max_density_deviation_p99 > 0.03;
+        const bool mach_warn = j.max_mach > (j.loaded_structures().empty() ? 0.3 : kLoadMachWarning), bulk_warn = j.max_density_deviation_p99.value_or(0) > 0.03;
         h << "<tr><td>" << html_escape(r->group) << "</td><td>" << num(j.dp_m, 2) << "</td><td>" << num(j.steps)
           << "</td><td>" << end << "</td><td" << (mach_warn ? " class=\"warn\"" : "") << ">" << num(j.max_mach, 2)
           << "</td><td>" << dev << "</td><td" << (bulk_warn ? " class=\"warn\"" : "") << ">"
-          << pct(j.max_density_deviation_p99) << "</td><td>" << num(j.warnings.size()) << "</td></tr>\n";
+          << density_p99(j, pct) << "</td><td>" << num(j.warnings.size()) << "</td></tr>\n";
     }
     h << "</table><p>Weakly compressible SPH wants Mach &le; 0.1 and the density within 3% of rho0; the runs warn above "
          "0.3 and 3%, and above Mach 0.1 where the flow pushed on a structure: its peak forces come out low (marked "

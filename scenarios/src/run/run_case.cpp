@@ -453,6 +453,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     sum.max_mach = watch.max_mach();
     sum.max_density_deviation = watch.max_density_deviation();
     sum.max_density_deviation_p99 = watch.max_density_deviation_p99();
+    if (watch.density_deviation_p99_since() > 0) sum.density_deviation_p99_since_s = watch.density_deviation_p99_since();
     if (watch.largest_density_deviation_time() > 0)
         sum.largest_density_deviation = DensityExtreme{watch.largest_density_deviation_time(), watch.largest_density_deviation().at_largest,
                                                        watch.largest_density_deviation().where};

@@ -45,6 +45,7 @@ std::vector<std::string> RunWatch::warnings() const {
           << std::setprecision(1) << worst_t_ << " s at (" << worst_.where[0] << ", " << worst_.where[1] << ", " << worst_.where[2]
           << "); 99% of the debris stayed within " << std::defaultfloat << std::setprecision(2) << 100 * max_p99_
           << "% at every step";
+        if (p99_since_ > 0) s << " from t = " << std::fixed << std::setprecision(1) << p99_since_ << " s (the resume)";
         if (max_p99_ > kDensityDeviationWarning)
             s << ": the bulk of the flow was compressed or stretched; raise the sound speed ([sound] u_max or h_max)";
         else if (worst_.at_largest > 0)
@@ -60,13 +61,15 @@ std::vector<std::string> RunWatch::warnings() const {
 
 std::vector<double> RunWatch::save() const {
     return {max_speed_, worst_.largest, peak_ke_, rest_since_, last_t_, worst_.at_largest,
-            worst_.where[0], worst_.where[1], worst_.where[2], worst_t_, max_p99_};
+            worst_.where[0], worst_.where[1], worst_.where[2], worst_t_, max_p99_, p99_since_};
 }
 
 void RunWatch::load(const std::vector<double>& v) {
-    // 5 values: a checkpoint written before the deviation's place and percentile were kept
-    if (v.size() != 5 && v.size() != 11)
-        throw std::runtime_error("the checkpoint's run-watch state has " + std::to_string(v.size()) + " values, expected 11 (or 5)");
+    // 5 values: a checkpoint written before the deviation's place and percentile were kept; 11:
+    // before the percentile's start was (a run resumed from a 5-value checkpoint counts it from there)
+    if (v.size() != 5 && v.size() != 11 && v.size() != 12)
+        throw std::runtime_error("the checkpoint's run-watch state has " + std::to_string(v.size()) +
+                                 " values, expected 12 (or 11, 5)");
     max_speed_ = v[0];
     worst_ = DensityDeviation{};
     worst_.largest = v[1];
@@ -74,12 +77,14 @@ void RunWatch::load(const std::vector<double>& v) {
     rest_since_ = v[3];
     last_t_ = v[4];
     worst_t_ = max_p99_ = 0;
-    if (v.size() == 11) {
+    p99_since_ = v.size() == 5 ? last_t_ : 0.0;
+    if (v.size() >= 11) {
         worst_.at_largest = v[5];
         worst_.where = {v[6], v[7], v[8]};
         worst_t_ = v[9];
         max_p99_ = v[10];
     }
+    if (v.size() == 12) p99_since_ = v[11];
 }
 
 }  // namespace debrisflow

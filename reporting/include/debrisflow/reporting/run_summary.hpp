@@ -163,7 +163,10 @@ struct RunSummary {
     bool at_rest = false;             // the debris was at rest at the end (RestRule)
     std::optional<double> rest_since_s;  // when it came to rest
     double max_mach = 0, max_density_deviation = 0;  // over the run
-    double max_density_deviation_p99 = 0;  // the largest over the run of each step's 99th percentile of |rho/rho0 - 1|
+    // the largest over the run of each step's 99th percentile of |rho/rho0 - 1| (absent in summaries
+    // written before 2026-12-24), and from when it is counted where not from the start (a run resumed
+    // from a checkpoint that did not keep it)
+    std::optional<double> max_density_deviation_p99, density_deviation_p99_since_s;
     std::optional<DensityExtreme> largest_density_deviation;  // when and where max_density_deviation was
     std::optional<ViscousSolveSummary> viscous_solves;  // the implicit viscous solve's, when on
     // the monitors (absent in an interrupted run)

@@ -44,6 +44,9 @@ public:
     /// The largest over the run of each step's 99th percentile of |rho/rho0 - 1|: what the bulk
     /// of the debris was compressed or expanded by.
     double max_density_deviation_p99() const { return max_p99_; }
+    /// From when the percentile is counted [s]: 0, or the time of a resume from a checkpoint
+    /// written before it was kept (2026-12-24), whose earlier steps it does not know.
+    double density_deviation_p99_since() const { return p99_since_; }
     /// The warnings the figures call for (Mach above 0.3, density deviation above 3%).
     std::vector<std::string> warnings() const;
 
@@ -56,7 +59,7 @@ private:
     double cs_;
     double max_speed_ = 0, peak_ke_ = 0;
     DensityDeviation worst_;  // of the step with the largest deviation
-    double worst_t_ = 0, max_p99_ = 0;
+    double worst_t_ = 0, max_p99_ = 0, p99_since_ = 0;
     double rest_since_ = -1, last_t_ = 0;
 };
 
