@@ -530,6 +530,9 @@ TEST(Matrix, FlumeC0toC7RunsEndToEnd) {
     const std::string html = test::read_file(out + "/report/matrix.html");
     const std::size_t table = html.find("What the figures rest on");
     ASSERT_NE(table, std::string::npos);
+    // the thresholds the table marks, as the runs warn at them (docs/case-file.md [sound])
+    EXPECT_NE(html.find("the runs warn above 0.3 and 3%, and above Mach 0.1 where the flow pushed on a structure", table),
+              std::string::npos);
     for (const auto& r : c["rows"]) {
         const std::string g = r["group"].get<std::string>();
         const RunSummary j = read_run_summary(out + "/" + g + "/summary.json");

@@ -113,12 +113,12 @@ TEST(RunWatch, StateRoundTripsThroughACheckpoint) {
     EXPECT_NE(old.warnings()[1].find("deviated by up to 4%"), std::string::npos) << old.warnings()[1];
     EXPECT_EQ(old.warnings()[1].find(" at ("), std::string::npos) << old.warnings()[1];
     // its percentile counts from the resume (t = 2 s, its last step), and a later checkpoint keeps that
-    EXPECT_EQ(old.density_deviation_p99_since(), 2.0);
-    EXPECT_EQ(f.density_deviation_p99_since(), 0.0);
+    EXPECT_DOUBLE_EQ(old.density_deviation_p99_since(), 2.0);
+    EXPECT_DOUBLE_EQ(f.density_deviation_p99_since(), 0.0);
     old.after_step(2.5, 100.0, 20.0, DensityDeviation{0.05, 0.05, {1.0, 2.0, 3.0}, 0.01});
     RunWatch again(rule, 50.0);
     again.load(old.save());
-    EXPECT_EQ(again.density_deviation_p99_since(), 2.0);
+    EXPECT_DOUBLE_EQ(again.density_deviation_p99_since(), 2.0);
     ASSERT_EQ(again.warnings().size(), 2u);
     EXPECT_NE(again.warnings()[1].find("within 1% at every step from t = 2.0 s (the resume)"), std::string::npos)
         << again.warnings()[1];
@@ -127,6 +127,6 @@ TEST(RunWatch, StateRoundTripsThroughACheckpoint) {
     eleven.pop_back();
     RunWatch g(rule, 50.0);
     g.load(eleven);
-    EXPECT_EQ(g.density_deviation_p99_since(), 0.0);
-    EXPECT_EQ(g.max_density_deviation_p99(), 0.01);
+    EXPECT_DOUBLE_EQ(g.density_deviation_p99_since(), 0.0);
+    EXPECT_DOUBLE_EQ(g.max_density_deviation_p99(), 0.01);
 }

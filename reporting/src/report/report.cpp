@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "debrisflow/core/atomic_file.hpp"
+#include "debrisflow/reporting/compressibility_limits.hpp"
 #include "debrisflow/reporting/plot.hpp"
 #include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
@@ -575,14 +576,16 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
         if (j.largest_density_deviation)
             dev += std::string(j.largest_density_deviation->deviation > 0 ? " (compressed" : " (expanded") + ", " +
                    num(j.largest_density_deviation->t_s, 1) + " s)";
-        const bool mach_warn = j.max_mach > (j.loaded_structures().empty() ? 0.3 : kLoadMachWarning), bulk_warn = j.max_density_deviation_p99.value_or(0) > 0.03;
+        const bool mach_warn = j.max_mach > (j.loaded_structures().empty() ? kMachWarning : kLoadMachWarning);
+        const bool bulk_warn = j.max_density_deviation_p99.value_or(0) > kDensityDeviationWarning;
         h << "<tr><td>" << html_escape(r->group) << "</td><td>" << num(j.dp_m, 2) << "</td><td>" << num(j.steps)
           << "</td><td>" << end << "</td><td" << (mach_warn ? " class=\"warn\"" : "") << ">" << num(j.max_mach, 2)
           << "</td><td>" << dev << "</td><td" << (bulk_warn ? " class=\"warn\"" : "") << ">"
           << density_p99(j, pct) << "</td><td>" << num(j.warnings.size()) << "</td></tr>\n";
     }
     h << "</table><p>Weakly compressible SPH wants Mach &le; 0.1 and the density within 3% of rho0; the runs warn above "
-         "0.3 and 3%, and above Mach 0.1 where the flow pushed on a structure: its peak forces come out low (marked "
+      << kMachWarning << " and " << 100 * kDensityDeviationWarning << "%, and above Mach " << kLoadMachWarning
+      << " where the flow pushed on a structure: its peak forces come out low (marked "
          "red). The largest deviation can be one particle's (an impact, or the stretched edge of the flow); the 99th "
          "percentile is the bulk's. Each group's warnings are in its report and summary.json.</p>\n";
     if (study) {  // a sweep over dp: how far the two finest runs lie apart, figure by figure

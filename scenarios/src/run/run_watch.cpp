@@ -77,14 +77,14 @@ void RunWatch::load(const std::vector<double>& v) {
     rest_since_ = v[3];
     last_t_ = v[4];
     worst_t_ = max_p99_ = 0;
-    p99_since_ = v.size() == 5 ? last_t_ : 0.0;
     if (v.size() >= 11) {
         worst_.at_largest = v[5];
         worst_.where = {v[6], v[7], v[8]};
         worst_t_ = v[9];
         max_p99_ = v[10];
     }
-    if (v.size() == 12) p99_since_ = v[11];
+    // the percentile counts from the start, or from a resume of a checkpoint that did not keep it
+    p99_since_ = v.size() == 12 ? v[11] : v.size() == 5 ? last_t_ : 0.0;
 }
 
 }  // namespace debrisflow

@@ -12,13 +12,9 @@
 #include <string>
 #include <vector>
 
-namespace debrisflow {
+#include "debrisflow/reporting/compressibility_limits.hpp"  // kLoadMachWarning, with the loads
 
-/// Above this Mach number the SPH loads on structures come out low: the fluid's compressibility
-/// softens the impact (on the demo torrent Dam3's filtered peak force was 17% below its value at
-/// Mach 0.08 when the run reached Mach 0.23; docs/verification.md, issue 14 item 2). The run warns
-/// and the matrix report marks the group.
-inline constexpr double kLoadMachWarning = 0.1;
+namespace debrisflow {
 
 /// The coefficients of the formulas ([loads] in a case file) and the load-cell filter.
 struct LoadSpec {

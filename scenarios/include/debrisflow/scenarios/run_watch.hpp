@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "debrisflow/core/solver.hpp"
+#include "debrisflow/reporting/compressibility_limits.hpp"
 
 namespace debrisflow {
 
@@ -18,10 +19,6 @@ struct RestRule {
     double speed = 0.0;        // or with every particle slower than this [m/s] (0: not used)
     double duration_s = 2.0;   // for this long
 };
-
-/// The thresholds above which a run warns that its figures are not to be trusted.
-inline constexpr double kMachWarning = 0.3;
-inline constexpr double kDensityDeviationWarning = 0.03;
 
 class RunWatch {
 public:
