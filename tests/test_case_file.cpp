@@ -149,6 +149,34 @@ TEST(CaseFile, FluidInsideWallsIsReportedAndNoFluidIsAnError) {
     EXPECT_TRUE(warnings.empty());
 }
 
+// Legal values that look like a unit mistake warn (case_file.hpp, unit_warnings()): a friction
+// angle given in radians (0.35 rad = 20.05 deg), a cohesion given in kPa (4 kPa = 4000 Pa). The
+// warning names the file, the key, the value and the unit the key takes; the intended values
+// warn of nothing, nor do zero (no friction, no cohesion) and a law without the parameter.
+TEST(CaseFile, AFrictionAngleInRadiansOrACohesionInKpaWarns) {
+    const std::string good = edit(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]"),
+                                  "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\"");
+    auto warnings_of = [](const std::string& text, const std::string& name) {
+        std::vector<std::string> w;
+        build_particles(parse_case(text, name), &w);
+        return w;
+    };
+    const auto radians = warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 0.35"), "radians.toml");
+    ASSERT_EQ(radians.size(), 1u);
+    for (const char* part : {"radians.toml", "key 'material.phi_deg' = 0.35", "looks like radians", "= 20.1 deg", "takes degrees"})
+        EXPECT_NE(radians[0].find(part), std::string::npos) << part << " in: " << radians[0];
+    const auto kpa = warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 19.8\nc = 4.0"), "kpa.toml");
+    ASSERT_EQ(kpa.size(), 1u);
+    for (const char* part : {"kpa.toml", "key 'material.c' = 4 Pa", "looks like kPa", "4000 Pa", "takes Pa"})
+        EXPECT_NE(kpa[0].find(part), std::string::npos) << part << " in: " << kpa[0];
+    EXPECT_TRUE(warnings_of(good, "good.toml").empty());
+    EXPECT_TRUE(warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 19.8\nc = 4000.0"), "pa.toml").empty());
+    EXPECT_TRUE(warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 0.0"), "zero.toml").empty());
+    // the original HBP takes a constant yield stress, no friction angle: nothing to warn about
+    const std::string hbp = edit(edit(good, "rheology = \"modified_hbp\"", "rheology = \"hbp\""), "phi_deg = 19.8", "tau_y = 0.5");
+    EXPECT_TRUE(warnings_of(hbp, "hbp.toml").empty());
+}
+
 // The yield stress at rest against the step (case_file.hpp, yield_stiffness()): kGood's column
 // (0.1 m of rho0 = 2650, phi = 19.8 deg, c = 0, m = 100 s, mu = 0) has at its bed the yield
 // tau_y = rho0 g H sin(phi) = 880.6 Pa, so mu_eff -> m tau_y = 8.8e4 Pa s at rest, whose explicit

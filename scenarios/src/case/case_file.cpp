@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <optional>
 #include <set>
@@ -529,9 +530,32 @@ std::string yield_stiffness_warning(const YieldStiffness& y) {
     return w.str();
 }
 
+std::vector<std::string> unit_warnings(const CaseDefinition& c) {
+    std::vector<std::string> out;
+    const RheologyParams& r = c.solver.rheology;
+    std::ostringstream w;
+    w.precision(3);
+    const double deg = r.phi * 180.0 / M_PI;
+    if (r.law->parameters.phi != ParamUse::Unused && deg > 0.0 && deg < kPhiLooksLikeRadiansDeg) {
+        w << c.source << ": key 'material.phi_deg' = " << deg << ": a friction angle under " << kPhiLooksLikeRadiansDeg
+          << " deg looks like radians (" << deg << " rad = " << deg * 180.0 / M_PI
+          << " deg); the key takes degrees (debris: about 15-40 deg)";
+        out.push_back(w.str());
+        w.str("");
+    }
+    if (r.law->parameters.c != ParamUse::Unused && r.c > 0.0 && r.c < kCohesionLooksLikeKpaPa) {
+        w << c.source << ": key 'material.c' = " << r.c << " Pa: a cohesion under " << kCohesionLooksLikeKpaPa
+          << " Pa looks like kPa (" << r.c << " kPa = " << std::setprecision(6) << 1e3 * r.c << " Pa); the key takes Pa (0 for cohesionless debris)";
+        out.push_back(w.str());
+    }
+    return out;
+}
+
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings) {
     const SolverConfig& cfg = c.solver;
     if (const auto y = yield_stiffness(c); y && warnings) warnings->push_back(yield_stiffness_warning(*y));
+    if (warnings)
+        for (std::string& w : unit_warnings(c)) warnings->push_back(std::move(w));
     if (c.terrain) {
         ParticleSet ps = scene_boundary_particles(*c.terrain);
         add_release_particles(ps, c.terrain->columns, c.terrain->plan, cfg.rho0, -cfg.gravity[2], cfg.sound_speed);

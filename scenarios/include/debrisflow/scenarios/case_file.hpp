@@ -101,7 +101,15 @@ std::optional<YieldStiffness> yield_stiffness(const CaseDefinition& c);
 /// The warning that names it, what it does to the figures and what would resolve it.
 std::string yield_stiffness_warning(const YieldStiffness& y);
 
-/// Builds the particles (walls first, fluid on free lattice points).
+/// Values that are legal but look like a unit mistake, each a warning naming the file, the key,
+/// the value and the unit the key takes: a friction angle (material.phi_deg) above 0 and under
+/// kPhiLooksLikeRadiansDeg (radians? pi/2 = 1.57), a cohesion (material.c) above 0 and under
+/// kCohesionLooksLikeKpaPa (kPa?). build_particles() adds them to its warnings.
+constexpr double kPhiLooksLikeRadiansDeg = 1.6, kCohesionLooksLikeKpaPa = 10.0;
+std::vector<std::string> unit_warnings(const CaseDefinition& c);
+
+/// Builds the particles (walls first, fluid on free lattice points; its warnings: unit_warnings(),
+/// the yield's stiffness against the step, fluid boxes that lose particles).
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings = nullptr);
 /// The fluid of terrain surge k (TerrainScene::surges, in start order) at rest with hydrostatic
 /// density, with ids after every particle of build_particles() and of the surges before it (the
