@@ -104,6 +104,9 @@ TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
         {"min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.1]", "min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2]",
          "key 'fluid.max': expected an array of 3 numbers [m]"},
         {"mu = 0.0", "mu = 0.0\nmu = 1.0", "malformed TOML"},
+        {"[domain]\nmin = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]\nperiodic = [\"y\"]", "",
+         "missing table [terrain] (a terrain case: a DEM and a release) or [domain] (a box case"},
+        {kGood, "", "the file holds no table: expected a case file (TOML) with [terrain]"},  // an empty file
     };
     for (const auto& c : cases) {
         const std::string msg = error_of(edit(kGood, c.from, c.to));

@@ -379,7 +379,10 @@ INSTANTIATE_TEST_SUITE_P(SlopeFriction, ImplicitViscosity, ::testing::Values(3, 
 // 2026-12-24, 2 threads: Layers3 0.95x (2.03 mm/s at 4 and 5 s, 363 s), Layers6 1.37x (5.86 /
 // 5.85 mm/s, 1,367 s); 2026-12-25, Layers12 fails: 44.0 / 58.0 mm/s at 4 / 5 s (6.8x, growing;
 // 11.8, 15.1, 24.7 at 1-3 s), its layers 8-10 from the bed sliding at 120-190 mm/s at 0.49-0.66 of
-// the overburden over a lower part creeping at 1.9-4.8x the law's rate (7,321 s). On a 16 x 8 m release (a scratch run) the 6-layer
+// the overburden over a lower part creeping at 1.9-4.8x the law's rate (7,321 s); on a 28.8 x 16 m
+// release (a scratch run to 2.5 s) the 12-layer middle runs at 1.23x, 1.37x and 1.48x at 1, 2 and
+// 2.5 s, still growing: the downslope end's failure retrogresses at about 1.6 m/s, so a longer
+// release delays it but does not remove it. On a 16 x 8 m release (a scratch run) the 6-layer
 // middle runs at 1.15x: the rest of the 9.6 m release's excess is its ends'. The thinnest layers,
 // 1 and 2 particles deep, hold too (a scratch run on 8 x 8 m: 1.12x and 0.90x the law; at rest,
 // the default, 5.8x and 2.5x). docs/verification.md.

@@ -161,6 +161,12 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
                             "terrain, release, check_dam, platform, basin, monitors, section, pressure_point, maps, loads, "
                             "basal_friction, surge, inflow)");
     const bool on_terrain = root.contains("terrain");
+    if (root.empty())
+        throw CaseError(file + ": the file holds no table: expected a case file (TOML) with [terrain] (a terrain case) "
+                        "or [domain] (a box case), [material], [numerics] and [output] (docs/case-file.md)");
+    if (!on_terrain && !root.contains("domain"))
+        throw CaseError(file + ": missing table [terrain] (a terrain case: a DEM and a release) or [domain] (a box "
+                        "case: its extent)");
     if (on_terrain)
         for (const char* t : {"domain", "fluid", "wall"})
             if (root.contains(t))
