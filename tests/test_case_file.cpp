@@ -166,11 +166,11 @@ TEST(CaseFile, AFrictionAngleInRadiansOrACohesionInKpaWarns) {
     };
     const auto radians = warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 0.35"), "radians.toml");
     ASSERT_EQ(radians.size(), 1u);
-    for (const char* part : {"radians.toml", "key 'material.phi_deg' = 0.35", "looks like radians", "= 20.1 deg", "takes degrees"})
+    for (const char* part : {"radians.toml", "key 'material.phi_deg' = 0.35 deg", "looks like rad (0.35 rad = 20.0535 deg)", "takes deg"})
         EXPECT_NE(radians[0].find(part), std::string::npos) << part << " in: " << radians[0];
     const auto kpa = warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 19.8\nc = 4.0"), "kpa.toml");
     ASSERT_EQ(kpa.size(), 1u);
-    for (const char* part : {"kpa.toml", "key 'material.c' = 4 Pa", "looks like kPa", "4000 Pa", "takes Pa"})
+    for (const char* part : {"kpa.toml", "key 'material.c' = 4 Pa", "looks like kPa (4 kPa = 4000 Pa)", "takes Pa"})
         EXPECT_NE(kpa[0].find(part), std::string::npos) << part << " in: " << kpa[0];
     EXPECT_TRUE(warnings_of(good, "good.toml").empty());
     EXPECT_TRUE(warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 19.8\nc = 4000.0"), "pa.toml").empty());

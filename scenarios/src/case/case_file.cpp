@@ -537,23 +537,33 @@ std::string yield_stiffness_warning(const YieldStiffness& y) {
 }
 
 std::vector<std::string> unit_warnings(const CaseDefinition& c) {
+    // per [material] key of rheology_parameters(): the bound under which a value above 0 looks
+    // like the unit named here, and that unit's size in the key's own unit
+    struct Suspect {
+        const char* key;
+        double below;
+        const char* unit;
+        double in_key_unit;
+        const char* usual;
+    };
+    static const Suspect suspects[] = {
+        {"phi_deg", kPhiLooksLikeRadiansDeg, "rad", 180.0 / M_PI, "debris: about 15-40 deg"},
+        {"c", kCohesionLooksLikeKpaPa, "kPa", 1e3, "0 for cohesionless debris"},
+    };
     std::vector<std::string> out;
     const RheologyParams& r = c.solver.rheology;
-    std::ostringstream w;
-    w.precision(3);
-    const double deg = r.phi * 180.0 / M_PI;
-    if (r.law->parameters.phi != ParamUse::Unused && deg > 0.0 && deg < kPhiLooksLikeRadiansDeg) {
-        w << c.source << ": key 'material.phi_deg' = " << deg << ": a friction angle under " << kPhiLooksLikeRadiansDeg
-          << " deg looks like radians (" << deg << " rad = " << deg * 180.0 / M_PI
-          << " deg); the key takes degrees (debris: about 15-40 deg)";
-        out.push_back(w.str());
-        w.str("");
-    }
-    if (r.law->parameters.c != ParamUse::Unused && r.c > 0.0 && r.c < kCohesionLooksLikeKpaPa) {
-        w << c.source << ": key 'material.c' = " << r.c << " Pa: a cohesion under " << kCohesionLooksLikeKpaPa
-          << " Pa looks like kPa (" << r.c << " kPa = " << std::setprecision(6) << 1e3 * r.c << " Pa); the key takes Pa (0 for cohesionless debris)";
-        out.push_back(w.str());
-    }
+    for (const RheologyParameter& par : rheology_parameters())
+        for (const Suspect& s : suspects) {
+            const double v = r.*par.field / par.to_si;  // as the case file gives it
+            if (par.key != std::string(s.key) || r.law->parameters.*par.use == ParamUse::Unused || !(v > 0.0 && v < s.below))
+                continue;
+            std::ostringstream w;
+            w << c.source << ": key 'material." << par.key << "' = " << std::setprecision(3) << v << " " << par.unit
+              << ": under " << s.below << " " << par.unit << " it looks like " << s.unit << " (" << v << " " << s.unit
+              << " = " << std::setprecision(6) << v * s.in_key_unit << " " << par.unit << "); the key takes " << par.unit
+              << " (" << s.usual << ")";
+            out.push_back(w.str());
+        }
     return out;
 }
 

@@ -104,7 +104,7 @@ std::string yield_stiffness_warning(const YieldStiffness& y);
 /// Values that are legal but look like a unit mistake, each a warning naming the file, the key,
 /// the value and the unit the key takes: a friction angle (material.phi_deg) above 0 and under
 /// kPhiLooksLikeRadiansDeg (radians? pi/2 = 1.57), a cohesion (material.c) above 0 and under
-/// kCohesionLooksLikeKpaPa (kPa?). build_particles() adds them to its warnings.
+/// kCohesionLooksLikeKpaPa (kPa?); the value, key and unit come from rheology_parameters(). build_particles() adds them to its warnings.
 constexpr double kPhiLooksLikeRadiansDeg = 1.6, kCohesionLooksLikeKpaPa = 10.0;
 std::vector<std::string> unit_warnings(const CaseDefinition& c);
 
