@@ -273,12 +273,13 @@ int main(int argc, char** argv) {
                 return 0;
             }
             if (matrix_path.empty() || matrix_out.empty()) throw std::runtime_error("matrix: give MATRIX.toml and --out DIR (or --collect DIR)");
-            prepare_out(matrix_out);
             // the groups running at a time share the limit (a group process gets its share)
             const double group_memory = !matrix_group.empty() || (max_memory_bytes <= 0 && jobs == 1)
                                             ? max_memory_bytes
                                             : debrisflow::memory_limit_or_available(max_memory_bytes) / jobs;
             const auto m = debrisflow::load_matrix(matrix_path, matrix_overrides, matrix_group.empty(), group_memory);
+            if (!matrix_group.empty()) debrisflow::find_group(m, matrix_group);  // throws if it has no such group
+            prepare_out(matrix_out);  // after the matrix and the group are valid: a refused one leaves no folder (as `run`)
             const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
             if (emit) {
                 std::cout << debrisflow::emit_slurm(m, matrix_out, exe, matrix_threads) << "\n";

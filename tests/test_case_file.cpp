@@ -107,6 +107,11 @@ TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
         {"[domain]\nmin = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]\nperiodic = [\"y\"]", "",
          "missing table [terrain] (a terrain case: a DEM and a release) or [domain] (a box case"},
         {kGood, "", "the file holds no table: expected a case file (TOML) with [terrain]"},  // an empty file
+        {"m = 100.0", "m = 0.0", "key 'material.m': expected a number in (0, 1e+09] [s], got 0"},  // no yield term at m = 0
+        {"[output]", "[monitors]\ninterval = 2.0\n[output]",
+         "key 'monitors.interval': expected a sampling interval no longer than the run (output.end_time = 1 s), got 2 s"},
+        {"[output]", "[monitors]\nflow_path = [[0.5, 0.1], [0.5, 0.1]]\n[output]",
+         "key 'monitors.flow_path': expected a path of some length (at least two distinct points), got one of length 0"},
     };
     for (const auto& c : cases) {
         const std::string msg = error_of(edit(kGood, c.from, c.to));
@@ -178,6 +183,36 @@ TEST(CaseFile, AFrictionAngleInRadiansOrACohesionInKpaWarns) {
     // the original HBP takes a constant yield stress, no friction angle: nothing to warn about
     const std::string hbp = edit(edit(good, "rheology = \"modified_hbp\"", "rheology = \"hbp\""), "phi_deg = 19.8", "tau_y = 0.5");
     EXPECT_TRUE(warnings_of(hbp, "hbp.toml").empty());
+}
+
+// Over a bound, a value looks like a smaller unit (case_file.hpp, unit_warnings()): a [sound]
+// u_max of 1200 m/s is 12 m/s in cm/s. What cannot take effect as planned warns too
+// (plan_warnings()): a rest duration longer than the run that is to stop at rest, gravity
+// pointing up in a box case. Each warning names the file and the key; the sample-like values
+// (u_max 12 m/s, rest_duration 0.5 s of a 1 s run, gravity down) warn of nothing.
+TEST(CaseFile, ASpeedInCmPerSecondAndWhatCannotTakeEffectWarn) {
+    const std::string good = edit(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]"),
+                                  "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\"");
+    auto warnings_of = [](const std::string& text, const std::string& name) {
+        std::vector<std::string> w;
+        build_particles(parse_case(text, name), &w);
+        return w;
+    };
+    auto expect_one = [](const std::vector<std::string>& w, const std::vector<std::string>& parts) {
+        ASSERT_EQ(w.size(), 1u);
+        for (const std::string& part : parts) EXPECT_NE(w[0].find(part), std::string::npos) << part << " in: " << w[0];
+    };
+    const std::string sound = "[sound]\nu_max = 1200.0\n[output]";
+    expect_one(warnings_of(edit(good, "[output]", sound), "cms.toml"),
+               {"cms.toml", "key 'sound.u_max' = 1200 m/s", "over 100 m/s it looks like cm/s (1200 cm/s = 12 m/s)", "Cs = 12000 m/s"});
+    EXPECT_TRUE(warnings_of(edit(good, "[output]", "[sound]\nu_max = 12.0\n[output]"), "ms.toml").empty());
+    const std::string rest = "end_time = 1.0\nstop_at_rest = true\nrest_duration = ";
+    expect_one(warnings_of(edit(good, "end_time = 1.0", rest + "5.0"), "rest.toml"),
+               {"rest.toml", "key 'output.rest_duration'", "5 s is longer than the run (output.end_time = 1 s)"});
+    EXPECT_TRUE(warnings_of(edit(good, "end_time = 1.0", rest + "0.5"), "rest_ok.toml").empty());
+    expect_one(warnings_of(edit(good, "[output]", "[physics]\ngravity = [0.0, 0.0, 9.81]\n[output]"), "up.toml"),
+               {"up.toml", "key 'physics.gravity'", "points up"});
+    EXPECT_TRUE(warnings_of(edit(good, "[output]", "[physics]\ngravity = [0.0, 0.0, -9.81]\n[output]"), "down.toml").empty());
 }
 
 // The yield stress at rest against the step (case_file.hpp, yield_stiffness()): kGood's column

@@ -270,6 +270,15 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
     std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\n2,2.4\n6,abc\n";
     m = message("hydrograph_file = \"q.csv\"");
     EXPECT_NE(m.find("line 4"), std::string::npos) << m;
+    std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\n2,2.4 0\n6,2.4\n";  // a row with text after its number
+    m = message("hydrograph_file = \"q.csv\"");
+    EXPECT_NE(m.find("line 3 is \"2,2.4 0\""), std::string::npos) << m;
+    std::ofstream(dir / "q.csv") << "time_min,discharge_m3s\n0,0\n0.1,2.4\n";  // minutes
+    m = message("hydrograph_file = \"q.csv\"");
+    EXPECT_NE(m.find("inflow[0].hydrograph_file': expected time in s and discharge in m3/s"), std::string::npos) << m;
+    EXPECT_NE(m.find("names 'min'"), std::string::npos) << m;
+    std::ofstream(dir / "q.csv") << "time [s],discharge [l/s]\n0,0\n2,2400\n";  // litres per second
+    EXPECT_NE(message("hydrograph_file = \"q.csv\"").find("names 'l/s'"), std::string::npos);
     std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\n2,2.4\n6,2.4\n8,0\n";
     EXPECT_EQ(message("hydrograph_file = \"q.csv\""), "");  // the same hydrograph from a file
     m = message("hydrograph = [[0.0, 1.0], [2.0, 1.0]]\nvelocity = 2.0");
@@ -282,5 +291,44 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
     m = parse_error(text, dir / "channel.toml");
     EXPECT_NE(m.find("inflow[0].line"), std::string::npos) << m;
     EXPECT_NE(m.find("outside"), std::string::npos) << m;
+    // a section in the DEM but wholly outside the area of interest (the strip the area leaves at
+    // the upper end, x < 0.5 m) never sees the flow
+    text = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [2.0, 1.0]]"));
+    const auto sec = text.find("line = [[500018");
+    ASSERT_NE(sec, std::string::npos);
+    text.replace(sec, std::string("line = [[500018, 4000001], [500018").size(), "line = [[500000.2, 4000001], [500000.2");
+    m = parse_error(text, dir / "channel.toml");
+    EXPECT_NE(m.find("section[0].line': expected a section line that reaches into the area of interest"), std::string::npos) << m;
+    fs::remove_all(dir);
+}
+
+// What cannot enter within the run warns (case_file.hpp, plan_warnings(), unit_warnings()): the
+// part of a hydrograph after output.end_time (16 s here; Q = 1 m3/s to 20 s: 4 of its 20 m3,
+// 20%), a surge that starts after it, a release deeper than 50 m (cm?). The case still loads.
+TEST(Inflow, WhatCannotEnterWithinTheRunWarns) {
+    const fs::path dir = fs::temp_directory_path() / ("debrisflow_inflow_late_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    auto warnings = [&](const std::string& hydrograph, const Channel& ch = kCoarse) {
+        const CaseDefinition c = load_case(write_channel(dir.string(), hydrograph, ch));
+        std::vector<std::string> w = plan_warnings(c);
+        for (std::string& u : unit_warnings(c)) w.push_back(u);
+        return w;
+    };
+    EXPECT_TRUE(warnings("hydrograph = [[0.0, 1.0], [6.0, 1.0]]").empty());
+    std::vector<std::string> w = warnings("hydrograph = [[0.0, 1.0], [20.0, 1.0]]");
+    ASSERT_EQ(w.size(), 1u);
+    for (const char* part : {"channel.toml: key 'inflow (torrent).hydrograph'", "4 of its 20 m3 (20%) comes after output.end_time = 16 s"})
+        EXPECT_NE(w[0].find(part), std::string::npos) << part << " in: " << w[0];
+    const std::string surge = "[[surge]]\nname = \"late\"\nstart = 20.0\ndepth = 0.5\npolygon = [[500024, 4000003.5], [500025, 4000003.5], "
+                              "[500025, 4000004.5], [500024, 4000004.5]]\n";
+    w = warnings("hydrograph = [[0.0, 1.0], [6.0, 1.0]]\n" + surge);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("key 'surge (late).start': the surge starts at 20 s, at or after output.end_time = 16 s"), std::string::npos) << w[0];
+    Channel deep = kCoarse;
+    deep.release_depth = 60.0;
+    w = warnings("hydrograph = [[0.0, 1.0], [6.0, 1.0]]", deep);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("key 'release.depth' = 60 m: over 50 m it looks like cm (60 cm = 0.6 m)"), std::string::npos) << w[0];
     fs::remove_all(dir);
 }

@@ -1,6 +1,7 @@
 // A run writes what ParaView and scripts read: .vtp snapshots listed in particles.pvd,
 // timeseries.csv with one force column triple per body, summary.json; no temporary files left.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -157,6 +158,31 @@ TEST(Outputs, RunWritesSnapshotsSeriesAndSummary) {
     EXPECT_NE(resumed.find("(from t = 1.5 s: resumed from a checkpoint that did not keep it)", resumed.find(p99_row)),
               std::string::npos);
     for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+// An end_time that is not a multiple of output.interval still leaves its last state: snapshots
+// at 0, 0.005 and 0.01 s from the interval, and one at the end, 0.012 s.
+TEST(Outputs, TheLastStateIsWrittenWhenTheEndIsNotOnTheInterval) {
+    CaseDefinition c = test::load_sample("verification/hydrostatic_tank.toml", 0.02);
+    c.output.end_time = 0.012;
+    c.output.interval = 0.005;
+    const std::string out = (fs::temp_directory_path() / ("debrisflow_outputs_end_" + std::to_string(::getpid()))).string();
+    fs::remove_all(out);
+    const RunResult r = run_case(c, test::quiet(out));
+    ASSERT_TRUE(r.ok) << r.error;
+    const std::string text = test::read_file(out + "/particles.pvd");
+    int listed = 0;
+    double last = -1;
+    for (std::size_t at = text.find("timestep=\""); at != std::string::npos; at = text.find("timestep=\"", at + 1))
+        if (text.find("part=\"0\"", at) < text.find("\n", at)) {
+            ++listed;
+            last = std::stod(text.substr(at + 10));
+        }
+    EXPECT_EQ(listed, 4) << text;
+    EXPECT_NEAR(last, r.time, 1e-6 * r.time) << text;  // the .pvd's 6 digits
+    EXPECT_NEAR(r.time, 0.012, c.solver.numerics.dt_max) << text;
+    EXPECT_TRUE(fs::exists(out + "/snapshots/particles_00003.vtp"));
+    fs::remove_all(out);
 }
 
 TEST(Outputs, InterruptedRunResumesToTheSameResult) {

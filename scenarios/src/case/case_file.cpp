@@ -376,7 +376,8 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     } else if (snd.has("u_max")) {
         // from the largest flow speed expected: Cs = beta u_max keeps the Mach number <= 1/beta
         const double beta = snd.number_or("beta", 10.0, 0.0, 1000.0, "", true);
-        cfg.sound_speed = beta * snd.number("u_max", 0.0, 1e4, "m/s", nullptr, true);
+        c.sound_u_max_ms = snd.number("u_max", 0.0, 1e4, "m/s", nullptr, true);
+        cfg.sound_speed = beta * c.sound_u_max_ms;
     } else {
         const double beta = snd.number_or("beta", 10.0, 0.0, 1000.0, "", true);
         const double hmax = snd.number_or("h_max", expected_flow_depth(c), 0.0, 1e5, "m", true);
@@ -564,14 +565,80 @@ std::vector<std::string> unit_warnings(const CaseDefinition& c) {
               << " (" << s.usual << ")";
             out.push_back(w.str());
         }
+    if (c.terrain) {
+        // the depth as given, or a volume's or a raster's mean depth over the release's columns
+        auto depth_key = [](const std::string& table, const ReleaseSpec& r) {
+            return table + (r.depth_raster ? ".depth_raster' (its mean depth)" : r.depth > 0 ? ".depth'" : ".volume' (its mean depth)");
+        };
+        auto release = [&](const std::string& table, const ReleaseSpec& spec, const ReleasePlan& plan) {
+            if (plan.particles == 0 || !(plan.depth_m > kReleaseDepthLooksLikeCmM)) return;
+            std::ostringstream w;
+            w << c.source << ": key '" << depth_key(table, spec) << " = " << std::setprecision(4) << plan.depth_m
+              << " m: over " << kReleaseDepthLooksLikeCmM << " m it looks like cm (" << plan.depth_m
+              << " cm = " << plan.depth_m * 1e-2 << " m); depths are in m (debris-flow releases: about 0.5-10 m deep)";
+            out.push_back(w.str());
+        };
+        release("release", c.terrain->release, c.terrain->plan);
+        for (std::size_t k = 0; k < c.terrain->surges.size(); ++k)
+            release("surge[" + std::to_string(k) + "]", c.terrain->surges[k].spec, c.terrain->surges[k].plan);
+    }
+    if (c.sound_u_max_ms > kSpeedLooksLikeCmPerS) {
+        std::ostringstream w;
+        w << c.source << ": key 'sound.u_max' = " << std::setprecision(4) << c.sound_u_max_ms << " m/s: over "
+          << kSpeedLooksLikeCmPerS << " m/s it looks like cm/s (" << c.sound_u_max_ms << " cm/s = " << c.sound_u_max_ms * 1e-2
+          << " m/s); the key takes m/s (debris flows: about 1-30 m/s), and the sound speed from it, Cs = "
+          << std::setprecision(6) << c.solver.sound_speed << " m/s, sets the time step (dt ~ h / Cs)";
+        out.push_back(w.str());
+    }
+    return out;
+}
+
+std::vector<std::string> plan_warnings(const CaseDefinition& c) {
+    std::vector<std::string> out;
+    const double end = c.output.end_time;
+    auto warn = [&](const std::string& key, const std::string& what) { out.push_back(c.source + ": key '" + key + "': " + what); };
+    auto fmt = [](double v) {
+        std::ostringstream o;
+        o << std::setprecision(4) << v;
+        return o.str();
+    };
+    if (c.terrain) {
+        for (const Surge& sg : c.terrain->surges)
+            if (sg.start_s >= end)
+                warn("surge (" + sg.name + ").start", "the surge starts at " + fmt(sg.start_s) + " s, at or after output.end_time = " +
+                                                          fmt(end) + " s: it never enters the run");
+        for (const Inflow& in : c.terrain->inflows) {
+            const double total = in.volume(), late = total - in.volume_until(end);
+            if (late > 1e-9 * total)
+                warn("inflow (" + in.name + ").hydrograph",
+                     fmt(late) + " of its " + fmt(total) + " m3 (" + fmt(100.0 * late / total) + "%) comes after output.end_time = " +
+                         fmt(end) + " s (the hydrograph runs to " + fmt(in.hydrograph.back()[0]) + " s) and never enters the run");
+        }
+    }
+    auto longer = [&](const std::string& key, double v, const std::string& what) {
+        if (v > end)
+            warn(key, fmt(v) + " s is longer than the run (output.end_time = " + fmt(end) + " s): " + what);
+    };
+    if (!c.monitors.sections.empty())
+        longer("monitors.discharge_window", c.monitors.discharge_window_s, "every section's filtered peak discharge averages the whole run");
+    const bool loads = !c.monitors.faces.empty() ||
+                       (c.terrain && (!c.terrain->structures.dams.empty() || !c.terrain->structures.basins.empty()));
+    if (loads) longer("loads.filter_window", c.monitors.loads.filter_window_s, "every filtered peak force averages the whole run");
+    if (c.output.rest.stop)
+        longer("output.rest_duration", c.output.rest.duration_s, "the run cannot end at rest before end_time");
+    if (!c.terrain && c.solver.gravity[2] > 0.0)
+        warn("physics.gravity", "[" + fmt(c.solver.gravity[0]) + ", " + fmt(c.solver.gravity[1]) + ", " + fmt(c.solver.gravity[2]) +
+                                    "] m/s2 points up (z > 0): gravity is -9.81 m/s2 along z for a bed in the x-y plane");
     return out;
 }
 
 ParticleSet build_particles(const CaseDefinition& c, std::vector<std::string>* warnings) {
     const SolverConfig& cfg = c.solver;
     if (const auto y = yield_stiffness(c); y && warnings) warnings->push_back(yield_stiffness_warning(*y));
-    if (warnings)
+    if (warnings) {
         for (std::string& w : unit_warnings(c)) warnings->push_back(std::move(w));
+        for (std::string& w : plan_warnings(c)) warnings->push_back(std::move(w));
+    }
     if (c.terrain) {
         ParticleSet ps = scene_boundary_particles(*c.terrain);
         add_release_particles(ps, c.terrain->columns, c.terrain->plan, cfg.rho0, -cfg.gravity[2], cfg.sound_speed);

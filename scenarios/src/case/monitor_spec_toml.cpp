@@ -1,8 +1,11 @@
 #include "monitor_spec_toml.hpp"
 
+#include <cmath>
+
 #include <filesystem>
 #include <set>
 
+#include "debrisflow/terrain/polygon.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
 
 namespace debrisflow {
@@ -48,6 +51,21 @@ void check_inside(Section& s, const std::string& key, const std::vector<Point2>&
                             Section::fmt(p.y) + "): check the coordinates and their CRS");
 }
 
+// Whether a polyline has a point inside the polygons (tested every 1/64 of each segment and at
+// its ends: enough for a section across a valley of an area of interest).
+bool crosses_area(const Polyline& line, const std::vector<Polygon>& area) {
+    for (std::size_t k = 0; k < line.size(); ++k) {
+        if (contains_any(area, line[k].x, line[k].y)) return true;
+        if (k + 1 == line.size()) break;
+        for (int q = 1; q < 64; ++q) {
+            const double f = q / 64.0;
+            if (contains_any(area, line[k].x + f * (line[k + 1].x - line[k].x), line[k].y + f * (line[k + 1].y - line[k].y)))
+                return true;
+        }
+    }
+    return false;
+}
+
 }  // namespace
 
 void read_monitor_spec(const toml::table& root, const std::string& file, CaseDefinition& c) {
@@ -64,11 +82,18 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
     }
 
     Section mon = section(root, "monitors", file, false);
+    if (mon.has("interval") && mon.number("interval", 0.0, 1e7, "s", nullptr, true) > c.output.end_time)
+        mon.fail("interval", "a sampling interval no longer than the run (output.end_time = " + Section::fmt(c.output.end_time) +
+                                 " s), got " + Section::fmt(mon.number("interval", 0.0, 1e7, "s", nullptr, true)) + " s");
     m.interval_s = mon.number_or("interval", 0.0, 0.0, c.output.end_time, "s", true);
     if (!mon.has("interval")) m.interval_s = 0.0;
     if (mon.has("flow_path")) {
         m.flow_path = mon.points("flow_path", 2);
         check_inside(mon, "flow_path", m.flow_path, ext);
+        double length = 0;
+        for (std::size_t k = 1; k < m.flow_path.size(); ++k)
+            length += std::hypot(m.flow_path[k].x - m.flow_path[k - 1].x, m.flow_path[k].y - m.flow_path[k - 1].y);
+        if (!(length > 0)) mon.fail("flow_path", "a path of some length (at least two distinct points), got one of length 0");
     }
     m.front_quantile = mon.number_or("front_quantile", 0.99, 0.5, 1.0, "");
     m.discharge_window_s = mon.number_or("discharge_window", 1.0, 0.0, 1e6, "s");
@@ -112,6 +137,10 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
             sec.line = s.points("line", 2);
         }
         check_inside(s, s.has("file") ? "file" : "line", sec.line, ext);
+        if (on_terrain && !crosses_area(sec.line, c.terrain->aoi))
+            s.fail(s.has("file") ? "file" : "line",
+                   "a section line that reaches into the area of interest (the flow is simulated only there); '" + sec.name +
+                       "' lies wholly outside it");
         if (s.has("z_range")) {
             const toml::node* n = s.node("z_range");
             const toml::array* a = n->as_array();

@@ -224,8 +224,17 @@ ReadRelease read_release(Section& rel, const std::string& file, const Raster& de
 
 std::string label(const std::string& table, std::size_t k) { return table + "[" + std::to_string(k) + "]"; }
 
+// A header's word for a time or discharge unit other than s and m3/s (min, h, l/s), or "".
+std::string foreign_unit(std::string header) {
+    for (char& ch : header) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    for (const char* u : {"min", "hour", "[h]", "(h)", "_h,", "_h ", "l/s", "ls-1", "l s-1"})
+        if (header.find(u) != std::string::npos) return u;
+    return "";
+}
+
 // A hydrograph from a CSV file: the first two columns, time [s] and discharge [m3/s]; lines
-// that do not start with a number (a header, comments) are skipped.
+// that do not start with a number (a header, comments) are skipped, unless a header names
+// another unit (minutes, hours, l/s). A row's two fields are numbers and nothing else.
 std::vector<std::array<double, 2>> read_hydrograph_csv(Section& s, const std::string& path) {
     std::ifstream in(path);
     if (!in) s.fail("hydrograph_file", "a readable CSV file of time [s], discharge [m3/s]: cannot open " + path);
@@ -234,8 +243,14 @@ std::vector<std::array<double, 2>> read_hydrograph_csv(Section& s, const std::st
     for (int no = 1; std::getline(in, line); ++no) {
         const auto first = line.find_first_not_of(" \t");
         if (first == std::string::npos || !(std::isdigit(static_cast<unsigned char>(line[first])) || line[first] == '-' ||
-                                            line[first] == '+' || line[first] == '.'))
+                                            line[first] == '+' || line[first] == '.')) {
+            if (first != std::string::npos && line[first] != '#' && out.empty())
+                if (const std::string u = foreign_unit(line + " "); !u.empty())
+                    s.fail("hydrograph_file", "time in s and discharge in m3/s in " + path + ": its header (line " +
+                                                  std::to_string(no) + ", \"" + line + "\") names '" + u +
+                                                  "'; convert the columns to s and m3/s");
             continue;
+        }
         for (char& ch : line)
             if (ch == ';' || ch == '\t') ch = ',';
         std::istringstream row(line);
@@ -245,6 +260,10 @@ std::vector<std::array<double, 2>> read_hydrograph_csv(Section& s, const std::st
         try {
             std::size_t ua = 0, ub = 0;
             const double t = std::stod(a, &ua), q = std::stod(b, &ub);
+            auto blank_after = [](const std::string& f, std::size_t used) {
+                return f.find_first_not_of(" \t\r", used) == std::string::npos;
+            };
+            if (!blank_after(a, ua) || !blank_after(b, ub)) throw std::invalid_argument("trailing text");
             out.push_back({t, q});
         } catch (const std::exception&) {
             s.fail("hydrograph_file", "two numbers (time [s], discharge [m3/s]) per row in " + path + ": line " +

@@ -218,6 +218,15 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
     return m;
 }
 
+const MatrixGroup& find_group(const MatrixDefinition& m, const std::string& name) {
+    const auto it = std::find_if(m.groups.begin(), m.groups.end(), [&](const MatrixGroup& g) { return g.name == name; });
+    if (it != m.groups.end()) return *it;
+    std::string names;
+    for (std::size_t k = 0; k < m.groups.size() && k < 20; ++k) names += (k ? ", " : "") + m.groups[k].name;
+    if (m.groups.size() > 20) names += ", ... (" + std::to_string(m.groups.size()) + " in all)";
+    throw CaseError(m.source + ": no group named '" + name + "' (its groups: " + names + ")");
+}
+
 CaseDefinition group_case(const MatrixDefinition& m, const MatrixGroup& g) {
     std::vector<std::string> without;
     for (const auto& s : m.optional)

@@ -77,9 +77,7 @@ std::string group_status(const std::string& dir) {
 
 RunResult run_group(const MatrixDefinition& m, const std::string& group, const std::string& out_dir, int threads,
                     const std::atomic<bool>* stop, bool progress, const std::string& program) {
-    const auto it = std::find_if(m.groups.begin(), m.groups.end(), [&](const MatrixGroup& g) { return g.name == group; });
-    if (it == m.groups.end()) throw CaseError(m.source + ": no group named '" + group + "'");
-    const CaseDefinition c = group_case(m, *it);
+    const CaseDefinition c = group_case(m, find_group(m, group));
     const fs::path dir = fs::path(out_dir) / group;
     fs::create_directories(dir);
     RunOptions o;

@@ -404,8 +404,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         res.error = e.what();
         write_snapshot();  // the solver restored the last good state
     }
-    // a run that reached its end keeps a checkpoint of it: `--resume` with a later end_time
-    // extends it (the debris still moving, say) as if it had run on
+    // a run that reached its end shows its last state (end_time need not be a multiple of
+    // output.interval) and keeps a checkpoint of it: `--resume` with a later end_time extends it
+    // (the debris still moving, say) as if it had run on
+    if (res.ok && c.output.snapshots && (pvd.empty() || pvd.back().first < solver.time() - 1e-12)) write_snapshot();
     if (res.ok && checkpointed_step != solver.step_count()) checkpoint();
     res.steps = solver.step_count();
     res.time = solver.time();

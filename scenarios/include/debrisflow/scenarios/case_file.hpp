@@ -59,6 +59,7 @@ struct CaseDefinition {
     OutputOptions output;
     MonitorSpec monitors;
     std::shared_ptr<const TerrainScene> terrain;  // terrain cases only
+    double sound_u_max_ms = 0;  // [sound] u_max as given (0: the sound speed came another way)
     std::vector<std::string> body_names() const;
     /// What the monitors of a run of this case need to know.
     MonitorContext monitor_context() const;
@@ -104,9 +105,22 @@ std::string yield_stiffness_warning(const YieldStiffness& y);
 /// Values that are legal but look like a unit mistake, each a warning naming the file, the key,
 /// the value and the unit the key takes: a friction angle (material.phi_deg) above 0 and under
 /// kPhiLooksLikeRadiansDeg (radians? pi/2 = 1.57), a cohesion (material.c) above 0 and under
-/// kCohesionLooksLikeKpaPa (kPa?); the value, key and unit come from rheology_parameters(). build_particles() adds them to its warnings.
+/// kCohesionLooksLikeKpaPa (kPa?) (the value, key and unit of these two come from
+/// rheology_parameters()); a release or surge deeper on average than kReleaseDepthLooksLikeCmM
+/// (cm? debris-flow releases are 0.5-10 m deep), a [sound] u_max above kSpeedLooksLikeCmPerS
+/// (cm/s? debris flows run at 1-30 m/s, rock avalanches up to about 100 m/s).
+/// build_particles() adds them to its warnings.
 constexpr double kPhiLooksLikeRadiansDeg = 1.6, kCohesionLooksLikeKpaPa = 10.0;
+constexpr double kReleaseDepthLooksLikeCmM = 50.0, kSpeedLooksLikeCmPerS = 100.0;
 std::vector<std::string> unit_warnings(const CaseDefinition& c);
+
+/// What cannot take effect as the case plans the run, each a warning naming the file and the
+/// key: a [[surge]] that starts at or after output.end_time (it never enters); the part of an
+/// [[inflow]]'s hydrograph after output.end_time (what never enters, in m3 and as a share); a
+/// time window longer than the run (monitors.discharge_window, loads.filter_window,
+/// output.rest_duration with stop_at_rest); gravity with an upward component in a box case.
+/// build_particles() adds them to its warnings.
+std::vector<std::string> plan_warnings(const CaseDefinition& c);
 
 /// Builds the particles (walls first, fluid on free lattice points; its warnings: unit_warnings(),
 /// the yield's stiffness against the step, fluid boxes that lose particles).

@@ -48,6 +48,8 @@ std::vector<MatrixGroup> subset_groups(const std::vector<std::string>& candidate
 MatrixDefinition load_matrix(const std::string& path, const std::vector<std::string>& overrides = {},
                              bool check_groups = true, double max_memory_bytes = 0);
 
+/// The group of that name; a CaseError naming the matrix file and listing its groups if none.
+const MatrixGroup& find_group(const MatrixDefinition& m, const std::string& name);
 /// The scenario of one group.
 CaseDefinition group_case(const MatrixDefinition& m, const MatrixGroup& g);
 
