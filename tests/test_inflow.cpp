@@ -325,6 +325,14 @@ TEST(Inflow, WhatCannotEnterWithinTheRunWarns) {
     w = warnings("hydrograph = [[0.0, 1.0], [6.0, 1.0]]\n" + surge);
     ASSERT_EQ(w.size(), 1u);
     EXPECT_NE(w[0].find("key 'surge (late).start': the surge starts at 20 s, at or after output.end_time = 16 s"), std::string::npos) << w[0];
+    // a discharge window longer than the 16 s run (the default, 1 s, is not warned about)
+    std::string text = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [6.0, 1.0]]"));
+    const auto mon = text.find("[monitors]\n");
+    ASSERT_NE(mon, std::string::npos);
+    text.insert(mon + std::string("[monitors]\n").size(), "discharge_window = 30.0\n");
+    w = plan_warnings(parse_case(text, (dir / "channel.toml").string()));
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("key 'monitors.discharge_window': 30 s is longer than the run (output.end_time = 16 s)"), std::string::npos) << w[0];
     Channel deep = kCoarse;
     deep.release_depth = 60.0;
     w = warnings("hydrograph = [[0.0, 1.0], [6.0, 1.0]]", deep);

@@ -619,11 +619,14 @@ std::vector<std::string> plan_warnings(const CaseDefinition& c) {
         if (v > end)
             warn(key, fmt(v) + " s is longer than the run (output.end_time = " + fmt(end) + " s): " + what);
     };
-    if (!c.monitors.sections.empty())
+    // the windows where they apply and differ from their defaults (1 s each, kept for short
+    // verification runs, whose filtered peaks then average what there is)
+    if (!c.monitors.sections.empty() && c.monitors.discharge_window_s != MonitorSpec{}.discharge_window_s)
         longer("monitors.discharge_window", c.monitors.discharge_window_s, "every section's filtered peak discharge averages the whole run");
     const bool loads = !c.monitors.faces.empty() ||
                        (c.terrain && (!c.terrain->structures.dams.empty() || !c.terrain->structures.basins.empty()));
-    if (loads) longer("loads.filter_window", c.monitors.loads.filter_window_s, "every filtered peak force averages the whole run");
+    if (loads && c.monitors.loads.filter_window_s != LoadSpec{}.filter_window_s)
+        longer("loads.filter_window", c.monitors.loads.filter_window_s, "every filtered peak force averages the whole run");
     if (c.output.rest.stop)
         longer("output.rest_duration", c.output.rest.duration_s, "the run cannot end at rest before end_time");
     if (!c.terrain && c.solver.gravity[2] > 0.0)
