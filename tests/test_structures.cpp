@@ -254,6 +254,50 @@ TEST(StructureErrors, NameTheStructure) {
     StructureSet unnamed;
     unnamed.dams.push_back(dam_at(100.0, ""));
     EXPECT_NE(error_of(unnamed, aoi).find("needs a name"), std::string::npos);
+
+    // a slit as wide as the 60 m crest or deeper than the 8 m dam: the values in the message
+    StructureSet slit;
+    slit.dams.push_back(dam_at(100.0, "Slit"));
+    slit.dams.back().slit_width = 60.0;
+    slit.dams.back().slit_depth = 2.0;
+    EXPECT_NE(error_of(slit, aoi).find("check dam 'Slit': slit_width must be shorter than the crest: slit_width = 60 m, crest 60 m long"),
+              std::string::npos)
+        << error_of(slit, aoi);
+    slit.dams.back().slit_width = 4.0;
+    slit.dams.back().slit_depth = 10.0;
+    EXPECT_NE(error_of(slit, aoi).find("slit_depth must lie in [0, height]: slit_depth = 10 m, height = 8 m"), std::string::npos)
+        << error_of(slit, aoi);
+
+    // a 1 m thick dam 0.5 m inside the area's east edge fits as asked, but is built the kernel
+    // support thick (4 m at dp = 1 m) and crosses it: the message says why
+    StructureSet thin;
+    thin.dams.push_back(dam_at(599.0, "Thin"));
+    thin.dams.back().crest = {{X0 + 599.0, Y0 - 30}, {X0 + 599.0, Y0 + 30}};
+    thin.dams.back().thickness = 1.0;
+    EXPECT_NE(error_of(thin, aoi).find("(built 4 m thick, the kernel support at numerics.dp = 1 m, instead of 1 m: a smaller dp narrows it) "
+                                       "crosses the boundary of the area of interest"),
+              std::string::npos)
+        << error_of(thin, aoi);
+}
+
+// A dam lower than two particle spacings is built and warned about: its face and loads are not
+// resolved (dp = 1 m here: 1.5 m high warns, 2 m does not).
+TEST(CheckDam, ADamLowerThanTwoSpacingsWarns) {
+    auto warnings_of = [](double height) {
+        StructureSet s;
+        s.dams.push_back(dam_at(200.0, "Low"));
+        s.dams.back().height = height;
+        std::vector<std::string> w;
+        for (const auto& b : build(s).built)
+            for (const auto& x : b.warnings)
+                if (x.find("high, under two particle spacings") != std::string::npos) w.push_back(x);
+        return w;
+    };
+    const auto low = warnings_of(1.5);
+    ASSERT_EQ(low.size(), 1u);
+    EXPECT_NE(low[0].find("check dam 'Low': 1.5 m high, under two particle spacings (numerics.dp = 1 m)"), std::string::npos) << low[0];
+    EXPECT_NE(low[0].find("use dp <= 0.375 m"), std::string::npos) << low[0];
+    EXPECT_TRUE(warnings_of(2.0).empty());
 }
 
 TEST(CheckDam, SameGeometryGivesTheSameParticlesInEveryScenario) {

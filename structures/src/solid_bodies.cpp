@@ -121,6 +121,10 @@ std::vector<BuiltStructure> add_structure_bodies(ParticleSet& ps, const ColumnGr
         if (2 * half > d.thickness + 1e-9)
             b.warnings.push_back(label + ": built " + fmt(2 * half) + " m thick (the kernel support) instead of " +
                                  fmt(d.thickness) + " m");
+        if (d.height < 2 * dp)
+            b.warnings.push_back(label + ": " + fmt(d.height) + " m high, under two particle spacings (numerics.dp = " + fmt(dp) +
+                                 " m): its face, its loads and what it retains are not resolved; use dp <= " + fmt(d.height / 4) +
+                                 " m (4 particles up its face)");
         b.footprint = buffer_polyline(d.crest, half);
         b.particles = stack_body(ps, cols, {d.crest}, half,
                                  [&](double x, double y, double) { return top_at_arc(nearest_on_polyline(d.crest, x, y).arc); },

@@ -13,9 +13,25 @@ namespace {
 struct Named {
     std::string label;  // "check dam 'Dam1'"
     Polygon footprint;
+    std::string why = {};  // why the footprint is wider than asked, for the messages ("" if it is not)
 };
 
 [[noreturn]] void fail(const std::string& label, const std::string& what) { throw StructureError(label + ": " + what); }
+
+std::string fmt(double v) {
+    std::ostringstream o;
+    o.precision(6);
+    o << v;
+    return o.str();
+}
+
+// A wall is built at least the kernel support thick (rounded up to dp): say so where that is
+// more than the thickness asked for, since a coarser dp then widens the footprint.
+std::string widened(double thickness, double half, double dp) {
+    if (!(2 * half > thickness + 1e-9)) return "";
+    return " (built " + fmt(2 * half) + " m thick, the kernel support at numerics.dp = " + fmt(dp) + " m, instead of " +
+           fmt(thickness) + " m: a smaller dp narrows it)";
+}
 
 void check_ring(const std::string& label, const Ring& r) {
     if (r.size() < 3) fail(label, "the polygon needs at least 3 vertices");
@@ -44,10 +60,14 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
         if (!(d.height > 0)) fail(label, "height must be > 0 m");
         if (!(d.thickness > 0)) fail(label, "thickness must be > 0 m");
         if (d.slit_width < 0) fail(label, "slit_width must be >= 0 m");
-        if (d.slit_depth < 0 || d.slit_depth > d.height + 1e-9) fail(label, "slit_depth must lie in [0, height]");
+        if (d.slit_depth < 0 || d.slit_depth > d.height + 1e-9)
+            fail(label, "slit_depth must lie in [0, height]: slit_depth = " + fmt(d.slit_depth) + " m, height = " + fmt(d.height) + " m");
+        if (d.slit_width >= polyline_length(d.crest))
+            fail(label, "slit_width must be shorter than the crest: slit_width = " + fmt(d.slit_width) + " m, crest " +
+                            fmt(polyline_length(d.crest)) + " m long");
         if ((d.slit_width > 0) != (d.slit_depth > 0)) fail(label, "a slit needs both slit_width and slit_depth > 0");
         const double half = 0.5 * std::max(d.thickness, std::ceil(support / dp) * dp);
-        all.push_back({label, buffer_polyline(d.crest, half)});
+        all.push_back({label, buffer_polyline(d.crest, half), widened(d.thickness, half, dp)});
     }
     for (const Platform& p : s.platforms) {
         const std::string label = "platform '" + p.name + "'";
@@ -68,7 +88,8 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
                 fail(label, "open edge " + std::to_string(e) + " does not exist (the rim has " +
                                 std::to_string(b.area.outer.size()) + " edges, numbered from 0)");
         const double half = 0.5 * std::max(b.wall_thickness, std::ceil(support / dp) * dp);
-        all.push_back({label, b.wall_height > 0 ? grow_polygon(b.area, half) : b.area});
+        all.push_back({label, b.wall_height > 0 ? grow_polygon(b.area, half) : b.area,
+                       b.wall_height > 0 ? widened(b.wall_thickness, half, dp) : std::string()});
     }
     const Polygon dem_box = rectangle(dem.xmin(), dem.ymin(), dem.xmax(), dem.ymax());
     for (const Named& n : all) {
@@ -80,7 +101,7 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
             fail(n.label, "it does not touch the DEM (footprint " + where.str() + ", DEM " + dem.source +
                               "): check its coordinates and their CRS");
         if (!polygon_within(n.footprint, aoi))
-            fail(n.label, "its footprint " + where.str() +
+            fail(n.label, "its footprint " + where.str() + n.why +
                               " crosses the boundary of the area of interest; move it or enlarge the area");
     }
     for (std::size_t a = 0; a < all.size(); ++a)

@@ -79,8 +79,8 @@ double attr_number(Section& s, const LayerPick& pick, const std::string& key, co
                 if (used == v.size() && std::isfinite(d) && d >= lo && d <= hi && !(lo_open && d == lo)) return d;
             } catch (const std::exception&) {
             }
-            s.fail(key, "a number in [" + Section::fmt(lo) + ", " + Section::fmt(hi) + "] [" + unit +
-                            "] in the layer attribute '" + key + "', got \"" + v + "\"");
+            s.fail(key, "a number" + Section::range_text(lo, hi, unit, lo_open) + " in the layer attribute '" + key + "', got \"" +
+                            v + "\"");
         }
     }
     return s.number(key, lo, hi, unit, def, lo_open);

@@ -192,6 +192,16 @@ public:
         return s;
     }
 
+    /// " in [lo, hi] [unit]" (or "(lo, hi]", "> lo", "<= hi"): the range in a message.
+    static std::string range_text(double lo, double hi, const std::string& unit, bool lo_open) {
+        std::string r;
+        if (lo > -1e300 && hi < 1e300) r = std::string(" in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
+        else if (lo > -1e300) r = std::string(lo_open ? " > " : " >= ") + fmt(lo);
+        else if (hi < 1e300) r = " <= " + fmt(hi);
+        if (!unit.empty()) r += " [" + unit + "]";
+        return r;
+    }
+
 private:
     static std::string type_name(const toml::node& n) {
         switch (n.type()) {
@@ -216,14 +226,6 @@ private:
         } else if (n.is_table()) s << type_name(n);
         else n.visit([&](auto&& v) { s << v; });
         return s.str();
-    }
-    static std::string range_text(double lo, double hi, const std::string& unit, bool lo_open) {
-        std::string r;
-        if (lo > -1e300 && hi < 1e300) r = std::string(" in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
-        else if (lo > -1e300) r = std::string(lo_open ? " > " : " >= ") + fmt(lo);
-        else if (hi < 1e300) r = " <= " + fmt(hi);
-        if (!unit.empty()) r += " [" + unit + "]";
-        return r;
     }
 
     const toml::table* t_;
