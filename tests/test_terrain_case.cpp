@@ -72,6 +72,13 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
     expect(terrain + release + kBase + "[physics]\ngravity = [1.0, 0.0, -9.8]\n", "expected [0, 0, -g] on terrain");
     expect(terrain + "[release]\nfile = \"village.geojson\"\nfeature = \"Village\"\ndepth = 1\n" + kBase,
            "release polygon reaches outside");
+    // a release layer of several features without a name to pick one, or a feature that is a line
+    expect(terrain + "[release]\nfile = \"sections.geojson\"\ndepth = 1\n" + kBase,
+           "key 'release.file': expected one feature in");
+    expect(terrain + "[release]\nfile = \"sections.geojson\"\ndepth = 1\n" + kBase, "give its name (feature = \"...\"");
+    expect(terrain + "[release]\nfile = \"sections.geojson\"\nfeature = \"S1\"\ndepth = 1\n" + kBase,
+           "key 'release.file': expected a feature with a polygon in");
+    expect(terrain + "[release]\nfile = \"sections.geojson\"\nfeature = \"S1\"\ndepth = 1\n" + kBase, "sections.geojson, got a line");
     // a layer without CRS whose coordinates are not in the DEM's CRS (lon/lat degrees)
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[11.3, 46.0], [11.4, 46.0]]\nheight = 8\n",
            "does not touch the DEM");

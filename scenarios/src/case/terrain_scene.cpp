@@ -39,7 +39,8 @@ struct LayerPick {
     bool from_layer = false;
 };
 
-LayerPick pick_feature(Section& s, const std::string& name, const std::string& wkt) {
+// name_key: the case file's key that names the feature (name; a release's: feature).
+LayerPick pick_feature(Section& s, const std::string& name, const std::string& wkt, const std::string& name_key = "name") {
     LayerPick pick;
     if (!s.has("file")) {
         for (const char* k : {"layer", "name_field"})
@@ -59,9 +60,16 @@ LayerPick pick_feature(Section& s, const std::string& name, const std::string& w
     for (const Feature& f : fs)
         if (!name.empty() && f.attribute(field) == name) hits.push_back(&f);
     if (hits.empty() && fs.size() == 1) hits.push_back(&fs.front());
-    if (hits.size() != 1)
+    if (hits.size() != 1) {
+        if (fs.empty()) s.fail("file", "a layer with a feature in " + path + ", which holds none");
+        if (name.empty())  // an unnamed release: the layer must hold one feature, or the case names one
+            s.fail("file", "one feature in " + path + ", which holds " + std::to_string(fs.size()) +
+                               ": give its name (" + name_key + " = \"...\", matched against the attribute '" + field +
+                               "'; name_field picks another attribute)");
         s.fail("file", "one feature with " + field + " = '" + name + "' in " + path + " (found " +
-                           std::to_string(hits.size()) + " of " + std::to_string(fs.size()) + " features)");
+                           std::to_string(hits.size()) + " of " + std::to_string(fs.size()) +
+                           " features; name_field picks another attribute than '" + field + "')");
+    }
     pick.feature = *hits.front();
     pick.from_layer = true;
     return pick;
@@ -193,10 +201,14 @@ ReadRelease read_release(Section& rel, const std::string& file, const Raster& de
     ReadRelease out;
     ReleaseSpec& spec = out.spec;
     const bool from_raster = rel.has("depth_raster");
-    const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt);
+    const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt, "feature");
     if (pick.from_layer) {
         at_most_one(rel, "polygon", "file");
-        if (pick.feature.polygons.empty()) rel.fail("file", "a feature with a polygon");
+        if (pick.feature.polygons.empty()) {
+            const Feature& f = pick.feature;
+            const std::string got = !f.lines.empty() ? "a line" : !f.points.empty() ? "a point" : "no geometry";
+            rel.fail("file", "a feature with a polygon in " + resolve(rel.file(), rel.string_or("file", "", {})) + ", got " + got);
+        }
         spec.area = pick.feature.polygons;
         for (const Polygon& p : spec.area) require_simple(rel, "file", p);
     } else if (!from_raster || rel.has("polygon")) {
