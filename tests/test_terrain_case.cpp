@@ -1,6 +1,8 @@
 // Terrain case files ([terrain], [release], structures): a good case builds its scene; errors
 // name the file and the key; the sample on the real geographic DEM is reprojected and built.
 #include <gtest/gtest.h>
+#include <unistd.h>
+#include <fstream>
 
 #include <filesystem>
 #include <cmath>
@@ -72,6 +74,14 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
     expect(terrain + release + kBase + "[physics]\ngravity = [1.0, 0.0, -9.8]\n", "expected [0, 0, -g] on terrain");
     expect(terrain + "[release]\nfile = \"village.geojson\"\nfeature = \"Village\"\ndepth = 1\n" + kBase,
            "release polygon reaches outside");
+    expect(terrain + "[release]\nfile = \"village.geojson\"\nfeature = \"Village\"\ndepth = 1\n" + kBase,
+           "the area [600000, 5100110] - [600300, 5100190]; check the coordinates and their CRS)");
+    // a GeoJSON in map coordinates but without its "crs" member is read as lon/lat: the message says so
+    const std::string nocrs = (std::filesystem::temp_directory_path() / ("nocrs_" + std::to_string(::getpid()) + ".geojson")).string();
+    std::ofstream(nocrs) << R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry":
+        {"type": "Polygon", "coordinates": [[[600010, 5100140], [600030, 5100140], [600030, 5100160], [600010, 5100140]]]}}]})";
+    expect(terrain + "[release]\nfile = \"" + nocrs + "\"\ndepth = 1\n" + kBase, "without a \"crs\" member is read as WGS 84");
+    std::filesystem::remove(nocrs);
     // a release layer of several features without a name to pick one, or a feature that is a line
     expect(terrain + "[release]\nfile = \"sections.geojson\"\ndepth = 1\n" + kBase,
            "key 'release.file': expected one feature in");

@@ -114,11 +114,13 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
 
     std::unique_ptr<OGRCoordinateTransformation> ct;
     const OGRSpatialReference* lsrs = lyr->GetSpatialRef();
+    std::string lsrs_label;  // the layer's CRS as WKT, for the messages
     if (lsrs && !target_wkt.empty()) {
         char* w = nullptr;
         lsrs->exportToWkt(&w);
         const std::string lwkt = w ? w : "";
         CPLFree(w);
+        lsrs_label = lwkt;
         if (!same_crs(lwkt, target_wkt)) {
             OGRSpatialReference from(*lsrs), to;
             to.importFromWkt(target_wkt.c_str());
@@ -139,7 +141,10 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
             if (feat->IsFieldSetAndNotNull(k)) f.attributes[feat->GetFieldDefnRef(k)->GetNameRef()] = feat->GetFieldAsString(k);
         OGRGeometry* g = feat->GetGeometryRef();
         if (g && ct && g->transform(ct.get()) != OGRERR_NONE)
-            throw TerrainError(path + ": a feature could not be transformed to " + crs_label(target_wkt));
+            throw TerrainError(path + ": a feature could not be transformed from the layer's CRS " + crs_label(lsrs_label) + " to " +
+                               crs_label(target_wkt) +
+                               " (its coordinates lie outside that CRS's area; a GeoJSON without a \"crs\" member is read as "
+                               "WGS 84 longitude/latitude: give the layer its CRS, e.g. a \"crs\" member or a .prj)");
         collect(g, f);
         out.push_back(std::move(f));
     }

@@ -228,8 +228,20 @@ ReadRelease read_release(Section& rel, const std::string& file, const Raster& de
     rel.reject_unknown();
     if (!from_raster)
         for (const Polygon& p : spec.area)
-            if (!polygon_within(p, aoi))
-                throw CaseError(file + ": key '" + rel.name() + "': the release polygon reaches outside the area of interest");
+            if (!polygon_within(p, aoi)) {
+                const auto pb = p.bbox();
+                double ax0 = 1e300, ay0 = 1e300, ax1 = -1e300, ay1 = -1e300;
+                for (const Polygon& a : aoi) {
+                    const auto b = a.bbox();
+                    ax0 = std::min(ax0, b[0]), ay0 = std::min(ay0, b[1]), ax1 = std::max(ax1, b[2]), ay1 = std::max(ay1, b[3]);
+                }
+                std::ostringstream m;
+                m.precision(10);
+                m << file << ": key '" << rel.name() << "': the release polygon reaches outside the area of interest (the release spans ["
+                  << pb[0] << ", " << pb[1] << "] - [" << pb[2] << ", " << pb[3] << "], the area [" << ax0 << ", " << ay0 << "] - ["
+                  << ax1 << ", " << ay1 << "]; check the coordinates and their CRS)";
+                throw CaseError(m.str());
+            }
     if (spec.footprint.empty()) spec.footprint = spec.area;
     return out;
 }
