@@ -111,6 +111,15 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     // a scenario given as the matrix file: named as a scenario, not as one with unknown keys
     const std::string scen = error_of([&] { load_matrix(base); });
     EXPECT_NE(scen.find(base + ": is a scenario (case) file, not a matrix file"), std::string::npos) << scen;
+    // a matrix given as the base (here: the file itself): named as a matrix, not as a scenario
+    // without the structures the matrix names
+    const std::string self = write(dir, "self.toml", "[matrix]\nbase = \"self.toml\"\n[subsets]\ncandidates = [\"A\"]\n");
+    const std::string selfmsg = error_of([&] { load_matrix(self); });
+    EXPECT_NE(selfmsg.find("key 'matrix.base': expected a scenario (case) file; "), std::string::npos) << selfmsg;
+    EXPECT_NE(selfmsg.find("self.toml is a matrix file (it has a [matrix] table)"), std::string::npos) << selfmsg;
+    // a matrix's own set names itself as an override, not as the command line's --set
+    const std::string set = error_of([&] { load_matrix(matrix("set = [\"numerics.dp\"]\n[subsets]\ncandidates = [\"Dam1\"]\n")); });
+    EXPECT_NE(set.find("override 'numerics.dp' (--set, or a matrix's set or sweep): expected table.key=value"), std::string::npos) << set;
     // a candidate the scenario does not have: named with the group, checked at load
     const std::string err = error_of([&] {
         load_matrix(matrix("[subsets]\ncandidates = [\"Dam1\", \"Dam9\"]\n"), {"numerics.dp=4.0"});

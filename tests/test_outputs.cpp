@@ -80,6 +80,18 @@ std::map<std::string, std::vector<double>> read_snapshot(const std::string& path
     return out;
 }
 
+// The fluid snapshot particles.pvd lists at time t (to tol), relative to the run folder, or "".
+std::string snapshot_at(const std::string& dir, double t, double tol = 1e-6) {
+    const std::string text = test::read_file(dir + "/particles.pvd");
+    for (std::size_t at = text.find("timestep=\""); at != std::string::npos; at = text.find("timestep=\"", at + 1)) {
+        const std::size_t end = text.find('\n', at), file = text.find("part=\"0\" file=\"", at);
+        if (file > end || std::abs(std::stod(text.substr(at + 10)) - t) > tol) continue;
+        const std::size_t from = file + std::string("part=\"0\" file=\"").size();
+        return text.substr(from, text.find('"', from) - from);
+    }
+    return "";
+}
+
 // Two snapshots hold the same fields with the same values, bit for bit.
 void expect_same_snapshot(const std::string& a, const std::string& b) {
     const auto fa = read_snapshot(a), fb = read_snapshot(b);
@@ -405,9 +417,16 @@ TEST(Outputs, TerrainRunResumesBitIdenticallyAfterInterruptions) {
         EXPECT_EQ(a.last_dt, b.last_dt);  // the leapfrog's next step spans it
         EXPECT_EQ(read_run_summary(whole + "/summary.json").sections.at(0).volume_m3,
                   read_run_summary(parts + "/summary.json").sections.at(0).volume_m3);
-        // the snapshots after the resumes, field by field (mu_eff and strain_rate of the wall copies too)
-        for (const char* snap : {"/snapshots/particles_00002.vtp", "/snapshots/particles_00003.vtp"})
-            expect_same_snapshot(whole + snap, parts + snap);
+        // the snapshots after the resumes, field by field (mu_eff and strain_rate of the wall copies too);
+        // the parts' run holds one more, of its end at 0.7 s, so they are matched by time (each
+        // written at the first step past its interval: within a step of it)
+        for (const double t : {1.0, 1.5}) {
+            const std::string wa = snapshot_at(whole, t, 0.05), pa = snapshot_at(parts, t, 0.05);
+            ASSERT_FALSE(wa.empty() || pa.empty()) << t;
+            expect_same_snapshot(whole + "/" + wa, parts + "/" + pa);
+        }
+        EXPECT_FALSE(snapshot_at(parts, 0.7, 0.05).empty());  // where the first part of it ended (within a step)
+        EXPECT_TRUE(snapshot_at(whole, 0.7, 0.05).empty());
     }
 }
 

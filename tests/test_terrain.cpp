@@ -69,6 +69,8 @@ TEST(Dem, JacksboroIsReprojectedToItsUtmZone) {
     const Raster dem = read_dem(path);
     // The DEM's centre (-84.246, 36.590) lies in UTM zone 16 north.
     EXPECT_NE(crs_label(dem.crs_wkt).find("EPSG:32616"), std::string::npos) << crs_label(dem.crs_wkt);
+    // messages name cells of the reprojected grid, and say so
+    EXPECT_NE(dem.source.find("jacksboro_dem_wgs84.tif reprojected to EPSG:32616"), std::string::npos) << dem.source;
 
     // The source grid, read directly: 403 x 344 cells of 1/1200 deg from (-84.41375, 36.73292).
     GDALAllRegister();
@@ -170,6 +172,23 @@ TEST(Dem, AsciiGridWithNodata) {
         FAIL() << "area of interest beyond the DEM";
     } catch (const TerrainError& e) {
         EXPECT_NE(std::string(e.what()).find("reaches beyond the DEM"), std::string::npos) << e.what();
+    }
+    // the same grid without its NODATA_value line: -9999 is then an elevation, far below any
+    // ground (kLowestGround), and an error naming it, not a pit 10 km deep
+    {
+        std::ofstream o(dir + "/undeclared.asc");
+        o << "ncols 5\nnrows 4\nxllcorner 1000\nyllcorner 2000\ncellsize 10\n";
+        o << "10 11 12 -9999 14\n20 21 22 23 24\n30 31 32 33 34\n40 41 42 43 44\n";
+    }
+    const Raster undeclared = read_dem(dir + "/undeclared.asc", {"EPSG:32633"});
+    EXPECT_NO_THROW(make_columns(undeclared, {rectangle(1000, 2000, 1050, 2020)}, 2.0));
+    try {
+        make_columns(undeclared, {rectangle(1000, 2000, 1050, 2040)}, 2.0);
+        FAIL() << "an undeclared nodata value inside the area of interest";
+    } catch (const TerrainError& e) {
+        EXPECT_NE(std::string(e.what()).find("undeclared.asc: elevation -"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("expected elevations in [-500, 9000] m; an undeclared nodata value"), std::string::npos)
+            << e.what();
     }
     fs::remove_all(dir);
 }

@@ -112,6 +112,35 @@ TEST(TerrainCase, AShallowReleaseWarnsThatItsFiguresAreNotResolved) {
     EXPECT_EQ(warnings(8.0).find("particles deep"), std::string::npos);
 }
 
+// The torrent's release is 24 m x 12 m, 4 m deep: 1152 m3 asked for. At dp = 0.65 m its
+// particle columns (those whose centres lie inside) cover less than the polygon, and the
+// volume falls short by more than 2%: a warning names the key, both volumes and both areas.
+// The same release given as volume = 1152 is met (within a particle per column): no warning.
+TEST(TerrainCase, AReleaseTheLatticeCoversShortOfItsPolygonWarns) {
+    const std::string path = test::sample("torrent/one_dam.toml");
+    const std::string text = test::read_file(path);
+    auto coverage = [&](const std::string& t) {
+        const CaseDefinition c = parse_case(t, path);
+        std::vector<std::string> w;
+        for (const auto& x : c.terrain->warnings)
+            if (x.find("the release realises") != std::string::npos) w.push_back(x);
+        return std::make_pair(c.terrain->plan.realised_volume_m3, w);
+    };
+    const auto [realised, w] = coverage(text);
+    ASSERT_GT(std::abs(realised / 1152.0 - 1), 0.02) << realised;  // the premise: the lattice misses more than 2%
+    ASSERT_EQ(w.size(), 1u);
+    for (const char* part : {"one_dam.toml: key 'release': the release realises", "of the 1152 m3 it asks for", "numerics.dp = 0.65 m",
+                             "of the polygon's 288 m2; give volume = 1152 to keep the volume"})
+        EXPECT_NE(w[0].find(part), std::string::npos) << part << " in: " << w[0];
+    const auto at = text.find("depth = 4.0");
+    ASSERT_NE(at, std::string::npos);
+    std::string by_volume = text;
+    by_volume.replace(at, std::string("depth = 4.0").size(), "volume = 1152.0");
+    const auto [met, none] = coverage(by_volume);
+    EXPECT_NEAR(met, 1152.0, 0.02 * 1152.0);
+    EXPECT_TRUE(none.empty()) << none.front();
+}
+
 TEST(Dem, JacksboroReleaseExampleBuilds) {
     // the sample case on the real geographic DEM: reprojected, particles made, volume kept
     const CaseDefinition c = test::load_sample("jacksboro/release_example.toml");

@@ -70,6 +70,17 @@ ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, doub
                   << "), needed at map point (" << x << ", " << y << ") inside the area of interest";
                 throw TerrainError(m.str());
             }
+            if (!(s.value >= kLowestGround && s.value <= kHighestGround)) {
+                std::ostringstream m;
+                m.precision(10);
+                m << dem.source << ": elevation " << s.value << " m near DEM cell (column "
+                  << static_cast<long long>(std::floor((x - dem.x0) / dem.dx)) << ", row "
+                  << static_cast<long long>(std::floor((dem.y0 - y) / dem.dy)) << "), at map point (" << x << ", " << y
+                  << ") inside the area of interest: expected elevations in [" << kLowestGround << ", " << kHighestGround
+                  << "] m; an undeclared nodata value (-9999, -32767, 3.4e38)? declare it (gdal_translate -a_nodata VALUE) "
+                     "or fill the cells";
+                throw TerrainError(m.str());
+            }
             g.ground[g.index(a, b)] = s.value;
             g.cos_slope[g.index(a, b)] = 1.0 / std::sqrt(1.0 + s.dzdx * s.dzdx + s.dzdy * s.dzdy);
             zmin = std::min(zmin, s.value);

@@ -156,7 +156,8 @@ Raster read_dem(const std::string& path, const DemReadOptions& options) {
     r.dx = gt[1];
     r.dy = -gt[5];
     r.crs_wkt = wkt;
-    r.source = path;
+    // messages name cells of the grid read: after a reprojection, of the reprojected one
+    r.source = warped ? path + " reprojected to " + crs_label(wkt) : path;
     r.z.assign(static_cast<std::size_t>(r.nx) * r.ny, 0.0);
     GDALRasterBand* band = ds->GetRasterBand(1);
     if (band->RasterIO(GF_Read, 0, 0, r.nx, r.ny, r.z.data(), r.nx, r.ny, GDT_Float64, 0, 0) != CE_None)

@@ -124,6 +124,9 @@ void drop_structures(toml::table& root, const std::vector<std::string>& drop, co
     }
 }
 
+// An override names where it came from: the command line's --set, or a matrix's set or sweep.
+std::string override_label(const std::string& o) { return "override '" + o + "' (--set, or a matrix's set or sweep)"; }
+
 }  // namespace
 
 CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
@@ -132,13 +135,13 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     for (const std::string& o : overrides) {
         const auto eq = o.find('='), dot = o.find('.');
         if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-            throw CaseError("--set '" + o + "': expected table.key=value, e.g. numerics.dp=0.01");
+            throw CaseError(override_label(o) + ": expected table.key=value, e.g. numerics.dp=0.01");
         const std::string table = o.substr(0, dot), key = o.substr(dot + 1, eq - dot - 1);
         toml::table value;
         try {
             value = toml::parse("v = " + o.substr(eq + 1));
         } catch (const toml::parse_error& e) {
-            throw CaseError("--set '" + o + "': the value is not a TOML value (strings need quotes)");
+            throw CaseError(override_label(o) + ": the value is not a TOML value (strings need quotes)");
         }
         // a single table the file leaves out is made (its keys are checked like any); arrays of
         // tables ([[fluid]], [[check_dam]], ...) and unknown tables are not
@@ -146,7 +149,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
                                                      "monitors", "maps", "loads",    "basal_friction"};
         if (!root.contains(table) && single.count(table)) root.insert(table, toml::table{});
         toml::table* t = root[table].as_table();
-        if (!t) throw CaseError("--set '" + o + "': " + file + " has no table [" + table + "]");
+        if (!t) throw CaseError(override_label(o) + ": " + file + " has no table [" + table + "]");
         t->insert_or_assign(key, *value.get("v"));
     }
     if (without) drop_structures(root, *without, file);

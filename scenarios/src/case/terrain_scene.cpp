@@ -18,6 +18,9 @@ namespace debrisflow {
 
 // Release particles per column below which a run warns that its figures are not resolved.
 constexpr double kMinReleaseLayers = 4.0;
+// The share by which the release's realised volume may differ from the one it asks for
+// (depth x the polygon's area, a volume, a raster's sum) before a run warns.
+constexpr double kReleaseVolumeTolerance = 0.02;
 
 namespace {
 
@@ -638,6 +641,29 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
               << scene->plan.realised_volume_m3 / std::max(1e-300, scene->plan.area_m2) / kMinReleaseLayers << " m";
             scene->warnings.push_back(w.str());
         }
+        // The particle lattice holds the columns whose centres lie inside the polygon: at a
+        // coarse dp their area, and so the volume of a given depth, can fall short of the
+        // polygon's (a raster's cells likewise); a volume asked for is met to a particle per column.
+        auto coverage = [&](const std::string& key, const ReleaseSpec& spec, const ReleasePlan& plan) {
+            double polygon_area = 0;
+            for (const Polygon& p : spec.area) polygon_area += p.area();
+            const double asked = spec.depth_raster ? plan.requested_volume_m3 : spec.volume > 0 ? spec.volume : spec.depth * polygon_area;
+            if (!(asked > 0) || plan.particles == 0 || !(std::abs(plan.realised_volume_m3 / asked - 1) > kReleaseVolumeTolerance)) return;
+            std::ostringstream w;
+            w.precision(4);
+            w << file << ": key '" << key << "': the release realises " << plan.realised_volume_m3 << " m3 of the " << asked
+              << " m3 it asks for (" << std::showpos << 100 * (plan.realised_volume_m3 / asked - 1) << std::noshowpos
+              << "%) at numerics.dp = " << dp << " m";
+            if (!spec.depth_raster && spec.volume <= 0)
+                w << ": its particle columns cover " << plan.area_m2 << " m2 of the polygon's " << polygon_area
+                  << " m2; give volume = " << asked << " to keep the volume, or a smaller dp";
+            else
+                w << "; a smaller dp comes closer";
+            scene->warnings.push_back(w.str());
+        };
+        if (has_release) coverage("release", scene->release, scene->plan);
+        for (std::size_t k = 0; k < scene->surges.size(); ++k)
+            coverage("surge (" + scene->surges[k].name + ")", scene->surges[k].spec, scene->surges[k].plan);
         for (std::size_t i = 0; i < ps.size(); ++i) {
             zlo = std::min(zlo, static_cast<double>(ps.z[i]));
             zhi = std::max(zhi, static_cast<double>(ps.z[i]));

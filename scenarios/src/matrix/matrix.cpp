@@ -97,6 +97,12 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
     m.name = mat.string_or("name", fs::path(path).stem().string(), {});
     m.base = resolve(path, mat.string_or("base", "", {}));
     if (!fs::exists(m.base)) mat.fail("base", "an existing scenario file (" + m.base + " is missing)");
+    try {  // a matrix named as the base (or this file itself) is a matrix, not a scenario
+        if (toml::parse_file(m.base).contains("matrix"))
+            mat.fail("base", "a scenario (case) file; " + m.base + " is a matrix file (it has a [matrix] table)");
+    } catch (const toml::parse_error&) {
+        // a malformed base is named when it is loaded as a scenario below
+    }
     const auto sets = mat.strings("set", {}, {});  // before the command line's, in their order
     m.overrides.insert(m.overrides.begin(), sets.begin(), sets.end());
     const std::string baseline = mat.has("baseline") ? mat.string_or("baseline", "", {}) : "";

@@ -44,8 +44,13 @@ struct ColumnGrid {
 /// (with a hint when its coordinates look like longitude/latitude on a DEM in metres).
 void require_inside_dem(const Raster& dem, const std::vector<Polygon>& aoi);
 
+/// The ground elevations a DEM may hold inside the area of interest [m]: below the Dead Sea's
+/// shore (-430 m) and above Everest (8,849 m) lies an undeclared nodata value (-9999, -32767).
+constexpr double kLowestGround = -500.0, kHighestGround = 9000.0;
+
 /// Columns of the area of interest (the union of `aoi`) over a DEM in the same CRS. Throws
-/// TerrainError if the area reaches beyond the DEM or holds a nodata cell (naming the cell).
+/// TerrainError if the area reaches beyond the DEM, holds a nodata cell (naming the cell) or an
+/// elevation outside [kLowestGround, kHighestGround] (an undeclared nodata value).
 ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, double dp);
 
 /// Vertical layers below the surface in a column with the given slope cosine, so the layers
