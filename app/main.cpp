@@ -272,7 +272,10 @@ int main(int argc, char** argv) {
                 std::cout << debrisflow::collect_matrix(collect_dir) << "\n";
                 return 0;
             }
-            if (matrix_path.empty() || matrix_out.empty()) throw std::runtime_error("matrix: give MATRIX.toml and --out DIR (or --collect DIR)");
+            if (matrix_path.empty() || matrix_out.empty()) {  // a usage error, as CLI11's own
+                std::cerr << "error: matrix: give MATRIX.toml and --out DIR (or --collect DIR)\n";
+                return debrisflow::exit_code::kUsage;
+            }
             // the groups running at a time share the limit (a group process gets its share)
             const double group_memory = !matrix_group.empty() || (max_memory_bytes <= 0 && jobs == 1)
                                             ? max_memory_bytes

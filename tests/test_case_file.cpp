@@ -213,6 +213,10 @@ TEST(CaseFile, ASpeedInCmPerSecondAndWhatCannotTakeEffectWarn) {
     expect_one(warnings_of(edit(good, "[output]", "[physics]\ngravity = [0.0, 0.0, 9.81]\n[output]"), "up.toml"),
                {"up.toml", "key 'physics.gravity'", "points up"});
     EXPECT_TRUE(warnings_of(edit(good, "[output]", "[physics]\ngravity = [0.0, 0.0, -9.81]\n[output]"), "down.toml").empty());
+    // kGood's column is 0.1 m deep: sqrt(g h) = 0.990 m/s, so Cs = 2 m/s is under 3 sqrt(g h) = 2.97 m/s, 3.5 m/s is not
+    expect_one(warnings_of(edit(good, "[output]", "[sound]\nspeed = 2.0\n[output]"), "slow.toml"),
+               {"slow.toml", "key 'sound': Cs = 2 m/s is under 3 sqrt(g h) = 2.971 m/s", "runs at Mach 0.4952"});
+    EXPECT_TRUE(warnings_of(edit(good, "[output]", "[sound]\nspeed = 3.5\n[output]"), "fast.toml").empty());
 }
 
 // The yield stress at rest against the step (case_file.hpp, yield_stiffness()): kGood's column

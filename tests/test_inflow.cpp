@@ -299,6 +299,17 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
     text.replace(sec, std::string("line = [[500018, 4000001], [500018").size(), "line = [[500000.2, 4000001], [500000.2");
     m = parse_error(text, dir / "channel.toml");
     EXPECT_NE(m.find("section[0].line': expected a section line that reaches into the area of interest"), std::string::npos) << m;
+    // a section's z_range must meet the flow: the ground along section X lies at about 95-98 m
+    auto with_band = [&](const std::string& band) {
+        std::string t = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [2.0, 1.0]]"));
+        t.replace(t.find("[monitors]\n"), std::string("[monitors]\n").size(), "z_range = " + band + "\n[monitors]\n");
+        return parse_error(t, dir / "channel.toml");
+    };
+    EXPECT_EQ(with_band("[90.0, 120.0]"), "");
+    m = with_band("[5000.0, 6000.0]");  // heights given as elevations of another DEM, or in the wrong unit
+    EXPECT_NE(m.find("section[0].z_range': expected a band of elevations [m] that meets the flow; [5000, 6000] lies far above"),
+              std::string::npos) << m;
+    EXPECT_NE(with_band("[0.0, 5.0]").find("lies below the ground along the section"), std::string::npos);  // heights, not elevations
     fs::remove_all(dir);
 }
 
@@ -336,7 +347,9 @@ TEST(Inflow, WhatCannotEnterWithinTheRunWarns) {
     Channel deep = kCoarse;
     deep.release_depth = 60.0;
     w = warnings("hydrograph = [[0.0, 1.0], [6.0, 1.0]]", deep);
-    ASSERT_EQ(w.size(), 1u);
-    EXPECT_NE(w[0].find("key 'release.depth' = 60 m: over 50 m it looks like cm (60 cm = 0.6 m)"), std::string::npos) << w[0];
+    // the cm warning, and the sound speed's: Cs = 10 u_max = 60 m/s is under 3 sqrt(g 60 m) = 72.78 m/s
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_NE(w[0].find("key 'sound': Cs = 60 m/s is under 3 sqrt(g h) = 72.78 m/s for the flow's 60 m depth"), std::string::npos) << w[0];
+    EXPECT_NE(w[1].find("key 'release.depth' = 60 m: over 50 m it looks like cm (60 cm = 0.6 m)"), std::string::npos) << w[1];
     fs::remove_all(dir);
 }

@@ -117,6 +117,9 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     const std::string selfmsg = error_of([&] { load_matrix(self); });
     EXPECT_NE(selfmsg.find("key 'matrix.base': expected a scenario (case) file; "), std::string::npos) << selfmsg;
     EXPECT_NE(selfmsg.find("self.toml is a matrix file (it has a [matrix] table)"), std::string::npos) << selfmsg;
+    // a sweep that repeats a value is named as such (not as a group name used twice)
+    const std::string twice = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"numerics.dp\"\nvalues = [2.0, 2.0]\n"), {}, false); });
+    EXPECT_NE(twice.find("key 'sweep.values': expected distinct values for numerics.dp; 2.0 comes twice"), std::string::npos) << twice;
     // a matrix's own set names itself as an override, not as the command line's --set
     const std::string set = error_of([&] { load_matrix(matrix("set = [\"numerics.dp\"]\n[subsets]\ncandidates = [\"Dam1\"]\n")); });
     EXPECT_NE(set.find("override 'numerics.dp' (--set, or a matrix's set or sweep): expected table.key=value"), std::string::npos) << set;

@@ -632,6 +632,14 @@ std::vector<std::string> plan_warnings(const CaseDefinition& c) {
         longer("loads.filter_window", c.monitors.loads.filter_window_s, "every filtered peak force averages the whole run");
     if (c.output.rest.stop)
         longer("output.rest_duration", c.output.rest.duration_s, "the run cannot end at rest before end_time");
+    // a sound speed a shallow-water wave of the flow's depth outruns: the flow is then
+    // supersonic, far from weak compressibility (the run's Mach warning comes only as it runs)
+    const double g = gravity_norm(c.solver), h = expected_flow_depth(c), shallow = std::sqrt(g * h);
+    if (g > 0 && h > 0 && c.solver.sound_speed < kMinSoundOverShallowWave * shallow)
+        warn("sound", "Cs = " + fmt(c.solver.sound_speed) + " m/s is under " + fmt(kMinSoundOverShallowWave) + " sqrt(g h) = " +
+                          fmt(kMinSoundOverShallowWave * shallow) + " m/s for the flow's " + fmt(h) +
+                          " m depth: a flow at sqrt(g h) runs at Mach " + fmt(shallow / c.solver.sound_speed) +
+                          ", where weakly compressible SPH needs <= 0.1 (the default Cs = 10 sqrt(g h_max))");
     if (!c.terrain && c.solver.gravity[2] > 0.0)
         warn("physics.gravity", "[" + fmt(c.solver.gravity[0]) + ", " + fmt(c.solver.gravity[1]) + ", " + fmt(c.solver.gravity[2]) +
                                     "] m/s2 points up (z > 0): gravity is -9.81 m/s2 along z for a bed in the x-y plane");

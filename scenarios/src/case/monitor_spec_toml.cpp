@@ -51,6 +51,10 @@ void check_inside(Section& s, const std::string& key, const std::vector<Point2>&
                             Section::fmt(p.y) + "): check the coordinates and their CRS");
 }
 
+// How far above the highest ground along a section its z_range may begin and still meet a
+// flow [m]: more than any debris flow is deep.
+constexpr double kSectionBandAboveGroundM = 100.0;
+
 // Whether a polyline has a point inside the polygons (tested every 1/64 of each segment and at
 // its ends: enough for a section across a valley of an area of interest).
 bool crosses_area(const Polyline& line, const std::vector<Polygon>& area) {
@@ -152,6 +156,21 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
             sec.z_min = num(0);
             sec.z_max = num(1);
             if (!(sec.z_max > sec.z_min)) s.fail("z_range", "z_max > z_min");
+            if (on_terrain) {  // the band must meet the flow: from below the highest ground to above the lowest
+                double lo = 1e300, hi = -1e300;
+                for (std::size_t k = 0; k + 1 < sec.line.size(); ++k)
+                    for (int q = 0; q <= 64; ++q) {
+                        const double f = q / 64.0;
+                        const Raster::Sample g = c.terrain->dem.sample(sec.line[k].x + f * (sec.line[k + 1].x - sec.line[k].x),
+                                                                       sec.line[k].y + f * (sec.line[k + 1].y - sec.line[k].y));
+                        if (g.ok) lo = std::min(lo, g.value), hi = std::max(hi, g.value);
+                    }
+                if (lo <= hi && (sec.z_max < lo || sec.z_min > hi + kSectionBandAboveGroundM))
+                    s.fail("z_range", "a band of elevations [m] that meets the flow; [" + Section::fmt(sec.z_min) + ", " +
+                                          Section::fmt(sec.z_max) + "] lies " + (sec.z_max < lo ? "below" : "far above") +
+                                          " the ground along the section (" + Section::fmt(lo) + " to " + Section::fmt(hi) +
+                                          " m; z_range is in the DEM's elevations, not heights above the ground)");
+            }
         }
         if (s.has("threshold")) sec.threshold_m3s = s.number("threshold", 0.0, kInf, "m3/s");
         s.reject_unknown();

@@ -167,9 +167,11 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
         const toml::array* a = n ? n->as_array() : nullptr;
         if (!a || a->empty()) s.fail("values", "a non-empty array of values for " + key);
         const std::string prefix = s.string_or("prefix", key.substr(key.rfind('.') + 1) + "_", {});
+        std::set<std::string> seen;
         for (const auto& e : *a) {
             MatrixGroup g;
             const std::string v = value_text(e);
+            if (!seen.insert(v).second) s.fail("values", "distinct values for " + key + "; " + v + " comes twice");
             std::string clean = v;
             clean.erase(std::remove(clean.begin(), clean.end(), '"'), clean.end());
             g.name = prefix + clean;

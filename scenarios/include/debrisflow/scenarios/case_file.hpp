@@ -118,8 +118,10 @@ std::vector<std::string> unit_warnings(const CaseDefinition& c);
 /// key: a [[surge]] that starts at or after output.end_time (it never enters); the part of an
 /// [[inflow]]'s hydrograph after output.end_time (what never enters, in m3 and as a share); a
 /// time window longer than the run (monitors.discharge_window, loads.filter_window,
-/// output.rest_duration with stop_at_rest); gravity with an upward component in a box case.
+/// output.rest_duration with stop_at_rest); gravity with an upward component in a box case; a
+/// sound speed under kMinSoundOverShallowWave sqrt(g h) for the expected flow depth h.
 /// build_particles() adds them to its warnings.
+constexpr double kMinSoundOverShallowWave = 3.0;
 std::vector<std::string> plan_warnings(const CaseDefinition& c);
 
 /// Builds the particles (walls first, fluid on free lattice points; its warnings: unit_warnings(),
