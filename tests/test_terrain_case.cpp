@@ -1,6 +1,7 @@
 // Terrain case files ([terrain], [release], structures): a good case builds its scene; errors
 // name the file and the key; the sample on the real geographic DEM is reprojected and built.
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <unistd.h>
 #include <fstream>
 
@@ -139,6 +140,39 @@ TEST(TerrainCase, AReleaseTheLatticeCoversShortOfItsPolygonWarns) {
     const auto [met, none] = coverage(by_volume);
     EXPECT_NEAR(met, 1152.0, 0.02 * 1152.0);
     EXPECT_TRUE(none.empty()) << none.front();
+}
+
+// Monitors drawn the wrong way round warn (case_file.hpp, plan_warnings()): on the torrent, whose
+// thalweg runs down along +x at y = 5100075, a section drawn along the thalweg (0 deg from the
+// fall line) and the flow path reversed (from the foot, uphill); a map threshold of 100 m (cm?)
+// warns too (unit_warnings()). The sample as it is warns of none of them.
+TEST(TerrainCase, MonitorsDrawnTheWrongWayRoundWarn) {
+    const std::string path = test::sample("torrent/one_dam.toml");
+    const std::string text = test::read_file(path);
+    auto warnings = [&](const std::string& t, const std::vector<std::string>& overrides = {}) {
+        const CaseDefinition c = parse_case(t, path, overrides);
+        std::vector<std::string> w = plan_warnings(c);
+        for (std::string& u : unit_warnings(c)) w.push_back(u);
+        return w;
+    };
+    auto has = [](const std::vector<std::string>& w, const std::string& part) {
+        return std::any_of(w.begin(), w.end(), [&](const std::string& x) { return x.find(part) != std::string::npos; });
+    };
+    const auto plain = warnings(text);
+    EXPECT_FALSE(has(plain, "fall line") || has(plain, "uphill") || has(plain, "inundation_depth"));
+    std::string along = text;
+    const auto sec = along.find("file = \"sections.geojson\"");
+    ASSERT_NE(sec, std::string::npos);
+    along.replace(sec, std::string("file = \"sections.geojson\"").size(), "line = [[600010.0, 5100075.0], [600290.0, 5100075.0]]");
+    EXPECT_TRUE(has(warnings(along), "runs 0 deg from the fall line at its middle")) << warnings(along).size();
+    std::string reversed = text;
+    const std::string fp = "flow_path = [[600000.0, 5100075.0], [600300.0, 5100075.0]]";
+    const auto at = reversed.find(fp);
+    ASSERT_NE(at, std::string::npos);
+    reversed.replace(at, fp.size(), "flow_path = [[600300.0, 5100075.0], [600000.0, 5100075.0]]");
+    EXPECT_TRUE(has(warnings(reversed), "key 'monitors.flow_path': it runs uphill"));
+    EXPECT_TRUE(has(warnings(text, {"maps.inundation_depth=100.0"}), "key 'maps.inundation_depth' = 100 m: over 5 m it looks like cm"));
+    EXPECT_FALSE(has(warnings(text, {"maps.inundation_depth=0.5"}), "inundation_depth"));
 }
 
 TEST(Dem, JacksboroReleaseExampleBuilds) {

@@ -3,6 +3,7 @@
 #include "debrisflow/core/equation_of_state_tait.hpp"
 #include "debrisflow/core/hydrostatic_start.hpp"
 #include "debrisflow/scenarios/memory_limit.hpp"
+#include "debrisflow/structures/footprint.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -585,6 +586,13 @@ std::vector<std::string> unit_warnings(const CaseDefinition& c) {
         for (std::size_t k = 0; k < c.terrain->surges.size(); ++k)
             release("surge[" + std::to_string(k) + "]", c.terrain->surges[k].spec, c.terrain->surges[k].plan);
     }
+    if (c.terrain && c.monitors.maps.inundation_depth_m > kInundationDepthLooksLikeCmM) {
+        std::ostringstream w;
+        const double v = c.monitors.maps.inundation_depth_m;
+        w << c.source << ": key 'maps.inundation_depth' = " << std::setprecision(4) << v << " m: over " << kInundationDepthLooksLikeCmM
+          << " m it looks like cm (" << v << " cm = " << v * 1e-2 << " m); the key takes m (hazard maps: about 0.1-0.5 m)";
+        out.push_back(w.str());
+    }
     if (c.sound_u_max_ms > kSpeedLooksLikeCmPerS) {
         std::ostringstream w;
         w << c.source << ": key 'sound.u_max' = " << std::setprecision(4) << c.sound_u_max_ms << " m/s: over "
@@ -640,6 +648,31 @@ std::vector<std::string> plan_warnings(const CaseDefinition& c) {
                           fmt(kMinSoundOverShallowWave * shallow) + " m/s for the flow's " + fmt(h) +
                           " m depth: a flow at sqrt(g h) runs at Mach " + fmt(shallow / c.solver.sound_speed) +
                           ", where weakly compressible SPH needs <= 0.1 (the default Cs = 10 sqrt(g h_max))");
+    if (c.terrain) {
+        const Raster& dem = c.terrain->dem;
+        // a section drawn along the fall line at its middle measures no flow across it
+        for (const SectionSpec& sec : c.monitors.sections) {
+            const Point2 a = sec.line.front(), b = sec.line.back(), mid = point_at_arc(sec.line, 0.5 * polyline_length(sec.line));
+            const Raster::Sample g = dem.sample(mid.x, mid.y);
+            const double chord = std::hypot(b.x - a.x, b.y - a.y), slope = std::hypot(g.dzdx, g.dzdy);
+            if (!g.ok || !(chord > 0) || slope < kSectionFlatSlope) continue;
+            const double along = std::abs((b.x - a.x) * g.dzdx + (b.y - a.y) * g.dzdy) / (chord * slope);  // |cos| to the fall line
+            const double deg = std::acos(std::min(1.0, along)) * 180.0 / M_PI;
+            if (deg < kSectionAcrossMinDeg)
+                warn("section (" + sec.name + ")", "its line runs " + fmt(deg) + " deg from the fall line at its middle (the ground falls " +
+                                                       fmt(100 * slope) + "% along it): a discharge section goes across the flow, "
+                                                       "not along it");
+        }
+        // the front is measured along the flow path from its first point: downhill
+        if (c.monitors.flow_path.size() >= 2) {
+            const Raster::Sample s0 = dem.sample(c.monitors.flow_path.front().x, c.monitors.flow_path.front().y);
+            const Raster::Sample s1 = dem.sample(c.monitors.flow_path.back().x, c.monitors.flow_path.back().y);
+            if (s0.ok && s1.ok && s1.value > s0.value)
+                warn("monitors.flow_path", "it runs uphill (ground " + fmt(s0.value) + " m at its first point, " + fmt(s1.value) +
+                                               " m at its last): the front and the run-out are measured along it from its first "
+                                               "point; give it from the release downstream");
+        }
+    }
     if (!c.terrain && c.solver.gravity[2] > 0.0)
         warn("physics.gravity", "[" + fmt(c.solver.gravity[0]) + ", " + fmt(c.solver.gravity[1]) + ", " + fmt(c.solver.gravity[2]) +
                                     "] m/s2 points up (z > 0): gravity is -9.81 m/s2 along z for a bed in the x-y plane");

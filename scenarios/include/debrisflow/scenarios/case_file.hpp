@@ -108,10 +108,11 @@ std::string yield_stiffness_warning(const YieldStiffness& y);
 /// kCohesionLooksLikeKpaPa (kPa?) (the value, key and unit of these two come from
 /// rheology_parameters()); a release or surge deeper on average than kReleaseDepthLooksLikeCmM
 /// (cm? debris-flow releases are 0.5-10 m deep), a [sound] u_max above kSpeedLooksLikeCmPerS
-/// (cm/s? debris flows run at 1-30 m/s, rock avalanches up to about 100 m/s).
+/// (cm/s? debris flows run at 1-30 m/s, rock avalanches up to about 100 m/s), a map's
+/// inundation depth over kInundationDepthLooksLikeCmM (cm? hazard maps use 0.1-0.5 m).
 /// build_particles() adds them to its warnings.
 constexpr double kPhiLooksLikeRadiansDeg = 1.6, kCohesionLooksLikeKpaPa = 10.0;
-constexpr double kReleaseDepthLooksLikeCmM = 50.0, kSpeedLooksLikeCmPerS = 100.0;
+constexpr double kReleaseDepthLooksLikeCmM = 50.0, kSpeedLooksLikeCmPerS = 100.0, kInundationDepthLooksLikeCmM = 5.0;
 std::vector<std::string> unit_warnings(const CaseDefinition& c);
 
 /// What cannot take effect as the case plans the run, each a warning naming the file and the
@@ -119,9 +120,11 @@ std::vector<std::string> unit_warnings(const CaseDefinition& c);
 /// [[inflow]]'s hydrograph after output.end_time (what never enters, in m3 and as a share); a
 /// time window longer than the run (monitors.discharge_window, loads.filter_window,
 /// output.rest_duration with stop_at_rest); gravity with an upward component in a box case; a
-/// sound speed under kMinSoundOverShallowWave sqrt(g h) for the expected flow depth h.
-/// build_particles() adds them to its warnings.
-constexpr double kMinSoundOverShallowWave = 3.0;
+/// sound speed under kMinSoundOverShallowWave sqrt(g h) for the expected flow depth h; on
+/// terrain, a [[section]] whose line runs within kSectionAcrossMinDeg of the fall line at its
+/// middle (where the ground falls at least kSectionFlatSlope), a monitors.flow_path that ends
+/// higher than it starts. build_particles() adds them to its warnings.
+constexpr double kMinSoundOverShallowWave = 3.0, kSectionAcrossMinDeg = 30.0, kSectionFlatSlope = 0.02;
 std::vector<std::string> plan_warnings(const CaseDefinition& c);
 
 /// Builds the particles (walls first, fluid on free lattice points; its warnings: unit_warnings(),
