@@ -385,7 +385,10 @@ INSTANTIATE_TEST_SUITE_P(SlopeFriction, ImplicitViscosity, ::testing::Values(3, 
 // release delays it but does not remove it. On a 16 x 8 m release (a scratch run) the 6-layer
 // middle runs at 1.15x: the rest of the 9.6 m release's excess is its ends'. The thinnest layers,
 // 1 and 2 particles deep, hold too (a scratch run on 8 x 8 m: 1.12x and 0.90x the law; at rest,
-// the default, 5.8x and 2.5x). docs/verification.md.
+// the default, 5.8x and 2.5x). Why 12 layers fail (2026-12-25, scratch runs of the stress): the
+// block spreads across from its free sides and thins, so its pressure is the overburden less the
+// law's compressive deviatoric stress (vertical equilibrium holds to 0.6%), and its ends pull the
+// middle along; twice the width (32 m) halves the early excess. docs/verification.md.
 class MirroredWalls : public ::testing::TestWithParam<int> {};
 
 TEST_P(MirroredWalls, BelowTheThresholdTheLayerCreepsNoFasterThanTheLawAllows) {
