@@ -51,6 +51,20 @@ std::string edit(std::string text, const std::string& from, const std::string& t
     return text.replace(at, from.size(), to);
 }
 
+// kGood with walls under the floor's fluid and the strict viscous limit: a case that warns of
+// nothing, the base of the warning tests.
+std::string quiet_good() {
+    return edit(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]"),
+                "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\"");
+}
+
+// The warnings build_particles() gives for a case text (named `name` in them).
+std::vector<std::string> warnings_of(const std::string& text, const std::string& name) {
+    std::vector<std::string> w;
+    build_particles(parse_case(text, name), &w);
+    return w;
+}
+
 }  // namespace
 
 TEST(CaseFile, GoodCaseParsesWithUnitsConverted) {
@@ -162,13 +176,7 @@ TEST(CaseFile, FluidInsideWallsIsReportedAndNoFluidIsAnError) {
 // warning names the file, the key, the value and the unit the key takes; the intended values
 // warn of nothing, nor do zero (no friction, no cohesion) and a law without the parameter.
 TEST(CaseFile, AFrictionAngleInRadiansOrACohesionInKpaWarns) {
-    const std::string good = edit(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]"),
-                                  "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\"");
-    auto warnings_of = [](const std::string& text, const std::string& name) {
-        std::vector<std::string> w;
-        build_particles(parse_case(text, name), &w);
-        return w;
-    };
+    const std::string good = quiet_good();
     const auto radians = warnings_of(edit(good, "phi_deg = 19.8", "phi_deg = 0.35"), "radians.toml");
     ASSERT_EQ(radians.size(), 1u);
     for (const char* part : {"radians.toml", "key 'material.phi_deg' = 0.35 deg", "looks like rad (0.35 rad = 20.0535 deg)", "takes deg"})
@@ -191,13 +199,7 @@ TEST(CaseFile, AFrictionAngleInRadiansOrACohesionInKpaWarns) {
 // pointing up in a box case. Each warning names the file and the key; the sample-like values
 // (u_max 12 m/s, rest_duration 0.5 s of a 1 s run, gravity down) warn of nothing.
 TEST(CaseFile, ASpeedInCmPerSecondAndWhatCannotTakeEffectWarn) {
-    const std::string good = edit(edit(kGood, "min = [0.0, 0.0, 0.0]\nmax = [1.0, 0.2, 0.5]", "min = [0.0, 0.0, -0.05]\nmax = [1.0, 0.2, 0.5]"),
-                                  "dp = 0.01", "dp = 0.01\nviscous_limit = \"apparent\"");
-    auto warnings_of = [](const std::string& text, const std::string& name) {
-        std::vector<std::string> w;
-        build_particles(parse_case(text, name), &w);
-        return w;
-    };
+    const std::string good = quiet_good();
     auto expect_one = [](const std::vector<std::string>& w, const std::vector<std::string>& parts) {
         ASSERT_EQ(w.size(), 1u);
         for (const std::string& part : parts) EXPECT_NE(w[0].find(part), std::string::npos) << part << " in: " << w[0];
