@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <list>
+#include <sstream>
 
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -162,6 +163,17 @@ Point2 point_at_arc(const Polyline& line, double s) {
         s -= len;
     }
     return line.empty() ? Point2{} : line.front();
+}
+
+double body_half_width(double thickness, double dp, double support) {
+    return 0.5 * std::max(thickness, std::ceil(support / dp) * dp);
+}
+
+std::string number_text(double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
 }
 
 }  // namespace debrisflow

@@ -12,12 +12,6 @@ namespace debrisflow {
 
 namespace {
 
-// Half of the particle thickness of a body: at least the kernel support across, or the fluid
-// would see through it.
-double body_half_width(double thickness, double dp, double support) {
-    return 0.5 * std::max(thickness, std::ceil(support / dp) * dp);
-}
-
 // Stacks solid particles in every column whose centre is within `half` of `lines` (and passes
 // `keep`), from ground + dp up to top(column) (the body's top surface lies within dp/2 of it).
 // Returns the particle count.
@@ -54,13 +48,6 @@ std::size_t stack_body(ParticleSet& ps, const ColumnGrid& cols, const std::vecto
     return n;
 }
 
-std::string fmt(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
-
 }  // namespace
 
 std::vector<BuiltStructure> add_structure_bodies(ParticleSet& ps, const ColumnGrid& cols, const Raster& edited,
@@ -72,7 +59,7 @@ std::vector<BuiltStructure> add_structure_bodies(ParticleSet& ps, const ColumnGr
     auto ground = [&](const Raster& r, const Point2& p, const std::string& label) {
         const Raster::Sample smp = r.sample(p.x, p.y);
         if (!smp.ok)
-            throw StructureError(label + ": no ground elevation at (" + fmt(p.x) + ", " + fmt(p.y) + ") (outside the DEM or nodata)");
+            throw StructureError(label + ": no ground elevation at (" + number_text(p.x) + ", " + number_text(p.y) + ") (outside the DEM or nodata)");
         return smp.value;
     };
     for (const CheckDam& d : s.dams) {
@@ -102,8 +89,8 @@ std::vector<BuiltStructure> add_structure_bodies(ParticleSet& ps, const ColumnGr
             b.face_area_m2 += 0.5 * (h0 + h1) * ds;
         }
         if (zg.front() < crest || zg.back() < crest)
-            b.warnings.push_back(label + ": the crest line does not reach the banks (ground at its ends " + fmt(zg.front()) +
-                                 " m and " + fmt(zg.back()) + " m, crest " + fmt(crest) + " m): debris can pass around it");
+            b.warnings.push_back(label + ": the crest line does not reach the banks (ground at its ends " + number_text(zg.front()) +
+                                 " m and " + number_text(zg.back()) + " m, crest " + number_text(crest) + " m): debris can pass around it");
         // downstream normal: of the two normals to the chord, the one towards lower ground
         const Point2 p0 = d.crest.front(), p1 = d.crest.back(), pl = point_at_arc(d.crest, s_low);
         double tx = p1.x - p0.x, ty = p1.y - p0.y;
@@ -119,11 +106,11 @@ std::vector<BuiltStructure> add_structure_bodies(ParticleSet& ps, const ColumnGr
         const double half = body_half_width(d.thickness, dp, support);
         b.thickness_m = 2 * half;
         if (2 * half > d.thickness + 1e-9)
-            b.warnings.push_back(label + ": built " + fmt(2 * half) + " m thick (the kernel support) instead of " +
-                                 fmt(d.thickness) + " m");
+            b.warnings.push_back(label + ": built " + number_text(2 * half) + " m thick (the kernel support) instead of " +
+                                 number_text(d.thickness) + " m");
         if (d.height < 2 * dp)
-            b.warnings.push_back(label + ": " + fmt(d.height) + " m high, under two particle spacings (numerics.dp = " + fmt(dp) +
-                                 " m): its face, its loads and what it retains are not resolved; use dp <= " + fmt(d.height / 4) +
+            b.warnings.push_back(label + ": " + number_text(d.height) + " m high, under two particle spacings (numerics.dp = " + number_text(dp) +
+                                 " m): its face, its loads and what it retains are not resolved; use dp <= " + number_text(d.height / 4) +
                                  " m (4 particles up its face)");
         b.footprint = buffer_polyline(d.crest, half);
         b.particles = stack_body(ps, cols, {d.crest}, half,

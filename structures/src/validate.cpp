@@ -18,19 +18,12 @@ struct Named {
 
 [[noreturn]] void fail(const std::string& label, const std::string& what) { throw StructureError(label + ": " + what); }
 
-std::string fmt(double v) {
-    std::ostringstream o;
-    o.precision(6);
-    o << v;
-    return o.str();
-}
-
 // A wall is built at least the kernel support thick (rounded up to dp): say so where that is
 // more than the thickness asked for, since a coarser dp then widens the footprint.
 std::string widened(double thickness, double half, double dp) {
     if (!(2 * half > thickness + 1e-9)) return "";
-    return " (built " + fmt(2 * half) + " m thick, the kernel support at numerics.dp = " + fmt(dp) + " m, instead of " +
-           fmt(thickness) + " m: a smaller dp narrows it)";
+    return " (built " + number_text(2 * half) + " m thick, the kernel support at numerics.dp = " + number_text(dp) + " m, instead of " +
+           number_text(thickness) + " m: a smaller dp narrows it)";
 }
 
 void check_ring(const std::string& label, const Ring& r) {
@@ -61,12 +54,12 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
         if (!(d.thickness > 0)) fail(label, "thickness must be > 0 m");
         if (d.slit_width < 0) fail(label, "slit_width must be >= 0 m");
         if (d.slit_depth < 0 || d.slit_depth > d.height + 1e-9)
-            fail(label, "slit_depth must lie in [0, height]: slit_depth = " + fmt(d.slit_depth) + " m, height = " + fmt(d.height) + " m");
+            fail(label, "slit_depth must lie in [0, height]: slit_depth = " + number_text(d.slit_depth) + " m, height = " + number_text(d.height) + " m");
         if (d.slit_width >= polyline_length(d.crest))
-            fail(label, "slit_width must be shorter than the crest: slit_width = " + fmt(d.slit_width) + " m, crest " +
-                            fmt(polyline_length(d.crest)) + " m long");
+            fail(label, "slit_width must be shorter than the crest: slit_width = " + number_text(d.slit_width) + " m, crest " +
+                            number_text(polyline_length(d.crest)) + " m long");
         if ((d.slit_width > 0) != (d.slit_depth > 0)) fail(label, "a slit needs both slit_width and slit_depth > 0");
-        const double half = 0.5 * std::max(d.thickness, std::ceil(support / dp) * dp);
+        const double half = body_half_width(d.thickness, dp, support);
         all.push_back({label, buffer_polyline(d.crest, half), widened(d.thickness, half, dp)});
     }
     for (const Platform& p : s.platforms) {
@@ -87,7 +80,7 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
             if (e < 0 || e >= static_cast<int>(b.area.outer.size()))
                 fail(label, "open edge " + std::to_string(e) + " does not exist (the rim has " +
                                 std::to_string(b.area.outer.size()) + " edges, numbered from 0)");
-        const double half = 0.5 * std::max(b.wall_thickness, std::ceil(support / dp) * dp);
+        const double half = body_half_width(b.wall_thickness, dp, support);
         all.push_back({label, b.wall_height > 0 ? grow_polygon(b.area, half) : b.area,
                        b.wall_height > 0 ? widened(b.wall_thickness, half, dp) : std::string()});
     }

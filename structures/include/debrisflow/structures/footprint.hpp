@@ -30,4 +30,10 @@ PolylinePoint nearest_on_polyline(const Polyline& line, double x, double y);
 Point2 point_at_arc(const Polyline& line, double s);
 double polyline_length(const Polyline& line);
 
+/// Half of the thickness a dam or basin wall is built with: at least the kernel support across
+/// (rounded up to whole spacings dp), or the fluid would see through it.
+double body_half_width(double thickness, double dp, double support);
+/// A length or height for a message: 6 significant digits, no trailing zeros.
+std::string number_text(double v);
+
 }  // namespace debrisflow
