@@ -10,6 +10,7 @@ add_library(debrisflow_core
   src/particles.cpp
   src/rheology.cpp
   src/solver.cpp
+  src/solver_passes.cpp
   src/static_boundary.cpp
   src/viscous_implicit.cpp
   src/wall_mirror.cpp
