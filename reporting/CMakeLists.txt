@@ -12,6 +12,7 @@ add_library(debrisflow_reporting
   src/monitors/design_loads.cpp
   src/monitors/hydrograph.cpp
   src/monitors/monitors.cpp
+  src/monitors/monitors_summary.cpp
   src/files/comparison.cpp
   src/files/results_hdf5.cpp
   src/files/run_files.cpp

@@ -446,6 +446,27 @@ TEST(Matrix, AnInterruptedMatrixResumesToTheSameComparison) {
     EXPECT_NE(text.find("speed_30"), std::string::npos);
 }
 
+// A completed group counts only for the inputs it ran on: after the base case changes, running
+// the matrix into the same folder is refused, naming the group and the way out (its results
+// would be ranked as the new scenario's); a comment added to the base is no change, and with
+// the base restored the groups count again.
+TEST(Matrix, CompletedGroupsOfChangedInputsAreRefusedNotReused) {
+    const std::string dir = temp_dir("matrix_stale");
+    const MatrixDefinition m = load_matrix(quick_matrix(dir));
+    const std::string out = dir + "/out";
+    ASSERT_EQ(run_matrix(m, runner(out)), 0);
+    const std::string base = test::uniform_flow_case(1.0, 0.6);
+    write(dir, "flow.toml", base + "\n# a comment: not an input\n");
+    EXPECT_EQ(run_matrix(load_matrix(dir + "/m.toml"), runner(out)), 0);
+    write(dir, "flow.toml", test::uniform_flow_case(1.0, 0.7));
+    const std::string refused = error_of([&] { run_matrix(load_matrix(dir + "/m.toml"), runner(out)); });
+    EXPECT_NE(refused.find("group '" + m.groups[0].name + "'"), std::string::npos) << refused;
+    EXPECT_NE(refused.find("other inputs"), std::string::npos) << refused;
+    EXPECT_NE(refused.find("another --out"), std::string::npos) << refused;
+    write(dir, "flow.toml", base);
+    EXPECT_EQ(run_matrix(load_matrix(dir + "/m.toml"), runner(out)), 0);
+}
+
 TEST(Matrix, GroupsEndWithTheirMatrixAndEachFolderHasOneWriter) {
     const std::string dir = temp_dir("matrix_orphans");
     const std::string mfile = quick_matrix(dir), out = dir + "/out";

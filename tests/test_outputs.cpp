@@ -327,6 +327,59 @@ TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
     EXPECT_EQ(message(c), "");
 }
 
+// The checkpoint holds the scene it ran on (scene_fingerprint(): each body's particle count and
+// positions, and the release's): resuming on a moved dam, another release or a smaller area of
+// interest is refused and the message names what moved; the same case resumes, and so does a
+// checkpoint written before scenes were stored (no scene lines).
+TEST(Outputs, AResumeOnAnotherTerrainStructureOrReleaseIsRefused) {
+    const fs::path tmp = fs::temp_directory_path() / "debrisflow_resume_scene";
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    const std::string dir = (tmp / "run").string(), release = test::sample("catchment/release.geojson");
+    auto case_with = [&](double crest_x, const std::string& release_file) {
+        const std::string path = (tmp / "case.toml").string();
+        std::ofstream(path) << "[case]\nname = \"resume_scene\"\n[terrain]\ndem = \"" << test::sample("catchment/catchment.tif")
+                            << "\"\naoi_file = \"" << test::sample("catchment/aoi.geojson") << "\"\nheadroom = 30.0\n"
+                            << "[release]\nfile = \"" << release_file << "\"\ndepth = 3.0\n"
+                            << "[[check_dam]]\nname = \"Dam2\"\ncrest = [[" << crest_x << ", 5100120.0], [" << crest_x
+                            << ", 5100180.0]]\nheight = 8.0\nthickness = 3.0\n"
+                            << "[material]\nrho0 = 2000.0\nrheology = \"modified_hbp\"\nmu = 97.0\nn = 1.05\nm = 0.15\n"
+                            << "phi_deg = 20.0\nc = 4000.0\n[numerics]\ndp = 2.0\n[output]\nend_time = 0.2\ninterval = 0.1\n";
+        return load_case(path);
+    };
+    const CaseDefinition c = case_with(600330.0, release);
+    ASSERT_TRUE(interrupted_after_one_step(c, dir));
+    const std::string ck = dir + "/checkpoint.bin";
+    const auto is_scene = [](const std::string& l) { return l.rfind(kSceneLine, 0) == 0; };
+    const Checkpoint k = read_checkpoint(ck);
+    EXPECT_EQ(std::count_if(k.physics.begin(), k.physics.end(), is_scene), 3);  // the terrain, Dam2, the release
+    // the dam moved 150 m upstream: named, with the way out; the terrain's columns are those of before
+    const std::string moved = resume_message(case_with(600180.0, release), dir);
+    EXPECT_NE(moved.find("scene changed"), std::string::npos) << moved;
+    EXPECT_NE(moved.find("'Dam2'"), std::string::npos) << moved;
+    EXPECT_EQ(moved.find("'terrain'"), std::string::npos) << moved;
+    EXPECT_NE(moved.find("without --resume"), std::string::npos) << moved;
+    // the release polygon 40 m further down: the same depth and Cs (the model), another scene
+    {
+        std::ifstream in(release);
+        nlohmann::json j = nlohmann::json::parse(in);
+        for (auto& ring : j["features"][0]["geometry"]["coordinates"])
+            for (auto& pt : ring) pt[0] = pt[0].get<double>() + 40.0;
+        std::ofstream((tmp / "shifted.geojson").string()) << j.dump();
+    }
+    const std::string shifted = resume_message(case_with(600330.0, (tmp / "shifted.geojson").string()), dir);
+    EXPECT_NE(shifted.find("the release"), std::string::npos) << shifted;
+    EXPECT_EQ(shifted.find("'Dam2'"), std::string::npos) << shifted;
+    // the same case resumes
+    EXPECT_EQ(resume_message(case_with(600330.0, release), dir), "");
+    // a checkpoint without scene lines (written before 2026-12-25) resumes as before
+    ASSERT_TRUE(interrupted_after_one_step(c, dir));
+    Checkpoint old = read_checkpoint(ck);
+    old.physics.erase(std::remove_if(old.physics.begin(), old.physics.end(), is_scene), old.physics.end());
+    write_checkpoint(ck, old);
+    EXPECT_EQ(resume_message(case_with(600180.0, release), dir), "");
+}
+
 // The checkpoint's model lines name the choices (kernel, diffusion, integrator, ...) as a case
 // file does; a checkpoint of the older format, which held their enum codes, still resumes, and
 // a changed choice is named in the refusal.

@@ -283,6 +283,7 @@ void to_json(json& j, const RunSummary& s) {
     j["program"] = s.program;
     j["model"] = s.model;
     j["overrides"] = s.overrides;
+    j["inputs"] = s.inputs;
     j["end_reason"] = s.end_reason;
     j["at_rest"] = s.at_rest;
     j["rest_since_s"] = opt(s.rest_since_s);
@@ -357,6 +358,7 @@ void from_json(const json& j, RunSummary& s) {
     get(j, "program", s.program);
     get(j, "model", s.model);
     get(j, "overrides", s.overrides);
+    if (j.contains("inputs")) get(j, "inputs", s.inputs);
     get(j, "end_reason", s.end_reason);
     get(j, "at_rest", s.at_rest);
     get_opt(j, "rest_since_s", s.rest_since_s);

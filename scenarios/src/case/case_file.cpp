@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <map>
 #include <optional>
@@ -130,6 +132,55 @@ std::string override_label(const std::string& o) { return "override '" + o + "' 
 
 }  // namespace
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// FNV-1a, 64-bit.
+struct Fnv {
+    std::uint64_t h = 14695981039346656037ull;
+    void add(const char* p, std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k) h = (h ^ static_cast<unsigned char>(p[k])) * 1099511628211ull;
+    }
+    void add(const std::string& s) { add(s.data(), s.size() + 1); }  // with its end
+};
+
+// The case's tables as parsed (so comments and layout do not count) and the bytes of every
+// string value that names a file next to the case (or an absolute one): a hash in hex.
+std::string inputs_fingerprint(const toml::table& root, const std::string& file) {
+    Fnv f;
+    std::ostringstream text;
+    text << root;
+    f.add(text.str());
+    std::set<std::string> files;
+    std::function<void(const toml::node&)> walk = [&](const toml::node& n) {
+        if (const auto* t = n.as_table())
+            for (const auto& [k, v] : *t) walk(v);
+        else if (const auto* a = n.as_array())
+            for (const auto& v : *a) walk(v);
+        else if (const auto* str = n.as_string()) {
+            const fs::path p(str->get());
+            if (p.empty()) return;
+            std::error_code ec;
+            const fs::path full = p.is_absolute() ? p : fs::path(file).parent_path() / p;
+            if (fs::is_regular_file(full, ec)) files.insert(full.lexically_normal().string());
+        }
+    };
+    walk(root);
+    std::vector<char> buf(1 << 16);
+    for (const auto& path : files) {
+        f.add(fs::path(path).filename().string());
+        std::ifstream in(path, std::ios::binary);
+        while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0)
+            f.add(buf.data(), static_cast<std::size_t>(in.gcount()));
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+    return hex;
+}
+
+}  // namespace
+
 CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
                           const std::vector<std::string>* without, double max_memory_bytes) {
     toml::table root = parse_toml(text, file);
@@ -183,6 +234,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     CaseDefinition c;
     c.source = file;
     c.overrides = overrides;
+    c.inputs_fingerprint = inputs_fingerprint(root, file);
     SolverConfig& cfg = c.solver;
 
     Section cs = section(root, "case", file, false);

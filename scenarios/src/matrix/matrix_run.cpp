@@ -161,8 +161,19 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
                                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / jobs);
     std::vector<std::string> todo;
     for (const auto& g : m.groups) {
-        const std::string st = group_status((fs::path(o.out_dir) / g.name).string());
+        const fs::path dir = fs::path(o.out_dir) / g.name;
+        const std::string st = group_status(dir.string());
         if (st == "completed") {
+            // a completed group counts only if it ran on the inputs the matrix gives it now (the
+            // base case, the matrix's and the group's set, the files they read); summaries
+            // written before 2026-12-25 carry no fingerprint and count as before
+            const std::string ran = group_summary(dir).inputs;
+            if (!ran.empty() && ran != group_case(m, g).inputs_fingerprint)
+                throw CaseError(m.source + ": group '" + g.name + "' in " + dir.string() +
+                                " was run on other inputs than the matrix gives it now (the base case " + m.base +
+                                ", the matrix's or the group's set, or a file they read changed since): its results "
+                                "would be compared as if they were this scenario's; run the matrix into another --out "
+                                "folder, or remove " + dir.string() + " to run the group again");
             if (o.progress) std::cerr << "  " << g.name << " (" << g.label << "): already completed\n";
             continue;
         }

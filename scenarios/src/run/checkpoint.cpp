@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -153,6 +154,66 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
         for (int b : s.basal.bodies) add("basal_friction body", b);
     }
     return out;
+}
+
+std::vector<std::string> scene_fingerprint(const ParticleSet& built, const std::vector<std::string>& names) {
+    // FNV-1a over each body's positions (as stored: the build is deterministic, the same case
+    // gives the same bytes on every machine)
+    struct Part {
+        std::uint64_t count = 0, hash = 14695981039346656037ull;
+    };
+    std::map<int, Part> bodies;
+    Part fluid;
+    auto mix = [](Part& p, Real v) {
+        unsigned char b[sizeof(Real)];
+        std::memcpy(b, &v, sizeof v);
+        for (unsigned char c : b) p.hash = (p.hash ^ c) * 1099511628211ull;
+    };
+    for (std::size_t i = 0; i < built.size(); ++i) {
+        Part& p = built.kind[i] == Kind::Fluid ? fluid : bodies[built.body[i]];
+        ++p.count;
+        mix(p, built.x[i]);
+        mix(p, built.y[i]);
+        mix(p, built.z[i]);
+    }
+    auto line = [](const std::string& what, const Part& p, const char* kind) {
+        char hex[17];
+        std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(p.hash));
+        return std::string(kSceneLine) + what + " = " + std::to_string(p.count) + " " + kind + " particles, positions " + hex;
+    };
+    std::vector<std::string> out;
+    for (const auto& [b, p] : bodies) {
+        const std::string name = b >= 0 && static_cast<std::size_t>(b) < names.size() ? "'" + names[static_cast<std::size_t>(b)] + "'"
+                                                                                      : "body " + std::to_string(b);
+        out.push_back(line(name, p, "boundary"));
+    }
+    out.push_back(line("the release", fluid, "fluid"));
+    return out;
+}
+
+std::string scene_changes(const std::vector<std::string>& stored, const std::vector<std::string>& now) {
+    auto scene = [](const std::vector<std::string>& lines) {
+        std::map<std::string, std::string> m;  // what -> the rest of the line
+        const std::size_t n = std::string(kSceneLine).size();
+        for (const auto& l : lines) {
+            if (l.compare(0, n, kSceneLine) != 0) continue;
+            const auto eq = l.find(" = ", n);
+            if (eq != std::string::npos) m[l.substr(n, eq - n)] = l.substr(eq + 3);
+        }
+        return m;
+    };
+    const auto a = scene(stored), b = scene(now);
+    if (a.empty()) return "";
+    std::string changed;
+    auto note = [&](const std::string& what) { changed += (changed.empty() ? "" : "; ") + what; };
+    for (const auto& [what, v] : a) {
+        const auto it = b.find(what);
+        if (it == b.end()) note(what + " is gone (it had " + v + ")");
+        else if (it->second != v) note(what + ": " + v + " -> " + it->second);
+    }
+    for (const auto& [what, v] : b)
+        if (!a.count(what)) note(what + " is new (" + v + ")");
+    return changed;
 }
 
 // Checkpoints written before 2026-12-18 held the named choices as their enum codes ("numerics.kernel

@@ -157,6 +157,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     const std::string csv_path = (fs::path(opt.out_dir) / kTimeSeriesFile).string();
     const bool resuming = opt.resume && fs::exists(checkpoint_path);
     Checkpoint start;
+    std::vector<std::string> scene;           // scene_fingerprint() of the case as built
     std::vector<std::string> build_warnings;  // fluid left out of box cases
     std::vector<std::string> run_warnings;    // found during the run (a surge on debris)
     if (resuming) {
@@ -165,17 +166,30 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         // the model must be the one the checkpoint ran with: a resume with other physics would
         // splice two models into one result
         const std::vector<std::string> now = physics_fingerprint(c.solver);
+        std::vector<std::string> stored_model;
+        for (const auto& l : start.physics)
+            if (l.rfind(kSceneLine, 0) != 0) stored_model.push_back(l);
         std::string changed;
-        for (std::size_t k = 0; k < std::max(now.size(), start.physics.size()); ++k) {
-            const std::string a = k < start.physics.size() ? start.physics[k] : "(none)", b = k < now.size() ? now[k] : "(none)";
+        for (std::size_t k = 0; k < std::max(now.size(), stored_model.size()); ++k) {
+            const std::string a = k < stored_model.size() ? stored_model[k] : "(none)", b = k < now.size() ? now[k] : "(none)";
             if (a != b) changed += (changed.empty() ? "" : "; ") + a + " -> " + b;
         }
         if (!changed.empty())
             throw std::runtime_error(checkpoint_path + ": the case's model changed since this checkpoint was written (" + changed +
                                      "): a resumed run would mix two models; restore the case, or run without --resume to start again");
-        start.particles = with_fluid_of(build_particles(c, &build_warnings), start.particles);
+        ParticleSet built = build_particles(c, &build_warnings);
+        scene = scene_fingerprint(built, names);
+        // the terrain, the structures and the release must be those the checkpoint ran on: its
+        // fluid on another terrain would be a result of neither
+        const std::string moved = scene_changes(start.physics, scene);
+        if (!moved.empty())
+            throw std::runtime_error(checkpoint_path + ": the case's scene changed since this checkpoint was written (" + moved +
+                                     "): the DEM, the area of interest, a structure or the release differs; restore the case, "
+                                     "or run without --resume to start again");
+        start.particles = with_fluid_of(std::move(built), start.particles);
     } else {
         start.particles = build_particles(c, &build_warnings);
+        scene = scene_fingerprint(start.particles, names);
     }
     RunResult res;
     res.fluid_particles = resuming ? start.initial_fluid : start.particles.count(Kind::Fluid);
@@ -292,6 +306,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         k.watch = watch.save();
         k.inflows = sources.save();
         k.physics = physics_fingerprint(c.solver);
+        k.physics.insert(k.physics.end(), scene.begin(), scene.end());
         series.publish();  // the time series up to here survive a hard kill
         write_checkpoint(checkpoint_path, k);
     };
@@ -421,6 +436,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     sum.program = opt.program;
     sum.model = physics_fingerprint(c.solver);
     sum.overrides = c.overrides;
+    sum.inputs = c.inputs_fingerprint;
     sum.status = res.ok ? "completed" : (res.interrupted ? "interrupted" : "unstable");
     if (!res.ok) sum.error = res.error;
     sum.fluid_particles = res.fluid_particles;

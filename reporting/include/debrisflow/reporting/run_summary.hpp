@@ -142,6 +142,7 @@ struct RunSummary {
     std::string program;                 // "debrisflow 0.x (commit ...)": what wrote the results
     std::vector<std::string> model;      // the model as run: "material.mu = 97", ... (the checkpoint's physics fingerprint)
     std::vector<std::string> overrides;  // --set table.key=value given to the run
+    std::string inputs;                  // the case's inputs fingerprint (CaseDefinition::inputs_fingerprint; "" before 2026-12-25)
     std::string status;  // "completed", "interrupted", "unstable"
     std::optional<std::string> error;
     std::size_t fluid_particles = 0, boundary_particles = 0;

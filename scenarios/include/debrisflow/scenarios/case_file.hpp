@@ -60,6 +60,11 @@ struct CaseDefinition {
     MonitorSpec monitors;
     std::shared_ptr<const TerrainScene> terrain;  // terrain cases only
     double sound_u_max_ms = 0;  // [sound] u_max as given (0: the sound speed came another way)
+    // A hash of everything the case was read from: its tables after the overrides and the
+    // structures a matrix group leaves out, and the bytes of every file it names (DEM, layers,
+    // hydrographs). Two cases with the same inputs have the same one (summary.json "inputs";
+    // a matrix refuses a completed group whose inputs changed).
+    std::string inputs_fingerprint;
     std::vector<std::string> body_names() const;
     /// What the monitors of a run of this case need to know.
     MonitorContext monitor_context() const;

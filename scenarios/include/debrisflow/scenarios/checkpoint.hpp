@@ -27,13 +27,25 @@ struct Checkpoint {
     std::string monitors;             // the monitors' state (RunMonitors::save), saved with the particles
     std::vector<double> watch;        // the run watch's state (RunWatch::save)
     std::vector<double> inflows;      // slabs each inflow has let in so far
-    std::vector<std::string> physics; // "key = value" of the model it ran with (physics_fingerprint)
+    std::vector<std::string> physics; // "key = value" of the model it ran with (physics_fingerprint),
+                                      // then the scene's lines (scene_fingerprint; absent before 2026-12-25)
 };
 
 /// The model parameters a run's results depend on, one "key = value" line each (the solver's
 /// configuration: dp, h, rho0, Cs, gravity, the law and its parameters, the numerics): stored in
 /// the checkpoint and compared on resume.
 std::vector<std::string> physics_fingerprint(const SolverConfig& s);
+
+/// The scene a run was built from, one line per body of boundary particles (its name, its
+/// particle count and a hash of their positions: the DEM, the area of interest, each structure)
+/// and one for the release's fluid (count and hash), each starting with kSceneLine. `built` is
+/// the particle set as built from the case, before a checkpoint's fluid replaces it; `names`
+/// the bodies' names by body id (CaseDefinition::body_names()).
+inline constexpr const char* kSceneLine = "scene: ";
+std::vector<std::string> scene_fingerprint(const ParticleSet& built, const std::vector<std::string>& names);
+/// What differs between the scene lines stored in a checkpoint and those of the case now
+/// ("" if nothing, or if the checkpoint holds none: written before scenes were stored).
+std::string scene_changes(const std::vector<std::string>& stored, const std::vector<std::string>& now);
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 /// Throws std::runtime_error naming the file if it is missing, truncated, of another version or
