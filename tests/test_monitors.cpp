@@ -432,6 +432,87 @@ TEST(Monitors, ForceAndPressureOnAWallFromAFluidColumnAtRest) {
     EXPECT_NEAR(*sensor.covered_area_m2, 0.01, 0.02 * 0.02 * 4);  // within 4 particles' faces
 }
 
+// A retention basin's wall carries the thrust of the fluid at rest in its pit, as a box wall
+// does: a flat DEM, a pit 2 m deep, the basin's east edge closed (its other edges open: the pit's
+// terrain holds the fluid there), water released 1 m deep over the pit. The wall has no single
+// normal, so its face particles take their own (those facing the inside only) and the mean
+// pressure is the horizontal resultant over the wetted faces it presses on: rho g H / 2, the
+// wetted face H L, the face the pit's depth plus the wall's height along the edge. The pit is
+// deeper than the terrain's stack under its rim (12 layers at the cliff's slope cap): the rim's
+// columns reach down to the floor (cliff_layers()), or the water would run out under them.
+TEST(Monitors, ABasinWallCarriesTheHydrostaticThrustOfItsPit) {
+    Raster dem = grid(500000.0, 5000008.0, 100, 80, 0.1);  // cells of dp: the pit's rim a step, not a ramp
+    for (double& z : dem.z) z = 100.0;
+    const std::string dir = temp_dir("basin_at_rest_case");
+    fs::create_directories(dir);
+    write_geotiff(dir + "/flat.tif", dem, "elevation");
+    std::ofstream(dir + "/case.toml") << R"([case]
+name = "basin_at_rest"
+[terrain]
+dem = "flat.tif"
+aoi = [500000.5, 5000000.5, 500004.5, 5000007.5]
+headroom = 2.0
+[release]
+polygon = [[500001.0, 5000002.0], [500003.8, 5000002.0], [500003.8, 5000006.0], [500001.0, 5000006.0]]
+depth = 1.0
+[[basin]]
+name = "B"
+polygon = [[500001.0, 5000002.0], [500004.0, 5000002.0], [500004.0, 5000006.0], [500001.0, 5000006.0]]
+depth = 2.0
+wall_height = 0.5
+wall_thickness = 0.4
+open_edges = [0, 2, 3]
+[material]
+rho0 = 1000.0
+rheology = "newtonian"
+mu = 1.0e-3
+[numerics]
+dp = 0.1
+coef_h = 1.5
+density_diffusion = "fourtakas"
+artificial_viscosity = 0.05
+[monitors]
+interval = 0.1
+[output]
+end_time = 1.0
+interval = 1.0
+snapshots = false
+)";
+    const CaseDefinition c = load_case(dir + "/case.toml");
+    const std::string out = temp_dir("basin_at_rest_run");
+    const RunResult r = run_case(c, test::quiet(out));
+    ASSERT_TRUE(r.ok) << r.error;
+    // the means over the last half second (the column's acoustic settling rings about them by 5%)
+    const Series s = read_series_csv(out + "/structures.csv");
+    auto late_mean = [&](const char* col) {
+        const auto t = s.column(0), v = s.column(col);
+        double sum = 0;
+        int n = 0;
+        for (std::size_t k = 0; k < t.size(); ++k)
+            if (t[k] > 0.5) sum += v[k], ++n;
+        return n ? sum / n : 0.0;
+    };
+    const double fn = late_mean("B_Fn_N"), area = late_mean("B_wetted_area_m2"), p = late_mean("B_mean_pressure_Pa");
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    const auto b = std::find_if(j.structures.begin(), j.structures.end(), [](const auto& x) { return x.name == "B"; });
+    ASSERT_NE(b, j.structures.end());
+    // the fluid's depth in the pit: its volume over the pit's floor inside the wall (3 m x 4 m
+    // less the wall's inner half, 0.2 m of the support-thick wall)
+    const double rho = 1000, g = 9.81, H = *j.deposit_volume_m3 / (3.0 * 4.0 - 0.2 * 4.0);
+    const double L = 4.0;  // the east wall's inner face along y
+    std::printf("basin at rest: H %.3f m; F_h %.0f N vs rho g H^2 L / 2 = %.0f N; wetted %.2f m2 vs H L = %.2f m2; mean "
+                "pressure %.0f Pa vs rho g H / 2 = %.0f Pa; face %.2f m2 vs (2 + 0.5) L = %.2f m2\n",
+                H, fn, 0.5 * rho * g * H * H * L, area, H * L, p, 0.5 * rho * g * H, *b->face_area_m2, 2.5 * L);
+    // 10 particles deep: 10% (the box wall of ForceAndPressureOnAWallFromAFluidColumnAtRest, 15
+    // deep, holds 5%)
+    EXPECT_NEAR(fn, 0.5 * rho * g * H * H * L, 0.10 * 0.5 * rho * g * H * H * L);
+    EXPECT_NEAR(p, 0.5 * rho * g * H, 0.10 * 0.5 * rho * g * H);
+    EXPECT_NEAR(area, H * L, 0.1 * L + 0.1 * H);  // within a particle row and column
+    // the face is the inner one only (both sides would be twice), up to the wall's ends
+    EXPECT_NEAR(*b->face_area_m2, 2.5 * L, 0.2 * 2.5 * L);
+    EXPECT_NEAR(*b->peak_pressure_Pa, 0.5 * rho * g * H, 0.5 * 0.5 * rho * g * H);  // the settling's surge on top
+}
+
 TEST(Monitors, SurgeAgainstAWallCarriesTheReflectedBoresThrust) {
     // data-samples/verification/surge_on_wall.toml at dp = h1 / 6: a stream 0.1 m deep at 1 m/s
     // runs into a wall; shallow-water theory: a bore reflects, the water behind it stands at h2

@@ -97,6 +97,23 @@ int terrain_layers(double support, double dp, double cos_slope) {
     return std::max(1, static_cast<int>(std::ceil(support / (dp * c) - 1e-9)));
 }
 
+int cliff_layers(const ColumnGrid& cols, int a, int b, double support) {
+    const int r = static_cast<int>(std::floor(support / cols.dp + 1e-9));
+    const double g = cols.ground[cols.index(a, b)];
+    double low = g;
+    for (int db = -r; db <= r; ++db)
+        for (int da = -r; da <= r; ++da) {
+            const int ia = a + da, ib = b + db;
+            if (ia < 0 || ib < 0 || ia >= cols.ni || ib >= cols.nj) continue;
+            if ((da * da + db * db) * cols.dp * cols.dp > support * support + 1e-12 || !cols.inside(ia, ib)) continue;
+            low = std::min(low, cols.ground[cols.index(ia, ib)]);
+        }
+    // the stack's lowest particle at most one spacing above that ground: no opening a particle
+    // could pass (where terrain_layers() already reaches that deep, as on any slope up to its
+    // cap, this adds nothing)
+    return static_cast<int>(std::ceil((g - low) / cols.dp - 1e-9));
+}
+
 StackStats add_terrain_particles(ParticleSet& ps, const ColumnGrid& cols, double support, double rho0, std::uint16_t body) {
     StackStats st;
     st.min_layers = 1 << 30;
@@ -105,7 +122,7 @@ StackStats add_terrain_particles(ParticleSet& ps, const ColumnGrid& cols, double
         for (int a = 0; a < cols.ni; ++a) {
             if (!cols.inside(a, b)) continue;
             const std::size_t k = cols.index(a, b);
-            const int n = terrain_layers(support, cols.dp, cols.cos_slope[k]);
+            const int n = std::max(terrain_layers(support, cols.dp, cols.cos_slope[k]), cliff_layers(cols, a, b, support));
             st.min_layers = std::min(st.min_layers, n);
             st.max_layers = std::max(st.max_layers, n);
             const double x = cols.map_x(a) - cols.frame.ox, y = cols.map_y(b) - cols.frame.oy;

@@ -287,22 +287,31 @@ RunMonitors::RunMonitors(MonitorContext context, const ParticleSet& ps) : case_(
             sections_.push_back(sec);
         }
     // face particles: body particles with no particle of the same body one spacing upstream
-    // (against the normal); without a normal, those open towards any horizontal axis direction
+    // (against the normal), their normal the body's; without a normal (a basin's walls), those
+    // open towards a horizontal axis direction, that direction their normal, and of a basin only
+    // those that face its inside (the flow comes from there; the outer faces carry no load)
     for (Body& b : bodies_) {
         std::vector<std::size_t> mine;
         for (std::size_t i = 0; i < ps.size(); ++i)
             if (ps.kind[i] == Kind::Boundary && ps.body[i] == b.body) mine.push_back(i);
         const PointCloud cloud(ps, mine, 0.5 * dp, 2.0 * c.solver.h());
-        std::vector<std::array<double, 2>> dirs;
-        if (std::hypot(b.normal[0], b.normal[1]) + std::abs(b.normal[2]) > 0) dirs = {{-b.normal[0], -b.normal[1]}};
-        else dirs = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-        const double nz = -b.normal[2];
-        for (std::size_t i : mine) {
-            bool open = false;
-            for (const auto& d : dirs)
-                open = open || !cloud.any_near(ps.x[i] + d[0] * dp, ps.y[i] + d[1] * dp, ps.z[i] + (dirs.size() == 1 ? nz * dp : 0.0));
-            if (open) b.face.push_back({ps.x[i], ps.y[i], ps.z[i]});
-        }
+        const double nn = std::sqrt(b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2]);
+        std::vector<std::array<double, 3>> dirs;  // towards the flow
+        if (nn > 0) dirs = {{-b.normal[0] / nn, -b.normal[1] / nn, -b.normal[2] / nn}};
+        else dirs = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+        const Basin* basin = nullptr;
+        if (c.terrain && b.type == "basin")
+            for (const auto& bs : c.terrain->structures.basins)
+                if (bs.name == b.name) basin = &bs;
+        for (std::size_t i : mine)
+            for (const auto& d : dirs) {
+                const double fx = ps.x[i] + d[0] * dp, fy = ps.y[i] + d[1] * dp, fz = ps.z[i] + d[2] * dp;
+                if (cloud.any_near(fx, fy, fz)) continue;
+                if (basin && !basin->area.contains(fx + origin_.ox, fy + origin_.oy)) continue;
+                b.face.push_back({ps.x[i], ps.y[i], ps.z[i]});
+                b.face_normal.push_back(d);
+                break;
+            }
         if (b.face_area <= 0) b.face_area = static_cast<double>(b.face.size()) * dp * dp;
     }
     for (const auto& p : m.pressure_points) {
@@ -529,18 +538,14 @@ void RunMonitors::record_structures(const Solver& s, double dt) {
     std::vector<double> row{s.time()};
     if (!bodies_.empty()) {
         // a face particle is wetted when fluid lies in front of it: within the kernel support
-        // along the normal (the boundary holds a moving flow up to about 1.5 dp off, more than
+        // along its normal (the boundary holds a moving flow up to about 1.5 dp off, more than
         // at rest) and within 0.75 dp across it (so the face is wetted up to the flow height,
-        // not a support above it); without a normal, fluid within 1.25 dp in any direction
-        const bool any_without_normal = std::any_of(bodies_.begin(), bodies_.end(), [](const Body& b) {
-            return std::abs(b.normal[0]) + std::abs(b.normal[1]) + std::abs(b.normal[2]) == 0;
-        });
-        const PointCloud wet_cloud(ps, any_without_normal ? fluid : std::vector<std::size_t>{}, 1.25 * dp, 2.0 * h);
+        // not a support above it)
         const PointCloud front_cloud(ps, fluid, 2.0 * h, 2.0 * h);
         auto wetted = [&](const std::array<Real, 3>& q, const std::array<double, 3>& n) {
             bool hit = false;
             front_cloud.near(q[0], q[1], q[2], [&](std::size_t j, double r2) {
-                const double d = -((ps.x[j] - q[0]) * n[0] + (ps.y[j] - q[1]) * n[1] + (ps.z[j] - q[2]) * n[2]);
+                const double d = (ps.x[j] - q[0]) * n[0] + (ps.y[j] - q[1]) * n[1] + (ps.z[j] - q[2]) * n[2];
                 hit = hit || (d > 0 && r2 - d * d <= 0.5625 * dp * dp);
             });
             return hit;
@@ -550,14 +555,17 @@ void RunMonitors::record_structures(const Solver& s, double dt) {
             for (int k = 0; k < 3; ++k) F[k] = dt > 0 ? b.impulse[k] / dt : 0.0;
             b.impulse = {0, 0, 0};
             const bool has_normal = std::abs(b.normal[0]) + std::abs(b.normal[1]) + std::abs(b.normal[2]) > 0;
-            const double Fn = has_normal ? F[0] * b.normal[0] + F[1] * b.normal[1] + F[2] * b.normal[2] : std::hypot(F[0], F[1]);
-            std::size_t wet = 0;
-            const double nn = std::sqrt(b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2]);
-            for (const auto& q : b.face)
-                wet += has_normal ? wetted(q, {b.normal[0] / nn, b.normal[1] / nn, b.normal[2] / nn})
-                                  : wet_cloud.any_near(q[0], q[1], q[2]);
+            // the normal force; without a normal (a basin) the horizontal resultant, carried by
+            // the wetted faces that it presses on, each by its area projected across it
+            const double Fh = std::hypot(F[0], F[1]);
+            const double Fn = has_normal ? F[0] * b.normal[0] + F[1] * b.normal[1] + F[2] * b.normal[2] : Fh;
             const double share = b.face.empty() ? dp * dp : b.face_area / static_cast<double>(b.face.size());
-            const double area = static_cast<double>(wet) * share;
+            double area = 0;
+            for (std::size_t k = 0; k < b.face.size(); ++k) {
+                if (!wetted(b.face[k], b.face_normal[k])) continue;
+                const auto& n = b.face_normal[k];
+                area += has_normal || Fh <= 0 ? share : share * std::max(0.0, -(n[0] * F[0] + n[1] * F[1]) / Fh);
+            }
             const double p = area > 0 ? std::max(0.0, Fn) / area : 0.0;
             if (Fn > b.peak_force) {
                 b.peak_force = Fn;

@@ -32,6 +32,7 @@ struct RunMonitors::Body {
     std::array<double, 3> normal{0, 0, 0};  // zero: the horizontal force is the normal force
     double face_area = 0;                    // area of the whole face [m2]
     std::vector<std::array<Real, 3>> face;   // surface particles on the loaded side (local)
+    std::vector<std::array<double, 3>> face_normal;  // per face particle: unit, out of the body towards the flow
     std::array<double, 3> impulse{0, 0, 0};  // integral of F dt over the current interval
     double peak_force = 0, peak_pressure = 0, time_of_peak = 0, time_of_peak_pressure = 0;
     int approach = -1;              // its approach section (check dams)

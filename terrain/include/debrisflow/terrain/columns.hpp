@@ -62,8 +62,15 @@ struct StackStats {
     int min_layers = 0, max_layers = 0;
 };
 
+/// Layers a column needs so that its lowest particle lies at most one spacing above the lowest
+/// ground within the kernel support around it (horizontally): where the ground steps down by
+/// more than terrain_layers() covers
+/// (a basin's excavated pit, a cut, a cliff in the DEM), the columns above the step close its
+/// face, or the fluid below would flow out under them.
+int cliff_layers(const ColumnGrid& cols, int a, int b, double support);
+
 /// Boundary particles of the terrain: per column the surface particle at ground level and
-/// terrain_layers() below it, every dp, all with body id `body`.
+/// max(terrain_layers(), cliff_layers()) - 1 below it, every dp, all with body id `body`.
 StackStats add_terrain_particles(ParticleSet& ps, const ColumnGrid& cols, double support, double rho0,
                                  std::uint16_t body);
 
