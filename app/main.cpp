@@ -83,6 +83,12 @@ extern "C" void on_signal(int sig) {
         std::raise(sig);
     }
 }
+// SIGINT (Ctrl-C), SIGTERM (kill, a cluster's time limit) and SIGHUP (the terminal or the ssh
+// session closing) stop a run at its next step with a checkpoint (exit 130, resumable); a
+// second one ends it at once.
+void catch_stop_signals() {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
+}
 // The output folder of --out, created up front so that a bad path names the option.
 void prepare_out(const std::string& dir) {
     std::error_code ec;
@@ -225,8 +231,7 @@ int main(int argc, char** argv) {
         if (*run) {
             const auto c = debrisflow::load_case(case_path, overrides, nullptr, max_memory_bytes);
             prepare_out(out_dir);
-            std::signal(SIGINT, on_signal);
-            std::signal(SIGTERM, on_signal);
+            catch_stop_signals();
             debrisflow::RunOptions ro;
             ro.out_dir = out_dir;
             ro.threads = threads;
@@ -288,8 +293,7 @@ int main(int argc, char** argv) {
                 std::cout << debrisflow::emit_slurm(m, matrix_out, exe, matrix_threads) << "\n";
                 return 0;
             }
-            std::signal(SIGINT, on_signal);
-            std::signal(SIGTERM, on_signal);
+            catch_stop_signals();
             if (!matrix_group.empty()) {
                 // a group started by a matrix process ends with it: SIGTERM (a checkpoint and exit
                 // 130, resumable) when the parent ends, however it ends (kill -9 included)

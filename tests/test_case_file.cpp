@@ -83,6 +83,16 @@ TEST(CaseFile, GoodCaseParsesWithUnitsConverted) {
                 0.2, 1e-12);
 }
 
+// A wall is as many layers as the support is spacings (rounded up): coef_h = 1.5 makes 3 at
+// every dp, not 4 where 2 h / dp rounds to 3.0000000000000004 (dp = 0.003, 0.006, 0.011 m).
+TEST(CaseFile, WallLayersDoNotDependOnTheRoundingOfDp) {
+    for (const double dp : {0.003, 0.004, 0.006, 0.01, 0.011}) {
+        const CaseDefinition c = test::load_sample("verification/dam_break.toml", dp);
+        ASSERT_FALSE(c.walls.empty());
+        for (const auto& w : c.walls) EXPECT_EQ(w.layers, 3) << w.name << " at dp = " << dp;
+    }
+}
+
 TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
     struct Case {
         std::string from, to, expect;
@@ -105,6 +115,8 @@ TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {
          "key 'numerics.wall_velocity': \"mirrored\" needs numerics.viscous_integration = \"implicit\""},
         {"dp = 0.01", "dp = 0.01\nviscous_max_iterations = 2.5", "key 'numerics.viscous_max_iterations': expected an integer"},
         {"dp = 0.01", "dp = 0.01\nartificial_stress = 2.0", "key 'numerics.artificial_stress': expected a number in [0, 1]"},
+        // a support of one spacing holds no neighbour: the run would stand still
+        {"dp = 0.01", "dp = 0.01\ncoef_h = 0.5", "key 'numerics.coef_h': expected a number in [1.2, 4], got 0.5"},
         {"rheology = \"modified_hbp\"", "rheology = \"hbp2\"", "key 'material.rheology': expected one of"},
         {"dp = 0.01", "dp = -0.01", "key 'numerics.dp': expected a number > 0 [m]"},
         {"dp = 0.01", "dp = 2.0", "key 'numerics.dp': expected dp smaller than the domain extent"},

@@ -503,6 +503,39 @@ TEST(Matrix, GroupsEndWithTheirMatrixAndEachFolderHasOneWriter) {
     EXPECT_NE(group_status(group.string()), "completed");
 }
 
+// A hang-up (the terminal or the ssh session closing) stops a run as Ctrl-C does: a checkpoint,
+// an "interrupted" summary, exit 130, no temporary file left; it resumes.
+TEST(CommandLine, AHangUpStopsARunWithACheckpoint) {
+    const std::string dir = temp_dir("run_hangup");
+    const std::string case_file = write(dir, "flow.toml", test::uniform_flow_case(1.0, 3000.0)), out = dir + "/out";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        execl(DEBRISFLOW_EXE, DEBRISFLOW_EXE, "run", case_file.c_str(), "--out", out.c_str(), "--threads", "1", "--quiet",
+              static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    struct Reap {  // a failed assertion below leaves no run behind
+        pid_t pid;
+        ~Reap() {
+            if (pid > 0 && waitpid(pid, nullptr, WNOHANG) == 0) kill(pid, SIGKILL), waitpid(pid, nullptr, 0);
+        }
+    } reap{pid};
+    const fs::path series = fs::path(out) / "timeseries.csv.tmp";  // the run loop writes it from its first step
+    for (int k = 0; k < 3000 && !fs::exists(series); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_TRUE(fs::exists(series)) << "the run did not start";
+    kill(pid, SIGHUP);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    reap.pid = -1;
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_TRUE(fs::exists(fs::path(out) / "checkpoint.bin"));
+    EXPECT_EQ(group_status(out), "interrupted");
+    EXPECT_EQ(read_run_summary(out + "/summary.json").status, "interrupted");
+    for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
 // A matrix on a scenario with an inflow hydrograph and a further surge: the groups keep them
 // (only the structures change) and run like any scenario, their inflow entering in every group.
 TEST(Matrix, AcceptsScenariosWithInflowsAndSurges) {

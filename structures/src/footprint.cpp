@@ -166,7 +166,7 @@ Point2 point_at_arc(const Polyline& line, double s) {
 }
 
 double body_half_width(double thickness, double dp, double support) {
-    return 0.5 * std::max(thickness, std::ceil(support / dp) * dp);
+    return 0.5 * std::max(thickness, std::ceil(support / dp - 1e-9) * dp);  // (as terrain_layers())
 }
 
 std::string number_text(double v) {

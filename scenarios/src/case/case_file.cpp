@@ -271,7 +271,8 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     Section num = section(root, "numerics", file, true);
     cfg.dp = num.number("dp", 0.0, kInf, "m", nullptr, true);
     cfg.numerics.kernel = kernel_from_name(num.string_or("kernel", "wendland", kernels().names()));
-    cfg.numerics.coef_h = num.number_or("coef_h", 1.73, 0.5, 4.0, "");
+    // below 1.2 the support (2.4 dp) holds under about 60 lattice neighbours (at 0.5 none at all)
+    cfg.numerics.coef_h = num.number_or("coef_h", 1.73, 1.2, 4.0, "");
     cfg.numerics.diffusion =
         density_diffusion_from_name(num.string_or("density_diffusion", "fourtakas", density_diffusions().names()));
     cfg.numerics.delta = num.number_or("delta", 0.1, 0.0, 1.0, "");
@@ -356,7 +357,9 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     if (c.fluids.empty() && !on_terrain) throw CaseError(file + ": key 'fluid': expected at least one [[fluid]] box");
 
     // Walls.
-    const int min_layers = static_cast<int>(std::ceil(2.0 * cfg.h() / cfg.dp));
+    // (a support of a whole number of spacings, coef_h = 1.5, stays that number: 2h / dp is 3 in
+    // exact arithmetic, 3.0000000000000004 at some dp)
+    const int min_layers = static_cast<int>(std::ceil(2.0 * cfg.h() / cfg.dp - 1e-9));
     for (const toml::table* t : array_of_tables(root, "wall", file)) {
         Section s(t, "wall", file);
         WallBlock w;
