@@ -503,6 +503,20 @@ TEST(Matrix, GroupsEndWithTheirMatrixAndEachFolderHasOneWriter) {
     EXPECT_NE(group_status(group.string()), "completed");
 }
 
+// Every warning of a run's summary.json is on its console too (those of the monitors' summary,
+// a section too shallow or one particle's depth on the maps, were in the file only).
+TEST(CommandLine, ARunPrintsEveryWarningItsSummaryHolds) {
+    const std::string dir = temp_dir("cli_warnings"), out = dir + "/run", log = dir + "/run.log";
+    const int status = std::system((std::string(DEBRISFLOW_EXE) + " run " + test::sample("catchment/one_dam.toml") + " --out " + out +
+                                    " --threads 2 --set numerics.dp=2.0 --set output.end_time=12.0 --set output.snapshots=false > " +
+                                    log + " 2>&1").c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << test::read_file(log);
+    const std::string console = test::read_file(log);
+    const RunSummary j = read_run_summary(out + "/summary.json");
+    ASSERT_GE(j.warnings.size(), 3u);  // at dp = 2 m: the shallow sections and release, the maps, Mach
+    for (const std::string& w : j.warnings) EXPECT_NE(console.find(w), std::string::npos) << w;
+}
+
 // A hang-up (the terminal or the ssh session closing) stops a run as Ctrl-C does: a checkpoint,
 // an "interrupted" summary, exit 130, no temporary file left; it resumes.
 TEST(CommandLine, AHangUpStopsARunWithACheckpoint) {

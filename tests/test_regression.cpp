@@ -18,6 +18,7 @@
 // reproduce them (tried 2026-12-18; docs/performance.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -75,6 +76,16 @@ TEST(Regression, OneDamAtDp2MatchesTheStoredFigures) {
     std::printf("largest Mach %.2f; the loads warned of: %s\n", summary.max_mach, test::warned_of_loads(summary) ? "yes" : "no");
     EXPECT_GT(summary.max_mach, kLoadMachWarning);
     EXPECT_TRUE(test::warned_of_loads(summary));
+    // ... and that Dam2's design figures rest on an approach flow fewer than 4 particles deep
+    const auto& dam = *std::find_if(summary.structures.begin(), summary.structures.end(), [](const auto& e) { return e.name == "Dam2"; });
+    ASSERT_TRUE(dam.design.has_value());
+    const bool shallow = dam.design->approach.depth_m < 4 * 2.0;
+    const bool warned = std::any_of(summary.warnings.begin(), summary.warnings.end(), [](const std::string& w) {
+        return w.find("check dam 'Dam2': its design figures rest on an approach flow") != std::string::npos;
+    });
+    std::printf("Dam2's approach %.2f m deep (%.2f particles); warned: %s\n", dam.design->approach.depth_m,
+                dam.design->approach.depth_m / 2.0, warned ? "yes" : "no");
+    EXPECT_EQ(warned, shallow);
     // the largest density deviation's place is in map coordinates: within the catchment's few
     // hundred metres of the frame's origin (the solver's coordinates start at 0)
     ASSERT_TRUE(summary.largest_density_deviation && summary.terrain);

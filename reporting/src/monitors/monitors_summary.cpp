@@ -157,6 +157,18 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         for (const auto& p : points_)
             if (p.structure == b.name) e.pressure_points.push_back(pressure_point_summary(p));
         e.design = design_load(b);
+        // the design figures rest on the approaching flow: resolved through its depth as a
+        // section's must be
+        const double dp = case_.solver.dp;
+        if (e.design && e.design->approach.depth_m / dp < kMinFlowLayers - 1e-6) {
+            std::ostringstream w;
+            w.precision(3);
+            w << "check dam '" << b.name << "': its design figures rest on an approach flow " << e.design->approach.depth_m / dp
+              << " particles deep (" << e.design->approach.depth_m << " m at dp = " << dp << " m, section '"
+              << e.design->approach_section << "'; fewer than " << kMinFlowLayers
+              << "): the approach depth, velocity and the formulas' loads are not resolved; refine dp";
+            out.warnings.push_back(w.str());
+        }
         out.structures.push_back(e);
     }
     for (const PressurePoint& p : points_)  // a sensor needs a few particles to average over

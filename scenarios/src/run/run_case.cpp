@@ -493,12 +493,15 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         sum.warnings.push_back(w);
         if (opt.progress) std::cerr << "warning: " << w << "\n";
     }
-    if (res.ok && !watch.at_rest() && opt.progress)
+    if (res.ok && !watch.at_rest() && opt.progress && c.terrain)  // (box cases have no deposit maps)
         std::cerr << "note: the debris was still moving at the end (kinetic energy above " << 100 * c.output.rest.ke_fraction
                   << "% of its peak): the deposit maps show a moving flow\n";
     if (c.solver.domain.outflow) sum.outflow_mass_kg = solver.outflow_mass();
     if (!res.interrupted) {
+        const std::size_t before = sum.warnings.size();
         monitors.finish(solver, sum);
+        if (opt.progress)  // what the figures cannot support (sections too shallow, one particle's depth on the maps)
+            for (std::size_t k = before; k < sum.warnings.size(); ++k) std::cerr << "warning: " << sum.warnings[k] << "\n";
         write_monitor_files(opt.out_dir, monitors, sum, structure_footprints(c));
         std::string loaded;
         for (const std::string& name : sum.loaded_structures()) loaded += (loaded.empty() ? "" : ", ") + name;
