@@ -273,6 +273,22 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
     std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\n2,2.4 0\n6,2.4\n";  // a row with text after its number
     m = message("hydrograph_file = \"q.csv\"");
     EXPECT_NE(m.find("line 3 is \"2,2.4 0\""), std::string::npos) << m;
+    // semicolons with decimal commas: refused (the comma was read as a third column: 45,7 -> 45)
+    std::ofstream(dir / "q.csv") << "time_s;discharge_m3s\n0;0\n20;45,7\n60;0\n";
+    m = message("hydrograph_file = \"q.csv\"");
+    EXPECT_NE(m.find("line 3 is \"20;45,7\" (a decimal comma"), std::string::npos) << m;
+    std::ofstream(dir / "q.csv") << "time_s;discharge_m3s\n0;0\n20;45.7\n60;0\n";  // semicolons with points: read
+    EXPECT_EQ(message("hydrograph_file = \"q.csv\""), "");
+    // a row that is not numbers after the first row: refused, not skipped (a nan row, a text row)
+    std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\nnan,60\n90,0\n";
+    m = message("hydrograph_file = \"q.csv\"");
+    EXPECT_NE(m.find("not"), std::string::npos) << m;
+    EXPECT_TRUE(m.find("line 3") != std::string::npos || m.find("finite") != std::string::npos) << m;
+    std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\nmissing,value\n90,0\n";
+    m = message("hydrograph_file = \"q.csv\"");
+    EXPECT_NE(m.find("line 3 is \"missing,value\""), std::string::npos) << m;
+    std::ofstream(dir / "q.csv") << "# comment\ntime_s,discharge_m3s\n0,0\n\n# a pause\n2,2.4\n8,0\n";  // blank and # lines anywhere
+    EXPECT_EQ(message("hydrograph_file = \"q.csv\""), "");
     std::ofstream(dir / "q.csv") << "time_min,discharge_m3s\n0,0\n0.1,2.4\n";  // minutes
     m = message("hydrograph_file = \"q.csv\"");
     EXPECT_NE(m.find("inflow[0].hydrograph_file': expected time in s and discharge in m3/s"), std::string::npos) << m;

@@ -259,43 +259,47 @@ std::string foreign_unit(std::string header) {
     return "";
 }
 
-// A hydrograph from a CSV file: the first two columns, time [s] and discharge [m3/s]; lines
-// that do not start with a number (a header, comments) are skipped, unless a header names
-// another unit (minutes, hours, l/s). A row's two fields are numbers and nothing else.
+// A hydrograph from a CSV file: the first two columns, time [s] and discharge [m3/s], separated
+// by commas, or by semicolons or tabs (then a comma in a number is a decimal comma: refused).
+// Lines before the first row of numbers (a header) are skipped, unless the header names another
+// unit (minutes, hours, l/s); blank lines and '#' comments anywhere. After the first row every
+// line is a row of two numbers and nothing else ("nan" and text rows are errors, not skipped).
 std::vector<std::array<double, 2>> read_hydrograph_csv(Section& s, const std::string& path) {
     std::ifstream in(path);
     if (!in) s.fail("hydrograph_file", "a readable CSV file of time [s], discharge [m3/s]: cannot open " + path);
     std::vector<std::array<double, 2>> out;
     std::string line;
-    for (int no = 1; std::getline(in, line); ++no) {
-        const auto first = line.find_first_not_of(" \t");
-        if (first == std::string::npos || !(std::isdigit(static_cast<unsigned char>(line[first])) || line[first] == '-' ||
-                                            line[first] == '+' || line[first] == '.')) {
-            if (first != std::string::npos && line[first] != '#' && out.empty())
-                if (const std::string u = foreign_unit(line + " "); !u.empty())
-                    s.fail("hydrograph_file", "time in s and discharge in m3/s in " + path + ": its header (line " +
-                                                  std::to_string(no) + ", \"" + line + "\") names '" + u +
-                                                  "'; convert the columns to s and m3/s");
-            continue;
+    auto number = [](const std::string& f, double& v) {  // the whole field a number (nan and inf included)
+        try {
+            std::size_t used = 0;
+            v = std::stod(f, &used);
+            return f.find_first_not_of(" \t\r", used) == std::string::npos;
+        } catch (const std::exception&) {
+            return false;
         }
-        for (char& ch : line)
-            if (ch == ';' || ch == '\t') ch = ',';
+    };
+    for (int no = 1; std::getline(in, line); ++no) {
+        const auto first = line.find_first_not_of(" \t\r");
+        if (first == std::string::npos || line[first] == '#') continue;
+        const char sep = line.find(';') != std::string::npos ? ';' : line.find(',') != std::string::npos ? ',' : '\t';
         std::istringstream row(line);
         std::string a, b;
-        std::getline(row, a, ',');
-        std::getline(row, b, ',');
-        try {
-            std::size_t ua = 0, ub = 0;
-            const double t = std::stod(a, &ua), q = std::stod(b, &ub);
-            auto blank_after = [](const std::string& f, std::size_t used) {
-                return f.find_first_not_of(" \t\r", used) == std::string::npos;
-            };
-            if (!blank_after(a, ua) || !blank_after(b, ub)) throw std::invalid_argument("trailing text");
-            out.push_back({t, q});
-        } catch (const std::exception&) {
-            s.fail("hydrograph_file", "two numbers (time [s], discharge [m3/s]) per row in " + path + ": line " +
-                                          std::to_string(no) + " is \"" + line + "\"");
+        std::getline(row, a, sep);
+        std::getline(row, b, sep);
+        double t = 0, q = 0;
+        if (!number(a, t) && out.empty()) {  // a header
+            if (const std::string u = foreign_unit(line + " "); !u.empty())
+                s.fail("hydrograph_file", "time in s and discharge in m3/s in " + path + ": its header (line " + std::to_string(no) +
+                                              ", \"" + line + "\") names '" + u + "'; convert the columns to s and m3/s");
+            continue;
         }
+        if (!number(a, t) || !number(b, q)) {
+            const bool decimal_comma = sep != ',' && (a.find(',') != std::string::npos || b.find(',') != std::string::npos);
+            s.fail("hydrograph_file", "two numbers (time [s], discharge [m3/s]) per row in " + path + ": line " + std::to_string(no) +
+                                          " is \"" + line + "\"" +
+                                          (decimal_comma ? " (a decimal comma: write decimals with a point, 45.7)" : ""));
+        }
+        out.push_back({t, q});
     }
     return out;
 }
