@@ -1,7 +1,9 @@
 // Case-file validation: every bad input names the file, the key and what is expected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "debrisflow/scenarios/case_file.hpp"
@@ -9,6 +11,7 @@
 #include "test_support.hpp"
 
 using namespace debrisflow;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -91,6 +94,30 @@ TEST(CaseFile, WallLayersDoNotDependOnTheRoundingOfDp) {
         ASSERT_FALSE(c.walls.empty());
         for (const auto& w : c.walls) EXPECT_EQ(w.layers, 3) << w.name << " at dp = " << dp;
     }
+}
+
+// An output folder that holds one of the case's inputs is refused before anything is written
+// (`--out .` in the inputs' folder overwrote a layer named like an output); a folder of its own
+// beside them, or anywhere else, is not.
+TEST(CaseFile, AnOutputFolderHoldingAnInputIsRefused) {
+    const CaseDefinition c = test::load_sample("catchment/one_dam.toml");
+    const std::string here = fs::path(test::sample("catchment/one_dam.toml")).parent_path().string();
+    std::string m;
+    try {
+        check_out_dir_holds_no_input(c, here, "--out");
+    } catch (const CaseError& e) {
+        m = e.what();
+    }
+    EXPECT_NE(m.find("--out " + here + ": the folder holds the case's input"), std::string::npos) << m;
+    EXPECT_THROW(check_out_dir_holds_no_input(c, here + "/.", "--out"), CaseError);
+    EXPECT_THROW(check_out_dir_holds_no_input(c, here + "/..", "--out"), CaseError);  // a folder above the inputs
+    EXPECT_NO_THROW(check_out_dir_holds_no_input(c, here + "/results", "--out"));
+    EXPECT_NO_THROW(check_out_dir_holds_no_input(c, (fs::temp_directory_path() / "debrisflow_out_elsewhere").string(), "--out"));
+    // every file the case names is an input: the DEM, the layers, the case itself
+    for (const char* f : {"catchment.tif", "aoi.geojson", "release.geojson", "dams.geojson", "sections.geojson", "one_dam.toml"})
+        EXPECT_TRUE(std::any_of(c.input_files.begin(), c.input_files.end(),
+                                [&](const std::string& p) { return fs::path(p).filename() == f; }))
+            << f;
 }
 
 TEST(CaseFile, ErrorsNameFileKeyAndExpectation) {

@@ -145,13 +145,8 @@ struct Fnv {
     void add(const std::string& s) { add(s.data(), s.size() + 1); }  // with its end
 };
 
-// The case's tables as parsed (so comments and layout do not count) and the bytes of every
-// string value that names a file next to the case (or an absolute one): a hash in hex.
-std::string inputs_fingerprint(const toml::table& root, const std::string& file) {
-    Fnv f;
-    std::ostringstream text;
-    text << root;
-    f.add(text.str());
+// Every string value of the case that names a file next to it (or an absolute one).
+std::set<std::string> named_files(const toml::table& root, const std::string& file) {
     std::set<std::string> files;
     std::function<void(const toml::node&)> walk = [&](const toml::node& n) {
         if (const auto* t = n.as_table())
@@ -167,6 +162,17 @@ std::string inputs_fingerprint(const toml::table& root, const std::string& file)
         }
     };
     walk(root);
+    return files;
+}
+
+// The case's tables as parsed (so comments and layout do not count) and the bytes of every file
+// it names: a hash in hex.
+std::string inputs_fingerprint(const toml::table& root, const std::string& file) {
+    Fnv f;
+    std::ostringstream text;
+    text << root;
+    f.add(text.str());
+    const std::set<std::string> files = named_files(root, file);
     std::vector<char> buf(1 << 16);
     for (const auto& path : files) {
         f.add(fs::path(path).filename().string());
@@ -235,6 +241,8 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     c.source = file;
     c.overrides = overrides;
     c.inputs_fingerprint = inputs_fingerprint(root, file);
+    for (const auto& f : named_files(root, file)) c.input_files.push_back(fs::absolute(f).lexically_normal().string());
+    c.input_files.push_back(fs::absolute(file).lexically_normal().string());
     SolverConfig& cfg = c.solver;
 
     Section cs = section(root, "case", file, false);
@@ -536,6 +544,21 @@ ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_
         ps.id[p] = static_cast<std::uint32_t>(id0 + p);
     }
     return ps;
+}
+
+void check_out_dir_holds_no_input(const CaseDefinition& c, const std::string& out_dir, const std::string& option) {
+    std::error_code ec;
+    const fs::path out = fs::weakly_canonical(fs::absolute(out_dir), ec);
+    if (ec) return;  // a folder that cannot be resolved is refused where it is made
+    for (const std::string& f : c.input_files) {
+        const fs::path in = fs::weakly_canonical(f, ec);
+        if (ec) continue;
+        const auto rel = in.lexically_relative(out);
+        if (!rel.empty() && *rel.begin() != "..")
+            throw CaseError(option + " " + out_dir + ": the folder holds the case's input " + f +
+                            ", which the run's results could overwrite; write the results to a folder of their own "
+                            "(e.g. " + option + " " + (fs::path(out_dir) / "results").string() + ")");
+    }
 }
 
 double expected_flow_depth(const CaseDefinition& c) {

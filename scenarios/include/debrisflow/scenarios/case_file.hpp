@@ -65,6 +65,7 @@ struct CaseDefinition {
     // hydrographs). Two cases with the same inputs have the same one (summary.json "inputs";
     // a matrix refuses a completed group whose inputs changed).
     std::string inputs_fingerprint;
+    std::vector<std::string> input_files;  // the case file and every file it names (absolute)
     std::vector<std::string> body_names() const;
     /// What the monitors of a run of this case need to know.
     MonitorContext monitor_context() const;
@@ -83,6 +84,11 @@ CaseDefinition load_case(const std::string& path, const std::vector<std::string>
 CaseDefinition parse_case(const std::string& text, const std::string& source,
                           const std::vector<std::string>& overrides = {},
                           const std::vector<std::string>* without = nullptr, double max_memory_bytes = 0);
+
+/// Throws CaseError if the output folder `out_dir` holds one of the case's input files (or is
+/// one): a run writes its results there and could overwrite it (`--out .` in the inputs' folder).
+/// `option` names the folder in the message ("--out").
+void check_out_dir_holds_no_input(const CaseDefinition& c, const std::string& out_dir, const std::string& option);
 
 /// The depth of flow a case expects: the tallest fluid block along -g, or on terrain the
 /// tallest release, surge or inflow column. It sets the default sound speed
