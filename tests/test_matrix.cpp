@@ -264,6 +264,18 @@ TEST(Matrix, ComparisonArithmeticOnSyntheticResults) {
     EXPECT_EQ(back.columns, c.columns);
     EXPECT_NEAR(*back.rows[1].change.at("S2_Qm_m3s"), -20.0, 1e-12);
     EXPECT_EQ(nlohmann::json(tied).get<Comparison>().tie_tolerance, tied.tie_tolerance);
+    // a group that went unstable is not ranked (rank 0, not in the ranking, no figures, an empty
+    // rank in the CSV), however good the figures of where it stopped: here the best zone area
+    std::vector<RunSummary> failed = sums;
+    failed[2] = summary(95, 10, 21, 0, 0, false);
+    failed[2].status = "unstable";
+    const Comparison f = compare_groups(m, failed);
+    EXPECT_EQ(f.ranking, (std::vector<std::string>{"G1", "G0"}));
+    EXPECT_EQ(f.rows[2].rank, 0u);
+    EXPECT_EQ(f.rows[2].status, "unstable");
+    EXPECT_FALSE(f.rows[2].value("S2_Qm_m3s").has_value());
+    EXPECT_FALSE(f.rows[2].change.at("S2_Qm_m3s").has_value());
+    EXPECT_NE(comparison_csv(f).find("\n,G2,"), std::string::npos) << comparison_csv(f);
 }
 
 // A resolution study on synthetic results (groups given out of dp order): the figures sorted from

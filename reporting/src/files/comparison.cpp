@@ -131,7 +131,7 @@ std::string comparison_csv(const Comparison& c) {
         return s.str();
     };
     for (const auto& r : c.rows) {
-        o << r.rank << "," << text(r.group) << "," << text(r.label) << "," << text(r.status);
+        o << (r.rank > 0 ? std::to_string(r.rank) : std::string()) << "," << text(r.group) << "," << text(r.label) << "," << text(r.status);
         for (const auto& k : c.columns) o << "," << number(r.values, k);
         for (const auto& k : c.columns) o << "," << number(r.change, k);
         for (const auto& k : c.columns) o << "," << number(r.change_pct, k);

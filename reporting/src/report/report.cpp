@@ -524,12 +524,14 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
     // (Qm, t0 per section, the areas) and the loads with the ranked figures' change
     std::vector<const ComparisonRow*> by_rank;
     for (const auto& r : rows) by_rank.push_back(&r);
-    std::stable_sort(by_rank.begin(), by_rank.end(), [](const ComparisonRow* a, const ComparisonRow* b) { return a->rank < b->rank; });
+    const auto place = [](const ComparisonRow* r) { return r->rank > 0 ? r->rank : SIZE_MAX; };  // the unranked last
+    std::stable_sort(by_rank.begin(), by_rank.end(), [&](const ComparisonRow* a, const ComparisonRow* b) { return place(a) < place(b); });
     std::vector<std::string> ranked;  // the ranked columns, for their change against the baseline
     for (const auto& k : cmp.rank_by) ranked.push_back(!k.empty() && k[0] == '-' ? k.substr(1) : k);
     const auto head = [&](const ComparisonRow& r) {
-        const bool tie = std::count_if(rows.begin(), rows.end(), [&](const ComparisonRow& o) { return o.rank == r.rank; }) > 1;
-        h << "<tr><td>" << num(r.rank) << (tie ? "=" : "") << "</td><td>" << html_escape(r.group) << "</td><td>" << html_escape(r.label) << "</td>";
+        const bool tie = r.rank > 0 && std::count_if(rows.begin(), rows.end(), [&](const ComparisonRow& o) { return o.rank == r.rank; }) > 1;
+        // a group that did not complete is not ranked: its status instead of a rank
+        h << "<tr><td>" << (r.rank > 0 ? num(r.rank) : "not ranked: " + html_escape(r.status)) << (tie ? "=" : "") << "</td><td>" << html_escape(r.group) << "</td><td>" << html_escape(r.label) << "</td>";
     };
     h << "<h2>Comparison: the flow</h2><table class=\"wide\"><tr><th>rank</th><th>group</th><th>structures</th>";
     for (const auto& s : sections) h << "<th>Qm " << html_escape(s) << " [m3/s]</th>";

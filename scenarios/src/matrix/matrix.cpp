@@ -259,6 +259,44 @@ CaseDefinition group_case(const MatrixDefinition& m, const MatrixGroup& g) {
     return c;
 }
 
+namespace {
+
+// A completed group's figures into its row (every column the comparison has).
+void fill_row(ComparisonRow& r, const RunSummary& s) {
+    for (const auto& e : s.sections) {
+        r.values[column::peak_discharge(e.name)] = e.peak_discharge_m3s;
+        r.values[column::arrival_time(e.name)] = e.arrival_time_s;
+        r.values[column::section_volume(e.name)] = e.volume_m3;
+    }
+    for (const auto& e : s.structures) {
+        if (r.values.count(column::peak_force(e.name))) {
+            r.values[column::peak_force(e.name)] = e.peak_force_N;
+            r.values[column::peak_pressure(e.name)] = e.peak_pressure_Pa;
+        }
+        if (e.design && r.values.count(column::filtered_force(e.name))) {
+            r.values[column::filtered_force(e.name)] = e.design->filtered_peak_force_N;
+            r.values[column::face_pressure(e.name)] = e.design->face_pressure_Pa;
+        }
+        if (r.values.count(column::retained(e.name))) r.values[column::retained(e.name)] = e.retained_volume_m3;
+        if (r.values.count(column::mean_deposit(e.name))) r.values[column::mean_deposit(e.name)] = e.mean_deposit_depth_m;
+    }
+    r.values[column::kInundatedArea] = s.inundated_area_m2;
+    r.values[column::kDepositVolume] = s.deposit_volume_m3;
+    r.values[column::kMaxDepositDepth] = s.max_deposit_depth_m;
+    r.values[column::kRunout] = s.runout_m;
+    r.values[column::kMaxFrontVelocity] = s.max_front_velocity_ms;
+    r.values[column::kOutflowMass] = s.outflow_mass_kg;
+    r.values[column::kMassError] = s.mass_error;
+    if (s.protected_zone) r.values[column::kProtectedZoneArea] = s.protected_zone->inundated_area_m2;
+    if (s.intensity_area) {
+        r.values[column::kIntensityHigh] = s.intensity_area->high_m2;
+        r.values[column::kIntensityMedium] = s.intensity_area->medium_m2;
+        r.values[column::kIntensityLow] = s.intensity_area->low_m2;
+    }
+}
+
+}  // namespace
+
 Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummary>& summaries) {
     // columns in a stable order: sections (in the order of the first summary that has them),
     // then structures, then the areas
@@ -306,36 +344,9 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
         r.group = m.groups[gi].name;
         r.label = m.groups[gi].label;
         r.status = s.status.empty() ? "missing" : s.status;
-        for (const auto& e : s.sections) {
-            r.values[column::peak_discharge(e.name)] = e.peak_discharge_m3s;
-            r.values[column::arrival_time(e.name)] = e.arrival_time_s;
-            r.values[column::section_volume(e.name)] = e.volume_m3;
-        }
-        for (const auto& e : s.structures) {
-            if (r.values.count(column::peak_force(e.name))) {
-                r.values[column::peak_force(e.name)] = e.peak_force_N;
-                r.values[column::peak_pressure(e.name)] = e.peak_pressure_Pa;
-            }
-            if (e.design && r.values.count(column::filtered_force(e.name))) {
-                r.values[column::filtered_force(e.name)] = e.design->filtered_peak_force_N;
-                r.values[column::face_pressure(e.name)] = e.design->face_pressure_Pa;
-            }
-            if (r.values.count(column::retained(e.name))) r.values[column::retained(e.name)] = e.retained_volume_m3;
-            if (r.values.count(column::mean_deposit(e.name))) r.values[column::mean_deposit(e.name)] = e.mean_deposit_depth_m;
-        }
-        r.values[column::kInundatedArea] = s.inundated_area_m2;
-        r.values[column::kDepositVolume] = s.deposit_volume_m3;
-        r.values[column::kMaxDepositDepth] = s.max_deposit_depth_m;
-        r.values[column::kRunout] = s.runout_m;
-        r.values[column::kMaxFrontVelocity] = s.max_front_velocity_ms;
-        r.values[column::kOutflowMass] = s.outflow_mass_kg;
-        r.values[column::kMassError] = s.mass_error;
-        if (s.protected_zone) r.values[column::kProtectedZoneArea] = s.protected_zone->inundated_area_m2;
-        if (s.intensity_area) {
-            r.values[column::kIntensityHigh] = s.intensity_area->high_m2;
-            r.values[column::kIntensityMedium] = s.intensity_area->medium_m2;
-            r.values[column::kIntensityLow] = s.intensity_area->low_m2;
-        }
+        // a group that did not complete (unstable, interrupted, missing) has no figures: its
+        // summary's are those of where it stopped, not a result to compare or rank
+        if (r.status == "completed") fill_row(r, s);
         cmp.rows.push_back(r);
     }
     // change against the baseline
@@ -386,8 +397,9 @@ Comparison compare_groups(const MatrixDefinition& m, const std::vector<RunSummar
         }
         return false;
     };
-    std::vector<std::size_t> order(cmp.rows.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::vector<std::size_t> order;  // the completed groups only; the others keep rank 0 (none)
+    for (std::size_t i = 0; i < cmp.rows.size(); ++i)
+        if (cmp.rows[i].status == "completed") order.push_back(i);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return better(a, b, false); });
     // a group's rank: one more than the number of groups better than it beyond the resolution
     for (std::size_t k = 0; k < order.size(); ++k) {

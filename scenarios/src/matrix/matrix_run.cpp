@@ -352,10 +352,13 @@ std::string collect_matrix(const std::string& out_dir) {
     // difference maps against the baseline
     for (const char* field : {"deposit_depth", "max_depth"}) {
         const fs::path bp = fs::path(out_dir) / m.baseline / map_file_path(field);
-        if (!fs::exists(bp)) continue;
+        const auto base = std::find_if(m.groups.begin(), m.groups.end(), [&](const auto& g) { return g.name == m.baseline; });
+        if (!fs::exists(bp) || base == m.groups.end() || sums[static_cast<std::size_t>(base - m.groups.begin())].status != "completed")
+            continue;
         const Raster b = read_dem(bp.string());
-        for (const auto& g : m.groups) {
-            if (g.name == m.baseline) continue;
+        for (std::size_t gi = 0; gi < m.groups.size(); ++gi) {
+            const auto& g = m.groups[gi];
+            if (g.name == m.baseline || sums[gi].status != "completed") continue;  // a failed group has no result map
             const fs::path gp = fs::path(out_dir) / g.name / map_file_path(field);
             if (!fs::exists(gp)) continue;
             Raster r = read_dem(gp.string());
