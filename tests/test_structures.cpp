@@ -268,6 +268,23 @@ TEST(StructureErrors, NameTheStructure) {
     EXPECT_NE(error_of(slit, aoi).find("slit_depth must lie in [0, height]: slit_depth = 10 m, height = 8 m"), std::string::npos)
         << error_of(slit, aoi);
 
+    // a crest drawn up and back down the same line (its face would count twice), and a slit
+    // centred off the crest line: refused
+    StructureSet folded;
+    folded.dams.push_back(dam_at(100.0, "Folded"));
+    folded.dams.back().crest = {{X0 + 100, Y0 - 30}, {X0 + 100, Y0 + 30}, {X0 + 100, Y0 - 10}};
+    EXPECT_NE(error_of(folded, aoi).find("check dam 'Folded': the crest line folds back on itself"), std::string::npos)
+        << error_of(folded, aoi);
+    folded.dams.back().crest = {{X0 + 100, Y0 - 30}, {X0 + 100, Y0}, {X0 + 110, Y0 + 10}};  // a bend is no fold
+    EXPECT_EQ(error_of(folded, aoi), "");
+    StructureSet off;
+    off.dams.push_back(dam_at(100.0, "Off"));
+    off.dams.back().slit_width = 4.0;
+    off.dams.back().slit_depth = 2.0;
+    off.dams.back().slit_centre = Point2{X0 + 400, Y0};
+    EXPECT_NE(error_of(off, aoi).find("check dam 'Off': slit_centre must lie on the crest line: it is 300 m from it"), std::string::npos)
+        << error_of(off, aoi);
+
     // a 1 m thick dam 0.5 m inside the area's east edge fits as asked, but is built the kernel
     // support thick (4 m at dp = 1 m) and crosses it: the message says why
     StructureSet thin;
@@ -278,6 +295,47 @@ TEST(StructureErrors, NameTheStructure) {
                                        "crosses the boundary of the area of interest"),
               std::string::npos)
         << error_of(thin, aoi);
+}
+
+// Earthworks that cannot be meant warn, naming the ground: a platform at elevation 5 m (a height
+// taken for an elevation) cuts over 1000 m; a basin floor above the ground inside it fills; a
+// slit narrower than two spacings is built of whole columns. Ordinary ones do not.
+TEST(Structures, EarthworksAndSlitsThatCannotBeMeantWarn) {
+    auto warnings_of = [](const StructureSet& s) {
+        std::vector<std::string> w;
+        for (const auto& b : build(s).built) w.insert(w.end(), b.warnings.begin(), b.warnings.end());
+        return w;
+    };
+    auto has = [](const std::vector<std::string>& w, const std::string& text) {
+        return std::any_of(w.begin(), w.end(), [&](const std::string& x) { return x.find(text) != std::string::npos; });
+    };
+    StructureSet deep;
+    Platform p;
+    p.name = "P";
+    p.area = rectangle(X0 + 400, Y0 - 20, X0 + 440, Y0 + 20);
+    p.elevation = 5.0;
+    deep.platforms.push_back(p);
+    const auto w = warnings_of(deep);
+    EXPECT_TRUE(has(w, "platform 'P': it cuts up to")) << (w.empty() ? "" : w[0]);
+    EXPECT_TRUE(has(w, "not heights above the ground"));
+    StructureSet flat = deep;
+    flat.platforms[0].elevation.reset();  // a platform on the mean ground at 0 deg: a few metres
+    flat.platforms[0].slope_deg = 0.0;
+    EXPECT_FALSE(has(warnings_of(flat), "it cuts up to"));
+    StructureSet raised;
+    Basin b;
+    b.name = "B";
+    b.area = rectangle(X0 + 480, Y0 - 25, X0 + 540, Y0 + 25);
+    b.floor_elevation = build(StructureSet{}).dem.sample(X0 + 510, Y0).value + 20.0;
+    raised.basins.push_back(b);
+    EXPECT_TRUE(has(warnings_of(raised), "retention basin 'B': floor_elevation")) << warnings_of(raised).size();
+    StructureSet narrow;
+    narrow.dams.push_back(dam_at(200.0, "Narrow"));
+    narrow.dams.back().slit_width = 1.5;  // at dp = 1 m
+    narrow.dams.back().slit_depth = 2.0;
+    EXPECT_TRUE(has(warnings_of(narrow), "check dam 'Narrow': slit_width = 1.5 m is under two particle spacings"));
+    narrow.dams.back().slit_width = 4.0;
+    EXPECT_FALSE(has(warnings_of(narrow), "slit_width"));
 }
 
 // A dam lower than two particle spacings is built and warned about: its face and loads are not

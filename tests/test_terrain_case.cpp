@@ -93,6 +93,21 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
     // a layer without CRS whose coordinates are not in the DEM's CRS (lon/lat degrees)
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[11.3, 46.0], [11.4, 46.0]]\nheight = 8\n",
            "does not touch the DEM");
+    // pressure points: off the dam's face (150 m away), below the ground (a height given for an
+    // elevation), or two of one name
+    const std::string dam = "[[check_dam]]\nname = \"D\"\ncrest = [[600100, 5100120], [600100, 5100180]]\nheight = 8\n";
+    auto point = [&](const std::string& name, const std::string& xyz) {
+        return "[[pressure_point]]\nstructure = \"D\"\nname = \"" + name + "\"\npoint = [" + xyz + "]\n";
+    };
+    const double z = ok.terrain->edited.sample(600098.0, 5100150.0).value + 1.0;  // 1 m up the upstream face
+    const std::string on_face = "600098.0, 5100150.0, " + std::to_string(z);
+    EXPECT_NO_THROW(parse_case(terrain + release + kBase + dam + point("P", on_face), test::sample("catchment/inline.toml")));
+    expect(terrain + release + kBase + dam + point("P", "600250.0, 5100150.0, " + std::to_string(z)),
+           "key 'pressure_point[0].point': expected a point on the face of 'D'");
+    expect(terrain + release + kBase + dam + point("P", "600098.0, 5100150.0, 1.0"),
+           "not a height above the ground");
+    expect(terrain + release + kBase + dam + point("P", on_face) + point("P", on_face),
+           "key 'pressure_point[1].name': expected a name of its own: 'P' names another pressure point");
 }
 
 // A release fewer than 4 particles deep is named in a warning (check, run and summary.json):

@@ -165,6 +165,25 @@ Point2 point_at_arc(const Polyline& line, double s) {
     return line.empty() ? Point2{} : line.front();
 }
 
+bool polyline_is_simple(const Polyline& line) {
+    std::vector<K::Segment_2> seg;
+    for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+        const CPoint a(line[k].x, line[k].y), b(line[k + 1].x, line[k + 1].y);
+        if (a != b) seg.emplace_back(a, b);
+    }
+    for (std::size_t i = 0; i < seg.size(); ++i)
+        for (std::size_t j = i + 1; j < seg.size(); ++j) {
+            if (j == i + 1) {  // neighbours share a vertex: they must not run back over each other
+                if (CGAL::collinear(seg[i].source(), seg[i].target(), seg[j].target()) &&
+                    (seg[i].to_vector() * seg[j].to_vector()) < 0)
+                    return false;
+                continue;
+            }
+            if (CGAL::do_intersect(seg[i], seg[j])) return false;
+        }
+    return true;
+}
+
 double body_half_width(double thickness, double dp, double support) {
     return 0.5 * std::max(thickness, std::ceil(support / dp - 1e-9) * dp);  // (as terrain_layers())
 }

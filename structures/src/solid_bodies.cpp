@@ -108,6 +108,11 @@ std::vector<BuiltStructure> add_structure_bodies(ParticleSet& ps, const ColumnGr
         if (2 * half > d.thickness + 1e-9)
             b.warnings.push_back(label + ": built " + number_text(2 * half) + " m thick (the kernel support) instead of " +
                                  number_text(d.thickness) + " m");
+        if (d.slit_width > 0 && d.slit_width < 2 * dp)  // a column is open where its centre is in the slit
+            b.warnings.push_back(label + ": slit_width = " + number_text(d.slit_width) + " m is under two particle spacings "
+                                 "(numerics.dp = " + number_text(dp) + " m): the slit is built of whole columns, "
+                                 "0 to " + number_text(std::ceil(d.slit_width / dp) * dp) + " m wide, while its face area counts " +
+                                 number_text(d.slit_width) + " m; use dp <= " + number_text(d.slit_width / 2) + " m");
         if (d.height < 2 * dp)
             b.warnings.push_back(label + ": " + number_text(d.height) + " m high, under two particle spacings (numerics.dp = " + number_text(dp) +
                                  " m): its face, its loads and what it retains are not resolved; use dp <= " + number_text(d.height / 4) +

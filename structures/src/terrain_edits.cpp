@@ -1,6 +1,9 @@
 // Cut and fill of the DEM for deposition platforms and retention-basin floors.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <string>
 
 #include "debrisflow/structures/structures.hpp"
 
@@ -23,16 +26,41 @@ void for_cells_inside(const Raster& dem, const Polygon& area, const F& f) {
     }
 }
 
-void earthworks(Raster& dem, const Polygon& area, BuiltStructure& b, const std::function<double(double, double)>& target) {
+// Earthworks deeper than this are unlikely for a platform or a basin: an elevation given as a
+// height above the ground (5 m for 1125 m), or in another datum.
+constexpr double kDeepEarthworkM = 30.0;
+
+std::string metres(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return buf;
+}
+
+// Cuts and fills the cells inside `area` to `target`; warns of a cut or a fill deeper than
+// kDeepEarthworkM, naming the ground it was measured against.
+void earthworks(Raster& dem, const Polygon& area, BuiltStructure& b, const std::string& label,
+                const std::function<double(double, double)>& target) {
     const double cell = dem.dx * dem.dy;
+    double deepest_cut = 0, deepest_fill = 0, lo = 1e300, hi = -1e300;
     for_cells_inside(dem, area, [&](int c, int r, double x, double y) {
         double& z = dem.at(c, r);
         if (!std::isfinite(z)) return;
         const double t = target(x, y);
+        lo = std::min(lo, z);
+        hi = std::max(hi, z);
         if (t < z) b.cut_m3 += (z - t) * cell;
         else b.fill_m3 += (t - z) * cell;
+        deepest_cut = std::max(deepest_cut, z - t);
+        deepest_fill = std::max(deepest_fill, t - z);
         z = t;
     });
+    if (std::max(deepest_cut, deepest_fill) > kDeepEarthworkM)
+        b.warnings.push_back(label + ": it " + (deepest_cut > deepest_fill ? "cuts up to " + metres(deepest_cut) + " m into"
+                                                                           : "fills up to " + metres(deepest_fill) + " m above") +
+                             " the ground under it (" + metres(lo) + " - " + metres(hi) + " m, target " +
+                             metres(b.target_elevation) + " m): over " + metres(kDeepEarthworkM) +
+                             " m is unlikely for earthworks; elevations are absolute, in m of the DEM's datum, not heights "
+                             "above the ground");
 }
 
 }  // namespace
@@ -73,7 +101,7 @@ std::vector<BuiltStructure> apply_terrain_edits(Raster& dem, const StructureSet&
             target = [=](double x, double y) { return cz - t * ((x - cx) * ux + (y - cy) * uy); };
             b.target_elevation = cz;
         }
-        earthworks(dem, p.area, b, target);
+        earthworks(dem, p.area, b, "platform '" + p.name + "'", target);
         out.push_back(b);
     }
     for (const Basin& bs : s.basins) {
@@ -92,7 +120,18 @@ std::vector<BuiltStructure> apply_terrain_edits(Raster& dem, const StructureSet&
             floor -= bs.depth;
         }
         b.target_elevation = floor;
-        earthworks(dem, bs.area, b, [floor](double, double) { return floor; });
+        const std::string label = "retention basin '" + bs.name + "'";
+        if (bs.floor_elevation) {  // a basin is dug: a floor above the ground is a fill
+            double lowest = 1e300;
+            for_cells_inside(dem, bs.area, [&](int c, int r, double, double) {
+                if (std::isfinite(dem.at(c, r))) lowest = std::min(lowest, dem.at(c, r));
+            });
+            if (lowest < 1e299 && floor > lowest)
+                b.warnings.push_back(label + ": floor_elevation = " + metres(floor) + " m lies above the lowest ground inside it (" +
+                                     metres(lowest) + " m): the basin fills instead of digging there; the floor is an "
+                                     "absolute elevation (or give depth, below the lowest ground)");
+        }
+        earthworks(dem, bs.area, b, label, [floor](double, double) { return floor; });
         out.push_back(b);
     }
     return out;

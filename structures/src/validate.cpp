@@ -59,6 +59,14 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
             fail(label, "slit_width must be shorter than the crest: slit_width = " + number_text(d.slit_width) + " m, crest " +
                             number_text(polyline_length(d.crest)) + " m long");
         if ((d.slit_width > 0) != (d.slit_depth > 0)) fail(label, "a slit needs both slit_width and slit_depth > 0");
+        if (!polyline_is_simple(d.crest))
+            fail(label, "the crest line folds back on itself or crosses itself (its face would count twice): draw each "
+                        "stretch of the crest once");
+        if (d.slit_centre) {
+            const double off = nearest_on_polyline(d.crest, d.slit_centre->x, d.slit_centre->y).distance;
+            if (off > 0.5 * std::max(d.thickness, dp))
+                fail(label, "slit_centre must lie on the crest line: it is " + number_text(off) + " m from it");
+        }
         const double half = body_half_width(d.thickness, dp, support);
         all.push_back({label, buffer_polyline(d.crest, half), widened(d.thickness, half, dp)});
     }

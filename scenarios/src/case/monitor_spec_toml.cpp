@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 
+#include "debrisflow/structures/footprint.hpp"
 #include "debrisflow/terrain/polygon.hpp"
 #include "debrisflow/terrain/vector_io.hpp"
 
@@ -68,6 +69,30 @@ bool crosses_area(const Polyline& line, const std::vector<Polygon>& area) {
         }
     }
     return false;
+}
+
+// A pressure point on a check dam reads the fluid within the kernel support of it: it must lie
+// within the support of the dam's face, horizontally and in height (a point 200 m off, or given
+// as a height above the ground instead of an elevation, reads nothing the whole run).
+void check_on_dam_face(Section& s, const TerrainScene& scene, const PressurePointSpec& p) {
+    const CheckDam* dam = nullptr;
+    for (const auto& d : scene.structures.dams)
+        if (d.name == p.structure) dam = &d;
+    const BuiltStructure* built = nullptr;
+    for (const auto& b : scene.built)
+        if (b.name == p.structure) built = &b;
+    if (!dam || !built || dam->crest.size() < 2) return;
+    const double reach = 0.5 * built->thickness_m + scene.support;
+    const double off = nearest_on_polyline(dam->crest, p.point[0], p.point[1]).distance;
+    if (off > reach)
+        s.fail("point", "a point on the face of '" + p.structure + "' (within " + Section::fmt(reach) +
+                            " m of its crest line: half its thickness and the kernel support); it lies " + Section::fmt(off) +
+                            " m from it");
+    const Raster::Sample g = scene.edited.sample(p.point[0], p.point[1]);
+    if (g.ok && (p.point[2] < g.value - scene.support || p.point[2] > built->crest_elevation + scene.support))
+        s.fail("point", "an elevation on the face of '" + p.structure + "', between the ground there (" + Section::fmt(g.value) +
+                            " m) and its crest (" + Section::fmt(built->crest_elevation) + " m); got z = " + Section::fmt(p.point[2]) +
+                            " m (z is an elevation in m of the DEM's datum, not a height above the ground)");
 }
 
 }  // namespace
@@ -189,6 +214,7 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
             if (b.type == "check_dam") solid.insert(b.name);
     for (const auto& f : m.faces) solid.insert(f.body);
     k = 0;
+    std::set<std::string> point_names;
     for (const toml::table* t : array_of_tables(root, "pressure_point", file)) {
         Section s(t, "pressure_point[" + std::to_string(k) + "]", file);
         PressurePointSpec p;
@@ -196,8 +222,10 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         if (allowed.empty()) s.fail("structure", "a check dam or a wall with face_normal (none in this case)");
         p.structure = s.string_or("structure", "", allowed);
         p.name = s.string_or("name", "P" + std::to_string(k + 1), {});
+        if (!point_names.insert(p.name).second) s.fail("name", "a name of its own: '" + p.name + "' names another pressure point");
         p.point = s.vec3("point", nullptr, "m");
         check_inside(s, "point", {{p.point[0], p.point[1]}}, ext);
+        if (on_terrain) check_on_dam_face(s, *c.terrain, p);
         p.area_m2 = s.number_or("area", 0.0, 0.0, 1e4, "m2");
         s.reject_unknown();
         m.pressure_points.push_back(p);

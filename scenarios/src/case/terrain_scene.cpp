@@ -590,6 +590,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     try {
         scene->edited = dem;
         scene->built = apply_terrain_edits(scene->edited, st);
+        for (const auto& b : scene->built)  // the earthworks' (a cut or a fill too deep to be meant)
+            for (const auto& w : b.warnings) scene->warnings.push_back(w);
         scene->columns = make_columns(scene->edited, scene->aoi, dp);
         std::vector<std::uint8_t> blocked(scene->columns.ground.size(), 0);
         // the boundary particles, built here for the checks, the records and the domain's extent,

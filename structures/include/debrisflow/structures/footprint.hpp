@@ -29,6 +29,9 @@ PolylinePoint nearest_on_polyline(const Polyline& line, double x, double y);
 /// Point at arc length s along a polyline (clamped).
 Point2 point_at_arc(const Polyline& line, double s);
 double polyline_length(const Polyline& line);
+/// Does the polyline neither cross nor touch itself, nor fold back along itself (a segment
+/// running back over the one before)?
+bool polyline_is_simple(const Polyline& line);
 
 /// Half of the thickness a dam or basin wall is built with: at least the kernel support across
 /// (rounded up to whole spacings dp), or the fluid would see through it.
