@@ -120,6 +120,15 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     // a sweep that repeats a value is named as such (not as a group name used twice)
     const std::string twice = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"numerics.dp\"\nvalues = [2.0, 2.0]\n"), {}, false); });
     EXPECT_NE(twice.find("key 'sweep.values': expected distinct values for numerics.dp; 2.0 comes twice"), std::string::npos) << twice;
+    const std::string same = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"numerics.dp\"\nvalues = [2, 2.0]\n"), {}, false); });
+    EXPECT_NE(same.find("2 and 2.0 are the same number"), std::string::npos) << same;
+    // a group naming a structure twice, or setting a key twice (the second won silently)
+    const std::string dup = error_of([&] { load_matrix(matrix("[[group]]\nname = \"A\"\nstructures = [\"Dam1\", \"Dam1\"]\n"), {}, false); });
+    EXPECT_NE(dup.find("key 'group[0].structures': expected distinct names, \"Dam1\" appears twice"), std::string::npos) << dup;
+    const std::string keys = error_of([&] {
+        load_matrix(matrix("[[group]]\nname = \"A\"\nset = [\"numerics.dp=2.0\", \"numerics.dp=4.0\"]\n"), {}, false);
+    });
+    EXPECT_NE(keys.find("key 'group[0].set': expected each key once; 'numerics.dp' is set twice"), std::string::npos) << keys;
     // a matrix's own set names itself as an override, not as the command line's --set
     const std::string set = error_of([&] { load_matrix(matrix("set = [\"numerics.dp\"]\n[subsets]\ncandidates = [\"Dam1\"]\n")); });
     EXPECT_NE(set.find("override 'numerics.dp' (--set, or a matrix's set or sweep): expected table.key=value"), std::string::npos) << set;

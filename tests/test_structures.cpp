@@ -250,6 +250,11 @@ TEST(StructureErrors, NameTheStructure) {
     b.open_edges = {7};
     edge.basins.push_back(b);
     EXPECT_NE(error_of(edge, aoi).find("retention basin 'B1': open edge 7 does not exist"), std::string::npos);
+    edge.basins[0].open_edges = {1, 1};
+    EXPECT_NE(error_of(edge, aoi).find("retention basin 'B1': open edge 1 is listed twice"), std::string::npos) << error_of(edge, aoi);
+    edge.basins[0].open_edges = {0, 1, 2, 3};
+    edge.basins[0].wall_height = 2.0;
+    EXPECT_NE(error_of(edge, aoi).find("every rim edge is open, so no wall is built"), std::string::npos) << error_of(edge, aoi);
 
     StructureSet unnamed;
     unnamed.dams.push_back(dam_at(100.0, ""));

@@ -84,6 +84,12 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
         if (!b.floor_elevation && !(b.depth > 0)) fail(label, "needs depth > 0 m or a floor_elevation");
         if (b.wall_height < 0) fail(label, "wall_height must be >= 0 m");
         if (b.wall_height > 0 && !(b.wall_thickness > 0)) fail(label, "wall_thickness must be > 0 m");
+        for (std::size_t k = 0; k < b.open_edges.size(); ++k)
+            if (std::count(b.open_edges.begin(), b.open_edges.begin() + static_cast<std::ptrdiff_t>(k), b.open_edges[k]) > 0)
+                fail(label, "open edge " + std::to_string(b.open_edges[k]) + " is listed twice");
+        if (b.wall_height > 0 && b.open_edges.size() >= b.area.outer.size())
+            fail(label, "every rim edge is open, so no wall is built for wall_height = " + number_text(b.wall_height) +
+                            " m: close an edge, or give wall_height = 0 for a basin without a wall");
         for (int e : b.open_edges)
             if (e < 0 || e >= static_cast<int>(b.area.outer.size()))
                 fail(label, "open edge " + std::to_string(e) + " does not exist (the rim has " +

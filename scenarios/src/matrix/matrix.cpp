@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -145,10 +146,16 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
             MatrixGroup g;
             g.name = s.string_or("name", "", {});
             for (const auto& st : s.strings("structures", {}, {})) {
+                if (std::find(g.structures.begin(), g.structures.end(), st) != g.structures.end())
+                    s.fail("structures", "distinct names, \"" + st + "\" appears twice");
                 g.structures.push_back(st);
                 if (std::find(m.optional.begin(), m.optional.end(), st) == m.optional.end()) m.optional.push_back(st);
             }
             g.overrides = s.strings("set", {}, {});
+            std::set<std::string> keys;  // one value per key (a second would win silently)
+            for (const auto& o : g.overrides)
+                if (!keys.insert(o.substr(0, o.find('='))).second)
+                    s.fail("set", "each key once; '" + o.substr(0, o.find('=')) + "' is set twice");
             g.label = s.has("label") ? s.string_or("label", "", {}) : "";
             if (g.label.empty()) {
                 for (std::size_t i = 0; i < g.structures.size(); ++i) g.label += (i ? "+" : "") + g.structures[i];
@@ -168,10 +175,15 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
         if (!a || a->empty()) s.fail("values", "a non-empty array of values for " + key);
         const std::string prefix = s.string_or("prefix", key.substr(key.rfind('.') + 1) + "_", {});
         std::set<std::string> seen;
+        std::map<double, std::string> numbers;  // 2 and 2.0 are one value
         for (const auto& e : *a) {
             MatrixGroup g;
             const std::string v = value_text(e);
             if (!seen.insert(v).second) s.fail("values", "distinct values for " + key + "; " + v + " comes twice");
+            if (e.is_number()) {
+                const auto [it, fresh] = numbers.emplace(e.value<double>().value_or(0.0), v);
+                if (!fresh) s.fail("values", "distinct values for " + key + "; " + it->second + " and " + v + " are the same number");
+            }
             std::string clean = v;
             clean.erase(std::remove(clean.begin(), clean.end(), '"'), clean.end());
             g.name = prefix + clean;
