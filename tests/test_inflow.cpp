@@ -360,6 +360,21 @@ TEST(Inflow, WhatCannotEnterWithinTheRunWarns) {
     w = plan_warnings(parse_case(text, (dir / "channel.toml").string()));
     ASSERT_EQ(w.size(), 1u);
     EXPECT_NE(w[0].find("key 'monitors.discharge_window': 30 s is longer than the run (output.end_time = 16 s)"), std::string::npos) << w[0];
+    // an inlet drawn down the channel (along the fall line) instead of across it
+    {
+        std::string along = test::read_file(write_channel(dir.string(), "hydrograph = [[0.0, 1.0], [6.0, 1.0]]"));
+        const auto at = along.find("[[inflow]]\nname = \"torrent\"\nline = [[");
+        ASSERT_NE(at, std::string::npos);
+        const auto from = at + std::string("[[inflow]]\nname = \"torrent\"\nline = ").size(), to = along.find("]]", from) + 2;
+        std::ostringstream line;
+        line.precision(10);
+        line << "[[" << kX0 + 2.0 << ", " << kY0 + 4.0 << "], [" << kX0 + 6.0 << ", " << kY0 + 4.0 << "]]";
+        along.replace(from, to - from, line.str());
+        w = plan_warnings(parse_case(along, (dir / "channel.toml").string()));
+        ASSERT_EQ(w.size(), 1u);
+        EXPECT_NE(w[0].find("key 'inflow (torrent)': its line runs 0 deg from the fall line"), std::string::npos) << w[0];
+        EXPECT_NE(w[0].find("an inflow's inlet goes across the flow"), std::string::npos) << w[0];
+    }
     Channel deep = kCoarse;
     deep.release_depth = 60.0;
     w = warnings("hydrograph = [[0.0, 1.0], [6.0, 1.0]]", deep);

@@ -108,6 +108,13 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
            "not a height above the ground");
     expect(terrain + release + kBase + dam + point("P", on_face) + point("P", on_face),
            "key 'pressure_point[1].name': expected a name of its own: 'P' names another pressure point");
+    // an inflow's inlet drawn along the dam's crest: the columns under the dam are left out, and named
+    const std::string inflow = "[[inflow]]\nname = \"I\"\nline = [[600104, 5100120], [600104, 5100180]]\ndepth = 1.0\n"
+                               "hydrograph = [[0.0, 10.0], [10.0, 10.0]]\n";
+    const CaseDefinition on_dam = parse_case(terrain + release + kBase + dam + inflow, test::sample("catchment/inline.toml"));
+    EXPECT_TRUE(std::any_of(on_dam.terrain->warnings.begin(), on_dam.terrain->warnings.end(), [](const std::string& w) {
+        return w.find("key 'inflow[0]': ") != std::string::npos && w.find("columns lie under a structure") != std::string::npos;
+    }));
 }
 
 // A release fewer than 4 particles deep is named in a warning (check, run and summary.json):

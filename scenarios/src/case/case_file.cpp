@@ -728,19 +728,21 @@ std::vector<std::string> plan_warnings(const CaseDefinition& c) {
                           ", where weakly compressible SPH needs <= 0.1 (the default Cs = 10 sqrt(g h_max))");
     if (c.terrain) {
         const Raster& dem = c.terrain->dem;
-        // a section drawn along the fall line at its middle measures no flow across it
-        for (const SectionSpec& sec : c.monitors.sections) {
-            const Point2 a = sec.line.front(), b = sec.line.back(), mid = point_at_arc(sec.line, 0.5 * polyline_length(sec.line));
+        // a section (or an inflow's inlet) drawn along the fall line at its middle measures (or
+        // lets in) no flow across it
+        auto across = [&](const Polyline& line, const std::string& key, const std::string& what) {
+            const Point2 a = line.front(), b = line.back(), mid = point_at_arc(line, 0.5 * polyline_length(line));
             const Raster::Sample g = dem.sample(mid.x, mid.y);
             const double chord = std::hypot(b.x - a.x, b.y - a.y), slope = std::hypot(g.dzdx, g.dzdy);
-            if (!g.ok || !(chord > 0) || slope < kSectionFlatSlope) continue;
+            if (!g.ok || !(chord > 0) || slope < kSectionFlatSlope) return;
             const double along = std::abs((b.x - a.x) * g.dzdx + (b.y - a.y) * g.dzdy) / (chord * slope);  // |cos| to the fall line
             const double deg = std::acos(std::min(1.0, along)) * 180.0 / M_PI;
             if (deg < kSectionAcrossMinDeg)
-                warn("section (" + sec.name + ")", "its line runs " + fmt(deg) + " deg from the fall line at its middle (the ground falls " +
-                                                       fmt(100 * slope) + "% along it): a discharge section goes across the flow, "
-                                                       "not along it");
-        }
+                warn(key, "its line runs " + fmt(deg) + " deg from the fall line at its middle (the ground falls " + fmt(100 * slope) +
+                              "% along it): " + what + " goes across the flow, not along it");
+        };
+        for (const SectionSpec& sec : c.monitors.sections) across(sec.line, "section (" + sec.name + ")", "a discharge section");
+        for (const Inflow& in : c.terrain->inflows) across(in.line, "inflow (" + in.name + ")", "an inflow's inlet");
         // the front is measured along the flow path from its first point: downhill
         if (c.monitors.flow_path.size() >= 2) {
             const Raster::Sample s0 = dem.sample(c.monitors.flow_path.front().x, c.monitors.flow_path.front().y);

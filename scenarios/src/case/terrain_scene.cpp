@@ -325,7 +325,7 @@ void check_hydrograph(Section& s, const std::string& key, const std::vector<std:
 // velocity: given, or the peak discharge over the cross-section the places fill up to the
 // given depth above the band's lowest ground.
 void plan_inflow(Inflow& in, const ColumnGrid& cols, const Raster& ground, const std::vector<std::uint8_t>& blocked,
-                 const std::string& where) {
+                 const std::string& where, std::vector<std::string>& warnings) {
     const double dp = cols.dp;
     const Point2 p0 = in.line.front(), p1 = in.line.back();
     const double len = std::hypot(p1.x - p0.x, p1.y - p0.y);
@@ -342,14 +342,24 @@ void plan_inflow(Inflow& in, const ColumnGrid& cols, const Raster& ground, const
     }
     in.downstream = {nx, ny};
     std::vector<std::size_t> band;
+    std::size_t under_structures = 0;
     for (int b = 0; b < cols.nj; ++b)
         for (int a = 0; a < cols.ni; ++a) {
-            if (!cols.inside(a, b) || blocked[cols.index(a, b)]) continue;
+            if (!cols.inside(a, b)) continue;
             const double dx = cols.map_x(a) - p0.x, dy = cols.map_y(b) - p0.y;
             const double along = dx * tx + dy * ty, across = dx * nx + dy * ny;
             if (along < 0 || along > len || across <= -dp || across > 0) continue;
+            if (blocked[cols.index(a, b)]) {
+                ++under_structures;
+                continue;
+            }
             band.push_back(cols.index(a, b));
         }
+    if (under_structures > 0 && !band.empty())
+        warnings.push_back(where + ": " + std::to_string(under_structures) + " of the inlet band's " +
+                           std::to_string(under_structures + band.size()) +
+                           " columns lie under a structure (a dam's or a wall's): the hydrograph enters through the other " +
+                           std::to_string(band.size()) + " only; move the inlet off the structure");
     if (band.empty())
         throw CaseError(where + ": the inlet line crosses no column of the area of interest outside the structures at dp = " +
                         Section::fmt(dp) + " m");
@@ -632,7 +642,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             }
         }
         for (std::size_t k = 0; k < scene->inflows.size(); ++k)
-            plan_inflow(scene->inflows[k], scene->columns, scene->edited, blocked, file + ": key '" + label("inflow", k) + "'");
+            plan_inflow(scene->inflows[k], scene->columns, scene->edited, blocked, file + ": key '" + label("inflow", k) + "'",
+                        scene->warnings);
         std::stable_sort(scene->surges.begin(), scene->surges.end(),
                          [](const Surge& a, const Surge& b) { return a.start_s < b.start_s; });
         // A flow fewer than 4 particles deep has no resolved bed friction nor deposit depth
