@@ -120,6 +120,10 @@ TEST(Matrix, ParsingAndErrorsNameTheFileAndKey) {
     // a sweep that repeats a value is named as such (not as a group name used twice)
     const std::string twice = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"numerics.dp\"\nvalues = [2.0, 2.0]\n"), {}, false); });
     EXPECT_NE(twice.find("key 'sweep.values': expected distinct values for numerics.dp; 2.0 comes twice"), std::string::npos) << twice;
+    const std::string hidden =
+        error_of([&] { load_matrix(matrix("[sweep]\nkey = \"numerics.dp\"\nvalues = [2.0, 4.0]\n"), {"numerics.dp=2.5"}, false); });
+    EXPECT_NE(hidden.find("key 'sweep.key': expected a key no --set or matrix set also gives: 'numerics.dp=2.5' would be overridden"),
+              std::string::npos) << hidden;
     const std::string same = error_of([&] { load_matrix(matrix("[sweep]\nkey = \"numerics.dp\"\nvalues = [2, 2.0]\n"), {}, false); });
     EXPECT_NE(same.find("2 and 2.0 are the same number"), std::string::npos) << same;
     // a group naming a structure twice, or setting a key twice (the second won silently)

@@ -2,6 +2,7 @@
 // name the file and the key; the sample on the real geographic DEM is reprojected and built.
 #include <gtest/gtest.h>
 #include <algorithm>
+#include <limits>
 #include <unistd.h>
 #include <fstream>
 
@@ -334,6 +335,24 @@ TEST(TerrainCase, AReleaseFromADepthRasterRealisesItsVolume) {
         EXPECT_NE(e.find("key 'release.depth_raster': expected a raster with depth > 0 inside the area of interest"),
                   std::string::npos) << e;
         EXPECT_NE(e.find("check the raster's CRS"), std::string::npos) << e;
+    }
+    // a NaN cell inside the mound (debris all round it) is read as none, with a warning naming it
+    {
+        Raster d = read_dem(mound);
+        const int c0 = d.nx / 2, r0 = d.ny / 2;
+        ASSERT_GT(d.at(c0, r0), 0.0);
+        d.at(c0, r0) = std::numeric_limits<double>::quiet_NaN();
+        const std::string hole = (std::filesystem::temp_directory_path() / "debrisflow_mound_hole.tif").string();
+        write_geotiff(hole, d);
+        const CaseDefinition c = parse_case(terrain + "[release]\ndepth_raster = \"" + hole + "\"\n" + kBase,
+                                            test::sample("catchment/inline.toml"), {"numerics.dp=1.0"});
+        EXPECT_TRUE(std::any_of(c.terrain->warnings.begin(), c.terrain->warnings.end(), [](const std::string& w) {
+            return w.find("release.depth_raster: 1 nodata (or NaN) cell(s)") != std::string::npos;
+        }));
+        const CaseDefinition whole = parse_case(terrain + "[release]\ndepth_raster = \"" + mound + "\"\n" + kBase,
+                                                test::sample("catchment/inline.toml"), {"numerics.dp=1.0"});
+        EXPECT_FALSE(std::any_of(whole.terrain->warnings.begin(), whole.terrain->warnings.end(),
+                                 [](const std::string& w) { return w.find("nodata (or NaN)") != std::string::npos; }));
     }
     // a negative depth, a depth together with the raster, a missing file
     {

@@ -157,6 +157,23 @@ double read_depth_raster(Section& rel, const std::string& path, const Raster& de
                   << ") at map point (" << d.centre_x(c) << ", " << d.centre_y(r) << ") holds " << v;
                 rel.fail("depth_raster", m.str());
             }
+    // nodata (or NaN) cells are no debris; one inside the debris (all four neighbours hold
+    // some) is more likely a damaged cell than a hole in the release
+    std::size_t holes = 0;
+    for (int r = 1; r + 1 < d.ny; ++r)
+        for (int c = 1; c + 1 < d.nx; ++c) {
+            if (std::isfinite(d.at(c, r))) continue;
+            bool closed = true;
+            for (const auto& [dc, dr] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+                const double v = d.at(c + dc, r + dr);
+                closed = closed && std::isfinite(v) && v > 0;
+            }
+            holes += closed;
+        }
+    if (holes > 0)
+        warnings.push_back(rel.name() + ".depth_raster: " + std::to_string(holes) + " nodata (or NaN) cell(s) of " + path +
+                           " lie inside the debris (each with debris on all four sides) and are read as no debris; fill them "
+                           "if they are damaged cells");
     const std::vector<Polygon>& clip = release.area;
     const double inside = raster_volume(d, aoi, clip);
     if (!(inside > 0)) {

@@ -174,6 +174,10 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
         const toml::array* a = n ? n->as_array() : nullptr;
         if (!a || a->empty()) s.fail("values", "a non-empty array of values for " + key);
         const std::string prefix = s.string_or("prefix", key.substr(key.rfind('.') + 1) + "_", {});
+        for (const auto& o : m.overrides)  // the sweep's value comes last in every group: it would win
+            if (o.substr(0, o.find('=')) == key)
+                s.fail("key", "a key no --set or matrix set also gives: '" + o + "' would be overridden by the sweep in "
+                              "every group; drop it, or sweep another key");
         std::set<std::string> seen;
         std::map<double, std::string> numbers;  // 2 and 2.0 are one value
         for (const auto& e : *a) {
