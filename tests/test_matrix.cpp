@@ -540,6 +540,12 @@ TEST(CommandLine, ARunPrintsEveryWarningItsSummaryHolds) {
     const RunSummary j = read_run_summary(out + "/summary.json");
     ASSERT_GE(j.warnings.size(), 3u);  // at dp = 2 m: the shallow sections and release, the maps, Mach
     for (const std::string& w : j.warnings) EXPECT_NE(console.find(w), std::string::npos) << w;
+    // resumed with an earlier end: nothing to run, and it says so
+    const int again = std::system((std::string(DEBRISFLOW_EXE) + " run " + test::sample("catchment/one_dam.toml") + " --out " + out +
+                                   " --resume --threads 2 --set numerics.dp=2.0 --set output.end_time=6.0 --set output.snapshots=false > " +
+                                   log + " 2>&1").c_str());
+    ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0) << test::read_file(log);
+    EXPECT_NE(test::read_file(log).find("at or past output.end_time = 6 s: nothing is run"), std::string::npos) << test::read_file(log);
 }
 
 // A hang-up (the terminal or the ssh session closing) stops a run as Ctrl-C does: a checkpoint,

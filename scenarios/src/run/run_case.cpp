@@ -203,6 +203,10 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         describe_scene(c, std::cerr);
         for (const auto& w : build_warnings) std::cerr << "  warning: " << w << "\n";
         if (resuming) std::cerr << "  resuming from " << checkpoint_path << " at t = " << start.time << " s\n";
+        if (resuming && start.time >= c.output.end_time)
+            std::cerr << "  note: the checkpoint is at t = " << start.time << " s, at or past output.end_time = " << c.output.end_time
+                      << " s: nothing is run and the results are the run's to " << start.time
+                      << " s (a later end_time extends it)\n";
         else if (opt.resume) std::cerr << "  no checkpoint in " << opt.out_dir << " to resume from: the run starts at t = 0\n";
     }
     RunMonitors monitors(c.monitor_context(), start.particles);  // the faces of the bodies from every particle
