@@ -247,6 +247,13 @@ TEST(CaseFile, ASpeedInCmPerSecondAndWhatCannotTakeEffectWarn) {
     expect_one(warnings_of(edit(good, "[output]", sound), "cms.toml"),
                {"cms.toml", "key 'sound.u_max' = 1200 m/s", "over 100 m/s it looks like cm/s (1200 cm/s = 12 m/s)", "Cs = 12000 m/s"});
     EXPECT_TRUE(warnings_of(edit(good, "[output]", "[sound]\nu_max = 12.0\n[output]"), "ms.toml").empty());
+    // snapshots or samples more often than the time step (kGood: dp 0.01 m, Cs = 10 sqrt(g 0.1 m)):
+    // every step writes; 0.05 s does not warn
+    expect_one(warnings_of(edit(good, "end_time = 1.0", "end_time = 1.0\ninterval = 1e-6"), "often.toml"),
+               {"often.toml", "key 'output.interval': 1e-06 s is shorter than the time step", "writes a snapshot and its checkpoint"});
+    expect_one(warnings_of(edit(good, "[output]", "[monitors]\ninterval = 1e-6\n[output]"), "sample.toml"),
+               {"key 'monitors.interval': 1e-06 s is shorter than the time step", "every monitor samples"});
+    EXPECT_TRUE(warnings_of(edit(good, "end_time = 1.0", "end_time = 1.0\ninterval = 0.05"), "seldom.toml").empty());
     const std::string rest = "end_time = 1.0\nstop_at_rest = true\nrest_duration = ";
     expect_one(warnings_of(edit(good, "end_time = 1.0", rest + "5.0"), "rest.toml"),
                {"rest.toml", "key 'output.rest_duration'", "5 s is longer than the run (output.end_time = 1 s)"});

@@ -718,6 +718,16 @@ std::vector<std::string> plan_warnings(const CaseDefinition& c) {
         longer("loads.filter_window", c.monitors.loads.filter_window_s, "every filtered peak force averages the whole run");
     if (c.output.rest.stop)
         longer("output.rest_duration", c.output.rest.duration_s, "the run cannot end at rest before end_time");
+    // an output interval shorter than the acoustic time step writes at every step (a snapshot
+    // and a checkpoint each time, or a sample of every monitor)
+    const double dt = c.solver.numerics.cfl * c.solver.h() / c.solver.sound_speed;
+    auto per_step = [&](const std::string& key, double v, const std::string& what) {
+        if (v > 0 && v < dt)
+            warn(key, fmt(v) + " s is shorter than the time step (about cfl h / Cs = " + fmt(dt) + " s): " + what +
+                          " at every step, which then costs more than the steps");
+    };
+    per_step("output.interval", c.output.interval, "the run writes a snapshot and its checkpoint");
+    per_step("monitors.interval", c.monitors.interval_s, "every monitor samples");
     // a sound speed a shallow-water wave of the flow's depth outruns: the flow is then
     // supersonic, far from weak compressibility (the run's Mach warning comes only as it runs)
     const double g = gravity_norm(c.solver), h = expected_flow_depth(c), shallow = std::sqrt(g * h);
