@@ -205,6 +205,14 @@ TEST(Dem, JacksboroReleaseExampleBuilds) {
     EXPECT_NE(crs_label(c.terrain->dem.crs_wkt).find("EPSG:32616"), std::string::npos);
     EXPECT_NEAR(c.terrain->plan.realised_volume_m3, 100000.0, 2000.0);
     EXPECT_GT(c.terrain->terrain.particles, 100000u);
+    // its 3-arcsecond cells (about 83 m once in UTM) are 20 spacings at dp = 4 m: the run warns
+    // that the terrain is no finer than that; the catchment's 2 m cells at dp = 1 m do not
+    auto coarse = [](const CaseDefinition& k) {
+        return std::any_of(k.terrain->warnings.begin(), k.terrain->warnings.end(),
+                           [](const std::string& w) { return w.find("key 'terrain.dem'") != std::string::npos && w.find("particle spacings") != std::string::npos; });
+    };
+    EXPECT_TRUE(coarse(c));
+    EXPECT_FALSE(coarse(test::load_sample("catchment/one_dam.toml")));
 }
 
 // Inputs that used to pass silently or be blamed on the wrong thing (issue 16).

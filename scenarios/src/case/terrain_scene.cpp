@@ -16,6 +16,9 @@
 
 namespace debrisflow {
 
+// A DEM whose cells are more than this many particle spacings wide warns (the terrain between
+// cell centres is a bilinear plane).
+constexpr double kCoarseDemCells = 10.0;
 // Release particles per column below which a run warns that its figures are not resolved.
 constexpr double kMinReleaseLayers = 4.0;
 // The share by which the release's realised volume may differ from the one it asks for
@@ -426,6 +429,16 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     }
     const Raster& dem = scene->dem;
     const std::string& wkt = dem.crs_wkt;
+    // cells far wider than the particles: the terrain between their centres is a bilinear plane
+    // (a 1 x 1 km cell is one flat square), so banks, steps and footprints are no finer than them
+    if (const double cell = std::max(std::abs(dem.dx), std::abs(dem.dy)); cell > kCoarseDemCells * dp) {
+        std::ostringstream w;
+        w.precision(4);
+        w << file << ": key 'terrain.dem': " << scene->dem_path << " has cells of " << cell << " m, " << cell / dp
+          << " particle spacings (numerics.dp = " << dp << " m): the terrain is interpolated between cell centres that far "
+          << "apart, so channels, banks and steps narrower than a cell are not in it; use a finer DEM";
+        scene->warnings.push_back(w.str());
+    }
     if (ter.has("aoi") == ter.has("aoi_file"))
         ter.fail("aoi", "the area of interest: either aoi = [xmin, ymin, xmax, ymax] or aoi_file (one of them)");
     if (ter.has("aoi")) {
