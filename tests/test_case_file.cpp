@@ -352,6 +352,21 @@ TEST(CaseFile, OverridesAreAppliedAndValidated) {
     EXPECT_NE(err("sound.u_maxx=15.0").find("unknown key 'sound.u_maxx'"), std::string::npos);
     // arrays of tables are not made
     EXPECT_NE(err("check_dam.name=\"Dam1\"").find("no table [check_dam]"), std::string::npos);
+    // ... and where the file has them, the message says an override cannot address one (kGood's [[fluid]])
+    EXPECT_NE(err("fluid.hydrostatic=false").find("[[fluid]] is an array of tables"), std::string::npos) << err("fluid.hydrostatic=false");
+    EXPECT_NE(err("fluid[0].hydrostatic=false").find("[[fluid]] is an array of tables"), std::string::npos);
+    // a binary file given as the case (a GeoTIFF): named as such, not as malformed TOML
+    std::string binary = "II*";
+    binary += std::string(1, '\0') + "\x08";
+    const std::string b = [&] {
+        try {
+            parse_case(binary, "dem.tif");
+        } catch (const CaseError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    }();
+    EXPECT_NE(b.find("dem.tif: not a text file: expected a case or matrix file"), std::string::npos) << b;
 }
 
 // The sound speed from the expected flow speed: Cs = beta u_max (beta 10 unless given), against

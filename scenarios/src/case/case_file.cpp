@@ -206,6 +206,9 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
         static const std::set<std::string> single = {"case",    "physics",  "material", "sound", "numerics", "output",
                                                      "monitors", "maps", "loads",    "basal_friction"};
         if (!root.contains(table) && single.count(table)) root.insert(table, toml::table{});
+        if (const std::string base = table.substr(0, table.find('[')); root[base].as_array())  // check_dam, check_dam[0]
+            throw CaseError(override_label(o) + ": [[" + base + "]] is an array of tables (one per " + base +
+                            "), which an override cannot address; edit the case file, or give the value in the structure's layer");
         toml::table* t = root[table].as_table();
         if (!t) throw CaseError(override_label(o) + ": " + file + " has no table [" + table + "]");
         t->insert_or_assign(key, *value.get("v"));

@@ -239,6 +239,10 @@ constexpr double kInf = 1e308;
 
 /// Parses TOML text; a syntax error becomes a CaseError "file:line:column: malformed TOML: ...".
 inline toml::table parse_toml(const std::string& text, const std::string& file) {
+    // a binary file (a GeoTIFF, a checkpoint) given where a case or matrix file belongs
+    if (text.find('\0') != std::string::npos)
+        throw CaseError(file + ": not a text file: expected a case or matrix file (TOML text, docs/case-file.md); a DEM or a "
+                               "layer is named inside the case file, e.g. [terrain] dem = \"dem.tif\"");
     try {
         return toml::parse(text, file);
     } catch (const toml::parse_error& e) {
