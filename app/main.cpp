@@ -160,15 +160,20 @@ int main(int argc, char** argv) {
     long parent_pid = 0;
     bool emit = false, matrix_quiet = false;
     std::vector<std::string> matrix_overrides;
-    matrix->add_option("matrix", matrix_path, "Matrix file (TOML)");
-    matrix->add_option("--out", matrix_out, "Output folder (one sub-folder per group)");
+    auto* matrix_file = matrix->add_option("matrix", matrix_path, "Matrix file (TOML)");
+    auto* matrix_out_opt = matrix->add_option("--out", matrix_out, "Output folder (one sub-folder per group)");
     matrix->add_option("--jobs", jobs, "Groups run at a time (separate processes)")->check(CLI::Range(1, 4096));
     matrix->add_option("--threads", matrix_threads, "OpenMP threads per group (default: cores / jobs)")->check(CLI::Range(0, 4096));
     matrix->add_option("--set", matrix_overrides, "Override a scenario value in every group: table.key=value");
     matrix->add_option("--max-memory", max_memory, std::string(max_memory_help) + "; shared by the --jobs running at a time");
-    matrix->add_option("--group", matrix_group, "Run only this group, in this process (what each job and cluster task does)");
-    matrix->add_flag("--emit-slurm", emit, "Write OUT/slurm.sh, a job array with one group per task, instead of running");
-    matrix->add_option("--collect", collect_dir, "Build the comparison and report from the finished group folders in DIR");
+    auto* group_opt =
+        matrix->add_option("--group", matrix_group, "Run only this group, in this process (what each job and cluster task does)");
+    matrix->add_flag("--emit-slurm", emit, "Write OUT/slurm.sh, a job array with one group per task, instead of running")
+        ->excludes(group_opt);
+    matrix->add_option("--collect", collect_dir, "Build the comparison and report from the finished group folders in DIR")
+        ->check(CLI::ExistingDirectory)
+        ->excludes(matrix_file)
+        ->excludes(matrix_out_opt);
     matrix->add_flag("--quiet", matrix_quiet, "No progress output");
     matrix->add_option("--parent-pid", parent_pid, "With --group: end (checkpointing) when this process ends")->group("");
 

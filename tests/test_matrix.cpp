@@ -682,6 +682,13 @@ TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
     EXPECT_NE(out.find("key 'numerics.dp': at dp = 0.2 m"), std::string::npos) << out;
     EXPECT_NE(out.find("above the limit of 64 MiB"), std::string::npos) << out;
     EXPECT_EQ(run(exe + " check " + one_dam + " --max-memory 12X", out), exit_code::kUsage) << out;
+    // options that cannot go together are refused, not ignored; --collect names a missing folder
+    const std::string demo = test::sample("catchment/dams_G0-G7.toml");
+    EXPECT_EQ(run(exe + " matrix " + demo + " --collect " + dir, out), exit_code::kUsage) << out;
+    EXPECT_NE(out.find("excludes"), std::string::npos) << out;
+    EXPECT_EQ(run(exe + " matrix " + demo + " --out " + dir + "/slurm --group G0 --emit-slurm", out), exit_code::kUsage) << out;
+    EXPECT_EQ(run(exe + " matrix --collect " + dir + "/no_such_folder", out), exit_code::kUsage) << out;
+    EXPECT_NE(out.find("Directory does not exist"), std::string::npos) << out;
     // a scenario given to matrix
     EXPECT_EQ(run(exe + " matrix " + one_dam + " --out " + dir + "/m", out), exit_code::kError) << out;
     EXPECT_NE(out.find("is a scenario (case) file, not a matrix file"), std::string::npos) << out;
