@@ -189,6 +189,19 @@ TEST(Dem, AsciiGridWithNodata) {
         EXPECT_NE(std::string(e.what()).find("undeclared.asc: elevation -"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("expected elevations in [-500, 9000] m; an undeclared nodata value"), std::string::npos)
             << e.what();
+        EXPECT_EQ(std::string(e.what()).find("in cm"), std::string::npos) << e.what();  // -9999 is no unit mistake
+    }
+    // a DEM in cm (1125 m as 112500): the message names the unit too
+    {
+        std::ofstream o(dir + "/cm.asc");
+        o << "ncols 5\nnrows 4\nxllcorner 1000\nyllcorner 2000\ncellsize 10\n";
+        for (int r = 0; r < 4; ++r) o << "112500 112510 112520 112530 112540\n";
+    }
+    try {
+        make_columns(read_dem(dir + "/cm.asc", {"EPSG:32633"}), {rectangle(1000, 2000, 1050, 2040)}, 2.0);
+        FAIL() << "elevations in cm";
+    } catch (const TerrainError& e) {
+        EXPECT_NE(std::string(e.what()).find("or elevations in cm (or another unit)"), std::string::npos) << e.what();
     }
     fs::remove_all(dir);
 }

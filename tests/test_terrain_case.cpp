@@ -60,7 +60,9 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
         EXPECT_NE(e.find(needle), std::string::npos) << "expected '" << needle << "' in: " << e;
         EXPECT_NE(e.find("inline.toml"), std::string::npos) << e;
     };
-    expect("[terrain]\ndem = \"missing.tif\"\naoi = [0, 0, 1, 1]\n" + release + kBase, "DEM file not found");
+    expect("[terrain]\ndem = \"missing.tif\"\naoi = [0, 0, 1, 1]\n" + release + kBase,
+           "key 'terrain.dem': expected a readable DEM in a metric CRS: ");
+    expect("[terrain]\ndem = \"missing.tif\"\naoi = [0, 0, 1, 1]\n" + release + kBase, "missing.tif: raster file not found");
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[600100, 5100120], [600100, 5100180]]\nheight = 8\nheigth = 8\n",
            "unknown key 'check_dam[0].heigth'");
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[600100, 5100120], [600100, 5100180]]\nheight = -8\n",

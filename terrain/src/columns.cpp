@@ -78,7 +78,10 @@ ColumnGrid make_columns(const Raster& dem, const std::vector<Polygon>& aoi, doub
                   << static_cast<long long>(std::floor((dem.y0 - y) / dem.dy)) << "), at map point (" << x << ", " << y
                   << ") inside the area of interest: expected elevations in [" << kLowestGround << ", " << kHighestGround
                   << "] m; an undeclared nodata value (-9999, -32767, 3.4e38)? declare it (gdal_translate -a_nodata VALUE) "
-                     "or fill the cells";
+                     "or fill the cells"
+                  << (s.value > kHighestGround && s.value < 1e6
+                          ? "; or elevations in cm (or another unit): the DEM's values are metres"
+                          : "");
                 throw TerrainError(m.str());
             }
             g.ground[g.index(a, b)] = s.value;

@@ -83,7 +83,7 @@ bool same_crs(const std::string& a, const std::string& b) {
 
 Raster read_dem(const std::string& path, const DemReadOptions& options) {
     ensure_gdal();
-    if (!std::filesystem::exists(path)) throw TerrainError(path + ": DEM file not found");
+    if (!std::filesystem::exists(path)) throw TerrainError(path + ": raster file not found");
     DatasetPtr src(static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr,
                                                          nullptr, nullptr)));
     if (!src) throw TerrainError(path + ": not a raster GDAL can read" + last_gdal_error());
