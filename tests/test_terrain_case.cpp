@@ -85,6 +85,11 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
     std::ofstream(nocrs) << R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry":
         {"type": "Polygon", "coordinates": [[[600010, 5100140], [600030, 5100140], [600030, 5100160], [600010, 5100140]]]}}]})";
     expect(terrain + "[release]\nfile = \"" + nocrs + "\"\ndepth = 1\n" + kBase, "without a \"crs\" member is read as WGS 84");
+    // ... and one that declares WGS 84 but holds metres: its declaration is named instead
+    std::ofstream(nocrs) << R"({"type": "FeatureCollection", "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:OGC:1.3:CRS84"}},
+        "features": [{"type": "Feature", "properties": {}, "geometry":
+        {"type": "Polygon", "coordinates": [[[600010, 5100140], [600030, 5100140], [600030, 5100160], [600010, 5100140]]]}}]})";
+    expect(terrain + "[release]\nfile = \"" + nocrs + "\"\ndepth = 1\n" + kBase, "the layer declares");
     std::filesystem::remove(nocrs);
     // a release layer of several features without a name to pick one, or a feature that is a line
     expect(terrain + "[release]\nfile = \"sections.geojson\"\ndepth = 1\n" + kBase,

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include <gdal_alg.h>
@@ -140,11 +142,20 @@ std::vector<Feature> read_features(const std::string& path, const std::string& t
         for (int k = 0; k < feat->GetFieldCount(); ++k)
             if (feat->IsFieldSetAndNotNull(k)) f.attributes[feat->GetFieldDefnRef(k)->GetNameRef()] = feat->GetFieldAsString(k);
         OGRGeometry* g = feat->GetGeometryRef();
-        if (g && ct && g->transform(ct.get()) != OGRERR_NONE)
+        if (g && ct && g->transform(ct.get()) != OGRERR_NONE) {
+            // a GeoJSON that names no CRS is read as WGS 84: that is the likely mistake; one that
+            // names it has coordinates of another CRS than it says
+            std::ifstream in(path);
+            const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+            const std::string ext = std::filesystem::path(path).extension().string();
+            const bool unnamed = (ext == ".geojson" || ext == ".json") && text.find("\"crs\"") == std::string::npos;
             throw TerrainError(path + ": a feature could not be transformed from the layer's CRS " + crs_label(lsrs_label) + " to " +
-                               crs_label(target_wkt) +
-                               " (its coordinates lie outside that CRS's area; a GeoJSON without a \"crs\" member is read as "
-                               "WGS 84 longitude/latitude: give the layer its CRS, e.g. a \"crs\" member or a .prj)");
+                               crs_label(target_wkt) + " (its coordinates lie outside that CRS's area; " +
+                               (unnamed ? "a GeoJSON without a \"crs\" member is read as WGS 84 longitude/latitude: give the "
+                                          "layer its CRS, e.g. a \"crs\" member or a .prj)"
+                                        : "the layer declares " + crs_label(lsrs_label) +
+                                              ": are its coordinates in another CRS? fix its CRS declaration)"));
+        }
         collect(g, f);
         out.push_back(std::move(f));
     }
