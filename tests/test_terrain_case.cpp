@@ -74,6 +74,9 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
     expect(terrain + "[release]\nfile = \"release.geojson\"\ndepth = 3.0\nvolume = 10\n" + kBase, "either depth");
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"Nope\"\nfile = \"dams.geojson\"\n",
            "one feature with name = 'Nope'");
+    // a polygon layer given for a dam's crest: the file and what it holds
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\nfile = \"release.geojson\"\nheight = 8\n",
+           "release.geojson; it holds 1 polygon and 0 lines");
     expect(terrain + release + kBase + "[[fluid]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n", "not allowed in a terrain case");
     expect(terrain + release + kBase + "[physics]\ngravity = [1.0, 0.0, -9.8]\n", "expected [0, 0, -g] on terrain");
     expect(terrain + "[release]\nfile = \"village.geojson\"\nfeature = \"Village\"\ndepth = 1\n" + kBase,

@@ -43,6 +43,12 @@ void at_most_one(Section& s, const std::string& a, const std::string& b) {
 struct LayerPick {
     Feature feature;
     bool from_layer = false;
+    std::string path;  // the layer's file
+    // what the feature holds, for messages ("2 polygons", "1 line")
+    std::string holds() const {
+        auto count = [](std::size_t n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); };
+        return count(feature.polygons.size(), "polygon") + " and " + count(feature.lines.size(), "line");
+    }
 };
 
 // name_key: the case file's key that names the feature (name; a release's: feature).
@@ -54,6 +60,7 @@ LayerPick pick_feature(Section& s, const std::string& name, const std::string& w
         return pick;
     }
     const std::string path = resolve(s.file(), s.string_or("file", "", {}));
+    pick.path = path;
     const std::string layer = s.has("layer") ? s.string_or("layer", "", {}) : "";
     const std::string field = s.has("name_field") ? s.string_or("name_field", "", {}) : "name";
     std::vector<Feature> fs;
@@ -119,7 +126,8 @@ void require_simple(Section& s, const std::string& key, const Polygon& p) {
 Polygon read_area(Section& s, const LayerPick& pick, const std::string& key) {
     at_most_one(s, key, "file");
     if (pick.from_layer) {
-        if (pick.feature.polygons.size() != 1) s.fail("file", "a feature with exactly one polygon");
+        if (pick.feature.polygons.size() != 1)
+            s.fail("file", "a feature with exactly one polygon in " + pick.path + "; it holds " + pick.holds());
         require_simple(s, "file", pick.feature.polygons.front());
         return pick.feature.polygons.front();
     }
@@ -132,7 +140,8 @@ Polygon read_area(Section& s, const LayerPick& pick, const std::string& key) {
 Polyline read_line(Section& s, const LayerPick& pick, const std::string& key) {
     at_most_one(s, key, "file");
     if (pick.from_layer) {
-        if (pick.feature.lines.size() != 1) s.fail("file", "a feature with exactly one line");
+        if (pick.feature.lines.size() != 1)
+            s.fail("file", "a feature with exactly one line in " + pick.path + "; it holds " + pick.holds());
         return pick.feature.lines.front();
     }
     return s.points(key, 2);
