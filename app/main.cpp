@@ -91,7 +91,11 @@ void catch_stop_signals() {
 }
 // The output folder of --out, created up front so that a bad path names the option.
 void prepare_out(const std::string& dir) {
+    if (dir.empty()) throw std::runtime_error("--out: an empty path; give the output folder");
     std::error_code ec;
+    if (std::filesystem::is_symlink(dir, ec) && !std::filesystem::exists(dir, ec))
+        throw std::runtime_error("--out " + dir + ": a symbolic link to " + std::filesystem::read_symlink(dir, ec).string() +
+                                 ", which does not exist; create that folder or give another");
     std::filesystem::create_directories(dir, ec);
     if (ec || !std::filesystem::is_directory(dir))
         throw std::runtime_error("--out " + dir + ": cannot create the output folder (" +

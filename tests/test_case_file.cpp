@@ -345,6 +345,10 @@ TEST(CaseFile, OverridesAreAppliedAndValidated) {
     };
     EXPECT_NE(err("numerics.dp=-1").find("key 'numerics.dp'"), std::string::npos);
     EXPECT_NE(err("numerics.dpp=0.01").find("unknown key 'numerics.dpp'"), std::string::npos);
+    // the error of an overridden key says where the value came from
+    EXPECT_NE(err("numerics.dp=\"fine\"").find("got a string (the value comes from override 'numerics.dp=\"fine\"'"),
+              std::string::npos) << err("numerics.dp=\"fine\"");
+    EXPECT_NE(err("numerics.dpp=0.01").find("(the value comes from override 'numerics.dpp=0.01'"), std::string::npos);
     EXPECT_NE(err("dp=0.01").find("expected table.key=value"), std::string::npos);
     EXPECT_NE(err("nosuch.dp=0.01").find("no table [nosuch]"), std::string::npos);
     // a single table the file leaves out is made, and its keys are checked as in a file

@@ -682,6 +682,16 @@ TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
     EXPECT_NE(out.find("key 'numerics.dp': at dp = 0.2 m"), std::string::npos) << out;
     EXPECT_NE(out.find("above the limit of 64 MiB"), std::string::npos) << out;
     EXPECT_EQ(run(exe + " check " + one_dam + " --max-memory 12X", out), exit_code::kUsage) << out;
+    // an empty --out, one that is a link to nowhere, a checkpoint that is a folder: named
+    EXPECT_EQ(run(exe + " run " + one_dam + " --out '' --set numerics.dp=2.0", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("--out: an empty path"), std::string::npos) << out;
+    fs::remove(dir + "/link");
+    fs::create_symlink(dir + "/nowhere", dir + "/link");
+    EXPECT_EQ(run(exe + " run " + one_dam + " --out " + dir + "/link --set numerics.dp=2.0", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("a symbolic link to " + dir + "/nowhere, which does not exist"), std::string::npos) << out;
+    fs::create_directories(dir + "/ck/checkpoint.bin");
+    EXPECT_NE(run(exe + " run " + one_dam + " --out " + dir + "/ck --resume --set numerics.dp=2.0", out), 0) << out;
+    EXPECT_NE(out.find("checkpoint.bin: a folder, not a checkpoint file"), std::string::npos) << out;
     // options that cannot go together are refused, not ignored; --collect names a missing folder
     const std::string demo = test::sample("catchment/dams_G0-G7.toml");
     EXPECT_EQ(run(exe + " matrix " + demo + " --collect " + dir, out), exit_code::kUsage) << out;

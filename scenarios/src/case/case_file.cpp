@@ -187,8 +187,30 @@ std::string inputs_fingerprint(const toml::table& root, const std::string& file)
 
 }  // namespace
 
+namespace {
+CaseDefinition parse_case_tables(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+                                 const std::vector<std::string>* without, double max_memory_bytes);
+}  // namespace
+
+// An error about a key an override set says so: the value is not the file's.
 CaseDefinition parse_case(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
                           const std::vector<std::string>* without, double max_memory_bytes) {
+    try {
+        return parse_case_tables(text, file, overrides, without, max_memory_bytes);
+    } catch (const CaseError& e) {
+        const std::string what = e.what();
+        for (auto o = overrides.rbegin(); o != overrides.rend(); ++o) {  // the last one of a key is the one in force
+            const std::string key = o->substr(0, o->find('='));
+            if (what.find("key '" + key + "'") != std::string::npos && what.find("override '") == std::string::npos)
+                throw CaseError(what + " (the value comes from " + override_label(*o) + ")");
+        }
+        throw;
+    }
+}
+
+namespace {
+CaseDefinition parse_case_tables(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+                                 const std::vector<std::string>* without, double max_memory_bytes) {
     toml::table root = parse_toml(text, file);
     for (const std::string& o : overrides) {
         const auto eq = o.find('='), dot = o.find('.');
@@ -472,6 +494,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     read_monitor_spec(root, file, c);
     return c;
 }
+}  // namespace
 
 CaseDefinition load_case(const std::string& path, const std::vector<std::string>& overrides,
                          const std::vector<std::string>* without, double max_memory_bytes) {
@@ -550,6 +573,7 @@ ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_
 }
 
 void check_out_dir_holds_no_input(const CaseDefinition& c, const std::string& out_dir, const std::string& option) {
+    if (out_dir.empty()) return;  // refused where the folder is made
     std::error_code ec;
     const fs::path out = fs::weakly_canonical(fs::absolute(out_dir), ec);
     if (ec) return;  // a folder that cannot be resolved is refused where it is made

@@ -304,6 +304,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 
 Checkpoint read_checkpoint(const std::string& path) {
     std::ifstream file(path, std::ios::binary);
+    if (std::filesystem::is_directory(path)) throw std::runtime_error(path + ": a folder, not a checkpoint file");
     if (!file) throw std::runtime_error(path + ": cannot open the checkpoint");
     char magic[8];
     if (!file.read(magic, 8) || (std::memcmp(magic, kMagic, 8) != 0 && std::memcmp(magic, kMagic12, 8) != 0))

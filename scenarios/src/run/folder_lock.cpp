@@ -16,7 +16,9 @@ FolderLock::FolderLock(const std::string& dir, const std::string& name, const st
     std::filesystem::create_directories(dir);
     const std::string path = (std::filesystem::path(dir) / name).string();
     fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path + ": cannot open the lock file: " + std::strerror(errno));
+    if (fd_ < 0)
+        throw std::runtime_error(dir + ": cannot write in " + what + " (" + std::strerror(errno) + ": its lock file " + path +
+                                 " cannot be made); choose a folder you can write to");
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
         char buf[32] = {0};
         const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
