@@ -170,6 +170,19 @@ TEST(Outputs, RunWritesSnapshotsSeriesAndSummary) {
     EXPECT_NE(resumed.find("(from t = 1.5 s: resumed from a checkpoint that did not keep it)", resumed.find(p99_row)),
               std::string::npos);
     for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    // a series file cut in the middle of a row (damaged after the run): the report names it and
+    // the line instead of plotting what is left
+    const std::string series = test::read_file(out + "/balance.csv");
+    ASSERT_GT(series.size(), 40u);
+    std::ofstream(out + "/balance.csv") << series.substr(0, series.size() - 15);
+    std::string cut;
+    try {
+        write_run_report(out);
+    } catch (const std::exception& e) {
+        cut = e.what();
+    }
+    EXPECT_NE(cut.find("balance.csv: line "), std::string::npos) << cut;
+    EXPECT_NE(cut.find("the file is truncated or damaged"), std::string::npos) << cut;
 }
 
 // An end_time that is not a multiple of output.interval still leaves its last state: snapshots

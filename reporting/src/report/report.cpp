@@ -32,11 +32,15 @@ Series read_series_csv(const std::string& path) {
     if (!std::getline(in, line)) throw std::runtime_error(path + ": empty series file");
     std::stringstream h(line);
     for (std::string c; std::getline(h, c, ',');) s.columns.push_back(c);
-    while (std::getline(in, line)) {
+    for (std::size_t no = 2; std::getline(in, line); ++no) {
         if (line.empty()) continue;
         std::vector<double> row;
         std::stringstream r(line);
         for (std::string c; std::getline(r, c, ',');) row.push_back(std::strtod(c.c_str(), nullptr));
+        if (row.size() != s.columns.size())  // a run writes whole rows (atomically): this file was cut or edited
+            throw std::runtime_error(path + ": line " + std::to_string(no) + " has " + std::to_string(row.size()) + " of the " +
+                                     std::to_string(s.columns.size()) +
+                                     " columns of its header: the file is truncated or damaged; run the case again");
         s.rows.push_back(row);
     }
     return s;
