@@ -74,6 +74,10 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
     expect(terrain + "[release]\nfile = \"release.geojson\"\ndepth = 3.0\nvolume = 10\n" + kBase, "either depth");
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"Nope\"\nfile = \"dams.geojson\"\n",
            "one feature with name = 'Nope'");
+    // both an inline crest and a layer: named as such before the layer is looked up (a missing one here)
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\ncrest = [[600100, 5100120], [600100, 5100180]]\n"
+                                       "file = \"no_such.geojson\"\nheight = 8\n",
+           "key 'check_dam[0].crest': expected either crest or file, not both");
     // a polygon layer given for a dam's crest: the file and what it holds
     expect(terrain + release + kBase + "[[check_dam]]\nname = \"D\"\nfile = \"release.geojson\"\nheight = 8\n",
            "release.geojson; it holds 1 polygon and 0 lines");

@@ -52,7 +52,11 @@ struct LayerPick {
 };
 
 // name_key: the case file's key that names the feature (name; a release's: feature).
-LayerPick pick_feature(Section& s, const std::string& name, const std::string& wkt, const std::string& name_key = "name") {
+// inline_key: the key that gives the geometry inline instead (crest, polygon, line): both are
+// refused before the layer is looked up.
+LayerPick pick_feature(Section& s, const std::string& name, const std::string& wkt, const std::string& inline_key,
+                       const std::string& name_key = "name") {
+    at_most_one(s, inline_key, "file");
     LayerPick pick;
     if (!s.has("file")) {
         for (const char* k : {"layer", "name_field"})
@@ -233,7 +237,7 @@ ReadRelease read_release(Section& rel, const std::string& file, const Raster& de
     ReadRelease out;
     ReleaseSpec& spec = out.spec;
     const bool from_raster = rel.has("depth_raster");
-    const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt, "feature");
+    const LayerPick pick = pick_feature(rel, rel.has("feature") ? rel.string_or("feature", "", {}) : "", wkt, "polygon", "feature");
     if (pick.from_layer) {
         at_most_one(rel, "polygon", "file");
         if (pick.feature.polygons.empty()) {
@@ -495,7 +499,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         Section s(dams[k], label("check_dam", k), file);
         CheckDam d;
         d.name = s.string_or("name", "", {});
-        const LayerPick pick = pick_feature(s, d.name, wkt);
+        const LayerPick pick = pick_feature(s, d.name, wkt, "crest");
         d.crest = read_line(s, pick, "crest");
         d.height = attr_number(s, pick, "height", nullptr, 0.0, 200.0, "m", true);
         const double thick = 3.0, zero = 0.0;
@@ -511,7 +515,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         Section s(plats[k], label("platform", k), file);
         Platform p;
         p.name = s.string_or("name", "", {});
-        const LayerPick pick = pick_feature(s, p.name, wkt);
+        const LayerPick pick = pick_feature(s, p.name, wkt, "polygon");
         p.area = read_area(s, pick, "polygon");
         at_most_one(s, "elevation", "slope_deg");
         if (s.has("elevation") || (pick.from_layer && !pick.feature.attribute("elevation").empty()))
@@ -527,7 +531,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         Section s(basins[k], label("basin", k), file);
         Basin b;
         b.name = s.string_or("name", "", {});
-        const LayerPick pick = pick_feature(s, b.name, wkt);
+        const LayerPick pick = pick_feature(s, b.name, wkt, "polygon");
         b.area = read_area(s, pick, "polygon");
         at_most_one(s, "depth", "floor_elevation");
         if (s.has("floor_elevation")) b.floor_elevation = s.number("floor_elevation", -500.0, 9000.0, "m");
@@ -586,7 +590,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             in.name = s.string_or("name", "inflow " + std::to_string(k + 1), {});
             for (const Inflow& o : scene->inflows)
                 if (o.name == in.name) s.fail("name", "a name of its own (two inflows are called '" + in.name + "')");
-            const LayerPick pick = pick_feature(s, in.name, wkt);
+            const LayerPick pick = pick_feature(s, in.name, wkt, "line");
             in.line = read_line(s, pick, "line");
             for (const Point2& p : in.line)
                 if (!contains_any(scene->aoi, p.x, p.y)) {
