@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
     try {
         if (*run) {
             const auto c = debrisflow::load_case(case_path, overrides, nullptr, max_memory_bytes);
-            debrisflow::check_out_dir_holds_no_input(c, out_dir, "--out");
+            debrisflow::check_out_dir_holds_no_input(c.input_files, out_dir, "--out");
             prepare_out(out_dir);
             catch_stop_signals();
             debrisflow::RunOptions ro;
@@ -297,11 +297,9 @@ int main(int argc, char** argv) {
                                             : debrisflow::memory_limit_or_available(max_memory_bytes) / jobs;
             const auto m = debrisflow::load_matrix(matrix_path, matrix_overrides, matrix_group.empty(), group_memory);
             if (!matrix_group.empty()) debrisflow::find_group(m, matrix_group);  // throws if it has no such group
-            if (!m.groups.empty()) {  // the base's inputs and the matrix file stay out of the results' folder
-                auto inputs = debrisflow::group_case(m, m.groups.front());
-                inputs.input_files.push_back(std::filesystem::absolute(m.source).lexically_normal().string());
-                debrisflow::check_out_dir_holds_no_input(inputs, matrix_out, "--out");
-            }
+            // the matrix file and the scenarios' inputs stay out of the results' folder (a --group
+            // child, which does not load every group, checks the matrix file only)
+            debrisflow::check_out_dir_holds_no_input(m.input_files, matrix_out, "--out");
             prepare_out(matrix_out);  // after the matrix and the group are valid: a refused one leaves no folder (as `run`)
             const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
             if (emit) {

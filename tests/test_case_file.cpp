@@ -104,15 +104,15 @@ TEST(CaseFile, AnOutputFolderHoldingAnInputIsRefused) {
     const std::string here = fs::path(test::sample("catchment/one_dam.toml")).parent_path().string();
     std::string m;
     try {
-        check_out_dir_holds_no_input(c, here, "--out");
+        check_out_dir_holds_no_input(c.input_files, here, "--out");
     } catch (const CaseError& e) {
         m = e.what();
     }
-    EXPECT_NE(m.find("--out " + here + ": the folder holds the case's input"), std::string::npos) << m;
-    EXPECT_THROW(check_out_dir_holds_no_input(c, here + "/.", "--out"), CaseError);
-    EXPECT_THROW(check_out_dir_holds_no_input(c, here + "/..", "--out"), CaseError);  // a folder above the inputs
-    EXPECT_NO_THROW(check_out_dir_holds_no_input(c, here + "/results", "--out"));
-    EXPECT_NO_THROW(check_out_dir_holds_no_input(c, (fs::temp_directory_path() / "debrisflow_out_elsewhere").string(), "--out"));
+    EXPECT_NE(m.find("--out " + here + ": the folder holds the input "), std::string::npos) << m;
+    EXPECT_THROW(check_out_dir_holds_no_input(c.input_files, here + "/.", "--out"), CaseError);
+    EXPECT_THROW(check_out_dir_holds_no_input(c.input_files, here + "/..", "--out"), CaseError);  // a folder above the inputs
+    EXPECT_NO_THROW(check_out_dir_holds_no_input(c.input_files, here + "/results", "--out"));
+    EXPECT_NO_THROW(check_out_dir_holds_no_input(c.input_files, (fs::temp_directory_path() / "debrisflow_out_elsewhere").string(), "--out"));
     // every file the case names is an input: the DEM, the layers, the case itself
     for (const char* f : {"catchment.tif", "aoi.geojson", "release.geojson", "dams.geojson", "sections.geojson", "one_dam.toml"})
         EXPECT_TRUE(std::any_of(c.input_files.begin(), c.input_files.end(),

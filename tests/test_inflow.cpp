@@ -282,8 +282,7 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
     // a row that is not numbers after the first row: refused, not skipped (a nan row, a text row)
     std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\nnan,60\n90,0\n";
     m = message("hydrograph_file = \"q.csv\"");
-    EXPECT_NE(m.find("not"), std::string::npos) << m;
-    EXPECT_TRUE(m.find("line 3") != std::string::npos || m.find("finite") != std::string::npos) << m;
+    EXPECT_NE(m.find("expected finite numbers; point 2 (nan s, 60 m3/s) is not"), std::string::npos) << m;
     std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\nmissing,value\n90,0\n";
     m = message("hydrograph_file = \"q.csv\"");
     EXPECT_NE(m.find("line 3 is \"missing,value\""), std::string::npos) << m;

@@ -55,6 +55,16 @@ Raster grid(double x0, double y0, int nx, int ny, double cell) {
     return g;
 }
 
+// A terrain case over `dem` in a folder of its own: the DEM as dem_file there and the case file
+// (whose [terrain] names dem_file); returns the case file's path.
+std::string write_terrain_case(const std::string& name, const Raster& dem, const std::string& dem_file, const std::string& toml) {
+    const std::string dir = temp_dir(name);
+    fs::create_directories(dir);
+    write_geotiff(dir + "/" + dem_file, dem, "elevation");
+    std::ofstream(dir + "/case.toml") << toml;
+    return dir + "/case.toml";
+}
+
 }  // namespace
 
 TEST(Hydrograph, PeakArrivalAndVolumeOfASyntheticSeriesAreExact) {
@@ -443,10 +453,7 @@ TEST(Monitors, ForceAndPressureOnAWallFromAFluidColumnAtRest) {
 TEST(Monitors, ABasinWallCarriesTheHydrostaticThrustOfItsPit) {
     Raster dem = grid(500000.0, 5000008.0, 100, 80, 0.1);  // cells of dp: the pit's rim a step, not a ramp
     for (double& z : dem.z) z = 100.0;
-    const std::string dir = temp_dir("basin_at_rest_case");
-    fs::create_directories(dir);
-    write_geotiff(dir + "/flat.tif", dem, "elevation");
-    std::ofstream(dir + "/case.toml") << R"([case]
+    const std::string case_file = write_terrain_case("basin_at_rest_case", dem, "flat.tif", R"([case]
 name = "basin_at_rest"
 [terrain]
 dem = "flat.tif"
@@ -477,8 +484,8 @@ interval = 0.1
 end_time = 1.0
 interval = 1.0
 snapshots = false
-)";
-    const CaseDefinition c = load_case(dir + "/case.toml");
+)");
+    const CaseDefinition c = load_case(case_file);
     const std::string out = temp_dir("basin_at_rest_run");
     const RunResult r = run_case(c, test::quiet(out));
     ASSERT_TRUE(r.ok) << r.error;
@@ -666,10 +673,7 @@ TEST(Monitors, TerrainRunWritesEveryOutputOnTheDemGrid) {
     Raster dem = grid(500000.0, 5000016.0, 30, 16, 1.0);
     for (int r = 0; r < dem.ny; ++r)
         for (int c = 0; c < dem.nx; ++c) dem.at(c, r) = 100.0 - std::tan(20.0 * M_PI / 180.0) * dem.centre_x(c) + 500000.0 * std::tan(20.0 * M_PI / 180.0);
-    const std::string dir = temp_dir("terrain_maps_case");
-    fs::create_directories(dir);
-    write_geotiff(dir + "/plane.tif", dem, "elevation");
-    std::ofstream(dir + "/case.toml") << R"([case]
+    const std::string case_file = write_terrain_case("terrain_maps_case", dem, "plane.tif", R"([case]
 name = "plane"
 [terrain]
 dem = "plane.tif"
@@ -693,8 +697,8 @@ dp = 0.5
 end_time = 0.3
 interval = 0.3
 snapshots = false
-)";
-    const CaseDefinition c = load_case(dir + "/case.toml");
+)");
+    const CaseDefinition c = load_case(case_file);
     const std::string out = temp_dir("terrain_maps_run");
     ASSERT_TRUE(run_case(c, test::quiet(out)).ok);
     const RunSummary j = read_run_summary(out + "/summary.json");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "debrisflow/core/particles.hpp"
 #include "debrisflow/structures/footprint.hpp"
@@ -60,6 +61,14 @@ CheckDam dam_at(double x, const std::string& name = "Dam") {
     d.height = 8.0;
     d.thickness = 4.0;
     return d;
+}
+
+Platform platform_over(const std::string& name, const Polygon& area, std::optional<double> elevation) {
+    Platform p;
+    p.name = name;
+    p.area = area;
+    p.elevation = elevation;
+    return p;
 }
 
 std::string error_of(const StructureSet& s, const std::vector<Polygon>& aoi) {
@@ -134,14 +143,9 @@ TEST(CheckDam, SlitLowersTheCrestOverItsWidth) {
 
 TEST(Platform, FlatAtItsTargetOrAtItsSlope) {
     StructureSet s;
-    Platform p;
-    p.name = "Flat";
-    p.area = rectangle(X0 + 262, Y0 - 12, X0 + 302, Y0 + 12);
-    p.elevation = 1090.0;
+    const Platform p = platform_over("Flat", rectangle(X0 + 262, Y0 - 12, X0 + 302, Y0 + 12), 1090.0);
     s.platforms.push_back(p);
-    Platform q;
-    q.name = "Tilted";
-    q.area = rectangle(X0 + 500, Y0 - 20, X0 + 560, Y0 + 20);
+    Platform q = platform_over("Tilted", rectangle(X0 + 500, Y0 - 20, X0 + 560, Y0 + 20), std::nullopt);
     q.slope_deg = 3.0;
     q.direction_deg = 90.0;  // falls to the east
     s.platforms.push_back(q);
@@ -315,11 +319,7 @@ TEST(Structures, EarthworksAndSlitsThatCannotBeMeantWarn) {
         return std::any_of(w.begin(), w.end(), [&](const std::string& x) { return x.find(text) != std::string::npos; });
     };
     StructureSet deep;
-    Platform p;
-    p.name = "P";
-    p.area = rectangle(X0 + 400, Y0 - 20, X0 + 440, Y0 + 20);
-    p.elevation = 5.0;
-    deep.platforms.push_back(p);
+    deep.platforms.push_back(platform_over("P", rectangle(X0 + 400, Y0 - 20, X0 + 440, Y0 + 20), 5.0));
     const auto w = warnings_of(deep);
     EXPECT_TRUE(has(w, "platform 'P': it cuts up to")) << (w.empty() ? "" : w[0]);
     EXPECT_TRUE(has(w, "not heights above the ground"));

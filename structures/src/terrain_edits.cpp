@@ -1,10 +1,10 @@
 // Cut and fill of the DEM for deposition platforms and retention-basin floors.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <functional>
 #include <string>
 
+#include "debrisflow/structures/footprint.hpp"
 #include "debrisflow/structures/structures.hpp"
 
 namespace debrisflow {
@@ -30,12 +30,6 @@ void for_cells_inside(const Raster& dem, const Polygon& area, const F& f) {
 // height above the ground (5 m for 1125 m), or in another datum.
 constexpr double kDeepEarthworkM = 30.0;
 
-std::string metres(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
-
 // Cuts and fills the cells inside `area` to `target`; warns of a cut or a fill deeper than
 // kDeepEarthworkM, naming the ground it was measured against.
 void earthworks(Raster& dem, const Polygon& area, BuiltStructure& b, const std::string& label,
@@ -55,10 +49,10 @@ void earthworks(Raster& dem, const Polygon& area, BuiltStructure& b, const std::
         z = t;
     });
     if (std::max(deepest_cut, deepest_fill) > kDeepEarthworkM)
-        b.warnings.push_back(label + ": it " + (deepest_cut > deepest_fill ? "cuts up to " + metres(deepest_cut) + " m into"
-                                                                           : "fills up to " + metres(deepest_fill) + " m above") +
-                             " the ground under it (" + metres(lo) + " - " + metres(hi) + " m, target " +
-                             metres(b.target_elevation) + " m): over " + metres(kDeepEarthworkM) +
+        b.warnings.push_back(label + ": it " + (deepest_cut > deepest_fill ? "cuts up to " + number_text(deepest_cut) + " m into"
+                                                                           : "fills up to " + number_text(deepest_fill) + " m above") +
+                             " the ground under it (" + number_text(lo) + " - " + number_text(hi) + " m, target " +
+                             number_text(b.target_elevation) + " m): over " + number_text(kDeepEarthworkM) +
                              " m is unlikely for earthworks; elevations are absolute, in m of the DEM's datum, not heights "
                              "above the ground");
 }
@@ -109,28 +103,18 @@ std::vector<BuiltStructure> apply_terrain_edits(Raster& dem, const StructureSet&
         b.name = bs.name;
         b.type = "basin";
         b.footprint = bs.area;
-        double floor = 1e300;
-        if (bs.floor_elevation) {
-            floor = *bs.floor_elevation;
-        } else {
-            for_cells_inside(dem, bs.area, [&](int c, int r, double, double) {
-                if (std::isfinite(dem.at(c, r))) floor = std::min(floor, dem.at(c, r));
-            });
-            if (floor > 1e299) throw StructureError("retention basin '" + bs.name + "': no DEM cell centre lies inside its polygon");
-            floor -= bs.depth;
-        }
-        b.target_elevation = floor;
         const std::string label = "retention basin '" + bs.name + "'";
-        if (bs.floor_elevation) {  // a basin is dug: a floor above the ground is a fill
-            double lowest = 1e300;
-            for_cells_inside(dem, bs.area, [&](int c, int r, double, double) {
-                if (std::isfinite(dem.at(c, r))) lowest = std::min(lowest, dem.at(c, r));
-            });
-            if (lowest < 1e299 && floor > lowest)
-                b.warnings.push_back(label + ": floor_elevation = " + metres(floor) + " m lies above the lowest ground inside it (" +
-                                     metres(lowest) + " m): the basin fills instead of digging there; the floor is an "
-                                     "absolute elevation (or give depth, below the lowest ground)");
-        }
+        double lowest = 1e300;  // the lowest ground inside: the floor lies depth below it
+        for_cells_inside(dem, bs.area, [&](int c, int r, double, double) {
+            if (std::isfinite(dem.at(c, r))) lowest = std::min(lowest, dem.at(c, r));
+        });
+        if (lowest > 1e299) throw StructureError(label + ": no DEM cell centre lies inside its polygon");
+        const double floor = bs.floor_elevation ? *bs.floor_elevation : lowest - bs.depth;
+        b.target_elevation = floor;
+        if (bs.floor_elevation && floor > lowest)  // a basin is dug: a floor above the ground is a fill
+            b.warnings.push_back(label + ": floor_elevation = " + number_text(floor) + " m lies above the lowest ground inside it (" +
+                                 number_text(lowest) + " m): the basin fills instead of digging there; the floor is an "
+                                 "absolute elevation (or give depth, below the lowest ground)");
         earthworks(dem, bs.area, b, label, [floor](double, double) { return floor; });
         out.push_back(b);
     }

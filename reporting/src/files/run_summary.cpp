@@ -358,7 +358,7 @@ void from_json(const json& j, RunSummary& s) {
     get(j, "program", s.program);
     get(j, "model", s.model);
     get(j, "overrides", s.overrides);
-    if (j.contains("inputs")) get(j, "inputs", s.inputs);
+    get(j, "inputs", s.inputs);
     get(j, "end_reason", s.end_reason);
     get(j, "at_rest", s.at_rest);
     get_opt(j, "rest_since_s", s.rest_since_s);

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "../fnv1a.hpp"
 #include "monitor_spec_toml.hpp"
 #include "terrain_scene.hpp"
 #include "toml_section.hpp"
@@ -136,15 +137,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// FNV-1a, 64-bit.
-struct Fnv {
-    std::uint64_t h = 14695981039346656037ull;
-    void add(const char* p, std::size_t n) {
-        for (std::size_t k = 0; k < n; ++k) h = (h ^ static_cast<unsigned char>(p[k])) * 1099511628211ull;
-    }
-    void add(const std::string& s) { add(s.data(), s.size() + 1); }  // with its end
-};
-
 // Every string value of the case that names a file next to it (or an absolute one).
 std::set<std::string> named_files(const toml::table& root, const std::string& file) {
     std::set<std::string> files;
@@ -165,14 +157,13 @@ std::set<std::string> named_files(const toml::table& root, const std::string& fi
     return files;
 }
 
-// The case's tables as parsed (so comments and layout do not count) and the bytes of every file
-// it names: a hash in hex.
-std::string inputs_fingerprint(const toml::table& root, const std::string& file) {
-    Fnv f;
+// The case's tables as parsed (so comments and layout do not count) and the bytes of the files
+// it names (named_files()): a hash in hex.
+std::string inputs_fingerprint(const toml::table& root, const std::set<std::string>& files) {
+    Fnv1a f;
     std::ostringstream text;
     text << root;
     f.add(text.str());
-    const std::set<std::string> files = named_files(root, file);
     std::vector<char> buf(1 << 16);
     for (const auto& path : files) {
         f.add(fs::path(path).filename().string());
@@ -180,9 +171,7 @@ std::string inputs_fingerprint(const toml::table& root, const std::string& file)
         while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0)
             f.add(buf.data(), static_cast<std::size_t>(in.gcount()));
     }
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
-    return hex;
+    return f.hex();
 }
 
 }  // namespace
@@ -200,8 +189,7 @@ CaseDefinition parse_case(const std::string& text, const std::string& file, cons
     } catch (const CaseError& e) {
         const std::string what = e.what();
         for (auto o = overrides.rbegin(); o != overrides.rend(); ++o) {  // the last one of a key is the one in force
-            const std::string key = o->substr(0, o->find('='));
-            if (what.find("key '" + key + "'") != std::string::npos && what.find("override '") == std::string::npos)
+            if (what.find("key '" + override_key(*o) + "'") != std::string::npos && what.find("override '") == std::string::npos)
                 throw CaseError(what + " (the value comes from " + override_label(*o) + ")");
         }
         throw;
@@ -265,8 +253,9 @@ CaseDefinition parse_case_tables(const std::string& text, const std::string& fil
     CaseDefinition c;
     c.source = file;
     c.overrides = overrides;
-    c.inputs_fingerprint = inputs_fingerprint(root, file);
-    for (const auto& f : named_files(root, file)) c.input_files.push_back(fs::absolute(f).lexically_normal().string());
+    const std::set<std::string> files = named_files(root, file);
+    c.inputs_fingerprint = inputs_fingerprint(root, files);
+    for (const auto& f : files) c.input_files.push_back(fs::absolute(f).lexically_normal().string());
     c.input_files.push_back(fs::absolute(file).lexically_normal().string());
     SolverConfig& cfg = c.solver;
 
@@ -572,17 +561,17 @@ ParticleSet build_inflow_slab(const CaseDefinition& c, std::size_t i, std::size_
     return ps;
 }
 
-void check_out_dir_holds_no_input(const CaseDefinition& c, const std::string& out_dir, const std::string& option) {
+void check_out_dir_holds_no_input(const std::vector<std::string>& inputs, const std::string& out_dir, const std::string& option) {
     if (out_dir.empty()) return;  // refused where the folder is made
     std::error_code ec;
     const fs::path out = fs::weakly_canonical(fs::absolute(out_dir), ec);
     if (ec) return;  // a folder that cannot be resolved is refused where it is made
-    for (const std::string& f : c.input_files) {
+    for (const std::string& f : inputs) {
         const fs::path in = fs::weakly_canonical(f, ec);
         if (ec) continue;
         const auto rel = in.lexically_relative(out);
         if (!rel.empty() && *rel.begin() != "..")
-            throw CaseError(option + " " + out_dir + ": the folder holds the case's input " + f +
+            throw CaseError(option + " " + out_dir + ": the folder holds the input " + f +
                             ", which the run's results could overwrite; write the results to a folder of their own "
                             "(e.g. " + option + " " + (fs::path(out_dir) / "results").string() + ")");
     }

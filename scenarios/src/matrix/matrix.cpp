@@ -154,8 +154,7 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
             g.overrides = s.strings("set", {}, {});
             std::set<std::string> keys;  // one value per key (a second would win silently)
             for (const auto& o : g.overrides)
-                if (!keys.insert(o.substr(0, o.find('='))).second)
-                    s.fail("set", "each key once; '" + o.substr(0, o.find('=')) + "' is set twice");
+                if (!keys.insert(override_key(o)).second) s.fail("set", "each key once; '" + override_key(o) + "' is set twice");
             g.label = s.has("label") ? s.string_or("label", "", {}) : "";
             if (g.label.empty()) {
                 for (std::size_t i = 0; i < g.structures.size(); ++i) g.label += (i ? "+" : "") + g.structures[i];
@@ -175,7 +174,7 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
         if (!a || a->empty()) s.fail("values", "a non-empty array of values for " + key);
         const std::string prefix = s.string_or("prefix", key.substr(key.rfind('.') + 1) + "_", {});
         for (const auto& o : m.overrides)  // the sweep's value comes last in every group: it would win
-            if (o.substr(0, o.find('=')) == key)
+            if (override_key(o) == key)
                 s.fail("key", "a key no --set or matrix set also gives: '" + o + "' would be overridden by the sweep in "
                               "every group; drop it, or sweep another key");
         std::set<std::string> seen;
@@ -206,6 +205,7 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
     m.baseline = baseline.empty() ? m.groups.front().name : baseline;
     if (!names.count(m.baseline)) throw CaseError(path + ": key 'matrix.baseline': expected one of the group names, got \"" + m.baseline + "\"");
     for (const auto& r : rank) m.rank.push_back({r[0] == '-' ? r.substr(1) : r, r[0] == '-'});
+    m.input_files.push_back(fs::absolute(path).lexically_normal().string());
     if (check_groups) {
         // every group's scenario loads, and the ranking names columns some group will have
         std::set<std::string> columns = {"inundated_area_m2", "protected_zone_inundated_area_m2", "intensity_high_m2",
@@ -215,6 +215,8 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
         for (const auto& g : m.groups) {
             try {
                 const CaseDefinition c = group_case(m, g);
+                for (const auto& f : c.input_files)
+                    if (std::find(m.input_files.begin(), m.input_files.end(), f) == m.input_files.end()) m.input_files.push_back(f);
                 for (const auto& sec : c.monitors.sections)
                     for (const char* k : {"_Qm_m3s", "_t0_s", "_volume_m3"}) columns.insert(sec.name + k);
                 for (const auto& f : c.monitors.faces)

@@ -17,6 +17,7 @@
 
 #include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/core/rheology.hpp"
+#include "../fnv1a.hpp"
 
 namespace debrisflow {
 
@@ -27,18 +28,14 @@ constexpr char kMagic[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '3'};
 constexpr char kMagic12[8] = {'D', 'F', 'C', 'K', 'P', 'T', '1', '2'};
 
 // FNV-1a (64 bit) over every byte after the magic: the file's last 8 bytes, so flipped bits and
-// partial writes are found before a resume uses them.
-struct Fnv1a {
-    std::uint64_t h = 1469598103934665603ull;
-    void add(const char* p, std::size_t n) {
-        for (std::size_t k = 0; k < n; ++k) h = (h ^ static_cast<unsigned char>(p[k])) * 1099511628211ull;
-    }
-};
+// partial writes are found before a resume uses them. Its offset basis has lost a digit of the
+// standard one (1469598103934665603): it stays, or no checkpoint written so far would resume.
+constexpr std::uint64_t kChecksumOffset = 1469598103934665603ull;
 
 // The stream with the checksum of what passes through it.
 struct HashedOut {
     std::ofstream& o;
-    Fnv1a sum;
+    Fnv1a sum{kChecksumOffset};
     void write(const char* p, std::size_t n) {
         o.write(p, static_cast<std::streamsize>(n));
         sum.add(p, n);
@@ -46,7 +43,7 @@ struct HashedOut {
 };
 struct HashedIn {
     std::ifstream& in;
-    Fnv1a sum;
+    Fnv1a sum{kChecksumOffset};
     bool read(char* p, std::size_t n) {
         if (!in.read(p, static_cast<std::streamsize>(n))) return false;
         sum.add(p, n);
@@ -157,29 +154,22 @@ std::vector<std::string> physics_fingerprint(const SolverConfig& s) {
 }
 
 std::vector<std::string> scene_fingerprint(const ParticleSet& built, const std::vector<std::string>& names) {
-    // FNV-1a over each body's positions (as stored: the build is deterministic, the same case
+    // a hash of each body's positions (as stored: the build is deterministic, the same case
     // gives the same bytes on every machine)
     struct Part {
-        std::uint64_t count = 0, hash = 14695981039346656037ull;
+        std::uint64_t count = 0;
+        Fnv1a hash;
     };
     std::map<int, Part> bodies;
     Part fluid;
-    auto mix = [](Part& p, Real v) {
-        unsigned char b[sizeof(Real)];
-        std::memcpy(b, &v, sizeof v);
-        for (unsigned char c : b) p.hash = (p.hash ^ c) * 1099511628211ull;
-    };
     for (std::size_t i = 0; i < built.size(); ++i) {
         Part& p = built.kind[i] == Kind::Fluid ? fluid : bodies[built.body[i]];
         ++p.count;
-        mix(p, built.x[i]);
-        mix(p, built.y[i]);
-        mix(p, built.z[i]);
+        for (const Real v : {built.x[i], built.y[i], built.z[i]}) p.hash.add_value(v);
     }
     auto line = [](const std::string& what, const Part& p, const char* kind) {
-        char hex[17];
-        std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(p.hash));
-        return std::string(kSceneLine) + what + " = " + std::to_string(p.count) + " " + kind + " particles, positions " + hex;
+        return std::string(kSceneLine) + what + " = " + std::to_string(p.count) + " " + kind + " particles, positions " +
+               p.hash.hex();
     };
     std::vector<std::string> out;
     for (const auto& [b, p] : bodies) {

@@ -85,10 +85,13 @@ CaseDefinition parse_case(const std::string& text, const std::string& source,
                           const std::vector<std::string>& overrides = {},
                           const std::vector<std::string>* without = nullptr, double max_memory_bytes = 0);
 
-/// Throws CaseError if the output folder `out_dir` holds one of the case's input files (or is
-/// one): a run writes its results there and could overwrite it (`--out .` in the inputs' folder).
-/// `option` names the folder in the message ("--out").
-void check_out_dir_holds_no_input(const CaseDefinition& c, const std::string& out_dir, const std::string& option);
+/// The key an override "table.key=value" sets ("table.key"; the whole text if it has no '=').
+inline std::string override_key(const std::string& o) { return o.substr(0, o.find('=')); }
+
+/// Throws CaseError if the output folder `out_dir` holds one of `inputs` (a case's or a matrix's
+/// input files): a run writes its results there and could overwrite it (`--out .` in the inputs'
+/// folder). `option` names the folder in the message ("--out").
+void check_out_dir_holds_no_input(const std::vector<std::string>& inputs, const std::string& out_dir, const std::string& option);
 
 /// The depth of flow a case expects: the tallest fluid block along -g, or on terrain the
 /// tallest release, surge or inflow column. It sets the default sound speed

@@ -38,6 +38,9 @@ struct MatrixDefinition {
     std::vector<RankKey> rank;  // empty: the default (protected zone, then the last section's Qm)
     std::vector<std::string> overrides;  // applied to every group (command line --set)
     double max_memory_bytes = 0;  // each group's memory limit (0: the memory available when it loads)
+    // the matrix file, and every file a group's scenario reads when load_matrix() checked the
+    // groups: what the output folder must not hold (check_out_dir_holds_no_input())
+    std::vector<std::string> input_files;
 };
 
 /// All subsets of `candidates` in docs/model.md's order: by size, then lexicographically by position.
