@@ -85,9 +85,24 @@ extern "C" void on_signal(int sig) {
 }
 // SIGINT (Ctrl-C), SIGTERM (kill, a cluster's time limit) and SIGHUP (the terminal or the ssh
 // session closing) stop a run at its next step with a checkpoint (exit 130, resumable); a
-// second one ends it at once.
+// second one ends it at once. Caught from the start of `run` and `matrix`, before the case is
+// loaded, so that one during the set-up ends with a message too (stopped_in_set_up); a process
+// started with them blocked (a batch system's shell) gets them.
 void catch_stop_signals() {
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
+    sigset_t stops;
+    sigemptyset(&stops);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        std::signal(sig, on_signal);
+        sigaddset(&stops, sig);
+    }
+    sigprocmask(SIG_UNBLOCK, &stops, nullptr);
+}
+// A stop that came while the case was loaded and checked: nothing has been written yet.
+bool stopped_in_set_up(const std::string& out) {
+    if (!g_stop.load()) return false;
+    std::cerr << "stopped during the set-up, before the first step: nothing was written to " << out
+              << "; run the same command again to start\n";
+    return true;
 }
 // The output folder of --out, created up front so that a bad path names the option.
 void prepare_out(const std::string& dir) {
@@ -236,12 +251,13 @@ int main(int argc, char** argv) {
             return debrisflow::exit_code::kUsage;
         }
     }
+    if (*run || (*matrix && collect_dir.empty() && !emit)) catch_stop_signals();
     try {
         if (*run) {
             const auto c = debrisflow::load_case(case_path, overrides, nullptr, max_memory_bytes);
             debrisflow::check_out_dir_holds_no_input(c.input_files, out_dir, "--out");
+            if (stopped_in_set_up(out_dir)) return debrisflow::exit_code::kInterrupted;
             prepare_out(out_dir);
-            catch_stop_signals();
             debrisflow::RunOptions ro;
             ro.out_dir = out_dir;
             ro.threads = threads;
@@ -300,13 +316,13 @@ int main(int argc, char** argv) {
             // the matrix file and the scenarios' inputs stay out of the results' folder (a --group
             // child, which does not load every group, checks the matrix file only)
             debrisflow::check_out_dir_holds_no_input(m.input_files, matrix_out, "--out");
+            if (stopped_in_set_up(matrix_out)) return debrisflow::exit_code::kInterrupted;
             prepare_out(matrix_out);  // after the matrix and the group are valid: a refused one leaves no folder (as `run`)
             const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
             if (emit) {
                 std::cout << debrisflow::emit_slurm(m, matrix_out, exe, matrix_threads) << "\n";
                 return 0;
             }
-            catch_stop_signals();
             if (!matrix_group.empty()) {
                 // a group started by a matrix process ends with it: SIGTERM (a checkpoint and exit
                 // 130, resumable) when the parent ends, however it ends (kill -9 included)

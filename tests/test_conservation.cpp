@@ -197,6 +197,7 @@ TEST(Instability, LeavingTheDomainStopsWithStepTimeAndParticleAndKeepsTheLastGoo
     replace("periodic = [\"x\", \"y\", \"z\"]", "periodic = [\"y\", \"z\"]");
     replace("max = [0.1, 0.1, 0.1]\nvelocity = [0.3, -0.2, 0.1]", "max = [0.05, 0.1, 0.1]\nvelocity = [50.0, 0.0, 0.0]");
     CaseDefinition c = parse_case(text, "runaway.toml");
+    c.solver.numerics.max_mach = 0;  // (Mach 2.5: the speed limit off, this test is about leaving the domain)
     const std::string out = (std::filesystem::temp_directory_path() / "debrisflow_runaway").string();
     std::filesystem::remove_all(out);
     const RunResult r = run_case(c, test::quiet(out));
@@ -223,6 +224,7 @@ TEST(Conservation, OutflowRemovesWhatLeavesAnOpenDomainAndCountsItsMass) {
     replace("max = [0.1, 0.1, 0.1]\nvelocity = [0.3, -0.2, 0.1]", "max = [0.05, 0.1, 0.1]\nvelocity = [50.0, 0.0, 0.0]");
     CaseDefinition c = parse_case(text, "runaway.toml");
     c.solver.domain.outflow = true;
+    c.solver.numerics.max_mach = 0;  // (Mach 2.5, as above)
     auto s = test::make_solver(c);
     const double m0 = s->diagnostics().fluid_mass;
     const std::size_t n0 = s->fluid_count();
@@ -236,6 +238,37 @@ TEST(Conservation, OutflowRemovesWhatLeavesAnOpenDomainAndCountsItsMass) {
             EXPECT_GE(s->particles().x[i], c.solver.domain.lo[0] - 0.1);
             EXPECT_LE(s->particles().x[i], c.solver.domain.hi[0] + 0.1);
         }
+}
+
+// A flow faster than the sound speed (Mach > numerics.max_mach, default 1) stops the run as
+// unstable with a message that names the Mach number, the speeds and the remedy; it ran to its
+// end "completed" before, with a warning. The periodic box at 30 m/s against Cs = 20 m/s.
+TEST(Instability, ASupersonicRunStopsNamingTheMachNumberAndTheRemedy) {
+    std::string text = kPeriodicBox;
+    text.replace(text.find("velocity = [0.3, -0.2, 0.1]"), 27, "velocity = [30.0, 0.0, 0.0]");
+    CaseDefinition c = parse_case(text, "supersonic.toml");
+    const std::string out = (std::filesystem::temp_directory_path() / "debrisflow_supersonic").string();
+    std::filesystem::remove_all(out);
+    const RunResult r = run_case(c, test::quiet(out));
+    ASSERT_FALSE(r.ok);
+    EXPECT_FALSE(r.interrupted);
+    EXPECT_EQ(r.steps, 1u);
+    EXPECT_NE(r.error.find("supersonic run at step 1"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("reached Mach 1.5"), std::string::npos) << r.error;  // 30 / 20 (to 2 digits)
+    EXPECT_NE(r.error.find("against Cs = 20 m/s"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("[sound] u_max"), std::string::npos) << r.error;
+    EXPECT_EQ(read_run_summary(out + "/summary.json").status, "unstable");
+    EXPECT_TRUE(std::filesystem::exists(out + "/particles.pvd"));  // its state is kept
+    // numerics.max_mach = 0 lifts the limit: the same run goes on (with the Mach warning)
+    CaseDefinition off = parse_case(text, "supersonic.toml", {"numerics.max_mach=0", "output.end_time=0.002"});
+    const RunResult on = run_case(off, test::quiet(out + "_off"));
+    EXPECT_TRUE(on.ok) << on.error;
+    EXPECT_GT(on.steps, 1u);
+    // a limit below the flow's 1.5 stops it; one above lets it run
+    EXPECT_FALSE(run_case(parse_case(text, "supersonic.toml", {"numerics.max_mach=1.4", "output.end_time=0.002"}),
+                          test::quiet(out + "_14")).ok);
+    EXPECT_TRUE(run_case(parse_case(text, "supersonic.toml", {"numerics.max_mach=1.6", "output.end_time=0.002"}),
+                         test::quiet(out + "_16")).ok);
 }
 
 TEST(Instability, TimeStepBelowDtMinIsReported) {

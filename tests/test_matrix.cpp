@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -579,6 +580,38 @@ TEST(CommandLine, AHangUpStopsARunWithACheckpoint) {
     EXPECT_EQ(group_status(out), "interrupted");
     EXPECT_EQ(read_run_summary(out + "/summary.json").status, "interrupted");
     for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+// A Ctrl-C during the set-up (while the case is loaded, before the first step) ends the run
+// with a message and exit 130, and writes nothing (it was killed without a word). The signal is
+// raised while blocked, before the program starts, so it is pending when `run` catches the
+// stop signals: no race with the set-up's length.
+TEST(CommandLine, ACtrlCDuringTheSetUpSaysSoAndWritesNothing) {
+    const std::string dir = temp_dir("run_setup_stop");
+    const std::string case_file = write(dir, "flow.toml", test::uniform_flow_case(1.0, 3000.0)), out = dir + "/out",
+                      log = dir + "/run.log";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(fd, 2);
+        sigset_t mask;
+        sigemptyset(&mask);
+        sigaddset(&mask, SIGINT);
+        sigprocmask(SIG_BLOCK, &mask, nullptr);
+        raise(SIGINT);  // pending across exec
+        execl(DEBRISFLOW_EXE, DEBRISFLOW_EXE, "run", case_file.c_str(), "--out", out.c_str(), "--threads", "1", "--quiet",
+              static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const std::string said = test::read_file(log);
+    EXPECT_NE(said.find("stopped during the set-up, before the first step: nothing was written to " + out), std::string::npos)
+        << said;
+    EXPECT_FALSE(fs::exists(out));
 }
 
 // A matrix on a scenario with an inflow hydrograph and a further surge: the groups keep them

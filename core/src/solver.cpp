@@ -846,6 +846,21 @@ void Solver::finish_step(double v_start) {
     density_deviation_ = parallel_max(n_fluid_, 0.0, [&](std::size_t i) { return std::abs(ps_.rho[i] / rho0 - 1.0); });
     time_ += dt_;
     ++steps_;
+    if (cfg_.numerics.max_mach > 0 && mach_ > cfg_.numerics.max_mach) {  // (the state is valid: the run keeps it)
+        std::size_t i = 0;  // the fastest fluid particle, the first in storage order
+        for (std::size_t k = 0; k < n_fluid_; ++k)
+            if (std::sqrt(double(ps_.vx[k]) * ps_.vx[k] + double(ps_.vy[k]) * ps_.vy[k] + double(ps_.vz[k]) * ps_.vz[k]) >= v1) {
+                i = k;
+                break;
+            }
+        std::ostringstream msg;
+        msg << "supersonic run at step " << steps_ << ", t = " << time_ << " s: the debris reached Mach " << mach_ << " (|u| = " << v1
+            << " m/s against Cs = " << cfg_.sound_speed << " m/s), above numerics.max_mach = " << cfg_.numerics.max_mach
+            << "; beyond it the flow outruns its own pressure waves and weakly compressible SPH does not hold (it assumes "
+               "Mach <= 0.1): raise the sound speed ([sound] u_max above the flow's speed, Cs = 10 u_max). Fastest: "
+            << describe_particle(ps_, i);
+        throw SimulationError(msg.str(), steps_, time_, ps_.id[i]);
+    }
 }
 
 DensityDeviation Solver::density_deviation_detail() {

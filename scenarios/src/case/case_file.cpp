@@ -318,6 +318,7 @@ CaseDefinition parse_case_tables(const std::string& text, const std::string& fil
                         "docs/model.md §8.1b)");
     cfg.numerics.dt_min = num.number_or("dt_min", 1e-8, 0.0, kInf, "s", true);
     cfg.numerics.dt_max = num.number_or("dt_max", 1e-2, 0.0, kInf, "s", true);
+    cfg.numerics.max_mach = num.number_or("max_mach", 1.0, 0.0, kInf, "");  // 0: no limit
     num.reject_unknown();
     if (cfg.numerics.dt_min >= cfg.numerics.dt_max)
         throw CaseError(file + ": key 'numerics.dt_min': expected dt_min < dt_max");

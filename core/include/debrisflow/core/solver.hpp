@@ -79,6 +79,7 @@ struct NumericalOptions {
     WallVelocity wall_velocity = WallVelocity::AtRest;  // in the viscous terms
     bool viscous_stabilisation = true;   // pairwise odd-even correction of the tensor viscous term
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
+    double max_mach = 1.0;               // a fluid speed above max_mach Cs stops the run as unstable (0: no limit)
     double dt_max = 1.0e-2;              // [s]
     double mu_max = std::numeric_limits<double>::infinity();  // cap on mu_eff [Pa s]
 };
