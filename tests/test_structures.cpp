@@ -238,6 +238,7 @@ TEST(StructureErrors, NameTheStructure) {
     overlap.dams.push_back(dam_at(202.0, "B"));
     EXPECT_NE(error_of(overlap, aoi).find("check dam 'A': it overlaps check dam 'B'"), std::string::npos)
         << error_of(overlap, aoi);
+    EXPECT_NE(error_of(overlap, aoi).find("check or run the matrix file"), std::string::npos);  // a matrix's base
 
     StructureSet bowtie;
     Platform p;

@@ -114,7 +114,9 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
     for (std::size_t a = 0; a < all.size(); ++a)
         for (std::size_t b = a + 1; b < all.size(); ++b)
             if (polygons_overlap(all[a].footprint, all[b].footprint))
-                fail(all[a].label, "it overlaps " + all[b].label);
+                fail(all[a].label, "it overlaps " + all[b].label +
+                                          "; the structures of one case stand apart (a matrix's base case may hold "
+                                          "overlapping candidates that no group combines: check or run the matrix file)");
 }
 
 }  // namespace debrisflow
