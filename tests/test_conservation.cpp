@@ -240,8 +240,8 @@ TEST(Conservation, OutflowRemovesWhatLeavesAnOpenDomainAndCountsItsMass) {
         }
 }
 
-// A flow faster than the sound speed (Mach > numerics.max_mach, default 1) stops the run as
-// unstable with a message that names the Mach number, the speeds and the remedy; it ran to its
+// A flow faster than the sound speed (1% of the debris above numerics.max_mach Cs, default 1)
+// stops the run as unstable with a message that names the Mach number, the speeds and the remedy; it ran to its
 // end "completed" before, with a warning. The periodic box at 30 m/s against Cs = 20 m/s.
 TEST(Instability, ASupersonicRunStopsNamingTheMachNumberAndTheRemedy) {
     std::string text = kPeriodicBox;
@@ -269,6 +269,18 @@ TEST(Instability, ASupersonicRunStopsNamingTheMachNumberAndTheRemedy) {
                           test::quiet(out + "_14")).ok);
     EXPECT_TRUE(run_case(parse_case(text, "supersonic.toml", {"numerics.max_mach=1.6", "output.end_time=0.002"}),
                          test::quiet(out + "_16")).ok);
+    // the flow, not a splash: one particle in 1000 at 30 m/s (a particle flung out of an impact)
+    // runs on; 20 in 1000 (2%, over the 1% the limit counts) stop the run
+    auto with_jet = [&](const std::string& max) {
+        std::string t = kPeriodicBox;
+        t.replace(t.find("[[fluid]]"), 9, "[[fluid]]\nmin = [0.0, 0.0, 0.0]\nmax = " + max + "\nvelocity = [30.0, 0.0, 0.0]\n[[fluid]]");
+        return parse_case(t, "jet.toml", {"output.end_time=0.002"});
+    };
+    const RunResult one = run_case(with_jet("[0.01, 0.01, 0.01]"), test::quiet(out + "_one"));
+    EXPECT_TRUE(one.ok) << one.error;
+    const RunResult twenty = run_case(with_jet("[0.02, 0.01, 0.1]"), test::quiet(out + "_twenty"));
+    EXPECT_FALSE(twenty.ok);
+    EXPECT_NE(twenty.error.find("supersonic run at step 1"), std::string::npos) << twenty.error;
 }
 
 TEST(Instability, TimeStepBelowDtMinIsReported) {

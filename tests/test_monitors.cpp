@@ -267,6 +267,17 @@ TEST(DesignLoads, TheLoadCellFilterAveragesOverItsWindow) {
     EXPECT_NEAR(p.time_s, 0.2, 1e-12);
     EXPECT_NEAR(filtered_peak(t, spike, 0.5).time_s, 1.8, 1e-12);  // the first of the equal maxima
     EXPECT_NEAR(filtered_peak(t, step, 0.5).value, 1.0, 1e-12);
+    EXPECT_FALSE(p.cut_by_end);
+    EXPECT_FALSE(filtered_peak(t, step, 0.5).cut_by_end);
+    // a run that ends during the impact: the spike in the last sample is within half a window of
+    // the end, so the last samples count over what of their window fits (the last: 3 samples,
+    // 10 / 3) and the peak says it was cut; it read 0 at t = 0.2 s, a load no one would design for
+    std::vector<double> last(t.size(), 0.0);
+    last.back() = 10.0;
+    const SeriesPeak cut = filtered_peak(t, last, 0.5);
+    EXPECT_TRUE(cut.cut_by_end);
+    EXPECT_NEAR(cut.value, 10.0 / 3.0, 1e-12);
+    EXPECT_NEAR(cut.time_s, 4.0, 1e-12);
 }
 
 TEST(FlowMaps, IntensityClassesFollowTheRule) {

@@ -846,21 +846,33 @@ void Solver::finish_step(double v_start) {
     density_deviation_ = parallel_max(n_fluid_, 0.0, [&](std::size_t i) { return std::abs(ps_.rho[i] / rho0 - 1.0); });
     time_ += dt_;
     ++steps_;
-    if (cfg_.numerics.max_mach > 0 && mach_ > cfg_.numerics.max_mach) {  // (the state is valid: the run keeps it)
-        std::size_t i = 0;  // the fastest fluid particle, the first in storage order
-        for (std::size_t k = 0; k < n_fluid_; ++k)
-            if (std::sqrt(double(ps_.vx[k]) * ps_.vx[k] + double(ps_.vy[k]) * ps_.vy[k] + double(ps_.vz[k]) * ps_.vz[k]) >= v1) {
-                i = k;
-                break;
-            }
-        std::ostringstream msg;
-        msg << "supersonic run at step " << steps_ << ", t = " << time_ << " s: the debris reached Mach " << mach_ << " (|u| = " << v1
-            << " m/s against Cs = " << cfg_.sound_speed << " m/s), above numerics.max_mach = " << cfg_.numerics.max_mach
-            << "; beyond it the flow outruns its own pressure waves and weakly compressible SPH does not hold (it assumes "
-               "Mach <= 0.1): raise the sound speed ([sound] u_max above the flow's speed, Cs = 10 u_max). Fastest: "
-            << describe_particle(ps_, i);
-        throw SimulationError(msg.str(), steps_, time_, ps_.id[i]);
+    if (cfg_.numerics.max_mach > 0 && mach_ > cfg_.numerics.max_mach) check_bulk_mach(v1);
+}
+
+// The flow, not a splash, faster than max_mach Cs: at least 1% of the fluid (the 99th percentile
+// of the speeds, as the density's in density_deviation_detail()). A lone particle flung out of an
+// impact may pass Cs and leave the flow weakly compressible; a flow of which 1% does is not.
+// Only when the fastest particle is over the limit (so not every step); the state is valid and
+// the run keeps it.
+void Solver::check_bulk_mach(double v_max) {
+    deviation_work_.resize(n_fluid_);
+    std::size_t fastest = 0;
+    for (std::size_t i = 0; i < n_fluid_; ++i) {
+        deviation_work_[i] = std::sqrt(double(ps_.vx[i]) * ps_.vx[i] + double(ps_.vy[i]) * ps_.vy[i] + double(ps_.vz[i]) * ps_.vz[i]);
+        if (deviation_work_[i] >= v_max && deviation_work_[fastest] < v_max) fastest = i;
     }
+    const std::size_t k = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n_fluid_))) - 1;
+    std::nth_element(deviation_work_.begin(), deviation_work_.begin() + static_cast<std::ptrdiff_t>(k), deviation_work_.end());
+    const double bulk = deviation_work_[k] / cfg_.sound_speed;
+    if (bulk <= cfg_.numerics.max_mach) return;
+    std::ostringstream msg;
+    msg << "supersonic run at step " << steps_ << ", t = " << time_ << " s: the debris reached Mach " << bulk
+        << " (1% of it at |u| >= " << deviation_work_[k] << " m/s against Cs = " << cfg_.sound_speed
+        << " m/s), above numerics.max_mach = " << cfg_.numerics.max_mach
+        << "; beyond it the flow outruns its own pressure waves and weakly compressible SPH does not hold (it assumes "
+           "Mach <= 0.1): raise the sound speed ([sound] u_max above the flow's speed, Cs = 10 u_max). Fastest: "
+        << describe_particle(ps_, fastest);
+    throw SimulationError(msg.str(), steps_, time_, ps_.id[fastest]);
 }
 
 DensityDeviation Solver::density_deviation_detail() {

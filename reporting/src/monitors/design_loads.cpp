@@ -39,13 +39,20 @@ SeriesPeak filtered_peak(const std::vector<double>& t, const std::vector<double>
     const double spacing = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
     const double half = window > 0 ? std::max(0.0, 0.5 * window - 0.5 * spacing) : 0.0;
     const bool fits = !t.empty() && t.back() - t.front() >= 2 * half;
+    // the run ended within half a window of the series' largest value (an impact it cut short):
+    // the samples there count too, over the part of their window that fits
+    std::size_t largest = 0;
+    for (std::size_t r = 0; r < v.size(); ++r)
+        if (v[r] > v[largest]) largest = r;
+    const bool cut = fits && !v.empty() && v[largest] > 0 && t[largest] > t.back() - half + 1e-12;
     SeriesPeak p;
     bool any = false;
     for (std::size_t r = 0; r < f.size(); ++r) {
-        if (fits && (t[r] < t.front() + half - 1e-12 || t[r] > t.back() - half + 1e-12)) continue;
+        if (fits && (t[r] < t.front() + half - 1e-12 || (!cut && t[r] > t.back() - half + 1e-12))) continue;
         if (!any || f[r] > p.value) p = {f[r], t[r]};
         any = true;
     }
+    p.cut_by_end = cut;
     return p;
 }
 

@@ -46,7 +46,21 @@ std::map<std::string, double> RunMonitors::retained(const Solver& s) const {
     return out;
 }
 
-PressurePointSummary RunMonitors::pressure_point_summary(const PressurePoint& p) const {
+namespace {
+// A filtered peak that the run's end cut short (filtered_peak(): the largest raw value within
+// half a window of the end): the figure is a shorter window's, and the event may not be over.
+void cut_warning(const SeriesPeak& f, const std::string& what, double window, double end, std::vector<std::string>& warnings) {
+    if (!f.cut_by_end) return;
+    std::ostringstream w;
+    w.precision(4);
+    w << what << ": its largest value came within half the " << window << " s filter window of the end of the run (t = " << end
+      << " s), so its filtered peak is over the shorter window that fits and the event may not be over; run to at least t = "
+      << end + 0.5 * window << " s (output.end_time) for the full window";
+    warnings.push_back(w.str());
+}
+}  // namespace
+
+PressurePointSummary RunMonitors::pressure_point_summary(const PressurePoint& p, std::vector<std::string>& warnings) const {
     PressurePointSummary e;
     e.name = p.name;
     e.peak_pressure_Pa = p.peak;
@@ -60,10 +74,12 @@ PressurePointSummary RunMonitors::pressure_point_summary(const PressurePoint& p)
                                        case_.spec.loads.filter_window_s);
     e.filtered_peak_pressure_Pa = std::max(0.0, f.value);
     e.time_of_filtered_peak_s = f.time_s;
+    cut_warning(f, "pressure sensor '" + p.name + "' on '" + p.structure + "'", case_.spec.loads.filter_window_s,
+                st.rows.empty() ? 0.0 : st.rows.back()[0], warnings);
     return e;
 }
 
-std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b) const {
+std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b, std::vector<std::string>& warnings) const {
     if (b.approach < 0) return std::nullopt;
     const LoadSpec& spec = case_.spec.loads;
     const Section& approach = sections_[static_cast<std::size_t>(b.approach)];
@@ -92,6 +108,8 @@ std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b) const {
     d.filter_window_s = spec.filter_window_s;
     d.filtered_peak_force_N = std::max(0.0, f.value);
     d.time_of_filtered_peak_s = f.time_s;
+    cut_warning(f, "check dam '" + b.name + "', the force on its face", spec.filter_window_s, st.rows.empty() ? 0.0 : st.rows.back()[0],
+                warnings);
     const double face = d.approach.depth_m * d.approach.width_m;
     d.face_pressure_Pa = face > 0 ? d.filtered_peak_force_N / face : 0.0;
     for (const FormulaLoad& l : design_formulas(d.approach, case_.solver.rho0, spec))
@@ -119,8 +137,9 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         if (case_.spec.discharge_window_s > 0 && !q.empty()) {
             const SeriesPeak f = filtered_peak(times, q, case_.spec.discharge_window_s);
             e.filtered_peak_discharge_m3s = std::max(0.0, f.value);
-            e.time_of_filtered_peak_s = f.time_s;
+            if (f.value > 0) e.time_of_filtered_peak_s = f.time_s;  // (no flow: no time)
             e.discharge_window_s = case_.spec.discharge_window_s;
+            cut_warning(f, "section '" + e.name + "', the discharge", case_.spec.discharge_window_s, times.back(), out.warnings);
         }
         e.max_flow_depth_m = sections_[k].max_depth;  // of every step, not only the samples
         for (double v : series_[0].column(e.name + "_velocity_ms")) e.max_velocity_ms = std::max(e.max_velocity_ms, v);
@@ -155,8 +174,8 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         e.face_area_m2 = b.face_area;
         e.retained_volume_m3 = kept_of(b.name);
         for (const auto& p : points_)
-            if (p.structure == b.name) e.pressure_points.push_back(pressure_point_summary(p));
-        e.design = design_load(b);
+            if (p.structure == b.name) e.pressure_points.push_back(pressure_point_summary(p, out.warnings));
+        e.design = design_load(b, out.warnings);
         // the design figures rest on the approaching flow: resolved through its depth as a
         // section's must be
         const double dp = case_.solver.dp;

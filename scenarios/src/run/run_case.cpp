@@ -148,10 +148,41 @@ void describe_scene(const CaseDefinition& c, std::ostream& out) {
     for (const auto& w : t.warnings) out << "  warning: " << w << "\n";
 }
 
+namespace {
+// A new run (not a resume) into a folder that holds an earlier run's results: those files go
+// first, so that the folder holds this run's only (the report read an earlier run's section and
+// structure series, and an interrupted new run left the earlier run's maps beside its own
+// summary). Only the files a run and `report` write, by name; anything else in the folder stays.
+void remove_earlier_results(const fs::path& dir) {
+    std::vector<fs::path> files;
+    for (const char* f : {kSummaryFile, kTimeSeriesFile, kCheckpointFile, kHdf5File, kTerrainEditedFile, kStructuresFile,
+                          kSnapshotCollection, kResultsGeoPackage, kInundationPolygons, kInundationGeoPackage, kStaticSnapshot,
+                          kSurfaceSnapshot})
+        files.push_back(dir / f);
+    for (const char* series : {"sections", "structures", "front", "balance"}) files.push_back(dir / series_file(series));
+    for (const MapFile& m : map_files()) files.push_back(dir / map_file_path(m.name));
+    std::vector<fs::path> styled = files;  // every GIS file's QGIS style beside it
+    for (const fs::path& f : styled) files.push_back(fs::path(f).replace_extension(".qml"));
+    std::error_code ec;
+    auto ours = [&](const fs::path& sub, const std::string& prefix, const std::string& ext) {
+        if (!fs::is_directory(dir / sub, ec)) return;
+        for (const auto& e : fs::directory_iterator(dir / sub, ec)) {
+            const std::string n = e.path().filename().string();
+            if (e.is_regular_file(ec) && n.rfind(prefix, 0) == 0 && e.path().extension() == ext) files.push_back(e.path());
+        }
+    };
+    ours(kSnapshotDir, "particles_", ".vtp");
+    ours("report", "", ".png");
+    files.push_back(dir / "report" / "report.html");
+    for (const fs::path& f : files) fs::remove(f, ec);
+    for (const char* sub : {"maps", kSnapshotDir, "report"})
+        if (fs::is_directory(dir / sub, ec) && fs::is_empty(dir / sub, ec)) fs::remove(dir / sub, ec);
+}
+}  // namespace
+
 RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
     const FolderLock lock(opt.out_dir, kRunLockFile, "the run folder");  // one writer at a time
     set_thread_count(opt.threads);
-    fs::create_directories(fs::path(opt.out_dir) / kSnapshotDir);
     const auto names = c.body_names();
     const std::string checkpoint_path = (fs::path(opt.out_dir) / kCheckpointFile).string();
     const std::string csv_path = (fs::path(opt.out_dir) / kTimeSeriesFile).string();
@@ -207,12 +238,16 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             std::cerr << "  note: the checkpoint is at t = " << start.time << " s, at or past output.end_time = " << c.output.end_time
                       << " s: nothing is run and the results are the run's to " << start.time
                       << " s (a later end_time extends it)\n";
-        else if (opt.resume) std::cerr << "  no checkpoint in " << opt.out_dir << " to resume from: the run starts at t = 0\n";
+        else if (!resuming && opt.resume) std::cerr << "  no checkpoint in " << opt.out_dir << " to resume from: the run starts at t = 0\n";
     }
     RunMonitors monitors(c.monitor_context(), start.particles);  // the faces of the bodies from every particle
     Solver solver(c.solver, std::move(start.particles), static_cast<int>(names.size()));
     solver.set_clock(start.time, start.steps, start.last_dt);
     solver.set_outflow_mass(start.outflow_mass);
+    // the case is accepted: an earlier run's results in the folder go (not before: a case refused
+    // leaves the folder as it was)
+    if (!resuming) remove_earlier_results(opt.out_dir);
+    fs::create_directories(fs::path(opt.out_dir) / kSnapshotDir);
     if (c.terrain && !resuming) {  // the edited terrain and the structures, for QGIS (once the solver has
         // accepted the case: a case it refuses leaves no file behind)
         write_geotiff((fs::path(opt.out_dir) / kTerrainEditedFile).string(), c.terrain->edited, "edited terrain elevation [m]");

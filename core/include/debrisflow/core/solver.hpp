@@ -79,7 +79,7 @@ struct NumericalOptions {
     WallVelocity wall_velocity = WallVelocity::AtRest;  // in the viscous terms
     bool viscous_stabilisation = true;   // pairwise odd-even correction of the tensor viscous term
     double dt_min = 1.0e-8;              // below this the run is declared unstable [s]
-    double max_mach = 1.0;               // a fluid speed above max_mach Cs stops the run as unstable (0: no limit)
+    double max_mach = 1.0;               // 1% of the fluid faster than max_mach Cs stops the run as unstable (0: no limit)
     double dt_max = 1.0e-2;              // [s]
     double mu_max = std::numeric_limits<double>::infinity();  // cap on mu_eff [Pa s]
 };
@@ -254,6 +254,8 @@ private:
     void remove_outflow();
     void write_back_boundary();
     void resize_work_arrays();
+    /// Stops the run (SimulationError) when 1% of the fluid runs faster than numerics.max_mach Cs.
+    void check_bulk_mach(double v_max);
     /// The per-particle Real work arrays of self (const or not): one list for resizing and for
     /// bytes_per_particle().
     template <class Self> static auto work_arrays(Self& self);
@@ -409,7 +411,7 @@ private:
     std::vector<std::array<double, 3>> body_force_;
 
     double mach_ = 0.0, density_deviation_ = 0.0;
-    std::vector<double> deviation_work_;  // density_deviation_detail()'s |rho/rho0 - 1| per fluid particle
+    std::vector<double> deviation_work_;  // density_deviation_detail()'s |rho/rho0 - 1| per fluid particle (check_bulk_mach(): the speeds)
     double time_ = 0.0;
     double outflow_mass_ = 0.0, injected_mass_ = 0.0;
     double dt_ = 0.0;

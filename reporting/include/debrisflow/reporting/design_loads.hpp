@@ -46,10 +46,14 @@ std::vector<double> moving_average(const std::vector<double>& t, const std::vect
 
 struct SeriesPeak {
     double value = 0, time_s = 0;
+    bool cut_by_end = false;  // the largest raw value came within half a window of the series' end
 };
 /// The largest value of the series filtered by moving_average(), over the samples whose whole
 /// window lies within the series (near its ends the average would hold fewer samples, and a
 /// spike there would weigh more); over every sample when the series is shorter than a window.
+/// When the series' largest raw value lies within half a window of its end (the run ended during
+/// an impact), the samples there count too, over what of their window fits, and cut_by_end says
+/// so (the figure is then a shorter window's: run longer).
 SeriesPeak filtered_peak(const std::vector<double>& t, const std::vector<double>& v, double window);
 
 }  // namespace debrisflow

@@ -104,8 +104,9 @@ private:
     void record_front(const Solver& s, double t);
     void record_balance(const Solver& s, double t);
     std::map<std::string, double> retained(const Solver& s) const;
-    std::optional<DesignLoadSummary> design_load(const Body& b) const;
-    PressurePointSummary pressure_point_summary(const PressurePoint& p) const;
+    // (warnings: a filtered peak the run's end cut short, cut_warning())
+    std::optional<DesignLoadSummary> design_load(const Body& b, std::vector<std::string>& warnings) const;
+    PressurePointSummary pressure_point_summary(const PressurePoint& p, std::vector<std::string>& warnings) const;
     std::vector<double> path_coordinates(const ParticleSet& ps) const;
 
     MonitorContext case_;
