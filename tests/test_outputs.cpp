@@ -954,3 +954,57 @@ TEST(GisFiles, ResultsGeoPackageStylesAndTheSnapshotsMapOrigin) {
     EXPECT_NEAR(dam_top, dam.crest_elevation, cols.dp);  // its top particles lie within one spacing of the crest
     fs::remove_all(dir);
 }
+
+// A new run (not --resume) into the folder of an earlier one: the earlier run's results go, so
+// the folder holds this run's only (the report of a case without structures drew the earlier
+// case's Dam2 series, and the static boundary snapshot still had Dam2's particles); files of the
+// user's stay. The catchment with Dam2 and the sections, then the same catchment bare.
+TEST(Outputs, ANewRunIntoAnEarlierRunsFolderLeavesOnlyItsOwnResults) {
+    const fs::path dir = fs::temp_directory_path() / "debrisflow_rerun_folder";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "notes.txt") << "the user's\n";
+    const std::vector<std::string> quick = {"numerics.dp=2.0", "output.end_time=0.5", "output.interval=0.25"};
+    ASSERT_TRUE(run_case(load_case(test::sample("catchment/one_dam.toml"), quick), test::quiet(dir.string())).ok);
+    ASSERT_TRUE(fs::exists(dir / "structures.csv"));
+    ASSERT_TRUE(fs::exists(dir / "sections.csv"));
+    const auto boundary_before = fs::file_size(dir / kStaticSnapshot);
+    ASSERT_TRUE(fs::exists(dir / "snapshots/particles_00002.vtp"));
+    // the bare catchment, snapshots every 0.5 s: one snapshot fewer than before
+    std::vector<std::string> bare = quick;
+    bare.back() = "output.interval=0.5";
+    const CaseDefinition c = load_case(test::sample("catchment/no_structures.toml"), bare);
+    ASSERT_TRUE(run_case(c, test::quiet(dir.string())).ok);
+    EXPECT_FALSE(fs::exists(dir / "structures.csv"));  // the bare case has no bodies to load
+    EXPECT_EQ(fs::exists(dir / "sections.csv"), !c.monitors.sections.empty());
+    EXPECT_FALSE(fs::exists(dir / "snapshots/particles_00002.vtp"));
+    EXPECT_LT(fs::file_size(dir / kStaticSnapshot), boundary_before);  // without Dam2
+    EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+    EXPECT_EQ(read_run_summary((dir / kSummaryFile).string()).case_name, "catchment_no_structures");
+}
+
+// A run that ends while the front loads its dam (the catchment's Dam2, hit from 11.0 s at dp =
+// 2 m): the filtered peak force counts the last samples over what of the 1 s window fits, and
+// the run warns that the event was cut short. It read 0 N at t = 0.503 s, and so did the face
+// pressure and every formula's ratio.
+TEST(Outputs, ARunEndingDuringAnImpactKeepsItsFilteredPeakAndWarns) {
+    const fs::path dir = fs::temp_directory_path() / "debrisflow_cut_impact";
+    fs::remove_all(dir);
+    const CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
+                                       {"numerics.dp=2.0", "output.end_time=11.1", "output.snapshots=false"});
+    ASSERT_TRUE(run_case(c, test::quiet(dir.string())).ok);
+    const RunSummary s = read_run_summary((dir / kSummaryFile).string());
+    const auto dam = std::find_if(s.structures.begin(), s.structures.end(), [](const StructureSummary& e) { return e.name == "Dam2"; });
+    ASSERT_NE(dam, s.structures.end());
+    ASSERT_TRUE(dam->design && dam->peak_force_N);
+    EXPECT_GT(*dam->peak_force_N, 1e6);  // the impact began before the end (tens of MN)
+    EXPECT_GT(dam->design->filtered_peak_force_N, 0.1 * *dam->peak_force_N);
+    EXPECT_LE(dam->design->filtered_peak_force_N, *dam->peak_force_N);
+    EXPECT_GT(dam->design->time_of_filtered_peak_s, 10.6);  // within the last half window
+    EXPECT_GT(dam->design->face_pressure_Pa, 0.0);
+    const bool warned = std::any_of(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
+        return w.find("check dam 'Dam2', the force on its face: its largest value came within half the 1 s filter window of "
+                      "the end of the run") != std::string::npos;
+    });
+    EXPECT_TRUE(warned);
+}
