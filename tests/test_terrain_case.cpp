@@ -123,6 +123,24 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
            "not a height above the ground");
     expect(terrain + release + kBase + dam + point("P", on_face) + point("P", on_face),
            "key 'pressure_point[1].name': expected a name of its own: 'P' names another pressure point");
+    // names the result files could not carry (a comma split the sections' CSV header, a slash an
+    // HDF5 path), a section named as the dam's own approach section (the run failed at its very end
+    // writing run.h5), a section line of length 0 (every figure 0), a protected zone of area 0,
+    // a high intensity threshold under the medium class's default
+    expect(terrain + release + kBase + "[[check_dam]]\nname = \"Dam,2\"\ncrest = [[600100, 5100120], [600100, 5100180]]\nheight = 8\n",
+           "key 'check_dam[0].name': expected a name without commas, quotes, slashes or control characters");
+    const std::string section = "[[section]]\nname = \"%\"\nline = [[600200.0, 5100115.0], [600200.0, 5100185.0]]\n";
+    auto section_named = [&](const std::string& name) { return std::string(section).replace(section.find('%'), 1, name); };
+    expect(terrain + release + kBase + section_named("S/1"), "key 'section[0].name': expected a name without commas");
+    expect(terrain + release + kBase + dam + section_named("D_approach"),
+           "key 'section[0].name': expected a name other than 'D_approach', which names check dam 'D''s own approach section");
+    EXPECT_NO_THROW(parse_case(terrain + release + kBase + dam + section_named("S 1 (upper)"), test::sample("catchment/inline.toml")));
+    expect(terrain + release + kBase + "[[section]]\nname = \"S0\"\nline = [[600190.0, 5100150.0], [600190.0, 5100150.0]]\n",
+           "key 'section[0].line': expected a section line of some length");
+    expect(terrain + release + kBase + "[monitors]\nprotected_zone = [[600200, 5100140], [600250, 5100140], [600200, 5100140]]\n",
+           "key 'monitors.protected_zone': expected a polygon with an area");
+    expect(terrain + release + kBase + "[maps]\nhigh_depth = 0.2\n",
+           "key 'maps.high_depth': expected a threshold above the medium class's, or maps.medium_depth too (its default 0.5 is above 0.2)");
     // an inflow's inlet drawn along the dam's crest: the columns under the dam are left out, and named
     const std::string inflow = "[[inflow]]\nname = \"I\"\nline = [[600104, 5100120], [600104, 5100180]]\ndepth = 1.0\n"
                                "hydrograph = [[0.0, 10.0], [10.0, 10.0]]\n";

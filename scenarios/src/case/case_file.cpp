@@ -386,7 +386,7 @@ CaseDefinition parse_case_tables(const std::string& text, const std::string& fil
     for (const toml::table* t : array_of_tables(root, "wall", file)) {
         Section s(t, "wall", file);
         WallBlock w;
-        w.name = s.string_or("name", "", {});
+        w.name = s.name_or("name", "");
         const std::string type = s.string_or("type", "box", {"box", "tank"});
         w.type = type == "tank" ? WallBlock::Type::Tank : WallBlock::Type::Box;
         w.box = read_box(s, file);

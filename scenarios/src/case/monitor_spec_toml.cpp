@@ -1,6 +1,7 @@
 #include "monitor_spec_toml.hpp"
 
 #include <cmath>
+#include <tuple>
 
 #include <filesystem>
 #include <set>
@@ -133,6 +134,7 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         Polygon p;
         p.outer = mon.points("protected_zone", 3);
         check_inside(mon, "protected_zone", p.outer, ext);
+        if (!(p.area() > 0)) mon.fail("protected_zone", "a polygon with an area (at least three points not on one line), got one of area 0");
         m.protected_zone = p;
     } else if (mon.has("protected_zone_file")) {
         const std::string path = resolve(file, mon.string_or("protected_zone_file", "", {}));
@@ -145,6 +147,8 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         if (fs.empty() || fs.front().polygons.empty())
             mon.fail("protected_zone_file", "a layer whose first feature is a polygon (" + path + ")");
         m.protected_zone = fs.front().polygons.front();
+        if (!(m.protected_zone->area() > 0))
+            mon.fail("protected_zone_file", "a polygon with an area, got one of area 0 (" + path + ")");
         if (fs.front().attribute("name") != "" && !mon.has("protected_zone_name"))
             m.protected_zone_name = fs.front().attribute("name");
     }
@@ -155,7 +159,7 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
     for (const toml::table* t : array_of_tables(root, "section", file)) {
         Section s(t, "section[" + std::to_string(k++) + "]", file);
         SectionSpec sec;
-        sec.name = s.string_or("name", "", {});
+        sec.name = s.name_or("name", "");
         if (!names.insert(sec.name).second) s.fail("name", "a name not used by another section, got \"" + sec.name + "\"");
         if (s.has("line") && s.has("file")) s.fail("line", "either line or file, not both");
         if (s.has("file")) {
@@ -166,6 +170,16 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
             sec.line = s.points("line", 2);
         }
         check_inside(s, s.has("file") ? "file" : "line", sec.line, ext);
+        double length = 0;
+        for (std::size_t q = 1; q < sec.line.size(); ++q)
+            length += std::hypot(sec.line[q].x - sec.line[q - 1].x, sec.line[q].y - sec.line[q - 1].y);
+        if (!(length > 0))  // (it counted nothing, every figure 0)
+            s.fail(s.has("file") ? "file" : "line", "a section line of some length (at least two distinct points), got one of length 0");
+        if (on_terrain)  // a check dam's approach section is named after it (monitors.cpp)
+            for (const auto& b : c.terrain->built)
+                if (b.type == "check_dam" && sec.name == b.name + "_approach")
+                    s.fail("name", "a name other than '" + sec.name + "', which names check dam '" + b.name +
+                                       "''s own approach section (its design figures)");
         if (on_terrain && !crosses_area(sec.line, c.terrain->aoi))
             s.fail(s.has("file") ? "file" : "line",
                    "a section line that reaches into the area of interest (the flow is simulated only there); '" + sec.name +
@@ -221,7 +235,7 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         std::vector<std::string> allowed(solid.begin(), solid.end());
         if (allowed.empty()) s.fail("structure", "a check dam or a wall with face_normal (none in this case)");
         p.structure = s.string_or("structure", "", allowed);
-        p.name = s.string_or("name", "P" + std::to_string(k + 1), {});
+        p.name = s.name_or("name", "P" + std::to_string(k + 1));
         if (!point_names.insert(p.name).second) s.fail("name", "a name of its own: '" + p.name + "' names another pressure point");
         p.point = s.vec3("point", nullptr, "m");
         check_inside(s, "point", {{p.point[0], p.point[1]}}, ext);
@@ -260,6 +274,13 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         r.high_vh_m2s = maps.number_or("high_vh", r.high_vh_m2s, 0.0, 1e6, "m2/s");
         r.medium_depth_m = maps.number_or("medium_depth", r.medium_depth_m, 0.0, r.high_depth_m, "m");
         r.medium_vh_m2s = maps.number_or("medium_vh", r.medium_vh_m2s, 0.0, r.high_vh_m2s, "m2/s");
+        // a high threshold lowered under the medium class's default (which then sat above it)
+        for (const auto& [high, medium, value, lower] :
+             {std::tuple<const char*, const char*, double, double>{"high_depth", "medium_depth", r.high_depth_m, r.medium_depth_m},
+              {"high_vh", "medium_vh", r.high_vh_m2s, r.medium_vh_m2s}})
+            if (maps.has(high) && !maps.has(medium) && lower > value)
+                maps.fail(high, std::string("a threshold above the medium class's, or maps.") + medium + " too (its default " +
+                                    Section::fmt(lower) + " is above " + Section::fmt(value) + ")");
         maps.reject_unknown();
     }
 }

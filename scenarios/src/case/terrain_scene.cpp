@@ -498,7 +498,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     for (std::size_t k = 0; k < dams.size(); ++k) {
         Section s(dams[k], label("check_dam", k), file);
         CheckDam d;
-        d.name = s.string_or("name", "", {});
+        d.name = s.name_or("name", "");
         const LayerPick pick = pick_feature(s, d.name, wkt, "crest");
         d.crest = read_line(s, pick, "crest");
         d.height = attr_number(s, pick, "height", nullptr, 0.0, 200.0, "m", true);
@@ -514,7 +514,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     for (std::size_t k = 0; k < plats.size(); ++k) {
         Section s(plats[k], label("platform", k), file);
         Platform p;
-        p.name = s.string_or("name", "", {});
+        p.name = s.name_or("name", "");
         const LayerPick pick = pick_feature(s, p.name, wkt, "polygon");
         p.area = read_area(s, pick, "polygon");
         at_most_one(s, "elevation", "slope_deg");
@@ -530,7 +530,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
     for (std::size_t k = 0; k < basins.size(); ++k) {
         Section s(basins[k], label("basin", k), file);
         Basin b;
-        b.name = s.string_or("name", "", {});
+        b.name = s.name_or("name", "");
         const LayerPick pick = pick_feature(s, b.name, wkt, "polygon");
         b.area = read_area(s, pick, "polygon");
         at_most_one(s, "depth", "floor_elevation");
@@ -569,7 +569,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         for (const toml::table* t : array_of_tables(root, "surge", file)) {
             Section s(t, label("surge", k), file);
             Surge sg;
-            sg.name = s.string_or("name", "surge " + std::to_string(k + 2), {});
+            sg.name = s.name_or("name", "surge " + std::to_string(k + 2));
             if (!names.insert(sg.name).second) s.fail("name", "a name of its own (two surges are called '" + sg.name + "')");
             sg.start_s = s.number("start", 0.0, 1e7, "s", nullptr, true);
             const ReadRelease r = read_release(s, file, dem, scene->aoi, wkt, scene->warnings);
@@ -587,7 +587,7 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         for (const toml::table* t : array_of_tables(root, "inflow", file)) {
             Section s(t, label("inflow", k), file);
             Inflow in;
-            in.name = s.string_or("name", "inflow " + std::to_string(k + 1), {});
+            in.name = s.name_or("name", "inflow " + std::to_string(k + 1));
             for (const Inflow& o : scene->inflows)
                 if (o.name == in.name) s.fail("name", "a name of its own (two inflows are called '" + in.name + "')");
             const LayerPick pick = pick_feature(s, in.name, wkt, "line");

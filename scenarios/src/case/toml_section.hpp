@@ -90,6 +90,18 @@ public:
             fail(key, "one of " + join(allowed) + ", got \"" + *s + "\"");
         return *s;
     }
+    // The name of a thing the results name (a section, a structure, a pressure point, a wall): it
+    // becomes CSV column headers, HDF5 dataset names and GIS attributes, so a comma, a quote, a
+    // slash, a backslash or a control character is refused (a comma broke the run's own CSV, a
+    // slash an HDF5 path).
+    std::string name_or(const std::string& key, const std::string& def) {
+        const std::string n = string_or(key, def, {});
+        for (const char ch : n)
+            if (ch == ',' || ch == '"' || ch == '/' || ch == '\\' || static_cast<unsigned char>(ch) < 0x20)
+                fail(key, "a name without commas, quotes, slashes or control characters (it heads the result files' "
+                          "columns and names their datasets), got \"" + n + "\"");
+        return n;
+    }
     std::array<double, 3> vec3(const std::string& key, const std::array<double, 3>* def, const std::string& unit) {
         const toml::node* n = node(key);
         if (!n) {
