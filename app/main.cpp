@@ -300,8 +300,13 @@ int main(int argc, char** argv) {
                       << debrisflow::format_bytes(debrisflow::memory_limit_or_available(max_memory_bytes)) << ")\n";
         } else if (*matrix) {
             if (!collect_dir.empty()) {
-                std::cout << debrisflow::collect_matrix(collect_dir) << "\n";
-                return 0;
+                std::vector<std::string> unfinished;  // not ranked: the exit code says so, as the matrix's own
+                std::cout << debrisflow::collect_matrix(collect_dir, &unfinished) << "\n";
+                if (unfinished.empty()) return 0;
+                std::cerr << "groups not completed (not ranked):";
+                for (const auto& g : unfinished) std::cerr << " " << g;
+                std::cerr << "\n";
+                return debrisflow::exit_code::kRunFailed;
             }
             if (matrix_path.empty() || matrix_out.empty()) {  // a usage error, as CLI11's own
                 std::cerr << "error: matrix: give MATRIX.toml and --out DIR (or --collect DIR)\n";

@@ -472,6 +472,36 @@ TEST(Matrix, AnInterruptedMatrixResumesToTheSameComparison) {
     EXPECT_NE(text.find("speed_30"), std::string::npos);
 }
 
+// `matrix --collect` ranks a group only on its own run: a folder holding a run of another case
+// (copied in by hand) is refused as `matrix` refuses it (it was ranked as the group), and a
+// group whose folder is gone is listed as not completed (the command exits 3 on it) instead of
+// failing on the files it lacks.
+TEST(Matrix, CollectRefusesAnotherCasesRunAndListsUnfinishedGroups) {
+    const std::string dir = temp_dir("matrix_collect_foreign");
+    const MatrixDefinition m = load_matrix(quick_matrix(dir));
+    const std::string out = dir + "/out";
+    ASSERT_EQ(run_matrix(m, runner(out)), 0);
+    std::vector<std::string> unfinished;
+    collect_matrix(out, &unfinished);
+    EXPECT_TRUE(unfinished.empty());
+    const std::string group = out + "/" + m.groups[1].name;
+    fs::remove_all(group);
+    const CaseDefinition other = parse_case(test::uniform_flow_case(1.0, 0.7), dir + "/other.toml");
+    ASSERT_TRUE(run_case(other, test::quiet(group)).ok);
+    const std::string refused = error_of([&] { collect_matrix(out); });
+    EXPECT_NE(refused.find("group '" + m.groups[1].name + "' holds a run of other inputs than the matrix gave it"), std::string::npos)
+        << refused;
+    fs::remove_all(group);
+    EXPECT_NO_THROW(collect_matrix(out, &unfinished));
+    ASSERT_EQ(unfinished.size(), 1u);
+    EXPECT_EQ(unfinished[0], m.groups[1].name + " (missing)");
+    const std::string cli = dir + "/collect.log";
+    const int status = std::system((std::string(DEBRISFLOW_EXE) + " matrix --collect " + out + " > " + cli + " 2>&1").c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 3) << test::read_file(cli);
+    EXPECT_NE(test::read_file(cli).find("groups not completed (not ranked): " + m.groups[1].name + " (missing)"), std::string::npos)
+        << test::read_file(cli);
+}
+
 // A completed group counts only for the inputs it ran on: after the base case changes, running
 // the matrix into the same folder is refused, naming the group and the way out (its results
 // would be ranked as the new scenario's); a comment added to the base is no change, and with

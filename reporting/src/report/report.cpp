@@ -610,9 +610,17 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
     }
 
     // hydrographs of all groups per section, force curves of all groups per structure
+    // (of the completed groups only: an interrupted or failed group's folder may hold a part of
+    // its series, or an earlier run's files, and a missing one nothing)
+    const auto completed = [](const ComparisonRow& r) { return r.status == "completed"; };
     std::vector<Series> sec_series, st_series;
     for (const auto& r : rows) {
         const fs::path g = dir / r.group;
+        if (!completed(r)) {
+            sec_series.emplace_back();
+            st_series.emplace_back();
+            continue;
+        }
         const fs::path sec = g / series_file("sections"), st = g / series_file("structures");
         sec_series.push_back(fs::exists(sec) ? read_series_csv(sec.string()) : Series{});
         st_series.push_back(fs::exists(st) ? read_series_csv(st.string()) : Series{});
@@ -669,14 +677,15 @@ std::string write_matrix_report(const std::string& out_dir, const Comparison& cm
         vmax = 0;
         for (const auto& r : rows) {
             const fs::path p = path(r);
-            all.push_back(fs::exists(p) ? read_dem(p.string()) : Raster{});
+            all.push_back(completed(r) && fs::exists(p) ? read_dem(p.string()) : Raster{});
             Raster mag = all.back();
             for (double& v : mag.z) v = std::abs(v);
             if (!mag.z.empty()) vmax = std::max(vmax, robust_max(mag, 0.995));
         }
         return all;
     };
-    if (fs::exists(dir / rows[0].group / map_file_path("deposit_depth"))) {
+    if (std::any_of(rows.begin(), rows.end(),
+                    [&](const ComparisonRow& r) { return completed(r) && fs::exists(dir / r.group / map_file_path("deposit_depth")); })) {
         double vmax = 0;
         const auto depths = read_all([&](const ComparisonRow& r) { return dir / r.group / map_file_path("deposit_depth"); }, vmax);
         MapPicture depth;

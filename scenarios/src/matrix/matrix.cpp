@@ -212,9 +212,10 @@ MatrixDefinition load_matrix(const std::string& path, const std::vector<std::str
                                          "intensity_medium_m2", "intensity_low_m2", "deposit_volume_m3",
                                          "max_deposit_depth_m", "runout_m", "max_front_velocity_ms", "outflow_mass_kg",
                                          "mass_error"};
-        for (const auto& g : m.groups) {
+        for (auto& g : m.groups) {
             try {
                 const CaseDefinition c = group_case(m, g);
+                g.inputs = c.inputs_fingerprint;
                 for (const auto& f : c.input_files)
                     if (std::find(m.input_files.begin(), m.input_files.end(), f) == m.input_files.end()) m.input_files.push_back(f);
                 for (const auto& sec : c.monitors.sections)

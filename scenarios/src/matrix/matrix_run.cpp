@@ -95,7 +95,7 @@ RunResult run_group(const MatrixDefinition& m, const std::string& group, const s
 void write_matrix_manifest(const MatrixDefinition& m, const std::string& out_dir) {
     nlohmann::json groups = nlohmann::json::array();
     for (const auto& g : m.groups)
-        groups.push_back({{"name", g.name}, {"label", g.label}, {"structures", g.structures}, {"set", g.overrides}});
+        groups.push_back({{"name", g.name}, {"label", g.label}, {"structures", g.structures}, {"set", g.overrides}, {"inputs", g.inputs}});
     nlohmann::json rank = nlohmann::json::array();
     for (const auto& r : m.rank) rank.push_back((r.descending ? "-" : "") + r.column);
     const nlohmann::json j{{"matrix_file", fs::absolute(m.source).string()},
@@ -129,7 +129,7 @@ MatrixDefinition read_matrix_manifest(const std::string& out_dir) {
     }
     for (const auto& g : j["groups"])
         m.groups.push_back({g["name"], g["structures"].get<std::vector<std::string>>(), g["set"].get<std::vector<std::string>>(),
-                            g["label"]});
+                            g["label"], g.value("inputs", std::string())});  // (folders of before 2026-12-25: none)
     return m;
 }
 
@@ -168,7 +168,7 @@ int run_matrix(const MatrixDefinition& m, const MatrixRunOptions& o) {
             // base case, the matrix's and the group's set, the files they read); summaries
             // written before 2026-12-25 carry no fingerprint and count as before
             const std::string ran = group_summary(dir).inputs;
-            if (!ran.empty() && ran != group_case(m, g).inputs_fingerprint)
+            if (!ran.empty() && ran != (g.inputs.empty() ? group_case(m, g).inputs_fingerprint : g.inputs))
                 throw CaseError(m.source + ": group '" + g.name + "' in " + dir.string() +
                                 " was run on other inputs than the matrix gives it now (the base case " + m.base +
                                 ", the matrix's or the group's set, or a file they read changed since): its results "
@@ -341,15 +341,34 @@ std::optional<Convergence> write_resolution_study(const std::string& out_dir, co
 
 }  // namespace
 
-std::string collect_matrix(const std::string& out_dir) {
+std::string collect_matrix(const std::string& out_dir, std::vector<std::string>* unfinished) {
     const MatrixDefinition m = read_matrix_manifest(out_dir);
     std::vector<RunSummary> sums;
-    for (const auto& g : m.groups) sums.push_back(group_summary(fs::path(out_dir) / g.name));
+    for (const auto& g : m.groups) {
+        sums.push_back(group_summary(fs::path(out_dir) / g.name));
+        // the folder holds the group's own run: that of the inputs the matrix gave it (a run of
+        // another case copied in was ranked as the group)
+        const std::string& ran = sums.back().inputs;
+        if (sums.back().status == "completed" && !g.inputs.empty() && !ran.empty() && ran != g.inputs)
+            throw CaseError((fs::path(out_dir) / g.name / kSummaryFile).string() + ": group '" + g.name +
+                            "' holds a run of other inputs than the matrix gave it (" + m.source +
+                            "; another case, or its files changed since): run the matrix again, with --group " + g.name +
+                            " into a fresh folder, or remove " + (fs::path(out_dir) / g.name).string());
+    }
+    if (unfinished)
+        for (std::size_t k = 0; k < m.groups.size(); ++k)
+            if (sums[k].status != "completed") unfinished->push_back(m.groups[k].name + " (" + sums[k].status + ")");
     const Comparison cmp = compare_groups(m, sums);
     write_file_atomic((fs::path(out_dir) / "comparison.json").string(), nlohmann::json(cmp).dump(2) + "\n");
     write_file_atomic((fs::path(out_dir) / "comparison.csv").string(), comparison_csv(cmp));
     const std::optional<Convergence> study = write_resolution_study(out_dir, m, sums, cmp);
-    // difference maps against the baseline
+    // difference maps against the baseline, made anew: those of an earlier collection (a group
+    // since failed or left out of the matrix, or a baseline since gone) go first
+    std::error_code ec;
+    if (fs::is_directory(fs::path(out_dir) / "differences", ec))
+        for (const auto& e : fs::directory_iterator(fs::path(out_dir) / "differences", ec))
+            if (e.path().extension() == ".tif" && e.path().filename().string().find("_minus_") != std::string::npos)
+                fs::remove(e.path(), ec);
     for (const char* field : {"deposit_depth", "max_depth"}) {
         const fs::path bp = fs::path(out_dir) / m.baseline / map_file_path(field);
         const auto base = std::find_if(m.groups.begin(), m.groups.end(), [&](const auto& g) { return g.name == m.baseline; });

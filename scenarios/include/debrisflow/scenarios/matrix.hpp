@@ -19,6 +19,10 @@ struct MatrixGroup {
     std::vector<std::string> structures;  // optional structures this group keeps
     std::vector<std::string> overrides;   // table.key=value set in this group
     std::string label;                    // e.g. "Dam1+Dam3" or "physics.slope_deg = 50"
+    // the inputs fingerprint of its scenario (CaseDefinition::inputs_fingerprint) when load_matrix()
+    // checked the groups; kept in the folder's matrix.json, so that `--collect` tells a group's own
+    // run from another's
+    std::string inputs;
 };
 
 /// One criterion of the ranking: a comparison column, smaller first (or larger with "-" before it).

@@ -54,7 +54,8 @@ MatrixDefinition read_matrix_manifest(const std::string& out_dir);
 /// Reads every group's summary.json, writes comparison.json, comparison.csv, the difference maps
 /// (differences/<group>_minus_<baseline>_{deposit_depth,max_depth}.tif) and report/matrix.html.
 /// Returns the path of the report.
-std::string collect_matrix(const std::string& out_dir);
+/// `unfinished` (if given) gets the groups that did not complete (interrupted, unstable, missing).
+std::string collect_matrix(const std::string& out_dir, std::vector<std::string>* unfinished = nullptr);
 
 /// Writes OUT/slurm.sh (a job array, one group per task) and matrix.json; returns the script path.
 std::string emit_slurm(const MatrixDefinition& m, const std::string& out_dir, const std::string& executable, int threads);
