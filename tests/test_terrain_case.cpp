@@ -288,6 +288,17 @@ TEST(TerrainCaseErrors, GeometryAndMemoryAreCheckedBeforeAnythingIsBuilt) {
     } catch (const CaseError& e) {
         EXPECT_NE(std::string(e.what()).find("at any dp (the DEM and the maps alone)"), std::string::npos) << e.what();
     }
+    // maps on 5 cm cells over the 300 x 80 m area: 9.6e6 cells, about 1.7 GiB whatever dp is (the
+    // estimate left them out: a run grew to 17 GB in its set-up)
+    try {
+        parse_case(terrain + release + kBase + "[maps]\ncell = 0.05\n", test::sample("catchment/inline.toml"), {"numerics.dp=2.0"},
+                   nullptr, 1024.0 * 1024 * 1024);
+        ADD_FAILURE() << "a 1 GiB limit accepted maps on 5 cm cells";
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("or a coarser maps.cell"), std::string::npos) << e.what();
+    }
+    EXPECT_NO_THROW(parse_case(terrain + release + kBase + "[maps]\ncell = 0.5\n", test::sample("catchment/inline.toml"),
+                               {"numerics.dp=2.0"}, nullptr, 1024.0 * 1024 * 1024));
 }
 
 // A case the solver refuses leaves no file behind in the run folder (the edited terrain and the

@@ -29,8 +29,10 @@ MemoryEstimate estimate_memory(const CaseDefinition& c, std::size_t fluid, std::
     if (c.terrain) {
         const TerrainScene& t = *c.terrain;
         n.grid_cells = static_cast<double>(t.columns.ground.size());
+        const double cell = c.monitors.maps.cell_m;  // (as check_memory()'s estimate, terrain_scene.cpp)
         n.map_bytes = 8.0 * static_cast<double>(t.dem.z.size() + t.edited.z.size()) +
-                      9.0 * 8.0 * n.grid_cells * c.solver.dp * c.solver.dp / (t.edited.dx * t.edited.dy);
+                      (cell > 0 ? 24.0 * 8.0 * n.grid_cells * c.solver.dp * c.solver.dp / (cell * cell)
+                                : 9.0 * 8.0 * n.grid_cells * c.solver.dp * c.solver.dp / (t.edited.dx * t.edited.dy));
     }
     return estimate_memory(n);
 }
@@ -120,7 +122,8 @@ void check_memory(const std::string& file, double dp, const std::function<Partic
         std::ostringstream s;
         s << file << ": the case needs an estimated " << format_bytes(estimate_memory(counts_at(hi)).setup_peak_bytes)
           << " at any dp (the DEM and the maps alone), above the limit of " << format_bytes(limit_bytes)
-          << " (--max-memory; default: the memory available): expected a smaller DEM or area of interest";
+          << " (--max-memory; default: the memory available): expected a smaller DEM or area of interest, or a coarser "
+             "maps.cell (the flow maps' cell size)";
         throw CaseError(s.str());
     }
     for (int k = 0; k < 60; ++k) {

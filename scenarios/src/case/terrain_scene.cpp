@@ -628,12 +628,21 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
             return a;
         }();
         const double bbox_area = (aoi_box[2] - aoi_box[0]) * (aoi_box[3] - aoi_box[1]);
+        // the flow maps: the DEM's cells over the area, or [maps] cell (checked with the maps,
+        // read_monitor_spec(); here only its size): 24 doubles a cell over the area's box (the
+        // six maps, their scratch and smoothing arrays, the grid, the classes written at the end)
+        double map_cell_area = dem.dx * dem.dy, map_area = aoi_area, per_cell = 9.0 * 8.0;
+        if (const toml::node* cell = root["maps"]["cell"].node(); cell && cell->value<double>() && *cell->value<double>() > 0) {
+            map_cell_area = *cell->value<double>() * *cell->value<double>();
+            map_area = bbox_area;
+            per_cell = 24.0 * 8.0;
+        }
         check_memory(file, dp, [&](double d) {
             ParticleCounts n;
             n.grid_cells = bbox_area / (d * d);
             n.boundary = aoi_area / (d * d) * terrain_layers(2.0 * cfg.numerics.coef_h * d, d, 1.0);
             n.fluid = release_volume / (d * d * d);
-            n.map_bytes = 16.0 * static_cast<double>(dem.z.size()) + 9.0 * 8.0 * aoi_area / (dem.dx * dem.dy);
+            n.map_bytes = 16.0 * static_cast<double>(dem.z.size()) + per_cell * map_area / map_cell_area;
             return n;
         }, memory_limit_bytes);
     }
