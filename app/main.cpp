@@ -20,6 +20,8 @@
 #include "debrisflow/core/atomic_file.hpp"
 #include "debrisflow/reporting/report.hpp"
 #include "debrisflow/scenarios/run_case.hpp"
+#include "debrisflow/scenarios/folder_lock.hpp"
+#include "debrisflow/reporting/run_files.hpp"
 #include "debrisflow/terrain/raster_io.hpp"
 #include "debrisflow/terrain/synthetic_catchment.hpp"
 
@@ -355,8 +357,14 @@ int main(int argc, char** argv) {
         } else if (*models) {
             print_models(std::cout);
         } else if (*report) {
+            // not while a run writes the folder (its summary is the last run's, its series half
+            // written): the run's own lock, held for the report's writing
+            const debrisflow::FolderLock lock(report_dir, debrisflow::kRunLockFile, "the run folder");
             std::cout << debrisflow::write_run_report(report_dir) << "\n";
         } else if (*synth) {
+            const std::string ext = std::filesystem::path(synth_out).extension().string();
+            if (ext != ".tif" && ext != ".tiff" && ext != ".TIF" && ext != ".TIFF")  // (it wrote a GeoTIFF under any name)
+                throw std::runtime_error("--out " + synth_out + ": terrain synth writes a GeoTIFF; give a .tif file name");
             debrisflow::write_geotiff(synth_out, debrisflow::synthetic_catchment(cp), "elevation [m]");
             std::cout << synth_out << "\n";
         } else if (*bench) {

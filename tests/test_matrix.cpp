@@ -765,6 +765,25 @@ TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
     // a scenario given to matrix
     EXPECT_EQ(run(exe + " matrix " + one_dam + " --out " + dir + "/m", out), exit_code::kError) << out;
     EXPECT_NE(out.find("is a scenario (case) file, not a matrix file"), std::string::npos) << out;
+    // terrain synth: a name that is not a GeoTIFF's, a geographic CRS (the cells are metres), a
+    // cell that would make 2.5e9 cells, a folder that does not exist (exit 4 names it, not a full disk)
+    EXPECT_EQ(run(exe + " terrain synth --out " + dir + "/t.asc", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("terrain synth writes a GeoTIFF; give a .tif file name"), std::string::npos) << out;
+    EXPECT_EQ(run(exe + " terrain synth --out " + dir + "/t.tif --crs EPSG:4326", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("crs = EPSG:4326 is geographic (degrees)"), std::string::npos) << out;
+    EXPECT_EQ(run(exe + " terrain synth --out " + dir + "/t.tif --cell 0.01", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("expected a cell of at least 0.0351 m"), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(dir + "/t.tif"));
+    EXPECT_EQ(run(exe + " terrain synth --out " + dir + "/no_such_folder/t.tif", out), exit_code::kWriteFailed) << out;
+    EXPECT_NE(out.find("its folder does not exist"), std::string::npos) << out;
+    // report on a folder a run is writing: refused, naming the holder (it reported the last run)
+    {
+        fs::create_directories(dir + "/busy");
+        const FolderLock held(dir + "/busy", kRunLockFile, "the run folder");
+        EXPECT_EQ(run(exe + " report " + dir + "/busy", out), exit_code::kError) << out;
+        EXPECT_NE(out.find("the run folder is being written by another process (pid " + std::to_string(::getpid())), std::string::npos)
+            << out;
+    }
     fs::remove_all(dir);
 }
 

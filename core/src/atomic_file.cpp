@@ -16,6 +16,8 @@ std::string write_failure(const std::string& path, int err) {
     if (err == ENOSPC) why += ": the disk is full";
     else if (err == EDQUOT) why += ": the disk quota is used up";
     else if (err == EFBIG) why += ": over the file-size limit (disk or ulimit -f)";
+    else if (err == ENOENT) why += ": its folder does not exist; create it or give another path";
+    else if (err == EACCES || err == EROFS) why += ": the folder is not writable; give another path";
     return path + ": cannot write (" + why + "); no partial file is left under this name";
 }
 

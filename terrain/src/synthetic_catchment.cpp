@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "debrisflow/terrain/raster_io.hpp"
+
+#include <ogr_spatialref.h>
 
 namespace debrisflow {
 
@@ -48,6 +51,16 @@ Raster synthetic_catchment(const CatchmentParams& p) {
     for (double a : {p.upper_slope_deg, p.middle_slope_deg, p.fan_slope_deg, p.village_slope_deg, p.side_slope_deg})
         if (!(a > 0 && a < 60)) throw std::invalid_argument("synthetic catchment: slopes must lie in (0, 60) deg");
     const double L = total_length(p);
+    // a DEM that fits in memory (a cell of 1 cm made 8e9 cells and ran on, writing nothing)
+    const double cells = std::ceil(L / p.cell) * std::ceil(p.width / p.cell);
+    if (cells > kMaxSyntheticCells) {
+        std::ostringstream m;
+        m.precision(3);
+        m << "synthetic catchment: cell = " << p.cell << " m makes " << cells << " cells over " << L << " x " << p.width
+          << " m; expected a cell of at least " << std::sqrt(L * p.width / kMaxSyntheticCells) << " m (at most "
+          << kMaxSyntheticCells << " cells)";
+        throw std::invalid_argument(m.str());
+    }
     Raster r;
     r.nx = static_cast<int>(std::ceil(L / p.cell));
     r.ny = static_cast<int>(std::ceil(p.width / p.cell));
@@ -55,6 +68,15 @@ Raster synthetic_catchment(const CatchmentParams& p) {
     r.x0 = p.x0;
     r.y0 = p.y0 + r.ny * p.cell;
     r.crs_wkt = crs_wkt_from(p.crs, "synthetic catchment");
+    {  // its coordinates are metres (x0, y0 and the cells): a geographic CRS would call them degrees
+        OGRSpatialReference srs;
+        srs.importFromWkt(r.crs_wkt.c_str());
+        if (!srs.IsProjected() || std::abs(srs.GetLinearUnits() - 1.0) > 1e-9)
+            throw std::invalid_argument("synthetic catchment: crs = " + p.crs + " is " +
+                                        (srs.IsGeographic() ? std::string("geographic (degrees)") : std::string("not in metres")) +
+                                        "; the DEM's coordinates and cells are metres: expected a projected CRS in metres, e.g. "
+                                        "EPSG:32632");
+    }
     r.source = "synthetic catchment";
     r.z.assign(static_cast<std::size_t>(r.nx) * r.ny, 0.0);
     // thalweg profile on the cell centres

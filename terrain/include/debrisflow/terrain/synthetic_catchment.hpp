@@ -27,7 +27,10 @@ struct CatchmentParams {
 
 /// Thalweg elevation at distance x from the top [m].
 double catchment_thalweg(const CatchmentParams& p, double x);
-/// The DEM (throws std::invalid_argument on non-positive sizes or slopes outside (0, 60) deg).
+/// The most cells synthetic_catchment() makes (8 bytes each, and as much again to write them).
+inline constexpr double kMaxSyntheticCells = 2.0e8;
+/// The DEM (throws std::invalid_argument on non-positive sizes, slopes outside (0, 60) deg, more
+/// than kMaxSyntheticCells cells, or a CRS that is not projected in metres).
 Raster synthetic_catchment(const CatchmentParams& p);
 
 }  // namespace debrisflow
