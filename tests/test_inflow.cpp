@@ -294,6 +294,18 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
     EXPECT_NE(m.find("names 'min'"), std::string::npos) << m;
     std::ofstream(dir / "q.csv") << "time [s],discharge [l/s]\n0,0\n2,2400\n";  // litres per second
     EXPECT_NE(message("hydrograph_file = \"q.csv\"").find("names 'l/s'"), std::string::npos);
+    // other spellings of other units: each column's unit is read ([..], (..), after '_' or ' ');
+    // they were read as s and m3/s (hours as seconds, cubic feet as cubic metres)
+    for (const auto& [header, unit] : std::vector<std::pair<std::string, std::string>>{
+             {"time_hr,discharge_m3s", "hr"}, {"time_days,discharge_m3s", "days"}, {"time_ms,discharge_m3s", "ms"},
+             {"time_s,discharge_cfs", "cfs"}, {"time (s),discharge [ft3/s]", "ft3/s"}, {"time_s,discharge_lps", "lps"}}) {
+        std::ofstream(dir / "q.csv") << header << "\n0,0\n2,2.4\n8,0\n";
+        EXPECT_NE(message("hydrograph_file = \"q.csv\"").find("names '" + unit + "'"), std::string::npos) << header;
+    }
+    for (const std::string header : {"time,discharge", "t [s];Q [m3/s]", "time s,discharge m3/s", "time_sec,Q_m3_per_s"}) {
+        std::ofstream(dir / "q.csv") << header << "\n0,0\n2,2.4\n8,0\n";
+        EXPECT_EQ(message("hydrograph_file = \"q.csv\""), "") << header;
+    }
     std::ofstream(dir / "q.csv") << "time_s,discharge_m3s\n0,0\n2,2.4\n6,2.4\n8,0\n";
     EXPECT_EQ(message("hydrograph_file = \"q.csv\""), "");  // the same hydrograph from a file
     m = message("hydrograph = [[0.0, 1.0], [2.0, 1.0]]\nvelocity = 2.0");

@@ -284,18 +284,48 @@ ReadRelease read_release(Section& rel, const std::string& file, const Raster& de
 
 std::string label(const std::string& table, std::size_t k) { return table + "[" + std::to_string(k) + "]"; }
 
-// A header's word for a time or discharge unit other than s and m3/s (min, h, l/s), or "".
-std::string foreign_unit(std::string header) {
-    for (char& ch : header) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    for (const char* u : {"min", "hour", "[h]", "(h)", "_h,", "_h ", "l/s", "ls-1", "l s-1"})
-        if (header.find(u) != std::string::npos) return u;
-    return "";
+// The unit a header field names: in [brackets] or (parentheses), else after an underscore or a
+// space ("time_s", "discharge m3/s"; after the first and after the last underscore both tried:
+// "discharge_m3_s"); none for a bare word ("time", "Q").
+std::vector<std::string> header_units(std::string f) {
+    for (char& ch : f) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    const auto trim = [](std::string v) {
+        const auto a = v.find_first_not_of(" \t\r\""), b = v.find_last_not_of(" \t\r\"");
+        return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+    };
+    f = trim(f);
+    for (const auto& [open, close] : {std::pair<char, char>{'[', ']'}, {'(', ')'}})
+        if (const auto a = f.find(open), b = f.rfind(close); a != std::string::npos && b != std::string::npos && b > a)
+            return {trim(f.substr(a + 1, b - a - 1))};
+    std::vector<std::string> u;
+    if (const auto a = f.find('_'); a != std::string::npos) u.push_back(f.substr(a + 1));
+    if (const auto a = f.rfind('_'); a != std::string::npos) u.push_back(f.substr(a + 1));
+    if (u.empty())
+        if (const auto a = f.rfind(' '); a != std::string::npos) u.push_back(trim(f.substr(a + 1)));
+    return u;
+}
+
+// A hydrograph header's unit other than s (time) and m3/s (discharge), or "": the first field's
+// and the second's, each named by header_units(); a field with no unit is taken as s or m3/s.
+std::string foreign_unit(const std::string& time_field, const std::string& discharge_field) {
+    static const std::vector<std::string> seconds = {"s", "sec", "secs", "second", "seconds"};
+    static const std::vector<std::string> cumecs = {"m3/s", "m3s", "m^3/s", "m\u00b3/s", "m3 s-1", "m3s-1", "m3_s", "m3/sec", "m3_per_s",
+                                                   "per_s", "cms", "cumecs"};
+    const auto check = [](const std::string& field, const std::vector<std::string>& ok) -> std::string {
+        const std::vector<std::string> u = header_units(field);
+        if (u.empty()) return "";
+        for (const auto& v : u)
+            if (std::find(ok.begin(), ok.end(), v) != ok.end()) return "";
+        return u.back();
+    };
+    if (std::string u = check(time_field, seconds); !u.empty()) return u;
+    return check(discharge_field, cumecs);
 }
 
 // A hydrograph from a CSV file: the first two columns, time [s] and discharge [m3/s], separated
 // by commas, or by semicolons or tabs (then a comma in a number is a decimal comma: refused).
 // Lines before the first row of numbers (a header) are skipped, unless the header names another
-// unit (minutes, hours, l/s); blank lines and '#' comments anywhere. After the first row every
+// unit than s and m3/s (minutes, hours, ms, l/s, cfs); blank lines and '#' comments anywhere. After the first row every
 // line is a row of two numbers and nothing else ("nan" and text rows are errors, not skipped).
 std::vector<std::array<double, 2>> read_hydrograph_csv(Section& s, const std::string& path) {
     std::ifstream in(path);
@@ -321,7 +351,7 @@ std::vector<std::array<double, 2>> read_hydrograph_csv(Section& s, const std::st
         std::getline(row, b, sep);
         double t = 0, q = 0;
         if (!number(a, t) && out.empty()) {  // a header
-            if (const std::string u = foreign_unit(line + " "); !u.empty())
+            if (const std::string u = foreign_unit(a, b); !u.empty())
                 s.fail("hydrograph_file", "time in s and discharge in m3/s in " + path + ": its header (line " + std::to_string(no) +
                                               ", \"" + line + "\") names '" + u + "'; convert the columns to s and m3/s");
             continue;
