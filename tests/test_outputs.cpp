@@ -332,11 +332,30 @@ TEST(Outputs, ACorruptCheckpointOrAChangedModelIsRefusedOnResume) {
     const std::string nan = message(c);
     EXPECT_NE(nan.find("non-finite value (x of particle 3"), std::string::npos) << nan;
     EXPECT_EQ(nan.find("unstable"), std::string::npos) << nan;
+    // the monitors' sampling interval set to another value (the series mixed two intervals);
+    // a defaulted one (end_time / 200 here) stays the checkpoint's when end_time grows
+    const auto restore = [&] { std::ofstream(ck, std::ios::binary | std::ios::trunc).write(good.data(), static_cast<std::streamsize>(good.size())); };
+    restore();
+    CaseDefinition sampled = c;
+    sampled.monitors.interval_s = 0.002;
+    const std::string interval = message(sampled);
+    EXPECT_NE(interval.find("monitors.interval changed since the checkpoint was written: its series were sampled every 5e-05 s, the "
+                            "case says 0.002 s"),
+              std::string::npos)
+        << interval;
+    restore();
+    CaseDefinition longer = c;
+    longer.output.end_time = 0.02;
+    EXPECT_EQ(message(longer), "");
+    // a deleted time series: resumed, and the summary says what it holds
+    restore();
+    fs::remove(dir + "/timeseries.csv");
+    EXPECT_EQ(message(c), "");
+    const RunSummary after = read_run_summary(dir + "/summary.json");
+    EXPECT_TRUE(std::any_of(after.warnings.begin(), after.warnings.end(),
+                            [](const std::string& w) { return w.find("timeseries.csv was missing when the run resumed") != std::string::npos; }));
     // the intact file resumes
-    {
-        std::ofstream out(ck, std::ios::binary | std::ios::trunc);
-        out.write(good.data(), static_cast<std::streamsize>(good.size()));
-    }
+    restore();
     EXPECT_EQ(message(c), "");
 }
 

@@ -691,6 +691,7 @@ std::string RunMonitors::save() const {
     for (double v : {next_sample_, last_sample_, energy0_, front0_, last_front_, max_front_speed_}) put(o, v);
     put(o, have_front_);
     if (maps_) maps_->save(o);
+    put(o, interval_);  // (at the end: checkpoints of before 2026-12-25 end with the maps)
     return o.str();
 }
 
@@ -729,6 +730,24 @@ void RunMonitors::load(const std::string& state) {
     get(i, have_front_);
     if (maps_) maps_->load(i);
     if (!i) throw std::runtime_error("truncated monitor state in the checkpoint");
+    // the sampling interval the series so far were taken at: a resume keeps it (a later end_time
+    // changes the default one, end_time / 200), and one set to another value is refused (the
+    // series mixed two intervals, and the summary named the second only)
+    if (i.peek() != std::char_traits<char>::eof()) {
+        double sampled = 0;
+        get(i, sampled);
+        if (!i || !(sampled > 0)) throw std::runtime_error("corrupt monitor state in the checkpoint");
+        if (std::abs(sampled - interval_) > 1e-9 * sampled) {
+            if (case_.spec.interval_s > 0) {
+                std::ostringstream m;
+                m << "monitors.interval changed since the checkpoint was written: its series were sampled every " << sampled
+                  << " s, the case says " << interval_ << " s; restore it (or leave it out: a resume keeps the checkpoint's), or "
+                  << "run without --resume";
+                throw std::runtime_error(m.str());
+            }
+            interval_ = sampled;
+        }
+    }
 }
 
 }  // namespace debrisflow

@@ -313,6 +313,13 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
             header = false;
         }
     } else {
+        if (resuming) {  // (the other series are in the checkpoint; this one is not)
+            std::ostringstream w;
+            w << csv_path << " was missing when the run resumed at t = " << start.time
+              << " s: it holds the rows from there on only (the other series are whole)";
+            run_warnings.push_back(w.str());
+            if (opt.progress) std::cerr << "  warning: " << w.str() << "\n";
+        }
         csv << "time_s,dt_s,kinetic_energy_J,fluid_mass_kg";
         for (const auto& n : names) csv << ",F_" << n << "_x_N,F_" << n << "_y_N,F_" << n << "_z_N";
         csv << "\n";
