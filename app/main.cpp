@@ -157,8 +157,8 @@ int main(int argc, char** argv) {
     bench->add_option("--warmup", bo.warmup, "Untimed steps before them (the flowing phase)")->check(CLI::NonNegativeNumber);
     bench->add_option("--terrain-steps", bo.terrain_steps, "Timed steps of the terrain record")->check(CLI::PositiveNumber);
     bench->add_option("--terrain-warmup", bo.terrain_warmup_s, "Simulated time before them [s]")->check(CLI::NonNegativeNumber);
-    bench->add_flag("--no-box", no_box, "Leave out the dam-break records");
-    bench->add_flag("--no-terrain", no_terrain, "Leave out the terrain record");
+    auto* no_box_flag = bench->add_flag("--no-box", no_box, "Leave out the dam-break records");
+    bench->add_flag("--no-terrain", no_terrain, "Leave out the terrain record")->excludes(no_box_flag);  // (both: nothing to time)
     bench->add_option("--json", json_path, "Write the records as JSON");
     bench->add_option("--write-cases", cases_dir, "Write the bench geometries as case files (and the terrain DEM) into DIR, then exit");
     bench->add_option("--record", record, "Run one record in this process (what bench does per record)")->group("");

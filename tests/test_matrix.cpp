@@ -776,6 +776,12 @@ TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
     EXPECT_FALSE(fs::exists(dir + "/t.tif"));
     EXPECT_EQ(run(exe + " terrain synth --out " + dir + "/no_such_folder/t.tif", out), exit_code::kWriteFailed) << out;
     EXPECT_NE(out.find("its folder does not exist"), std::string::npos) << out;
+    // a matrix folder whose matrix.json is not the program's; bench with nothing to time
+    fs::create_directories(dir + "/manifest");
+    std::ofstream(dir + "/manifest/matrix.json") << "{}\n";
+    EXPECT_EQ(run(exe + " matrix --collect " + dir + "/manifest", out), exit_code::kError) << out;
+    EXPECT_NE(out.find("manifest/matrix.json: not a matrix folder's manifest this program can read"), std::string::npos) << out;
+    EXPECT_EQ(run(exe + " bench --no-box --no-terrain", out), exit_code::kUsage) << out;
     // report on a folder a run is writing: refused, naming the holder (it reported the last run)
     {
         fs::create_directories(dir + "/busy");

@@ -1027,3 +1027,28 @@ TEST(Outputs, ARunEndingDuringAnImpactKeepsItsFilteredPeakAndWarns) {
     });
     EXPECT_TRUE(warned);
 }
+
+// A summary.json edited by hand (or another program's) is refused naming the file and the key:
+// the library's "type must be number, but is string" named neither, and a status of "bogus"
+// was reported as such.
+TEST(Outputs, AnEditedSummaryIsRefusedNamingTheFileAndKey) {
+    const fs::path dir = fs::temp_directory_path() / "debrisflow_edited_summary";
+    fs::create_directories(dir);
+    const std::string path = (dir / "summary.json").string();
+    const auto refusal = [&](const std::string& text) {
+        std::ofstream(path) << text;
+        try {
+            read_run_summary(path);
+        } catch (const std::runtime_error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    std::string m = refusal(R"({"status": "completed", "simulated_time_s": "3.0"})");
+    EXPECT_NE(m.find(path + ": not a run summary this program can read: key 'simulated_time_s': expected a number, got \"3.0\""),
+              std::string::npos) << m;
+    m = refusal(R"({"status": "bogus"})");
+    EXPECT_NE(m.find("key 'status': expected \"completed\", \"interrupted\" or \"unstable\", got \"bogus\""), std::string::npos) << m;
+    EXPECT_EQ(refusal(R"({"status": "completed", "simulated_time_s": 3.0})"), "");
+    fs::remove_all(dir);
+}

@@ -49,7 +49,9 @@ void validate_structures(const StructureSet& s, const Raster& dem, const std::ve
         if (std::none_of(c.begin(), c.end(), [&](const Point2& p) { return dem.sample(p.x, p.y).ok; }))
             fail(label, "it does not touch the DEM (no crest point lies on it, DEM " + dem.source +
                             "): check its coordinates and their CRS");
-        if (!(polyline_length(d.crest) > dp)) fail(label, "the crest line is shorter than dp");
+        if (!(polyline_length(d.crest) > dp))
+            fail(label, "its crest line is " + number_text(polyline_length(d.crest)) + " m long, not longer than dp = " + number_text(dp) +
+                            " m (expected a crest of at least two distinct points, longer than one particle spacing)");
         if (!(d.height > 0)) fail(label, "height must be > 0 m");
         if (!(d.thickness > 0)) fail(label, "thickness must be > 0 m");
         if (d.slit_width < 0) fail(label, "slit_width must be >= 0 m");

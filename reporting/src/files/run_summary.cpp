@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -27,14 +28,27 @@ json opt(const std::optional<T>& v) {
     return v ? json(*v) : json(nullptr);
 }
 template <class T>
-void get_opt(const json& j, const char* key, std::optional<T>& v) {
-    if (j.contains(key) && !j[key].is_null()) v = j[key].get<T>();
-    else v.reset();
-}
-// Plain values: a missing key keeps the default.
+void get_opt(const json& j, const char* key, std::optional<T>& v);
+// Plain values: a missing key keeps the default. A value of another type (a hand-edited file)
+// names its key (the library's message named neither key nor file; read_run_summary() adds the file).
 template <class T>
 void get(const json& j, const char* key, T& v) {
-    if (j.contains(key) && !j[key].is_null()) v = j[key].get<T>();
+    if (!j.contains(key) || j[key].is_null()) return;
+    try {
+        v = j[key].get<T>();
+    } catch (const json::exception&) {
+        throw std::runtime_error(std::string("key '") + key + "': expected a " +
+                                 (std::is_same_v<T, std::string> ? "string" : std::is_arithmetic_v<T> ? "number" : "value of its kind") +
+                                 ", got " + j[key].dump());
+    }
+}
+template <class T>
+void get_opt(const json& j, const char* key, std::optional<T>& v) {
+    v.reset();
+    if (!j.contains(key) || j[key].is_null()) return;
+    T value{};
+    get(j, key, value);
+    v = value;
 }
 
 json points_json(const std::vector<MapPoint>& pts) {
@@ -424,7 +438,16 @@ RunSummary read_run_summary(const std::string& path) {
     }
     if (!j.is_object() || !j.contains("status"))
         throw std::runtime_error(path + ": not a run summary (no status)");
-    return j.get<RunSummary>();
+    const json& st = j["status"];
+    if (!st.is_string() || (st != "completed" && st != "interrupted" && st != "unstable"))
+        throw std::runtime_error(path + ": not a run summary: key 'status': expected \"completed\", \"interrupted\" or \"unstable\", got " +
+                                 st.dump());
+    try {
+        return j.get<RunSummary>();
+    } catch (const std::exception& e) {  // a value of another type: the file was edited or is another program's
+        throw std::runtime_error(path + ": not a run summary this program can read: " + e.what() +
+                                 " (edited by hand, or written by another program; run the case again)");
+    }
 }
 
 }  // namespace debrisflow

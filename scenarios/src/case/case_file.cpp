@@ -321,7 +321,8 @@ CaseDefinition parse_case_tables(const std::string& text, const std::string& fil
     cfg.numerics.max_mach = num.number_or("max_mach", 1.0, 0.0, kInf, "");  // 0: no limit
     num.reject_unknown();
     if (cfg.numerics.dt_min >= cfg.numerics.dt_max)
-        throw CaseError(file + ": key 'numerics.dt_min': expected dt_min < dt_max");
+        throw CaseError(file + ": key 'numerics.dt_min': expected dt_min < dt_max, got dt_min = " + Section::fmt(cfg.numerics.dt_min) +
+                        " s and dt_max = " + Section::fmt(cfg.numerics.dt_max) + " s");
     for (int a = 0; a < 3; ++a)
         if (cfg.dp > cfg.domain.length(a))
             throw CaseError(file + ": key 'numerics.dp': expected dp smaller than the domain extent (" +

@@ -111,27 +111,44 @@ void write_matrix_manifest(const MatrixDefinition& m, const std::string& out_dir
     write_file_atomic((fs::path(out_dir) / "matrix.json").string(), j.dump(2) + "\n");
 }
 
+namespace {
+void read_manifest_fields(const nlohmann::json& j, MatrixDefinition& m);
+}
+
 MatrixDefinition read_matrix_manifest(const std::string& out_dir) {
     const fs::path p = fs::path(out_dir) / "matrix.json";
     const nlohmann::json j = read_json_file(p);
     if (!j.is_object()) throw CaseError(p.string() + ": missing or unreadable (is " + out_dir + " a matrix output folder?)");
     MatrixDefinition m;
-    m.source = j["matrix_file"];
-    m.name = j["name"];
-    m.base = j["base"];
-    m.kind = j["kind"];
-    m.optional = j["optional"].get<std::vector<std::string>>();
-    m.baseline = j["baseline"];
-    m.overrides = j["set"].get<std::vector<std::string>>();
-    for (const auto& r : j["rank_by"]) {
-        const std::string s = r;
-        m.rank.push_back({s[0] == '-' ? s.substr(1) : s, s[0] == '-'});
+    try {
+        read_manifest_fields(j, m);
+    } catch (const nlohmann::json::exception& e) {  // (the library's message named neither file nor key)
+        throw CaseError(p.string() + ": not a matrix folder's manifest this program can read (" + e.what() +
+                        "; written by `debrisflow matrix`, edited or from another version?): run the matrix again into this folder");
     }
-    for (const auto& g : j["groups"])
-        m.groups.push_back({g["name"], g["structures"].get<std::vector<std::string>>(), g["set"].get<std::vector<std::string>>(),
-                            g["label"], g.value("inputs", std::string())});  // (folders of before 2026-12-25: none)
     return m;
 }
+
+namespace {
+// matrix.json's fields (nlohmann's exceptions on a missing key or another type)
+void read_manifest_fields(const nlohmann::json& j, MatrixDefinition& m) {
+    m.source = j.at("matrix_file");
+    m.name = j.at("name");
+    m.base = j.at("base");
+    m.kind = j.at("kind");
+    m.optional = j.at("optional").get<std::vector<std::string>>();
+    m.baseline = j.at("baseline");
+    m.overrides = j.at("set").get<std::vector<std::string>>();
+    for (const auto& r : j.at("rank_by")) {
+        const std::string s = r;
+        if (s.empty()) throw nlohmann::json::other_error::create(501, "an empty rank_by column", &r);
+        m.rank.push_back({s[0] == '-' ? s.substr(1) : s, s[0] == '-'});
+    }
+    for (const auto& g : j.at("groups"))
+        m.groups.push_back({g.at("name"), g.at("structures").get<std::vector<std::string>>(), g.at("set").get<std::vector<std::string>>(),
+                            g.at("label"), g.value("inputs", std::string())});  // (folders of before 2026-12-25: none)
+}
+}  // namespace
 
 std::optional<double> matrix_eta(const std::vector<GroupPace>& running, std::size_t waiting,
                                  const std::vector<double>& finished_wall_s, int jobs) {

@@ -46,7 +46,7 @@ std::string snapshot_name(int k) {
 // The scene of a terrain case for the summary.
 TerrainSummary terrain_summary(const TerrainScene& t) {
     TerrainSummary s;
-    s.dem = t.dem_path;
+    s.dem = fs::absolute(t.dem_path).lexically_normal().string();  // (the folder's files name it wherever they are read)
     s.crs = crs_label(t.dem.crs_wkt);
     s.origin_m = {t.columns.frame.ox, t.columns.frame.oy, t.columns.frame.oz};
     s.columns = t.columns.active_columns();
@@ -478,7 +478,7 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
 
     RunSummary sum;
     sum.case_name = c.name;
-    sum.case_file = c.source;
+    sum.case_file = fs::absolute(c.source).lexically_normal().string();
     sum.program = opt.program;
     sum.model = physics_fingerprint(c.solver);
     sum.overrides = c.overrides;
