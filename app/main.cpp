@@ -67,6 +67,16 @@ void print_models(std::ostream& o) {
     print_choices(o, viscous_limits(), "[numerics] viscous_limit");
     print_choices(o, integrators(), "[numerics] integrator");
     print_choices(o, boundary_models(), "[numerics] boundary");
+    print_choices(o, viscous_integrations(), "[numerics] viscous_integration");
+    print_choices(o, wall_velocities(), "[numerics] wall_velocity");
+    // (plain strings in the case file's parser, not registries: docs/case-file.md)
+    o << "basal friction law ([basal_friction] law):\n"
+         "  none: the bulk rheology meets the bed (no-slip)\n"
+         "  voellmy: Voellmy's bed traction, mu p + rho g u^2 / xi (keys mu, xi)\n"
+         "  rheology: the bulk law's own traction at the bed's slip rate\n"
+         "intensity rule ([maps] intensity_rule):\n"
+         "  or: a class where the depth or v h passes its threshold (default)\n"
+         "  and: where both do\n";
 }
 
 // A matrix file has a [matrix] table (scenarios do not).

@@ -248,35 +248,56 @@ TEST(DesignLoads, TheLoadCellFilterAveragesOverItsWindow) {
         spike.push_back(k == 20 ? 10.0 : 0.0);
         step.push_back(k >= 10 && k < 30 ? 1.0 : 0.0);
     }
-    // a window of 0.5 s holds 5 samples 0.1 s apart: a one-sample spike of 10 reads 2
+    // the series is the straight lines between its samples, averaged over the window: a
+    // one-sample spike of 10 is a triangle of area 1 (0.2 s wide), and 0.5 s windows that hold it
+    // read 2; the impulse is kept where whole windows hold the spike (the trapezoid of the
+    // averaged series: 1, as the spike's own)
     const auto a = moving_average(t, spike, 0.5);
     EXPECT_NEAR(*std::max_element(a.begin(), a.end()), 2.0, 1e-12);
-    EXPECT_NEAR(std::accumulate(a.begin(), a.end(), 0.0), 10.0, 1e-9);  // the impulse is kept
+    double impulse = 0;
+    for (std::size_t k = 1; k < t.size(); ++k) impulse += 0.5 * (a[k] + a[k - 1]) * (t[k] - t[k - 1]);
+    EXPECT_NEAR(impulse, 1.0, 0.05);
     // a plateau longer than the window keeps its level
     const auto b = moving_average(t, step, 0.5);
     EXPECT_NEAR(*std::max_element(b.begin(), b.end()), 1.0, 1e-12);
     EXPECT_NEAR(b[20], 1.0, 1e-12);
     // no window: unchanged
     EXPECT_EQ(moving_average(t, spike, 0.0), spike);
-    // the peak is taken where the whole window fits: a spike at the first sample is averaged
-    // over the 5 samples of a full window (10 / 5), not over the 3 of the first one's half window
+    // the sample times do not move it: a ramp sampled every 0.5 s with a step's jitter of
+    // +-3 ms, averaged over 1 s, reads the ramp itself (a count of the samples in the window took
+    // 2 of them on one side, 0.25 below, or 3, by the jitter)
+    std::vector<double> tj, ramp;
+    for (int k = 0; k <= 20; ++k) {
+        tj.push_back(0.5 * k + (k % 2 ? 0.003 : -0.003));
+        ramp.push_back(2.0 * tj.back());
+    }
+    const auto r = moving_average(tj, ramp, 1.0);
+    for (int k = 1; k < 19; ++k)  // (the samples whose window lies within the series: 0.503-9.003 s)
+        EXPECT_NEAR(r[static_cast<std::size_t>(k)], ramp[static_cast<std::size_t>(k)], 1e-9) << k;
+    // the peak is taken where the whole window fits (within half a sample spacing): a spike at
+    // the first sample (the half triangle of area 0.5) read over the 0.45 s of the first window
+    // that fits, at 0.2 s, not over the 0.25 s at the first sample, where it would weigh double
     std::vector<double> first(t.size(), 0.0);
     first[0] = 10.0;
     const SeriesPeak p = filtered_peak(t, first, 0.5);
-    EXPECT_NEAR(p.value, 2.0, 1e-12);
+    EXPECT_NEAR(p.value, 0.5 / 0.45, 1e-12);
     EXPECT_NEAR(p.time_s, 0.2, 1e-12);
-    EXPECT_NEAR(filtered_peak(t, spike, 0.5).time_s, 1.8, 1e-12);  // the first of the equal maxima
+    const SeriesPeak sp = filtered_peak(t, spike, 0.5);  // the windows that hold the whole spike: 1.9-2.1 s
+    EXPECT_NEAR(sp.value, 2.0, 1e-12);
+    EXPECT_GE(sp.time_s, 1.9 - 1e-12);
+    EXPECT_LE(sp.time_s, 2.1 + 1e-12);
     EXPECT_NEAR(filtered_peak(t, step, 0.5).value, 1.0, 1e-12);
     EXPECT_FALSE(p.cut_by_end);
     EXPECT_FALSE(filtered_peak(t, step, 0.5).cut_by_end);
     // a run that ends during the impact: the spike in the last sample is within half a window of
-    // the end, so the last samples count over what of their window fits (the last: 3 samples,
-    // 10 / 3) and the peak says it was cut; it read 0 at t = 0.2 s, a load no one would design for
+    // the end, so the last samples count over what of their window fits (the last: 0.25 s, the
+    // half triangle of area 0.5: 2) and the peak says it was cut; it read 0 at t = 0.2 s, a load
+    // no one would design for
     std::vector<double> last(t.size(), 0.0);
     last.back() = 10.0;
     const SeriesPeak cut = filtered_peak(t, last, 0.5);
     EXPECT_TRUE(cut.cut_by_end);
-    EXPECT_NEAR(cut.value, 10.0 / 3.0, 1e-12);
+    EXPECT_NEAR(cut.value, 2.0, 1e-12);
     EXPECT_NEAR(cut.time_s, 4.0, 1e-12);
 }
 

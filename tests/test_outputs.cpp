@@ -1052,3 +1052,24 @@ TEST(Outputs, AnEditedSummaryIsRefusedNamingTheFileAndKey) {
     EXPECT_EQ(refusal(R"({"status": "completed", "simulated_time_s": 3.0})"), "");
     fs::remove_all(dir);
 }
+
+// The volume balance of a terrain run closes: the deposit in the area, what fell beyond the
+// area's edge and is still falling (outside_area_kg) and what was removed (outflow_mass_kg) make
+// up the release. At 14 s at dp = 2 m, 24 of the catchment's 375 particles are past the edge;
+// they were neither counted nor in the maps, and their kernel reached back into the edge cells
+// (the deposit read 2904 m3 of 3000, the outflow 0).
+TEST(Outputs, TheVolumeBalanceOfATerrainRunCloses) {
+    const fs::path dir = fs::temp_directory_path() / "debrisflow_balance";
+    fs::remove_all(dir);
+    const CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
+                                       {"numerics.dp=2.0", "output.end_time=14.0", "output.snapshots=false"});
+    ASSERT_TRUE(run_case(c, test::quiet(dir.string())).ok);
+    const RunSummary s = read_run_summary((dir / kSummaryFile).string());
+    ASSERT_TRUE(s.outside_area_kg && s.outflow_mass_kg && s.deposit_volume_m3 && s.release_volume_m3);
+    EXPECT_GT(*s.outside_area_kg, 0.0);  // some debris is past the edge at 14 s
+    const double rho0 = c.solver.rho0, particle = 8.0;  // dp^3 [m3]
+    const double accounted = *s.deposit_volume_m3 + (*s.outside_area_kg + *s.outflow_mass_kg) / rho0;
+    EXPECT_NEAR(accounted, *s.release_volume_m3, 0.5 * particle)
+        << "deposit " << *s.deposit_volume_m3 << " m3, outside " << *s.outside_area_kg / rho0 << " m3, removed "
+        << *s.outflow_mass_kg / rho0 << " m3";
+}

@@ -100,7 +100,11 @@ void write_run_hdf5(const std::string& path, const std::vector<Series>& series,
             const MapFile* f = map_file(name);
             write_string_attribute(set.id, "units", f ? (f->unit.empty() ? std::string("class") : f->unit) : std::string());
             write_string_attribute(set.id, "description", f ? f->description : name);
-            write_string_attribute(set.id, "nodata", "NaN (no flow, outside the area of interest)");
+            // as the GeoTIFF's nodata: outside the area, and where its description says (never reached, ...)
+            write_string_attribute(set.id, "nodata",
+                                   f && f->nodata_where_dry ? "NaN (outside the area of interest, or never reached)"
+                                   : f && !f->classes.empty() ? "NaN (outside the area of interest); 0: none (the GeoTIFF's nodata)"
+                                                              : "NaN (outside the area of interest)");
         }
         if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot finish " + path);
         const ssize_t n = H5Fget_file_image(file.id, nullptr, 0);

@@ -79,7 +79,7 @@ void write_results_geopackage(const std::string& path, const RunMonitors& monito
         f.numbers = {{"Qm_m3s", v(&SectionSummary::peak_discharge_m3s)},
                      {"Qm_filtered_m3s", found ? s->filtered_peak_discharge_m3s : std::nullopt},
                      {"t0_s", found ? s->arrival_time_s : std::nullopt},
-                     {"time_of_peak_s", v(&SectionSummary::time_of_peak_s)},
+                     {"time_of_peak_s", found && s->peak_discharge_m3s > 0 ? v(&SectionSummary::time_of_peak_s) : std::nullopt},
                      {"volume_m3", v(&SectionSummary::volume_m3)},
                      {"max_flow_depth_m", v(&SectionSummary::max_flow_depth_m)},
                      {"max_velocity_ms", v(&SectionSummary::max_velocity_ms)}};
@@ -113,19 +113,19 @@ void write_monitor_files(const std::string& run_dir, const RunMonitors& monitors
         }
         f.commit();
     }
-    const auto rasters = monitors.map_rasters();
+    // the maps as written, to the GeoTIFFs and run.h5 alike: those whose never-reached cells
+    // are nodata (the maximum depth stayed 0) get it here once (run.h5 had 0 there)
+    auto rasters = monitors.map_rasters();
+    for (auto& [name, out] : rasters)
+        if (const MapFile* f = map_file(name); f && f->nodata_where_dry)
+            for (std::size_t k = 0; k < out.z.size(); ++k)
+                if (!(monitors.maps()->max_depth().z[k] > 0)) out.z[k] = Raster::nodata();
     if (!rasters.empty()) {
         fs::create_directories(dir / "maps");
-        for (const auto& [name, raster] : rasters) {
+        for (const auto& [name, out] : rasters) {
             const MapFile* f = map_file(name);
             MapStyle style{f ? f->description : name, f ? f->unit : "", {}};
-            Raster out = raster;
-            if (f) {
-                style.classes = f->classes;
-                if (f->nodata_where_dry)  // never reached: the maximum depth stayed 0
-                    for (std::size_t k = 0; k < out.z.size(); ++k)
-                        if (!(monitors.maps()->max_depth().z[k] > 0)) out.z[k] = Raster::nodata();
-            }
+            if (f) style.classes = f->classes;
             const std::string path = (dir / map_file_path(name)).string();
             write_map_geotiff(path, out, style);
             write_file_atomic(qml_path(path), raster_qml(out, style, f ? f->class_labels : std::vector<std::string>{}));

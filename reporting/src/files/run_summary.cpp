@@ -65,7 +65,7 @@ std::vector<MapPoint> points_of(const json& a) {
 json section_json(const SectionSummary& s) {
     return {{"name", s.name},
             {"peak_discharge_m3s", s.peak_discharge_m3s},
-            {"time_of_peak_s", s.time_of_peak_s},
+            {"time_of_peak_s", s.peak_discharge_m3s > 0 ? json(s.time_of_peak_s) : json(nullptr)},  // (no flow: no time)
             {"volume_m3", s.volume_m3},
             {"threshold_m3s", s.threshold_m3s},
             {"max_flow_depth_m", s.max_flow_depth_m},
@@ -292,6 +292,7 @@ void to_json(json& j, const RunSummary& s) {
     if (!s.inflows.empty()) j["inflows"] = s.inflows;
     if (s.injected_mass_kg) j["injected_mass_kg"] = *s.injected_mass_kg;
     if (s.outflow_mass_kg) j["outflow_mass_kg"] = *s.outflow_mass_kg;
+    if (s.outside_area_kg) j["outside_area_kg"] = *s.outside_area_kg;
     if (s.terrain) j["terrain"] = terrain_json(*s.terrain);
     j["warnings"] = s.warnings;
     j["program"] = s.program;
@@ -367,6 +368,7 @@ void from_json(const json& j, RunSummary& s) {
     if (j.contains("inflows")) s.inflows = j["inflows"].get<std::vector<InflowSummary>>();
     get_opt(j, "injected_mass_kg", s.injected_mass_kg);
     get_opt(j, "outflow_mass_kg", s.outflow_mass_kg);
+    get_opt(j, "outside_area_kg", s.outside_area_kg);
     if (j.contains("terrain") && j["terrain"].is_object()) s.terrain = terrain_of(j["terrain"]);
     get(j, "warnings", s.warnings);
     get(j, "program", s.program);

@@ -1,5 +1,7 @@
 #include "debrisflow/reporting/design_loads.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace debrisflow {
@@ -21,14 +23,25 @@ std::vector<FormulaLoad> design_formulas(const ApproachFlow& f, double rho, cons
 }
 
 std::vector<double> moving_average(const std::vector<double>& t, const std::vector<double>& v, double window) {
-    if (window <= 0 || t.size() != v.size()) return v;
+    if (window <= 0 || t.size() != v.size() || t.size() < 2) return v;
+    // the series as the straight lines between its samples, integrated over [t_i - w/2, t_i + w/2]
+    // within the series and divided by that length: the mean of the signal over the window,
+    // whatever the sample times (with samples 0.5 s apart and a step's jitter of a few ms, a
+    // count of the samples in the window took 2 or 3 of them, lopsidedly)
+    std::vector<double> cum(t.size(), 0.0);  // the integral from t[0] to t[k]
+    for (std::size_t k = 1; k < t.size(); ++k) cum[k] = cum[k - 1] + 0.5 * (v[k] + v[k - 1]) * (t[k] - t[k - 1]);
+    const auto integral_to = [&](double x) {  // from t[0] to x, x within [t[0], t.back()]
+        const std::size_t k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), x) - t.begin());
+        if (k == 0) return 0.0;
+        if (k >= t.size()) return cum.back();
+        const double f = (x - t[k - 1]) / (t[k] - t[k - 1]);
+        const double vx = v[k - 1] + f * (v[k] - v[k - 1]);
+        return cum[k - 1] + 0.5 * (v[k - 1] + vx) * (x - t[k - 1]);
+    };
     std::vector<double> out(v.size(), 0.0);
-    std::size_t lo = 0, hi = 0;
-    double sum = 0;
     for (std::size_t i = 0; i < v.size(); ++i) {
-        while (hi < v.size() && t[hi] <= t[i] + 0.5 * window + 1e-12) sum += v[hi++];
-        while (lo < hi && t[lo] < t[i] - 0.5 * window - 1e-12) sum -= v[lo++];
-        out[i] = sum / static_cast<double>(hi - lo);
+        const double a = std::max(t.front(), t[i] - 0.5 * window), b = std::min(t.back(), t[i] + 0.5 * window);
+        out[i] = b > a ? (integral_to(b) - integral_to(a)) / (b - a) : v[i];
     }
     return out;
 }

@@ -70,6 +70,10 @@ void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
     std::fill(speed2_.begin(), speed2_.end(), 0.0);
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.kind[i] != Kind::Fluid) continue;
+        // debris over the area of interest only: what fell beyond its edge (summary.json
+        // outside_area_kg) is not on the ground of the maps, and its kernel reached back into
+        // the area's edge cells (the deposit counted 96 of its 192 m3)
+        if (int c = 0, r = 0; !depth_.cell_of(ps.x[i] + o.ox, ps.y[i] + o.oy, c, r) || !std::isfinite(depth_.at(c, r))) continue;
         const double v = ps.mass[i] / rho0_;
         const double u2 = double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i];
         const double speed = std::sqrt(u2);

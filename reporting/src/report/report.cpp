@@ -401,7 +401,8 @@ std::string write_run_report(const std::string& run_dir) {
              {j.max_deposit_depth_m, "maximum deposit depth [m]"},
              {j.max_front_velocity_ms, "maximum front velocity [m/s]"},
              {j.runout_m, "run-out of the front along the flow path [m]"},
-             {j.outflow_mass_kg, "mass leaving the area [kg]"}})
+             {j.outflow_mass_kg ? std::optional<double>(*j.outflow_mass_kg + j.outside_area_kg.value_or(0.0)) : std::nullopt,
+              "mass that left the area [kg] (removed, and beyond its edge at the end)"}})
         if (v) row(label, num(v));
     if (j.protected_zone)
         row("inundated area of " + html_escape(j.protected_zone->name) + " [m2]", num(j.protected_zone->inundated_area_m2));
@@ -417,7 +418,8 @@ std::string write_run_report(const std::string& run_dir) {
              "<th>largest mean velocity [m/s]</th><th>particles through the depth</th></tr>";
         for (const auto& s : j.sections)
             h << "<tr><td>" << html_escape(s.name) << "</td><td>" << num(s.peak_discharge_m3s) << "</td><td>"
-              << num(s.time_of_peak_s) << "</td><td>" << num(s.filtered_peak_discharge_m3s) << " ("
+              << (s.peak_discharge_m3s > 0 ? num(s.time_of_peak_s) : std::string("&ndash;")) << "</td><td>"
+              << num(s.filtered_peak_discharge_m3s) << " ("
               << num(s.discharge_window_s) << ")</td><td>" << num(s.arrival_time_s) << "</td><td>" << num(s.volume_m3)
               << "</td><td>" << num(s.max_flow_depth_m) << "</td><td>" << num(s.max_velocity_ms) << "</td><td>"
               << num(j.dp_m > 0 ? s.max_flow_depth_m / j.dp_m : 0.0) << "</td></tr>";
@@ -501,8 +503,19 @@ std::string write_run_report(const std::string& run_dir) {
     for (const Figure& f : figs)
         h << "<figure>" << img_tag(out / f.file, f.file) << "<figcaption>" << html_escape(f.caption) << " (<a href=\"" << f.file << "\">" << f.file
           << "</a>)</figcaption></figure>\n";
-    h << "<h2>Files</h2><p>Series: sections.csv, structures.csv, front.csv, balance.csv, timeseries.csv; everything in "
-         "run.h5; maps (GeoTIFF, the DEM's CRS) in maps/; particles in particles.pvd (ParaView).</p>\n</body></html>\n";
+    // the files the folder holds (a run without snapshots has no particles.pvd, a box case no maps)
+    std::vector<std::string> files;
+    std::string series;
+    for (const char* f : {"sections.csv", "structures.csv", "front.csv", "balance.csv", kTimeSeriesFile})
+        if (fs::exists(dir / f)) series += (series.empty() ? "" : ", ") + std::string(f);
+    if (!series.empty()) files.push_back("series: " + series);
+    if (fs::exists(dir / kHdf5File)) files.push_back(std::string("everything in ") + kHdf5File);
+    if (fs::exists(dir / "maps")) files.push_back("maps (GeoTIFF, the DEM's CRS) in maps/");
+    if (fs::exists(dir / kResultsGeoPackage)) files.push_back(std::string("the results for GIS in ") + kResultsGeoPackage);
+    if (fs::exists(dir / kSnapshotCollection)) files.push_back(std::string("particles in ") + kSnapshotCollection + " (ParaView)");
+    h << "<h2>Files</h2><p>";
+    for (std::size_t k = 0; k < files.size(); ++k) h << (k ? "; " : "") << html_escape(files[k]);
+    h << ".</p>\n</body></html>\n";
     const std::string html = (out / "report.html").string();
     write_file_atomic(html, h.str());
     return html;

@@ -304,7 +304,9 @@ void fill_row(ComparisonRow& r, const RunSummary& s) {
     r.values[column::kMaxDepositDepth] = s.max_deposit_depth_m;
     r.values[column::kRunout] = s.runout_m;
     r.values[column::kMaxFrontVelocity] = s.max_front_velocity_ms;
-    r.values[column::kOutflowMass] = s.outflow_mass_kg;
+    // what left the area: removed, and beyond its edge at the end (falling off the terrain)
+    r.values[column::kOutflowMass] =
+        s.outflow_mass_kg ? std::optional<double>(*s.outflow_mass_kg + s.outside_area_kg.value_or(0.0)) : std::nullopt;
     r.values[column::kMassError] = s.mass_error;
     if (s.protected_zone) r.values[column::kProtectedZoneArea] = s.protected_zone->inundated_area_m2;
     if (s.intensity_area) {

@@ -40,8 +40,9 @@ struct FormulaLoad {
 std::vector<FormulaLoad> design_formulas(const ApproachFlow& f, double rho, const LoadSpec& spec);
 
 /// Centred moving average of a sampled series over `window` seconds (a load cell's response):
-/// each sample becomes the mean of the samples within +-window/2 of its time; window <= 0 leaves
-/// the series as it is.
+/// each sample becomes the mean over [t - window/2, t + window/2] (within the series) of the
+/// series drawn as straight lines between its samples, so the sample times (a step's jitter)
+/// do not move it; window <= 0 leaves the series as it is.
 std::vector<double> moving_average(const std::vector<double>& t, const std::vector<double>& v, double window);
 
 struct SeriesPeak {

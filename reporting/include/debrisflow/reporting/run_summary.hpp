@@ -154,7 +154,10 @@ struct RunSummary {
     double peak_rss_bytes = 0;        // of the run's process
     std::vector<std::string> bodies;  // by body id
     std::optional<double> release_volume_m3;  // the fluid volume released (terrain: realised, every surge)
-    std::optional<double> outflow_mass_kg;    // open domains
+    std::optional<double> outflow_mass_kg;    // open domains: removed where it left the domain's box
+    // terrain runs: debris beyond the area of interest's edge at the end, not yet removed (it
+    // falls off the terrain's edge and is removed below the box); with the outflow, what left the area
+    std::optional<double> outside_area_kg;
     std::vector<SurgeSummary> surges;         // terrain cases with [[surge]]: every release, in start order
     std::vector<InflowSummary> inflows;       // terrain cases with [[inflow]]
     std::optional<double> injected_mass_kg;   // fluid added during the run (surges, inflows)
