@@ -141,6 +141,26 @@ TEST(CheckDam, SlitLowersTheCrestOverItsWidth) {
     EXPECT_NEAR(*std::max_element(zs.begin(), zs.end()), b.crest_elevation - 3.0, sc.dp);
 }
 
+// Without direction_deg a tilted platform falls along the mean fall of the ground under it: on
+// the synthetic channel, symmetric about its thalweg (y = Y0) and falling due east, that is east,
+// not across. The mean of the sampler's gradients at the cell centres (one-sided differences)
+// tilted it to an azimuth of 76 deg here (49 deg on the torrent's platform); the plane fitted to
+// the ground by least squares gives 90.
+TEST(Platform, WithoutADirectionItFallsAlongTheGroundsMeanFall) {
+    StructureSet s;
+    Platform q = platform_over("Default", rectangle(X0 + 262, Y0 - 12, X0 + 302, Y0 + 12), std::nullopt);
+    q.slope_deg = 10.0;
+    s.platforms.push_back(q);
+    const Scene sc = build(s);
+    int c0 = 0, c1 = 0, r0 = 0, r1 = 0;
+    ASSERT_TRUE(sc.edited.cell_of(X0 + 270, Y0 - 8, c0, r0));
+    ASSERT_TRUE(sc.edited.cell_of(X0 + 294, Y0 + 8, c1, r1));
+    const double along = (sc.edited.at(c0, r0) - sc.edited.at(c1, r0)) / (sc.edited.centre_x(c1) - sc.edited.centre_x(c0));
+    const double across = (sc.edited.at(c0, r0) - sc.edited.at(c0, r1)) / (sc.edited.centre_y(r0) - sc.edited.centre_y(r1));
+    EXPECT_NEAR(std::atan(along) / kDeg, 10.0, 1e-6);  // falls east at its slope
+    EXPECT_NEAR(across, 0.0, 1e-9);                    // level across the channel
+}
+
 TEST(Platform, FlatAtItsTargetOrAtItsSlope) {
     StructureSet s;
     const Platform p = platform_over("Flat", rectangle(X0 + 262, Y0 - 12, X0 + 302, Y0 + 12), 1090.0);

@@ -141,6 +141,26 @@ TEST(TerrainCaseErrors, NameTheFileAndKey) {
            "key 'monitors.protected_zone': expected a polygon with an area");
     expect(terrain + release + kBase + "[maps]\nhigh_depth = 0.2\n",
            "key 'maps.high_depth': expected a threshold above the medium class's, or maps.medium_depth too (its default 0.5 is above 0.2)");
+    // an approach section on the dam (loads.approach_distance under half its built thickness and
+    // a spacing): refused; it read the flow over the crest
+    expect(terrain + release + kBase + dam + "[loads]\napproach_distance = 2.0\n",
+           "key 'loads.approach_distance': expected a distance beyond the upstream face of check dam 'D'");
+    // a basin's floor_elevation as a layer attribute is read (it was not: depth was required), and
+    // depth and floor_elevation both as attributes are refused (the floor was ignored)
+    const std::string layer = (std::filesystem::temp_directory_path() / ("basin_" + std::to_string(::getpid()) + ".geojson")).string();
+    const auto basin_layer = [&](const std::string& properties) {
+        std::ofstream(layer) << R"({"type": "FeatureCollection", "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32632"}},
+            "features": [{"type": "Feature", "properties": {"name": "B", )" << properties << R"(}, "geometry":
+            {"type": "Polygon", "coordinates": [[[600200, 5100130], [600240, 5100130], [600240, 5100170], [600200, 5100170], [600200, 5100130]]]}}]})";
+        return terrain + release + kBase + "[[basin]]\nname = \"B\"\nfile = \"" + layer + "\"\n";
+    };
+    const CaseDefinition floor = parse_case(basin_layer(R"("floor_elevation": 1020.0)"), test::sample("catchment/inline.toml"));
+    ASSERT_EQ(floor.terrain->structures.basins.size(), 1u);
+    ASSERT_TRUE(floor.terrain->structures.basins[0].floor_elevation);
+    EXPECT_NEAR(*floor.terrain->structures.basins[0].floor_elevation, 1020.0, 1e-12);
+    expect(basin_layer(R"("floor_elevation": 1020.0, "depth": 2.0)"),
+           "key 'basin[0].depth': expected either depth or floor_elevation, not both (inline or as attributes of");
+    std::filesystem::remove(layer);
     // an inflow's inlet drawn along the dam's crest: the columns under the dam are left out, and named
     const std::string inflow = "[[inflow]]\nname = \"I\"\nline = [[600104, 5100120], [600104, 5100180]]\ndepth = 1.0\n"
                                "hydrograph = [[0.0, 10.0], [10.0, 10.0]]\n";

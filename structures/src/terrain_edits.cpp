@@ -1,5 +1,7 @@
 // Cut and fill of the DEM for deposition platforms and retention-basin floors.
 #include <algorithm>
+#include <array>
+#include <vector>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -66,17 +68,30 @@ std::vector<BuiltStructure> apply_terrain_edits(Raster& dem, const StructureSet&
         b.name = p.name;
         b.type = "platform";
         b.footprint = p.area;
-        double sx = 0, sy = 0, sz = 0, gx = 0, gy = 0;
-        int n = 0;
+        // the ground under it: its cell centres, and the plane fitted to them by least squares
+        // (its gradient is the mean fall; the sampler's gradients at the cell centres are
+        // one-sided differences, and their mean tilted a platform on a symmetric channel by 14 deg)
+        std::vector<std::array<double, 3>> ground;
         for_cells_inside(dem, p.area, [&](int c, int r, double x, double y) {
-            const Raster::Sample smp = dem.sample(x, y);
-            if (!std::isfinite(dem.at(c, r))) return;
-            sx += x; sy += y; sz += dem.at(c, r);
-            if (smp.ok) { gx += smp.dzdx; gy += smp.dzdy; }
-            ++n;
+            if (std::isfinite(dem.at(c, r))) ground.push_back({x, y, dem.at(c, r)});
         });
-        if (n == 0) throw StructureError("platform '" + p.name + "': no DEM cell centre lies inside its polygon");
-        const double cx = sx / n, cy = sy / n, cz = sz / n;
+        if (ground.empty()) throw StructureError("platform '" + p.name + "': no DEM cell centre lies inside its polygon");
+        const double n = static_cast<double>(ground.size());
+        double cx = 0, cy = 0, cz = 0;
+        for (const auto& g : ground) cx += g[0] / n, cy += g[1] / n, cz += g[2] / n;
+        double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+        for (const auto& g : ground) {
+            const double x = g[0] - cx, y = g[1] - cy, z = g[2] - cz;
+            sxx += x * x, sxy += x * y, syy += y * y, sxz += x * z, syz += y * z;
+        }
+        double gx = 0, gy = 0;
+        if (const double det = sxx * syy - sxy * sxy; det > 1e-12 * (sxx * syy + 1e-300)) {
+            gx = (sxz * syy - syz * sxy) / det;
+            gy = (syz * sxx - sxz * sxy) / det;
+        } else {  // one row or column of cells: the sampler's gradient at the centre
+            const Raster::Sample smp = dem.sample(cx, cy);
+            if (smp.ok) gx = smp.dzdx, gy = smp.dzdy;
+        }
         std::function<double(double, double)> target;
         if (p.elevation) {
             const double e = *p.elevation;

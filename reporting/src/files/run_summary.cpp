@@ -106,7 +106,7 @@ json structure_json(const StructureSummary& s) {
         for (const auto& p : s.pressure_points)
             pts.push_back({{"name", p.name},
                            {"peak_pressure_Pa", p.peak_pressure_Pa},
-                           {"time_of_peak_s", p.time_of_peak_s},
+                           {"time_of_peak_s", p.peak_pressure_Pa > 0 ? json(p.time_of_peak_s) : json(nullptr)},  // (never wetted: no time)
                            {"area_m2", opt(p.area_m2)},
                            {"covered_area_m2", opt(p.covered_area_m2)},
                            {"filtered_peak_pressure_Pa", opt(p.filtered_peak_pressure_Pa)},

@@ -98,6 +98,14 @@ std::optional<DesignLoadSummary> RunMonitors::design_load(const Body& b, std::ve
             at = r;
         }
     if (!(best > 0)) return std::nullopt;  // no flow reached it
+    if (at + 1 == sec.rows.size() && sec.rows.size() > 1) {  // it may still be rising: the figures depend on when the run ends
+        std::ostringstream w;
+        w.precision(4);
+        w << "check dam '" << b.name << "': the flow approaching it was largest at the run's last sample (t = " << sec.rows[at][0]
+          << " s), so its approach depth and velocity, and the formulas' loads, are the end's and may still be rising; run longer "
+             "(output.end_time) until the approach flow has passed its peak";
+        warnings.push_back(w.str());
+    }
     DesignLoadSummary d;
     d.approach_section = approach.name;
     d.approach_distance_m = b.approach_distance;
@@ -190,6 +198,15 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
         }
         out.structures.push_back(e);
     }
+    for (const PressurePoint& p : points_)  // a point that never read a pressure is not on the wetted face
+        if (!(p.peak > 0)) {
+            std::ostringstream w;
+            w.precision(3);
+            w << "pressure point '" << p.name << "' on '" << p.structure << "' read no pressure in the whole run: it is not on "
+              << "the face the flow wetted (inside the structure's built body, which is wider at a coarse dp, behind it, "
+              << "or where the flow did not reach); move it onto the upstream face";
+            out.warnings.push_back(w.str());
+        }
     for (const PressurePoint& p : points_)  // a sensor needs a few particles to average over
         if (p.area > 0 && p.plate.size() < 4) {
             std::ostringstream w;

@@ -251,6 +251,14 @@ void read_monitor_spec(const toml::table& root, const std::string& file, CaseDef
         LoadSpec& l = m.loads;
         l.filter_window_s = loads.number_or("filter_window", l.filter_window_s, 0.0, 1e4, "s");
         l.approach_distance_m = loads.number_or("approach_distance", 0.0, 0.0, 1e4, "m");
+        if (on_terrain && l.approach_distance_m > 0)  // the approach section upstream of the face, not on the dam
+            for (const auto& b : c.terrain->built)
+                if (b.type == "check_dam" && l.approach_distance_m < 0.5 * b.thickness_m + c.solver.dp)
+                    loads.fail("approach_distance",
+                               "a distance beyond the upstream face of check dam '" + b.name + "' (more than half its built " +
+                                   Section::fmt(b.thickness_m) + " m thickness and a spacing: " +
+                                   Section::fmt(0.5 * b.thickness_m + c.solver.dp) + " m at dp = " + Section::fmt(c.solver.dp) +
+                                   " m), got " + Section::fmt(l.approach_distance_m) + " m (the section lay on the dam)");
         l.hydrodynamic_a = loads.number_or("hydrodynamic_a", l.hydrodynamic_a, 0.0, 100.0, "");
         l.hydrostatic_k = loads.number_or("hydrostatic_k", l.hydrostatic_k, 0.0, 100.0, "");
         l.kwan_alpha = loads.number_or("kwan_alpha", l.kwan_alpha, 0.0, 100.0, "");

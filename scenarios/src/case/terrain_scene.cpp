@@ -51,6 +51,18 @@ struct LayerPick {
     }
 };
 
+// A key given inline or as the picked feature's attribute (numeric keys may come from either).
+bool given(const Section& s, const LayerPick& pick, const std::string& key) {
+    return s.has(key) || (pick.from_layer && !pick.feature.attribute(key).empty());
+}
+// Either key, inline or in the layer, not both (a basin's depth and floor_elevation both as
+// attributes were accepted, the floor ignored; the floor alone as an attribute was not read).
+void at_most_one(Section& s, const LayerPick& pick, const std::string& a, const std::string& b) {
+    at_most_one(s, a, b);
+    if (given(s, pick, a) && given(s, pick, b))
+        s.fail(a, "either " + a + " or " + b + ", not both (inline or as attributes of " + pick.path + ")");
+}
+
 // name_key: the case file's key that names the feature (name; a release's: feature).
 // inline_key: the key that gives the geometry inline instead (crest, polygon, line): both are
 // refused before the layer is looked up.
@@ -547,8 +559,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         p.name = s.name_or("name", "");
         const LayerPick pick = pick_feature(s, p.name, wkt, "polygon");
         p.area = read_area(s, pick, "polygon");
-        at_most_one(s, "elevation", "slope_deg");
-        if (s.has("elevation") || (pick.from_layer && !pick.feature.attribute("elevation").empty()))
+        at_most_one(s, pick, "elevation", "slope_deg");
+        if (given(s, pick, "elevation"))
             p.elevation = attr_number(s, pick, "elevation", nullptr, -500.0, 9000.0, "m");
         else
             p.slope_deg = attr_number(s, pick, "slope_deg", nullptr, 0.0, 44.9, "deg");
@@ -563,8 +575,8 @@ void load_terrain_scene(const toml::table& root, const std::string& file, CaseDe
         b.name = s.name_or("name", "");
         const LayerPick pick = pick_feature(s, b.name, wkt, "polygon");
         b.area = read_area(s, pick, "polygon");
-        at_most_one(s, "depth", "floor_elevation");
-        if (s.has("floor_elevation")) b.floor_elevation = s.number("floor_elevation", -500.0, 9000.0, "m");
+        at_most_one(s, pick, "depth", "floor_elevation");
+        if (given(s, pick, "floor_elevation")) b.floor_elevation = attr_number(s, pick, "floor_elevation", nullptr, -500.0, 9000.0, "m");
         else b.depth = attr_number(s, pick, "depth", nullptr, 0.0, 200.0, "m", true);
         const double zero = 0.0, two = 2.0;
         b.wall_height = attr_number(s, pick, "wall_height", &zero, 0.0, 100.0, "m");
