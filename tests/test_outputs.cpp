@@ -1073,3 +1073,30 @@ TEST(Outputs, TheVolumeBalanceOfATerrainRunCloses) {
         << "deposit " << *s.deposit_volume_m3 << " m3, outside " << *s.outside_area_kg / rho0 << " m3, removed "
         << *s.outflow_mass_kg / rho0 << " m3";
 }
+
+// A pressure sensor larger than the face it sits on (100 m2 at mid-height of Dam2, whose face
+// is 129 m2 wide and 8 m high) covers only part of its area with face particles: the run says
+// so (its reading is the mean over the part on the face; no word before).
+TEST(Outputs, ASensorReachingOffItsFaceWarns) {
+    const fs::path dir = fs::temp_directory_path() / "debrisflow_sensor_off_face";
+    fs::remove_all(dir);
+    std::string text = test::read_file(test::sample("catchment/one_dam.toml"));
+    const std::string p4 = "name = \"P4m\"\npoint = [600327.5, 5100150.0, 1071.5]\n";
+    ASSERT_NE(text.find(p4), std::string::npos);
+    text.replace(text.find(p4), p4.size(), p4 + "area = 100.0\n");
+    const CaseDefinition c = parse_case(text, test::sample("catchment/one_dam.toml"),
+                                        {"numerics.dp=2.0", "output.end_time=0.5", "output.snapshots=false"});
+    ASSERT_TRUE(run_case(c, test::quiet(dir.string())).ok);
+    const RunSummary s = read_run_summary((dir / kSummaryFile).string());
+    const StructureSummary* dam = s.structure("Dam2");
+    ASSERT_TRUE(dam);
+    const auto sensor = std::find_if(dam->pressure_points.begin(), dam->pressure_points.end(),
+                                     [](const PressurePointSummary& p) { return p.name == "P4m"; });
+    ASSERT_NE(sensor, dam->pressure_points.end());
+    ASSERT_TRUE(sensor->covered_area_m2);
+    EXPECT_LT(*sensor->covered_area_m2, 50.0);
+    EXPECT_TRUE(std::any_of(s.warnings.begin(), s.warnings.end(), [](const std::string& w) {
+        return w.find("pressure sensor 'P4m' on 'Dam2': its face particles cover") != std::string::npos &&
+               w.find("of its 100 m2: the rest reaches off the face") != std::string::npos;
+    }));
+}

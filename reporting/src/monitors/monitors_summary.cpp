@@ -215,6 +215,13 @@ void RunMonitors::finish(const Solver& s, RunSummary& out) {
               << p.plate.size() << " face particle(s) at dp = " << case_.solver.dp << " m (" << p.covered_area
               << " m2): its reading is a particle's pressure, not the mean over the sensor; refine dp or enlarge the area";
             out.warnings.push_back(w.str());
+        } else if (p.area > 0 && p.covered_area < 0.5 * p.area) {  // the rest of it is off the face
+            std::ostringstream w;
+            w.precision(3);
+            w << "pressure sensor '" << p.name << "' on '" << p.structure << "': its face particles cover " << p.covered_area
+              << " of its " << p.area << " m2: the rest reaches off the face (above the crest, into the ground or past the "
+              << "banks), and its reading is the mean over the part on the face; move it or make it smaller";
+            out.warnings.push_back(w.str());
         }
     if (case_.terrain)  // platforms (no body): retained volume only
         for (const auto& b : case_.terrain->built)
