@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <sys/prctl.h>
@@ -369,7 +370,9 @@ int main(int argc, char** argv) {
         } else if (*report) {
             // not while a run writes the folder (its summary is the last run's, its series half
             // written): the run's own lock, held for the report's writing
-            const debrisflow::FolderLock lock(report_dir, debrisflow::kRunLockFile, "the run folder");
+            std::optional<debrisflow::FolderLock> lock;  // (a folder without a summary is refused by the report, unlocked)
+            if (std::filesystem::exists(std::filesystem::path(report_dir) / debrisflow::kSummaryFile))
+                lock.emplace(report_dir, debrisflow::kRunLockFile, "the run folder");
             std::cout << debrisflow::write_run_report(report_dir) << "\n";
         } else if (*synth) {
             const std::string ext = std::filesystem::path(synth_out).extension().string();

@@ -302,7 +302,8 @@ TEST(Inflow, BadHydrographsAndInletsNameTheFileAndKey) {
         std::ofstream(dir / "q.csv") << header << "\n0,0\n2,2.4\n8,0\n";
         EXPECT_NE(message("hydrograph_file = \"q.csv\"").find("names '" + unit + "'"), std::string::npos) << header;
     }
-    for (const std::string header : {"time,discharge", "t [s];Q [m3/s]", "time s,discharge m3/s", "time_sec,Q_m3_per_s"}) {
+    for (const std::string header : {"time,discharge", "t [s];Q [m3/s]", "time s,discharge m3/s", "time_sec,Q_m3_per_s",
+                                     "t,Q_total", "elapsed time,flow rate", "Illgraben event 2005\ntime,total_discharge"}) {
         std::ofstream(dir / "q.csv") << header << "\n0,0\n2,2.4\n8,0\n";
         EXPECT_EQ(message("hydrograph_file = \"q.csv\""), "") << header;
     }

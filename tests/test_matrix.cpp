@@ -785,6 +785,7 @@ TEST(CommandLine, ExitCodesForAFullDiskTheMemoryLimitAndMisplacedFiles) {
     // report on a folder a run is writing: refused, naming the holder (it reported the last run)
     {
         fs::create_directories(dir + "/busy");
+        std::ofstream(dir + "/busy/summary.json") << "{\"status\": \"completed\"}\n";  // the last run's
         const FolderLock held(dir + "/busy", kRunLockFile, "the run folder");
         EXPECT_EQ(run(exe + " report " + dir + "/busy", out), exit_code::kError) << out;
         EXPECT_NE(out.find("the run folder is being written by another process (pid " + std::to_string(::getpid())), std::string::npos)

@@ -983,6 +983,8 @@ TEST(Outputs, ANewRunIntoAnEarlierRunsFolderLeavesOnlyItsOwnResults) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir / "notes.txt") << "the user's\n";
+    fs::create_directories(dir / "report");
+    std::ofstream(dir / "report" / "sketch.png") << "the user's too\n";  // no report.html: not `report`'s folder
     const std::vector<std::string> quick = {"numerics.dp=2.0", "output.end_time=0.5", "output.interval=0.25"};
     ASSERT_TRUE(run_case(load_case(test::sample("catchment/one_dam.toml"), quick), test::quiet(dir.string())).ok);
     ASSERT_TRUE(fs::exists(dir / "structures.csv"));
@@ -999,6 +1001,7 @@ TEST(Outputs, ANewRunIntoAnEarlierRunsFolderLeavesOnlyItsOwnResults) {
     EXPECT_FALSE(fs::exists(dir / "snapshots/particles_00002.vtp"));
     EXPECT_LT(fs::file_size(dir / kStaticSnapshot), boundary_before);  // without Dam2
     EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+    EXPECT_TRUE(fs::exists(dir / "report" / "sketch.png"));
     EXPECT_EQ(read_run_summary((dir / kSummaryFile).string()).case_name, "catchment_no_structures");
 }
 

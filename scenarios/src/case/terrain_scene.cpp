@@ -317,21 +317,23 @@ std::vector<std::string> header_units(std::string f) {
     return u;
 }
 
-// A hydrograph header's unit other than s (time) and m3/s (discharge), or "": the first field's
-// and the second's, each named by header_units(); a field with no unit is taken as s or m3/s.
+// A hydrograph header's unit for time or discharge other than s and m3/s, or "": a field's unit
+// (header_units()) that is a known other one (minutes, hours, days, ms; litres, cubic feet,
+// per hour or minute). Anything else in a header or a title line is no unit and the line is
+// skipped ("t,Q_total", "Illgraben event 2005").
 std::string foreign_unit(const std::string& time_field, const std::string& discharge_field) {
-    static const std::vector<std::string> seconds = {"s", "sec", "secs", "second", "seconds"};
-    static const std::vector<std::string> cumecs = {"m3/s", "m3s", "m^3/s", "m\u00b3/s", "m3 s-1", "m3s-1", "m3_s", "m3/sec", "m3_per_s",
-                                                   "per_s", "cms", "cumecs"};
-    const auto check = [](const std::string& field, const std::vector<std::string>& ok) -> std::string {
-        const std::vector<std::string> u = header_units(field);
-        if (u.empty()) return "";
-        for (const auto& v : u)
-            if (std::find(ok.begin(), ok.end(), v) != ok.end()) return "";
-        return u.back();
+    static const std::vector<std::string> time_units = {"ms", "min", "mins", "minute", "minutes", "h", "hr", "hrs", "hour",
+                                                        "hours", "d", "day", "days"};
+    static const std::vector<std::string> discharge_units = {"l/s", "ls", "lps", "l_s", "ls-1", "l s-1", "l/min", "lpm",
+                                                             "cfs", "ft3/s", "ft^3/s", "ft3s", "cusec", "cusecs", "gpm",
+                                                             "m3/h", "m3h", "m3/min", "m3_h", "m3/hr"};
+    const auto check = [](const std::string& field, const std::vector<std::string>& foreign) -> std::string {
+        for (const auto& v : header_units(field))
+            if (std::find(foreign.begin(), foreign.end(), v) != foreign.end()) return v;
+        return "";
     };
-    if (std::string u = check(time_field, seconds); !u.empty()) return u;
-    return check(discharge_field, cumecs);
+    if (std::string u = check(time_field, time_units); !u.empty()) return u;
+    return check(discharge_field, discharge_units);
 }
 
 // A hydrograph from a CSV file: the first two columns, time [s] and discharge [m3/s], separated

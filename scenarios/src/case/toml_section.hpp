@@ -99,7 +99,8 @@ public:
         for (const char ch : n)
             if (ch == ',' || ch == '"' || ch == '/' || ch == '\\' || static_cast<unsigned char>(ch) < 0x20)
                 fail(key, "a name without commas, quotes, slashes or control characters (it heads the result files' "
-                          "columns and names their datasets), got \"" + n + "\"");
+                          "columns and names their datasets), got \"" + n + "\"; a feature of a layer named so can be picked by "
+                          "another attribute, name_field = \"...\"");
         return n;
     }
     std::array<double, 3> vec3(const std::string& key, const std::array<double, 3>* def, const std::string& unit) {

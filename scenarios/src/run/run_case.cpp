@@ -172,8 +172,10 @@ void remove_earlier_results(const fs::path& dir) {
         }
     };
     ours(kSnapshotDir, "particles_", ".vtp");
-    ours("report", "", ".png");
-    files.push_back(dir / "report" / "report.html");
+    if (fs::exists(dir / "report" / "report.html", ec)) {  // the folder is `report`'s: its figures go with it
+        ours("report", "", ".png");
+        files.push_back(dir / "report" / "report.html");
+    }
     for (const fs::path& f : files) fs::remove(f, ec);
     for (const char* sub : {"maps", kSnapshotDir, "report"})
         if (fs::is_directory(dir / sub, ec) && fs::is_empty(dir / sub, ec)) fs::remove(dir / sub, ec);
