@@ -1005,19 +1005,28 @@ TEST(Outputs, ANewRunIntoAnEarlierRunsFolderLeavesOnlyItsOwnResults) {
     EXPECT_EQ(read_run_summary((dir / kSummaryFile).string()).case_name, "catchment_no_structures");
 }
 
+namespace {
+// The catchment's one-dam case at dp = 2 m without snapshots, run to end_time into a fresh
+// temporary folder `name`: its summary.
+RunSummary one_dam_at_dp2(const std::string& name, double end_time) {
+    const fs::path dir = fs::temp_directory_path() / name;
+    fs::remove_all(dir);
+    std::ostringstream end;
+    end << "output.end_time=" << end_time;
+    const CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"), {"numerics.dp=2.0", end.str(), "output.snapshots=false"});
+    EXPECT_TRUE(run_case(c, test::quiet(dir.string())).ok);
+    return read_run_summary((dir / kSummaryFile).string());
+}
+}  // namespace
+
 // A run that ends while the front loads its dam (the catchment's Dam2, hit from 11.0 s at dp =
 // 2 m): the filtered peak force counts the last samples over what of the 1 s window fits, and
 // the run warns that the event was cut short. It read 0 N at t = 0.503 s, and so did the face
 // pressure and every formula's ratio.
 TEST(Outputs, ARunEndingDuringAnImpactKeepsItsFilteredPeakAndWarns) {
-    const fs::path dir = fs::temp_directory_path() / "debrisflow_cut_impact";
-    fs::remove_all(dir);
-    const CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
-                                       {"numerics.dp=2.0", "output.end_time=11.1", "output.snapshots=false"});
-    ASSERT_TRUE(run_case(c, test::quiet(dir.string())).ok);
-    const RunSummary s = read_run_summary((dir / kSummaryFile).string());
-    const auto dam = std::find_if(s.structures.begin(), s.structures.end(), [](const StructureSummary& e) { return e.name == "Dam2"; });
-    ASSERT_NE(dam, s.structures.end());
+    const RunSummary s = one_dam_at_dp2("debrisflow_cut_impact", 11.1);
+    const StructureSummary* dam = s.structure("Dam2");
+    ASSERT_TRUE(dam);
     ASSERT_TRUE(dam->design && dam->peak_force_N);
     EXPECT_GT(*dam->peak_force_N, 1e6);  // the impact began before the end (tens of MN)
     EXPECT_GT(dam->design->filtered_peak_force_N, 0.1 * *dam->peak_force_N);
@@ -1062,15 +1071,10 @@ TEST(Outputs, AnEditedSummaryIsRefusedNamingTheFileAndKey) {
 // they were neither counted nor in the maps, and their kernel reached back into the edge cells
 // (the deposit read 2904 m3 of 3000, the outflow 0).
 TEST(Outputs, TheVolumeBalanceOfATerrainRunCloses) {
-    const fs::path dir = fs::temp_directory_path() / "debrisflow_balance";
-    fs::remove_all(dir);
-    const CaseDefinition c = load_case(test::sample("catchment/one_dam.toml"),
-                                       {"numerics.dp=2.0", "output.end_time=14.0", "output.snapshots=false"});
-    ASSERT_TRUE(run_case(c, test::quiet(dir.string())).ok);
-    const RunSummary s = read_run_summary((dir / kSummaryFile).string());
+    const RunSummary s = one_dam_at_dp2("debrisflow_balance", 14.0);
     ASSERT_TRUE(s.outside_area_kg && s.outflow_mass_kg && s.deposit_volume_m3 && s.release_volume_m3);
     EXPECT_GT(*s.outside_area_kg, 0.0);  // some debris is past the edge at 14 s
-    const double rho0 = c.solver.rho0, particle = 8.0;  // dp^3 [m3]
+    const double rho0 = 2000.0, particle = 8.0;  // one_dam.toml's [material] rho0; dp^3 [m3]
     const double accounted = *s.deposit_volume_m3 + (*s.outside_area_kg + *s.outflow_mass_kg) / rho0;
     EXPECT_NEAR(accounted, *s.release_volume_m3, 0.5 * particle)
         << "deposit " << *s.deposit_volume_m3 << " m3, outside " << *s.outside_area_kg / rho0 << " m3, removed "
