@@ -73,7 +73,7 @@ void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
         // debris over the area of interest only: what fell beyond its edge (summary.json
         // outside_area_kg) is not on the ground of the maps, and its kernel reached back into
         // the area's edge cells (the deposit counted 96 of its 192 m3)
-        if (int c = 0, r = 0; !depth_.cell_of(ps.x[i] + o.ox, ps.y[i] + o.oy, c, r) || !std::isfinite(depth_.at(c, r))) continue;
+        if (!over_area(ps.x[i] + o.ox, ps.y[i] + o.oy)) continue;
         const double v = ps.mass[i] / rho0_;
         const double u2 = double(ps.vx[i]) * ps.vx[i] + double(ps.vy[i]) * ps.vy[i] + double(ps.vz[i]) * ps.vz[i];
         const double speed = std::sqrt(u2);
@@ -97,6 +97,18 @@ void FlowMaps::sample(double t, const ParticleSet& ps, const LocalFrame& o) {
         max_vh_.z[k] = std::max(max_vh_.z[k], u * h);
         if (h > spec_.inundation_depth_m && !std::isfinite(arrival_.z[k])) arrival_.z[k] = t;
     }
+}
+
+bool FlowMaps::over_area(double x, double y) const {
+    int c = 0, r = 0;
+    return depth_.cell_of(x, y, c, r) && std::isfinite(depth_.at(c, r));
+}
+
+double FlowMaps::mass_off_the_area(const ParticleSet& ps, const LocalFrame& o) const {
+    double m = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == Kind::Fluid && !over_area(ps.x[i] + o.ox, ps.y[i] + o.oy)) m += ps.mass[i];
+    return m;
 }
 
 double FlowMaps::lone_particle_depth_m() const {

@@ -545,16 +545,8 @@ RunResult run_case(const CaseDefinition& c, const RunOptions& opt) {
         std::cerr << "note: the debris was still moving at the end (kinetic energy above " << 100 * c.output.rest.ke_fraction
                   << "% of its peak): the deposit maps show a moving flow\n";
     if (c.solver.domain.outflow) sum.outflow_mass_kg = solver.outflow_mass();
-    if (c.terrain) {  // debris beyond the area's edge, still falling (the maps and the deposit leave it out)
-        const ParticleSet& ps = solver.particles();
-        double outside = 0;
-        for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps.kind[i] != Kind::Fluid) continue;
-            const double x = ps.x[i] + map_origin[0], y = ps.y[i] + map_origin[1];
-            if (!contains_any(c.terrain->aoi, x, y)) outside += ps.mass[i];
-        }
-        sum.outside_area_kg = outside;
-    }
+    if (monitors.maps())  // debris beyond the area's edge, still falling: by the maps' own rule, which leave it out
+        sum.outside_area_kg = monitors.maps()->mass_off_the_area(solver.particles(), c.terrain->columns.frame);
     if (!res.interrupted) {
         const std::size_t before = sum.warnings.size();
         monitors.finish(solver, sum);

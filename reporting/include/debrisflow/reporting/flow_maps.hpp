@@ -56,6 +56,11 @@ public:
     /// Area per intensity class 1..3 [m2] (index 0 unused).
     std::array<double, 4> intensity_area_m2() const;
     double deposit_volume_m3() const;
+    /// Whether map point (x, y) lies over the area (a cell of the grid inside the area of
+    /// interest): the debris the maps take; the rest has left the area (mass_off_the_area()).
+    bool over_area(double x, double y) const;
+    /// The fluid mass not over the area [kg] (simulation coordinates = map - origin).
+    double mass_off_the_area(const ParticleSet& ps, const LocalFrame& origin) const;
     double max_deposit_depth_m() const;
     const MapSpec& spec() const { return spec_; }
     double smoothing_radius_m() const { return radius_; }
